@@ -584,24 +584,49 @@ class Instance:
 
 @dataclass
 class _Exchange:
-    """One batched transfer: outputs of ``src`` (vrs) to inputs of ``dst`` (vrs)."""
+    """One connection group: outputs of ``src`` (vrs) to inputs of ``dst`` (vrs)."""
     src: str
     src_vrs: list[int]
     dst: str
     dst_vrs: list[int]
     level: int
-    # ctypes arrays made once (value references, the value buffer) for the stepping loop
-    c_src: object = None
-    c_dst: object = None
-    buf: object = None
-    #: the source's change count at the last transfer (None: transfer at the next point)
-    seen: int | None = None
 
-    def __post_init__(self):
-        n = len(self.src_vrs)
-        self.c_src = (ctypes.c_uint * n)(*self.src_vrs)
-        self.c_dst = (ctypes.c_uint * n)(*self.dst_vrs)
-        self.buf = (ctypes.c_double * n)()
+
+class _Read:
+    """One batched fmi2GetReal of a source in the stepping loop: every output it gives at
+    that point (to the due destinations and, on a recorded point, to the recorder) in one
+    call; ``runs`` copy slices of the values into the destinations' input buffers."""
+    __slots__ = ("src", "vrs", "c_vrs", "buf", "n", "runs", "seen")
+
+    def __init__(self, src: str, vrs: list[int]):
+        self.src, self.vrs, self.n = src, list(vrs), len(vrs)
+        self.c_vrs = (ctypes.c_uint * self.n)(*vrs)
+        self.buf = (ctypes.c_double * self.n)()
+        self.runs: list = []      # (_Set, first index here, first index there, length)
+        self.seen: int | None = None    # the source's change count at the last read
+
+
+class _Set:
+    """The batched fmi2SetReal of every connected input of one destination."""
+    __slots__ = ("dst", "vrs", "c_vrs", "buf", "n", "dirty", "where")
+
+    def __init__(self, dst: str, vrs: list[int]):
+        self.dst, self.vrs, self.n = dst, list(vrs), len(vrs)
+        self.c_vrs = (ctypes.c_uint * self.n)(*vrs)
+        self.buf = (ctypes.c_double * self.n)()
+        self.where = {vr: i for i, vr in enumerate(vrs)}
+        self.dirty = True         # a source's new values are in buf, not yet set
+
+
+def _runs(pairs):
+    """(i, j) index pairs -> maximal runs (i0, j0, length) of consecutive i and j."""
+    out = []
+    for i, j in pairs:
+        if out and out[-1][0] + out[-1][2] == i and out[-1][1] + out[-1][2] == j:
+            out[-1][2] += 1
+        else:
+            out.append([i, j, 1])
+    return [tuple(r) for r in out]
 
 
 class Master:
@@ -657,13 +682,16 @@ class Master:
         self._record_vrs = {}
         for cname, _, vr in self.columns:
             self._record_vrs.setdefault(cname, []).append(vr)
+        self._record_len = [len(v) for v in self._record_vrs.values()]
+        self._by_vr: dict[str, dict] = {}
+        self._gs = self.algorithm == "gauss-seidel"
         self._names = {c: {v.vr: v.name for v in m.vars.values() if v.type == "Real"}
                        for c, m in self.models.items()}
         #: life cycle of every instance (instantiated, terminated, freed, ...), kept after close
         self.lifecycle: dict[str, list[str]] = {}
         self.t = spec.start_time
         self.m = 0
-        #: per phase m mod N of the micro step: (exchanges due, (name, instance, h) to step)
+        #: per (phase m mod N, recorded): (reads and sets, (name, instance, h) to step, rows)
         self._plan = None
         #: per instance, how often it stepped or had inputs set (its outputs may then change)
         self._changes: dict[str, int] = {}
@@ -797,55 +825,155 @@ class Master:
                           "outputs keep changing when exchanged", None, t0)
 
     def _make_plan(self):
-        """What each micro step does, by phase m mod N: the exchanges whose destination is
-        due (in dependency order) and the instances to step, made once per run."""
-        plan = []
-        for phase in range(self.N):
-            due = self._due(phase)
-            plan.append(([ex for ex in self.exchanges if ex.dst in due],
-                         [(n, inst, self.h[n]) for n, inst in self.instances.items()
-                          if n in due]))
-        self._plan = plan
+        """Start the stepping loop's plans afresh (made per phase on first use). One set
+        object per destination (all its connected inputs, whichever phase) and one read
+        object per (source, outputs, destinations' slots), shared by the phases, so that a
+        source read at one phase is not read again at the next unless it changed."""
+        self._plan = {}
         self._changes = {n: 0 for n in self.instances}
+        self._gs = self.algorithm == "gauss-seidel"
+        into: dict[str, list[int]] = {}
         for ex in self.exchanges:
-            ex.seen = None
+            into.setdefault(ex.dst, []).extend(ex.dst_vrs)
+        self._sets = {d: _Set(d, vrs) for d, vrs in into.items()}
+        self._reads: dict[tuple, _Read] = {}
 
-    def _transfer(self, exchanges, gauss_seidel: bool, t: float):
-        """The stepping loop's exchange (same order and values as :meth:`_exchange`), with
-        the value buffers made once, and a transfer skipped when its source has neither
-        stepped nor had an input set since the last one: its outputs are then the same
-        (FMI 2.0: outputs change only through doStep or inputs), and the destination's
-        inputs, connected to nothing else, still hold them."""
+    def _phase_plan(self, phase: int, record: bool):
+        """What a micro step of phase ``m mod N`` does: (actions, steps, rows).
+
+        ``actions``: batched reads (one fmi2GetReal per source: every output the due
+        destinations take and, with ``record``, every recorded output) and batched sets (one
+        fmi2SetReal per destination), ordered so that each direct feedthrough is respected:
+        Gauss-Seidel reads a source after the inputs its read outputs depend on are set
+        (ModelStructure dependencies), and sets a destination after all its sources are read;
+        Jacobi reads every source before setting any input. The values are those of the
+        exchange one connection at a time in dependency order (:meth:`_exchange`). Where
+        one read per source cannot satisfy the dependencies (a source whose outputs are on
+        both sides of another component's feedthrough), the reads and sets are made per
+        dependency level instead, as in :meth:`_exchange`.
+        ``steps``: (name, instance, h) of the due components. ``rows``: the reads whose
+        first values are the recorded columns, in column order (None: read them apart)."""
+        due = self._due(phase)
+        exs = [ex for ex in self.exchanges if ex.dst in due]
+        plan = self._merged_plan(exs, due, record and self._gs)
+        if plan is None:
+            plan = self._level_plan(exs), None
+        actions, rows = plan
+        steps = [(n, inst, self.h[n]) for n, inst in self.instances.items() if n in due]
+        return actions, steps, rows
+
+    def _wire(self, need: dict[str, list[int]], exs):
+        """The read objects of ``need`` (source -> outputs to read) with the runs that copy
+        their values into the destinations' set objects, and those set objects."""
+        runs: dict[str, list] = {src: [] for src in need}
+        sets = {}
+        for ex in exs:
+            st = sets[ex.dst] = self._sets[ex.dst]
+            idx = {vr: i for i, vr in enumerate(need[ex.src])}
+            runs[ex.src].extend((ex.dst, *r) for r in _runs(
+                [(idx[s], st.where[d]) for s, d in zip(ex.src_vrs, ex.dst_vrs)]))
+        reads = {}
+        for src, vrs in need.items():
+            key = (src, tuple(vrs), tuple(runs[src]))
+            rd = self._reads.get(key)
+            if rd is None:
+                rd = self._reads[key] = _Read(src, vrs)
+                rd.runs = [(self._sets[d], i, j, k) for d, i, j, k in runs[src]]
+            reads[src] = rd
+        return reads, sets
+
+    def _depends_on(self, cname: str, out_vrs, in_vrs) -> bool:
+        """Does any of the outputs ``out_vrs`` of ``cname`` depend on an input in ``in_vrs``?"""
+        m = self.models[cname]
+        by_vr = self._by_vr.setdefault(cname, {v.vr: v for v in m.vars.values()
+                                               if v.type == "Real"})
+        inputs = {by_vr[vr].name for vr in in_vrs}
+        for vr in out_vrs:
+            v = by_vr[vr]
+            deps = v.depends if v.depends is not None else [i.name for i in m.inputs]
+            if inputs.intersection(deps):
+                return True
+        return False
+
+    def _merged_plan(self, exs, due, record: bool):
+        need: dict[str, list[int]] = {}
+        if record:
+            for c, vrs in self._record_vrs.items():
+                need[c] = list(vrs)
+        for ex in exs:
+            lst = need.setdefault(ex.src, [])
+            lst.extend(vr for vr in dict.fromkeys(ex.src_vrs) if vr not in lst)
+        reads, sets = self._wire(need, exs)
         inst = self.instances
+        if not self._gs:
+            return ([(True, r, inst[r.src].fmu) for r in reads.values()]
+                    + [(False, s, inst[s.dst].fmu) for s in sets.values()]), None
+        before = {(True, n): set() for n in reads}
+        before.update({(False, n): set() for n in sets})
+        for ex in exs:
+            before[(False, ex.dst)].add((True, ex.src))
+        for n, rd in reads.items():
+            if n in sets and self._depends_on(n, rd.vrs, sets[n].vrs):
+                before[(True, n)].add((False, n))
+        order = {n: i for i, n in enumerate(inst)}
+        done, actions = set(), []
+        while len(done) < len(before):
+            ready = [a for a in before if a not in done and before[a] <= done]
+            if not ready:
+                return None               # one read per source cannot respect the order
+            a = min(ready, key=lambda a: (not a[0], order[a[1]]))
+            done.add(a)
+            obj = reads[a[1]] if a[0] else sets[a[1]]
+            actions.append((a[0], obj, inst[a[1]].fmu))
+        rows = [reads[c] for c in self._record_vrs] if record else None
+        return actions, rows
+
+    def _level_plan(self, exs):
+        """Gauss-Seidel with reads per (source, dependency level) and sets per
+        (destination, level), level by level: the order of :meth:`_exchange`."""
+        actions = []
+        inst = self.instances
+        for level in sorted({ex.level for ex in exs}):
+            at = [ex for ex in exs if ex.level == level]
+            need: dict[str, list[int]] = {}
+            for ex in at:
+                lst = need.setdefault(ex.src, [])
+                lst.extend(vr for vr in dict.fromkeys(ex.src_vrs) if vr not in lst)
+            reads, sets = self._wire(need, at)
+            actions += [(True, r, inst[r.src].fmu) for r in reads.values()]
+            actions += [(False, s, inst[s.dst].fmu) for s in sets.values()]
+        return actions
+
+    def _transfer(self, actions, t: float):
+        """Carry out a plan's reads and sets. A read is skipped when its source has neither
+        stepped nor had an input set since this read last ran: its outputs are then the
+        same (FMI 2.0: outputs change only through doStep or inputs), and so are the values
+        in the buffers it fills; a set is skipped when none of its sources was read anew."""
         changes = self._changes
         isfinite = math.isfinite
-        pending = []
-        for ex in exchanges:
-            n_src = changes[ex.src]
-            if ex.seen == n_src:
-                continue
-            fmu = inst[ex.src].fmu
-            try:
-                fmu.fmi2GetReal(fmu.component, ex.c_src, len(ex.buf), ex.buf)
-            except Exception as exc:  # noqa: BLE001
-                self._fail(ex.src, "getReal", exc, t)
-            if not all(map(isfinite, ex.buf)):
-                self._nonfinite(ex.src, ex.src_vrs, list(ex.buf), t)
-            ex.seen = n_src
-            if gauss_seidel:
-                self._put(ex, t)
-            else:
-                pending.append(ex)
-        for ex in pending:
-            self._put(ex, t)
-
-    def _put(self, ex, t):
-        fmu = self.instances[ex.dst].fmu
-        try:
-            fmu.fmi2SetReal(fmu.component, ex.c_dst, len(ex.buf), ex.buf)
-        except Exception as exc:  # noqa: BLE001
-            self._fail(ex.dst, "setReal", exc, t)
-        self._changes[ex.dst] += 1
+        for is_read, a, fmu in actions:
+            if is_read:
+                n_src = changes[a.src]
+                if a.seen == n_src:
+                    continue
+                try:
+                    fmu.fmi2GetReal(fmu.component, a.c_vrs, a.n, a.buf)
+                except Exception as exc:  # noqa: BLE001
+                    self._fail(a.src, "getReal", exc, t)
+                vals = a.buf[:]
+                if not all(map(isfinite, vals)):
+                    self._nonfinite(a.src, a.vrs, vals, t)
+                a.seen = n_src
+                for st, i, j, k in a.runs:
+                    st.buf[j:j + k] = vals[i:i + k]
+                    st.dirty = True
+            elif a.dirty:
+                try:
+                    fmu.fmi2SetReal(fmu.component, a.c_vrs, a.n, a.buf)
+                except Exception as exc:  # noqa: BLE001
+                    self._fail(a.dst, "setReal", exc, t)
+                a.dirty = False
+                changes[a.dst] += 1
 
     def _exchange(self, due: set[str], gauss_seidel: bool, t: float):
         inst = self.instances
@@ -905,10 +1033,20 @@ class Master:
         m, t = self.m, self.time_at(self.m)
         if self._plan is None:
             self._make_plan()
-        exchanges, steps = self._plan[m % self.N]
-        self._transfer(exchanges, self.algorithm == "gauss-seidel", t)
+        key = (m % self.N, record is not None)
+        plan = self._plan.get(key)
+        if plan is None:
+            plan = self._plan[key] = self._phase_plan(*key)
+        actions, steps, rows = plan
+        self._transfer(actions, t)
         if record is not None:
-            record(t, self.sample())
+            if rows is None:
+                record(t, self.sample())
+            else:
+                row = []
+                for r, k in zip(rows, self._record_len):
+                    row += r.buf[:k]
+                record(t, row)
         changes = self._changes
         for name, inst, h in steps:
             fmu = inst.fmu
@@ -965,7 +1103,11 @@ class Master:
         outputs are those of the current instant (what the next step will also see)."""
         if self._plan is None:
             self._make_plan()
-        self._transfer(self._plan[self.m % self.N][0], self.algorithm == "gauss-seidel", self.t)
+        key = (self.m % self.N, False)
+        plan = self._plan.get(key)
+        if plan is None:
+            plan = self._plan[key] = self._phase_plan(*key)
+        self._transfer(plan[0], self.t)
 
     # ------------------------------------------------------------------ state
     STATE_FORMAT = "deburr-master-state/1"

@@ -55,7 +55,9 @@ def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, sig):
     assert len(res) == js["rows"] >= 200
     assert res["time"][-1] == js["last_time"] and 0 < js["time"] < 60
     T = 0.0033333333333333335
-    assert np.array_equal(res["time"], np.arange(len(res)) * 10 * (T / 10))
+    from orchestration.scenario import load
+    N = load(PAPER_SCENARIO).coupling_divisor       # rows at t = m h on the grid h = T / N
+    assert np.array_equal(res["time"], np.arange(len(res)) * N * (T / N))
     assert sorted(js["instances"]) == sorted(CELL)
     for comp, events in js["instances"].items():
         assert events == ["instantiated", "terminated", "freed"], (comp, events)

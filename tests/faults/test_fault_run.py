@@ -232,7 +232,9 @@ def test_faulty_component_swapped_into_the_real_system(tmp_path, cli, dist_syste
     code, _, err = cli("simulate", sc, "--dist", dist_system, "--out", out, "--quiet",
                        "--no-ablations", "--stop-time", "0.5")
     assert code == 4, err
-    t = 600 * (0.0033333333333333335 / 10)      # the master's grid: t0 + m h_micro
+    from orchestration.scenario import load
+    N = load(PAPER_SCENARIO).coupling_divisor
+    t = 60 * N * (0.0033333333333333335 / N)    # the master's grid: t0 + m h_micro
     assert err == (f"deburr: error: Trajectory failed in doStep at t = {t:.9g} s (fmi2Discard): "
                    f"FaultyTrajectory 'Trajectory' failed at t = {t!r} s: ZeroDivisionError: "
                    "injected: feed rate division by zero\n")
@@ -250,6 +252,8 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
     FMU's Python code, the slave turns it into a refused step (never fmi2Fatal), the master
     reports the timeout, and every instance is terminated and freed."""
     from orchestration.system import PAPER_SCENARIO
+    from orchestration.scenario import load
+    N = load(PAPER_SCENARIO).coupling_divisor
     orig_run = M.Master.run
 
     def run(self, *a, **k):
@@ -258,7 +262,7 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
 
         def step(*args, **kw):
             calls[0] += 1
-            if calls[0] > 600:              # 600 plant steps of T/10: t = 0.2 s
+            if calls[0] > 60 * N:           # 60 N plant steps of T / N: t = 0.2 s
                 time.sleep(30)
             return orig_step(*args, **kw)
         monkeypatch.setattr(mod, "step", step)

@@ -123,6 +123,9 @@ class DeburrSlave(Fmi2Slave):
         # the batched get_real / set_real below (kind: 0 parameter, 1 input, 2 output,
         # 3 calculated parameter); other variables take pythonfmu's generic path
         self._real_vr: dict[int, tuple[int, str, int | None]] = {}
+        #: get_real / set_real plans per tuple of value references (see _real_plan)
+        self._get_plans: dict[tuple, object] = {}
+        self._set_plans: dict[tuple, object] = {}
 
     # ------------------------------------------------------------------ declaration
     def add_params(self, record_cls, skip: tuple[str, ...] = ()):
@@ -225,7 +228,9 @@ class DeburrSlave(Fmi2Slave):
     def _evaluate_pending(self, name):
         """LAZY_OUTPUTS: evaluate the group of output ``name`` if not done since the last
         step. Never raises (as _refresh)."""
-        g = self.LAZY_GROUPS.get(name)
+        self._evaluate_group(self.LAZY_GROUPS.get(name))
+
+    def _evaluate_group(self, g):
         if g in self._pending:
             self._pending.discard(g)
             if self._failure is None:
@@ -247,40 +252,86 @@ class DeburrSlave(Fmi2Slave):
             else:
                 self.y[n] = float("nan")
 
+    def _real_plan(self, key: tuple):
+        """How to read or write the Real variables ``key`` (value references) in one pass:
+        (segments, kinds, lazy groups) or None for a variable not declared here. A segment
+        (kind, name, i0, i1) is a scalar (i0 None) or the slice [i0:i1] of an array."""
+        tab = self._real_vr
+        segs, kinds, groups = [], set(), {}
+        for vr in key:
+            e = tab.get(vr)
+            if e is None:
+                return None
+            kind, name, i = e
+            kinds.add(kind)
+            if kind == 2:
+                groups.setdefault(self.LAZY_GROUPS.get(name))    # in order of first read
+            last = segs[-1] if segs else None
+            if (i is not None and last is not None and last[0] == kind and last[1] == name
+                    and last[3] == i):
+                segs[-1] = (kind, name, last[2], i + 1)
+            else:
+                segs.append((kind, name, i, None if i is None else i + 1))
+        return tuple(segs), frozenset(kinds), tuple(groups)
+
     def get_real(self, vrs):
         """Batched fmi2GetReal: the same values as pythonfmu's loop over the getters
-        (configure once if parameters changed, evaluate the outputs once if inputs changed),
-        without a Python call per variable."""
-        tab = self._real_vr
-        try:
-            entries = [tab[vr] for vr in vrs]
-        except KeyError:          # a variable not declared through add_real / add_params
+        (configure once if parameters changed, evaluate the outputs once if inputs changed,
+        the lazy output groups read), without a Python call per variable: the plan of each
+        list of value references is made once (contiguous array elements as one slice)."""
+        key = tuple(vrs)
+        plan = self._get_plans.get(key)
+        if plan is None:
+            plan = self._get_plans[key] = self._real_plan(key) or False
+        if plan is False:         # a variable not declared through add_real / add_params
             return super().get_real(vrs)
+        segs, kinds, groups = plan
+        if self._dirty or (self._stale and 2 in kinds):
+            self._refresh(evaluate=2 in kinds)
+        if self._pending and 2 in kinds:
+            for g in groups:
+                if g in self._pending:
+                    self._evaluate_group(g)
         stores = (self.p, self.u, self.y, self.c)
         out = []
-        for kind, name, i in entries:
-            if kind >= 2:                 # outputs and calculated parameters: as _read
-                if self._dirty or (kind == 2 and self._stale):
-                    self._refresh(evaluate=kind == 2)
-                if kind == 2 and self._pending:
-                    self._evaluate_pending(name)
+        for kind, name, i0, i1 in segs:
             v = stores[kind][name]
-            out.append(float(v) if i is None else float(v[i]))
+            if i0 is None:
+                out.append(float(v))
+            else:
+                out += v[i0:i1].tolist()
         return out
 
     def set_real(self, vrs, values):
         """Batched fmi2SetReal (the same effect as pythonfmu's loop over the setters)."""
-        tab = self._real_vr
-        for vr, value in zip(vrs, values):
-            e = tab.get(vr)
-            if e is None or e[0] >= 2:      # not ours, or not settable: pythonfmu's path
-                super().set_real([vr], [value])
-                continue
-            kind, name, i = e
-            if kind == 0:
-                self._set_param(name, value)
+        key = tuple(vrs)
+        plan = self._set_plans.get(key)
+        if plan is None:
+            plan = self._real_plan(key)
+            if plan is not None and not plan[1] <= {0, 1}:
+                plan = None               # not settable: pythonfmu's path says so
+            plan = self._set_plans[key] = plan or False
+        if plan is False:
+            return super().set_real(vrs, values)
+        segs, kinds, _ = plan
+        j = 0
+        for kind, name, i0, i1 in segs:
+            if i0 is None:
+                if kind == 0:
+                    self._set_param(name, values[j])
+                else:
+                    self.u[name] = float(values[j])
+                j += 1
             else:
-                self._set_input(name, i, value)
+                n = i1 - i0
+                if kind == 0:               # (parameters are scalars; kept general)
+                    for k in range(n):
+                        self._set_param(name, values[j + k])
+                else:
+                    self.u[name][i0:i1] = values[j:j + n]
+                j += n
+        if 1 in kinds:
+            self._stale = True
 
     def _configure(self):
         try:

@@ -880,8 +880,20 @@ def _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td,
     # --- fast part, eq. 15, 22, 39: z_bar at the slow point (q_f = 0, dq_f = 0)
     F1, F2 = -lam * n1 + f_tc * tw1, -lam * n2 + f_tc * tw2
     qs = [t1, t2, 0.0, 0.0, 0.0, 0.0]
-    M = arm_model.mass_matrix(d.arm, qs).tolist()
-    h = arm_model.bias(d.arm, qs, [w1, w12, 0.0, 0.0, 0.0, 0.0]).tolist()
+    dqs = [w1, w12, 0.0, 0.0, 0.0, 0.0]
+    arm = d.arm
+    if arm.fast is not None:
+        # M (upper triangle, row by row) and C q' + G in one call of the plant's scalar
+        # path: the values mass_matrix and bias return (they call the same function)
+        mh = arm_model._dyn22(arm.fast, qs, dqs, 0.0, 0.0)
+        m00, m01, m11 = mh[0], mh[1], mh[6]
+        Mf0, Mf1 = mh[2:6], mh[7:11]            # M[2 + j][0], M[2 + j][1]
+        h = mh[21:27]
+    else:
+        M = arm_model.mass_matrix(arm, qs).tolist()
+        h = arm_model.bias(arm, qs, dqs).tolist()
+        m00, m01, m11 = M[0][0], M[0][1], M[1][1]
+        Mf0, Mf1 = [M[2 + j][0] for j in range(N_F)], [M[2 + j][1] for j in range(N_F)]
     # J_tip' F at q_f = 0: X1 = l1 [c1; s1], X2 = l2 [c12; s12]
     c12, s12_ = math.cos(t1 + t2), math.sin(t1 + t2)
     P2x, P2y = -l2 * s12_, l2 * c12                      # perp(X2)
@@ -892,11 +904,10 @@ def _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td,
     Q = [P1x * F1 + P1y * F2 + gP2 - h[0] + tb0, gP2 - h[1] + tb1,
          p11 * gn1 + s11 * gP2 - h[2], p12 * gn1 + s12 * gP2 - h[3],
          p21 * gn2 - h[4], p22 * gn2 - h[5]]
-    m00, m01, m11 = M[0][0], M[0][1], M[1][1]
     dm = m00 * m11 - m01 * m01
     ar0 = (m11 * Q[0] - m01 * Q[1]) / dm                 # M_rr^-1 Q_r
     ar1 = (m00 * Q[1] - m01 * Q[0]) / dm
-    z = [Q[2 + j] - (M[2 + j][0] * ar0 + M[2 + j][1] * ar1) for j in range(N_F)]
+    z = [Q[2 + j] - (Mf0[j] * ar0 + Mf1[j] * ar1) for j in range(N_F)]
     q0, q1, q2, q3 = qf
     u0, u1, u2, u3 = dqf
     eta = ([k0 * q0 + k1 * q1 + k2 * q2 + k3 * q3 - zj for (k0, k1, k2, k3), zj in zip(Kf, z)]

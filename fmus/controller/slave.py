@@ -43,6 +43,7 @@ class Controller(DeburrSlave):
             self.add_real(name, "output", _UNIT.get(name, unit or "1"), doc, size=size,
                           discrete=True)
         self.state = None
+        self._next = None     # (state, next state) of the last evaluation
         self.t0 = 0.0
 
     def setup_experiment(self, start_time, stop_time, tolerance):
@@ -55,13 +56,14 @@ class Controller(DeburrSlave):
                       margin_ratio=f["ratio"], max_real_eig=f["max_real_workspace"],
                       max_spectral_radius=f["max_spectral_radius"])
         self.state = model.initial_state(self.design)
+        self._next = None
 
     def _inputs(self):
         return self.u
 
     def evaluate(self):
         try:
-            _, out = model.step(self.state, self.u, self.design)
+            xn, out = model.step(self.state, self.u, self.design)
         except np.linalg.LinAlgError:
             if not self._in_init:
                 raise ModelError(f"the arm is at a singular configuration (q_r = "
@@ -72,6 +74,11 @@ class Controller(DeburrSlave):
                      "torque held at 0 until they are set")
             out = {k: (np.zeros_like(v) if isinstance(v, np.ndarray) else 0.0)
                    for k, v in self.y.items()}
+            self._next = None
+        else:
+            # the state of sample k + 1 from this state and these inputs: doStep commits
+            # it (the base evaluates again before a step if an input was set since)
+            self._next = (self.state, xn)
         self._publish(out)
 
     def _publish(self, out):
@@ -87,6 +94,11 @@ class Controller(DeburrSlave):
         if not ok or abs(h - T) > 1e-9 * T:
             raise ModelError(f"the controller samples at T = {T!r} s: doStep({t!r}, {h!r}) "
                              "is not one sample period on the grid t0 + k T")
+        nxt = self._next
+        self._next = None
+        if nxt is not None and nxt[0] is self.state:     # evaluated from this state
+            self.state = nxt[1]                          # and inputs: outputs published
+            return
         try:
             self.state, out = model.step(self.state, self.u, self.design)
         except np.linalg.LinAlgError:

@@ -1320,6 +1320,23 @@ def outputs(arm: Arm, x) -> dict:
             "strain": root_strain(arm, q)}
 
 
+def state_signals(arm: Arm, x) -> tuple:
+    """Root strains, the rigid-arm tip position at the same joint angles, and the total
+    energy at state x, as plain floats: ``(strain, tip_rigid, energy)``, the values of
+    ``root_strain(arm, q)``, ``tip_position(arm, [q_r; 0])`` and ``total_energy(arm, x)``
+    (the same functions, without their array round trips on the two-link path)."""
+    xl = _vec(arm, x, 12)
+    if xl is None:
+        x = np.asarray(x, float)
+        q_rigid = np.concatenate([x[:arm.N], np.zeros(arm.nq - arm.N)])
+        return (tuple(root_strain(arm, x[:arm.nq]).tolist()),
+                tuple(tip_position(arm, q_rigid).tolist()), float(total_energy(arm, x)))
+    fast = arm.fast
+    q, dq = xl[:6], xl[6:]
+    return (_strain22(fast[3], xl), _tip22(fast[0], [q[0], q[1], 0.0, 0.0, 0.0, 0.0]),
+            _kinetic22(fast, q, dq) + _potential22(fast, q))
+
+
 def tip_state(arm: Arm, x) -> tuple:
     """Tip position and velocity (world frame) at state x: the values of ``outputs``'s
     ``x_tip`` and ``v_tip``, without its other signals."""

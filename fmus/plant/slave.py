@@ -60,7 +60,6 @@ class Plant(DeburrSlave):
     def configure(self):
         self.arm = model.build(self.params)
         self.x = model.initial_state(self.arm)
-        self._q_rigid = np.zeros(self.arm.nq)       # joint angles, no deflection
         self.c["mode_freq"][:] = model.mode_frequencies(self.arm)
 
     def evaluate_lazy(self, group):
@@ -76,15 +75,21 @@ class Plant(DeburrSlave):
         xt[0], xt[1], vt[0], vt[1] = px, py, vx, vy
 
     def _publish(self):
-        """Every output (the tip group too, which is then no longer pending)."""
+        """Every output (the tip group too, unless read already since the step)."""
         arm, x, y = self.arm, self.x, self.y
-        self._pending.discard("tip")
-        out = model.outputs(arm, x)
-        for k in ("q_r", "dq_r", "q_f", "dq_f", "x_tip", "v_tip", "strain"):
-            y[k][:] = out[k]
-        self._q_rigid[:arm.N] = x[:arm.N]
-        y["tip_deflection"][:] = out["x_tip"] - model.tip_position(arm, self._q_rigid)
-        y["energy"] = float(model.total_energy(arm, x))
+        if "tip" in self._pending:
+            self._publish_tip()
+            self._pending.discard("tip")
+        N, nq = arm.N, arm.nq
+        y["q_r"][:] = x[:N]
+        y["q_f"][:] = x[N:nq]
+        y["dq_r"][:] = x[nq:nq + N]
+        y["dq_f"][:] = x[nq + N:]
+        strain, tip_rigid, energy = model.state_signals(arm, x)
+        y["strain"][:] = strain
+        xt, td = y["x_tip"], y["tip_deflection"]
+        td[0], td[1] = xt[0] - tip_rigid[0], xt[1] - tip_rigid[1]
+        y["energy"] = energy
 
     def step(self, t, h):
         n_sub = max(1, math.ceil(h / self.params.h_max - 1e-9))

@@ -76,6 +76,9 @@ def task_cosim(a):
         out = {"wall": wall, "loop": box["loop"], "stop_time": sc.stop_time,
                "rows": rec.rows, "csv_bytes": csv.stat().st_size,
                "peak_rss_mib": _peak_rss_mib()}
+        if a.get("csv_copy"):
+            import shutil
+            shutil.copyfile(csv, a["csv_copy"])
         if a.get("signals"):
             import numpy as np
             res = rec.result()
@@ -200,14 +203,28 @@ def task_profile(a):
     return out
 
 
+def _columns(ssp: str) -> list[str]:
+    """The co-simulation's recorded columns (every Real output, in the master's order)."""
+    from orchestration.master import load_models
+    from orchestration.ssp import read_ssp
+    with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
+        spec = read_ssp(Path(ssp), Path(tmp) / "ssp")
+        models = load_models(spec)
+        return [f"{c.name}.{o.name}" for c in spec.components
+                for o in models[c.name].outputs if o.type == "Real"]
+
+
 def task_inprocess(a):
     from bench import inprocess as ip
     sc = _scenario(a)
     t = time.perf_counter()
     cell = ip.cell_from_scenario(sc)        # the scenario's values, with a["set"] merged
+    columns = _columns(a["ssp"]) if a.get("csv") else None
+    tmpdir = tempfile.mkdtemp(prefix="deburr_bench_")
+    csv = (a.get("csv_copy") or str(Path(tmpdir) / "inprocess.csv")) if a.get("csv") else None
     t1 = time.perf_counter()
     res = ip.simulate(cell, sc.stop_time, record=bool(a.get("signals")),
-                      fmu_outputs=bool(a.get("fmu_outputs")))
+                      fmu_outputs=bool(a.get("fmu_outputs")), csv=csv, columns=columns)
     t2 = time.perf_counter()
     if a.get("signals"):
         import numpy as np

@@ -75,7 +75,22 @@ def cell_from_scenario(sc, coupling_divisor: int | None = None) -> Cell:
                 divisor=int(div))
 
 
-def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: bool = False):
+def _columns_getter(columns):
+    """(component, key, index) per CSV column "Comp.name" / "Comp.name[i]": where the
+    in-process loop holds each value (the Process's outputs are keyed with the index)."""
+    specs = []
+    for c in columns:
+        comp, var = c.split(".", 1)
+        if comp != "Process" and var.endswith("]"):
+            base, i = var[:-1].split("[")
+            specs.append((comp, base, int(i) - 1))
+        else:
+            specs.append((comp, var, None))
+    return specs
+
+
+def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: bool = False,
+             csv=None, columns=None):
     """Run the cell to ``stop_time`` (a multiple of T); return a dict of arrays sampled at
     every controller instant t_k = t0 + k T, k = 0..n (after the exchange at t_k, as the
     master's recorder sees them): ``time``, ``lambda``, ``r_t``, ``f_t``, ``tau1``,
@@ -84,7 +99,11 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: boo
     The plant's signals come from ``plant.model.outputs`` (as the plant FMU takes them);
     ``fmu_outputs=True`` also computes the rest the plant FMU publishes after its steps
     (tip deflection, energy), to split the co-simulation's overhead into the wrappers'
-    extra outputs and the FMI transport."""
+    extra outputs and the FMI transport.
+
+    ``csv`` (a path) with ``columns`` (the co-simulation's recorded columns, "Comp.name[i]"):
+    also write every one of those outputs at every sample through the master's recorder
+    (``orchestration.recorder.CsvRecorder``), the same file the co-simulation writes."""
     from fmus.plant import model as pm
     from fmus.process import model as prm
     from fmus.trajectory import model as tm
@@ -118,6 +137,12 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: boo
     F = np.zeros(2)
     rec = {k: [] for k in ("time", "lambda", "r_t", "f_t", "tau1", "tau2", "x_tip1",
                            "x_tip2")}
+    writer = specs = None
+    if csv is not None:
+        from orchestration.recorder import CsvRecorder
+        writer = CsvRecorder(Path(csv), list(columns))
+        specs = _columns_getter(columns)
+        plant_out = {}
     for m in range(n_total + 1):
         t = t0 + m * h
         sample = m % N == 0
@@ -134,6 +159,15 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: boo
             u["r_td"], u["dr_td"], u["ddr_td"] = tout["r_td"], tout["dr_td"], tout["ddr_td"]
             cnext, cout = cm.step(cstate, u, d)      # torque of sample k (feedthrough)
             tau[:] = cout["tau"]
+            if writer is not None:
+                strain, tip_rigid, energy = pm.state_signals(arm, x)
+                plant_out.update(po)
+                plant_out["tip_deflection"] = (x_tip[0] - tip_rigid[0], x_tip[1] - tip_rigid[1])
+                plant_out["energy"] = energy
+                src = {"Plant": plant_out, "Process": pout, "Trajectory": tout,
+                       "Controller": cout}
+                writer.sample(t, [float(src[c][k]) if i is None else float(src[c][k][i])
+                                  for c, k, i in specs])
             if record:
                 rec["time"].append(t)
                 rec["lambda"].append(pout["lambda"])
@@ -158,4 +192,6 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: boo
             # the hold at t + T, as the trajectory FMU publishes it after this step
             tstate, tout = tm.step(tstate, (pout["r_t"], pout["dr_t"], pout["f_t"]), t, T, tp)
             cstate = cnext
+    if writer is not None:
+        writer.close()
     return {k: np.asarray(v, float) for k, v in rec.items()}

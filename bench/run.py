@@ -11,11 +11,13 @@ ratios come from the same minutes of this (noisy) machine.
 
 1. Real-time factor of ``scenarios/paper_simulation.toml`` through our master with the
    four FMUs (``orchestration.run.run_one``, results streamed to CSV), as the scenario is
-   (coupling step T/10), and at the coarsest settings whose accuracy (4) stays within 1 %
-   of lambda_d (``--fast-divisor``, ``--fast-h-max``).
+   (coupling step T, Plant.h_max = T/2) and at an alternative setting (``--alt-divisor``,
+   ``--alt-h-max``; default T/10 and the Plant's own h_max, the scenario's former steps).
 2. The same cell composed in-process without FMI (``bench/inprocess.py``), the ratio
-   co-simulation / in-process, and where the time goes (timers around every FMI call and
-   the master's phases; cProfile's top functions).
+   co-simulation / in-process, both writing the same results (every output of the four
+   models at every sample, through the same CSV recorder; the two files are compared byte
+   for byte), and both without recording; and where the time goes (timers around every FMI
+   call and the master's phases; cProfile's top functions).
 3. The same SSP in libcosimpy and in our master at T = 4 ms, coupling step 0.4 ms.
 4. Accuracy against a reference at rtol 1e-10 (``bench/reference.py``): RMS of
    lambda - lambda_ref and r_t - r_t_ref, at the default steps and for a sweep of the
@@ -120,18 +122,18 @@ def peer_ssp(dist: Path, out: Path) -> Path:
 
 
 # ------------------------------------------------------------------------- sections
-def accuracy(run, ssp, stop, divisors, fast, tmp: Path, default_div: int, lambda_d: float):
-    """Reference, the co-simulation at each divisor (and the fast setting), deviations."""
+def accuracy(run, ssp, stop, divisors, alt, tmp: Path, default_div: int, lambda_d: float):
+    """Reference, the co-simulation at each divisor (and the alternative setting), deviations."""
     import numpy as np
     ref_file = tmp / "ref.npz"
     ref = run({"kind": "reference", "label": "reference (solve_ivp, rtol 1e-10)",
                "scenario": str(SCENARIO), "stop_time": stop, "signals": str(ref_file)})
     R = np.load(ref_file)
     rows = []
-    settings = [(d, None) for d in divisors] + [(fast["divisor"], fast["set"])]
+    settings = [(d, None) for d in divisors] + [(alt["divisor"], alt["set"])]
     for div, extra in settings:
-        f = tmp / f"sig_{div}_{'fast' if extra else 'h'}.npz"
-        label = f"co-simulation, divisor {div}" + (" (fast)" if extra else "")
+        f = tmp / f"sig_{div}_{'alt' if extra else 'h'}.npz"
+        label = f"co-simulation, divisor {div}" + (" (alternative)" if extra else "")
         res = run({"kind": "cosim", "label": label, "scenario": str(SCENARIO), "ssp": ssp,
                    "stop_time": stop, "divisor": div, "set": extra, "signals": str(f)})
         S = np.load(f)
@@ -141,13 +143,13 @@ def accuracy(run, ssp, stop, divisors, fast, tmp: Path, default_div: int, lambda
         T = float(R["time"][1] - R["time"][0])
         dl = S["lambda"] - R["lambda"]
         dr = S["r_t"] - R["r_t"]
-        rows.append({"divisor": div, "h_coupling_s": T / div, "fast_setting": bool(extra),
+        rows.append({"divisor": div, "h_coupling_s": T / div, "alt_setting": bool(extra),
                      "set": extra or {},
                      "rms_lambda_dev_N": _rms(dl), "rms_lambda_dev_rel_lambda_d": _rms(dl) / lambda_d,
                      "max_lambda_dev_N": float(np.max(np.abs(dl))),
                      "rms_r_t_dev_m": _rms(dr), "max_r_t_dev_m": float(np.max(np.abs(dr))),
                      "paper_figures": res.get("paper_figures"), "wall_s": res["wall"]})
-    sweep = [r for r in rows if not r["fast_setting"]]
+    sweep = [r for r in rows if not r["alt_setting"]]
     h = np.log([r["h_coupling_s"] for r in sweep])
     order = {}
     for key in ("rms_lambda_dev_N", "rms_r_t_dev_m"):
@@ -158,7 +160,7 @@ def accuracy(run, ssp, stop, divisors, fast, tmp: Path, default_div: int, lambda
     return {"reference": {"method": "DOP853", "rtol": 1e-10, "atol": 1e-12,
                           "wall_s": ref["wall"], "n_rhs": ref["n_rhs"]},
             "stop_time_s": stop, "sweep": sweep,
-            "fast": next(r for r in rows if r["fast_setting"]),
+            "alt": next(r for r in rows if r["alt_setting"]),
             "default": default, "convergence_order": order}
 
 
@@ -179,10 +181,10 @@ def plot_convergence(acc: dict, path: Path, lambda_d: float) -> None:
         for r, x, y in zip(sw, h, e):
             a.annotate(f"T/{r['divisor']}", (x, y), textcoords="offset points", xytext=(4, -10),
                        fontsize=8)
-        f = acc["fast"]
+        f = acc["alt"]
         fy = f[key] * (1e3 if unit == "mm" else 1.0)
         a.loglog([f["h_coupling_s"] * 1e3], [fy], "s", color="C3",
-                 label=f"fast setting (T/{f['divisor']}, h_max {f['set'].get('Plant', {}).get('h_max', 0) * 1e3:.3g} ms)")
+                 label=f"alternative setting (T/{f['divisor']}, h_max {f['set'].get('Plant', {}).get('h_max', 0) * 1e3:.3g} ms)")
         if unit == "N":
             a.axhline(0.01 * lambda_d, color="C2", ls="--", label="target: 1 % of lambda_d")
         a.set_xticks(h)
@@ -211,10 +213,11 @@ def main(argv=None) -> int:
                     help="simulated seconds of the short memory run")
     ap.add_argument("--sweep", default="1,2,5,10,20,40",
                     help="coupling divisors of the accuracy sweep")
-    ap.add_argument("--fast-divisor", type=int, default=1,
-                    help="coupling divisor of the fast setting")
-    ap.add_argument("--fast-h-max", type=float, default=0.5,
-                    help="Plant.h_max of the fast setting, as a fraction of T")
+    ap.add_argument("--alt-divisor", type=int, default=10,
+                    help="coupling divisor of the alternative setting (default 10: the finer "
+                         "coupling the scenario had before)")
+    ap.add_argument("--alt-h-max", type=float, default=1e-3,
+                    help="Plant.h_max of the alternative setting, s (default: the Plant's own)")
     ap.add_argument("--cpu", type=int, default=None,
                     help="core to pin the timed runs to (default: the last one)")
     ap.add_argument("--dist", type=Path, default=None,
@@ -240,7 +243,7 @@ def main(argv=None) -> int:
     T = float(sc.parameters["Controller"]["T"])
     lambda_d = float(sc.parameters["Controller"]["lambda_d"])
     default_div = sc.coupling_divisor or DEFAULT_COUPLING_DIVISOR
-    fast = {"divisor": a.fast_divisor, "set": {"Plant": {"h_max": a.fast_h_max * T}}}
+    alt = {"divisor": a.alt_divisor, "set": {"Plant": {"h_max": a.alt_h_max}}}
     stop = a.stop_time
     results: dict = {
         "command": "python -m bench.run " + " ".join(argv if argv is not None else sys.argv[1:]),
@@ -248,7 +251,7 @@ def main(argv=None) -> int:
                     "cpus": os.cpu_count(), "pinned_to_cpu": cpu if run.prefix else None,
                     "loadavg_at_start": os.getloadavg() if hasattr(os, "getloadavg") else None},
         "scenario": str(SCENARIO.relative_to(ROOT)), "T_s": T, "lambda_d_N": lambda_d,
-        "default_divisor": default_div, "fast_setting": fast, "stop_time_s": stop,
+        "default_divisor": default_div, "alt_setting": alt, "stop_time_s": stop,
         "reps": a.reps,
     }
     tmp = Path(tempfile.mkdtemp(prefix="deburr_bench_"))
@@ -282,20 +285,30 @@ def main(argv=None) -> int:
             results["inprocess_equals_cosim"] = {
                 k: float(np.max(np.abs(C[k] - I[k]))) for k in ("lambda", "r_t", "f_t",
                                                                "tau1", "tau2")}
+            # the whole results file: every output at every sample, byte for byte
+            run(dict(base, kind="cosim", label="co-simulation (CSV)",
+                     csv_copy=str(tmp / "c.csv")))
+            run(dict(base, kind="inprocess", label="in-process (CSV)", csv=True,
+                     csv_copy=str(tmp / "i.csv")))
+            results["inprocess_csv_equals_cosim_csv"] = (
+                (tmp / "c.csv").read_bytes() == (tmp / "i.csv").read_bytes())
 
         def timed():
             # -- 1-3. timed runs, interleaved
             print(f"timed runs, {a.reps} repetitions ...", file=sys.stderr)
             tasks = {
                 "cosim_default": dict(base, kind="cosim", label="co-sim, scenario as is"),
-                "cosim_fast": dict(base, kind="cosim", label="co-sim, fast setting",
-                                   divisor=fast["divisor"], set=fast["set"]),
-                "inprocess_default": dict(base, kind="inprocess", label="in-process, as is"),
-                "inprocess_default_all_outputs": dict(base, kind="inprocess",
-                                                      fmu_outputs=True,
-                                                      label="in-process, + plant FMU outputs"),
-                "inprocess_fast": dict(base, kind="inprocess", label="in-process, fast setting",
-                                       divisor=fast["divisor"], set=fast["set"]),
+                "cosim_alt": dict(base, kind="cosim", label="co-sim, alternative setting",
+                                   divisor=alt["divisor"], set=alt["set"]),
+                "inprocess_default": dict(base, kind="inprocess", csv=True,
+                                          label="in-process, as is, same CSV"),
+                "ours_norecord": {"kind": "ours_ssp", "label": "co-sim, as is, no recording",
+                                  "ssp": ssps["paper"], "stop_time": stop},
+                "inprocess_norecord": dict(base, kind="inprocess",
+                                           label="in-process, as is, no recording"),
+                "inprocess_alt": dict(base, kind="inprocess", csv=True,
+                                      label="in-process, alternative setting, same CSV",
+                                      divisor=alt["divisor"], set=alt["set"]),
             }
             if "peer" not in skip:
                 tasks["ours_peer"] = {"kind": "ours_ssp", "label": "ours, 4 ms SSP (gauss-seidel)",
@@ -317,18 +330,18 @@ def main(argv=None) -> int:
                        "walls_s": [r["wall"] for r in v], "loops_s": [r["loop"] for r in v]}
                    for k, v in timings.items()}
             results["timings"] = med
-            cd, cf = med["cosim_default"], med["cosim_fast"]
+            cd, cf = med["cosim_default"], med["cosim_alt"]
             results["rtf"] = {
                 "scenario_as_is": {"divisor": default_div, "loop": stop / cd["loop_s"],
                                    "end_to_end": stop / cd["wall_s"]},
-                "fast_setting": {"divisor": fast["divisor"], "set": fast["set"],
+                "alt_setting": {"divisor": alt["divisor"], "set": alt["set"],
                                  "loop": stop / cf["loop_s"], "end_to_end": stop / cf["wall_s"]},
             }
             results["overhead"] = {
                 "cosim_over_inprocess_as_is": cd["loop_s"] / med["inprocess_default"]["loop_s"],
-                "cosim_over_inprocess_with_plant_outputs":
-                    cd["loop_s"] / med["inprocess_default_all_outputs"]["loop_s"],
-                "cosim_over_inprocess_fast": cf["loop_s"] / med["inprocess_fast"]["loop_s"],
+                "cosim_over_inprocess_no_recording":
+                    med["ours_norecord"]["loop_s"] / med["inprocess_norecord"]["loop_s"],
+                "cosim_over_inprocess_alt": cf["loop_s"] / med["inprocess_alt"]["loop_s"],
             }
             if "peer" not in skip:
                 lc, ours = med["libcosim_peer"], med["ours_peer"]
@@ -349,8 +362,8 @@ def main(argv=None) -> int:
             print("profiles ...", file=sys.stderr)
             results["profile"] = {
                 "scenario_as_is": run(dict(base, kind="profile", label="profile, as is")),
-                "fast_setting": run(dict(base, kind="profile", label="profile, fast",
-                                         divisor=fast["divisor"], set=fast["set"])),
+                "alt_setting": run(dict(base, kind="profile", label="profile, alternative",
+                                         divisor=alt["divisor"], set=alt["set"])),
                 "cprofile_as_is": run(dict(base, kind="profile", cprofile=True,
                                            label="cProfile, as is"))["cprofile_top"],
             }
@@ -359,7 +372,7 @@ def main(argv=None) -> int:
             # -- 4. accuracy
             print("accuracy ...", file=sys.stderr)
             divisors = [int(x) for x in a.sweep.split(",")]
-            acc = accuracy(run, ssps["paper"], stop, divisors, fast, tmp, default_div, lambda_d)
+            acc = accuracy(run, ssps["paper"], stop, divisors, alt, tmp, default_div, lambda_d)
             results["accuracy"] = acc
             plot_convergence(acc, a.plot, lambda_d)
 
@@ -409,14 +422,14 @@ def targets(r: dict) -> list[dict]:
                     "met": None if met is None else bool(met), "note": note})
     acc = r.get("accuracy")
     for key, label in (("scenario_as_is", f"T/{r['default_divisor']} (scenario as is)"),
-                       ("fast_setting", f"T/{r['fast_setting']['divisor']}, Plant.h_max = "
-                                        f"{r['fast_setting']['set']['Plant']['h_max'] * 1e3:.3g} ms")):
+                       ("alt_setting", f"T/{r['alt_setting']['divisor']}, Plant.h_max = "
+                                        f"{r['alt_setting']['set']['Plant']['h_max'] * 1e3:.3g} ms")):
         if "rtf" not in r:
             break
         x = r["rtf"][key]
         dev = None
         if acc:
-            row = acc["fast"] if key == "fast_setting" else acc["default"]
+            row = acc["alt"] if key == "alt_setting" else acc["default"]
             dev = row["rms_lambda_dev_rel_lambda_d"] if row else None
         ok = x["loop"] >= 20 and (dev is not None and dev <= 0.01)
         add(f"RTF, 1 core, {label}: stepping loop (end to end)", ">= 20, accuracy <= 1 % lambda_d",
@@ -429,7 +442,7 @@ def targets(r: dict) -> list[dict]:
                 "<= 1 % of lambda_d",
                 f"{d['rms_lambda_dev_N']:.2e} N = {100 * d['rms_lambda_dev_rel_lambda_d']:.3f} %, "
                 f"{d['rms_r_t_dev_m'] * 1e3:.2e} mm", d["rms_lambda_dev_rel_lambda_d"] <= 0.01)
-        for row, label in ((acc["default"], "scenario as is"), (acc["fast"], "fast setting")):
+        for row, label in ((acc["default"], "scenario as is"), (acc["alt"], "alternative setting")):
             f = row.get("paper_figures") if row else None
             if not f:
                 continue
@@ -449,12 +462,14 @@ def targets(r: dict) -> list[dict]:
             f"{o['rms_lambda_dev_N']:.2f}, {o['rms_r_t_dev_m']:.2f}", None)
     ov = r.get("overhead")
     if ov:
-        add("co-simulation / in-process (stepping loop), scenario as is", "<= 1.25",
-            f"{ov['cosim_over_inprocess_as_is']:.2f} (vs in-process with the plant FMU's extra "
-            f"outputs: {ov['cosim_over_inprocess_with_plant_outputs']:.2f})",
+        add("co-simulation / in-process (stepping loop, both writing the same CSV), as is",
+            "<= 1.25",
+            f"{ov['cosim_over_inprocess_as_is']:.2f} (neither recording: "
+            f"{ov['cosim_over_inprocess_no_recording']:.2f})"
+            + ("" if r.get("inprocess_csv_equals_cosim_csv", True) else " CSVs DIFFER"),
             ov["cosim_over_inprocess_as_is"] <= 1.25)
-        add("co-simulation / in-process, fast setting", "<= 1.25",
-            f"{ov['cosim_over_inprocess_fast']:.2f}", ov["cosim_over_inprocess_fast"] <= 1.25)
+        add("co-simulation / in-process, alternative setting", "<= 1.25",
+            f"{ov['cosim_over_inprocess_alt']:.2f}", ov["cosim_over_inprocess_alt"] <= 1.25)
     p = r.get("peer")
     if p:
         add(f"libcosimpy / ours, same SSP (T = 4 ms, coupling 0.4 ms): stepping (end to end)",
@@ -463,7 +478,7 @@ def targets(r: dict) -> list[dict]:
             p["libcosim_over_ours_loop"] >= 3)
     pr = r.get("profile")
     if pr:
-        for key, label in (("scenario_as_is", "scenario as is"), ("fast_setting", "fast setting")):
+        for key, label in (("scenario_as_is", "scenario as is"), ("alt_setting", "alternative setting")):
             c = pr[key]["controller_doStep_us"]
             s = pr[key]["controller_sample_us"]
             add(f"controller doStep p50 / p99 ({label}); torque read + doStep p50 / p99",
@@ -503,9 +518,9 @@ def table(r: dict) -> str:
     acc = r.get("accuracy")
     if acc:
         lines += ["", "accuracy sweep (deviation from the reference at the controller samples):"]
-        for row in acc["sweep"] + [acc["fast"]]:
+        for row in acc["sweep"] + [acc["alt"]]:
             lines.append(f"  T/{row['divisor']:<3d} h = {row['h_coupling_s'] * 1e3:7.4f} ms"
-                         f"{' (fast setting)' if row['fast_setting'] else '':15s}"
+                         f"{' (alternative setting)' if row['alt_setting'] else '':15s}"
                          f"  RMS dlambda {row['rms_lambda_dev_N']:.3e} N"
                          f" ({100 * row['rms_lambda_dev_rel_lambda_d']:.3f} % of lambda_d)"
                          f"  RMS dr_t {row['rms_r_t_dev_m'] * 1e3:.3e} mm")

@@ -49,3 +49,23 @@ def test_cosimulation_converges_to_the_reference(scenario):
         np.testing.assert_allclose(r["time"], ref["time"], rtol=0, atol=1e-12)
         dev[div] = np.sqrt(np.mean((r["lambda"] - ref["lambda"]) ** 2))
     assert dev[10] < 0.3 * dev[1]
+
+
+def test_inprocess_results_file_equals_the_cosimulations(dist_system, scenario, tmp_path):
+    """Both write every output of the four models at every sample through the same CSV
+    recorder: the files are equal byte for byte (the yardstick of the overhead ratio does
+    the co-simulation's work, FMI aside)."""
+    from orchestration.recorder import CsvRecorder
+    spec = read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "ssp")
+    run._apply_master_settings(spec, scenario)
+    with M.Master(spec, overrides=scenario.parameters) as m:
+        m.initialize()
+        columns = [f"{c}.{n}" for c, n, _ in m.columns]
+        rec = CsvRecorder(tmp_path / "cosim.csv", columns)
+        m.run(STOP, rec, output_every=m.N)
+        rec.close()
+    ip.simulate(ip.cell_from_scenario(scenario), STOP, record=False,
+                csv=tmp_path / "inprocess.csv", columns=columns)
+    a, b = (tmp_path / "cosim.csv").read_bytes(), (tmp_path / "inprocess.csv").read_bytes()
+    assert a.count(b"\n") == round(STOP / spec.macro_step) + 2      # header + every sample
+    assert a == b

@@ -772,8 +772,8 @@ def step(state, inputs, d: Design) -> tuple[np.ndarray, dict]:
     The same law as :func:`step_reference` (the matrix form), in scalars: see the
     comment above :func:`_fast_constants` for the kinematics and eq. 15. A call with the
     same design, state and inputs as the previous one returns (copies of) its result
-    without computing it again: the controller FMU evaluates the law when its torque is
-    read at a sample and again when it steps over that sample."""
+    without computing it again (a host that evaluates the law twice at one sample pays
+    once; the controller FMU itself commits the state its torque read computed)."""
     fc = d.fast if d.fast is not None else _fast_constants(d)
     if fc is None:
         return step_reference(state, inputs, d)

@@ -204,14 +204,12 @@ def task_profile(a):
 
 
 def _columns(ssp: str) -> list[str]:
-    """The co-simulation's recorded columns (every Real output, in the master's order)."""
-    from orchestration.master import load_models
+    """The co-simulation's recorded columns (``master.recorded_columns``)."""
+    from orchestration.master import load_models, recorded_columns
     from orchestration.ssp import read_ssp
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
         spec = read_ssp(Path(ssp), Path(tmp) / "ssp")
-        models = load_models(spec)
-        return [f"{c.name}.{o.name}" for c in spec.components
-                for o in models[c.name].outputs if o.type == "Real"]
+        return [f"{c}.{n}" for c, n, _ in recorded_columns(spec, load_models(spec))]
 
 
 def task_inprocess(a):
@@ -220,12 +218,12 @@ def task_inprocess(a):
     t = time.perf_counter()
     cell = ip.cell_from_scenario(sc)        # the scenario's values, with a["set"] merged
     columns = _columns(a["ssp"]) if a.get("csv") else None
-    tmpdir = tempfile.mkdtemp(prefix="deburr_bench_")
-    csv = (a.get("csv_copy") or str(Path(tmpdir) / "inprocess.csv")) if a.get("csv") else None
-    t1 = time.perf_counter()
-    res = ip.simulate(cell, sc.stop_time, record=bool(a.get("signals")),
-                      fmu_outputs=bool(a.get("fmu_outputs")), csv=csv, columns=columns)
-    t2 = time.perf_counter()
+    with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
+        csv = (a.get("csv_copy") or str(Path(tmp) / "inprocess.csv")) if columns else None
+        t1 = time.perf_counter()
+        res = ip.simulate(cell, sc.stop_time, record=bool(a.get("signals")), csv=csv,
+                          columns=columns)
+        t2 = time.perf_counter()
     if a.get("signals"):
         import numpy as np
         np.savez(a["signals"], **res)

@@ -89,17 +89,13 @@ def _columns_getter(columns):
     return specs
 
 
-def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: bool = False,
-             csv=None, columns=None):
+def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, columns=None):
     """Run the cell to ``stop_time`` (a multiple of T); return a dict of arrays sampled at
     every controller instant t_k = t0 + k T, k = 0..n (after the exchange at t_k, as the
     master's recorder sees them): ``time``, ``lambda``, ``r_t``, ``f_t``, ``tau1``,
     ``tau2``, ``x_tip1``, ``x_tip2`` (empty lists with ``record=False``).
 
-    The plant's signals come from ``plant.model.outputs`` (as the plant FMU takes them);
-    ``fmu_outputs=True`` also computes the rest the plant FMU publishes after its steps
-    (tip deflection, energy), to split the co-simulation's overhead into the wrappers'
-    extra outputs and the FMI transport.
+    The plant's signals come from ``plant.model.outputs`` (as the plant FMU takes them).
 
     ``csv`` (a path) with ``columns`` (the co-simulation's recorded columns, "Comp.name[i]"):
     also write every one of those outputs at every sample through the master's recorder
@@ -183,10 +179,6 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, fmu_outputs: boo
         x = pm.step(arm, x, tau, F, h, n_sub, method=method)
         po = pm.outputs(arm, x)
         x_tip, v_tip = po["x_tip"], po["v_tip"]
-        if fmu_outputs:                               # the rest the plant FMU publishes
-            q_rigid = np.concatenate([x[:NR], np.zeros(nq - NR)])
-            x_tip - pm.tip_position(arm, q_rigid)
-            pm.total_energy(arm, x)
         pstate, _ = prm.step(pstate, pin, t, h, proc)
         if sample:
             # the hold at t + T, as the trajectory FMU publishes it after this step

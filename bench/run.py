@@ -472,7 +472,7 @@ def targets(r: dict) -> list[dict]:
             f"{ov['cosim_over_inprocess_alt']:.2f}", ov["cosim_over_inprocess_alt"] <= 1.25)
     p = r.get("peer")
     if p:
-        add(f"libcosimpy / ours, same SSP (T = 4 ms, coupling 0.4 ms): stepping (end to end)",
+        add("libcosimpy / ours, same SSP (T = 4 ms, coupling 0.4 ms): stepping (end to end)",
             ">= 3", f"{p['libcosim_over_ours_loop']:.2f} ({p['libcosim_over_ours_wall']:.2f}); "
             f"{p['libcosim_loop_s']:.2f} s vs {p['ours_loop_s']:.2f} s",
             p["libcosim_over_ours_loop"] >= 3)

@@ -322,13 +322,9 @@ class DeburrSlave(Fmi2Slave):
                 else:
                     self.u[name] = float(values[j])
                 j += 1
-            else:
+            else:                           # array elements: inputs (parameters are scalars)
                 n = i1 - i0
-                if kind == 0:               # (parameters are scalars; kept general)
-                    for k in range(n):
-                        self._set_param(name, values[j + k])
-                else:
-                    self.u[name][i0:i1] = values[j:j + n]
+                self.u[name][i0:i1] = values[j:j + n]
                 j += n
         if 1 in kinds:
             self._stale = True

@@ -253,6 +253,12 @@ def read_model(path: Path) -> ModelInfo:
     return info
 
 
+def recorded_columns(spec: SystemSpec, models: dict[str, ModelInfo]) -> list[tuple]:
+    """(component, name, vr) of every Real output, in the order the master records them."""
+    return [(c.name, o.name, o.vr) for c in spec.components for o in models[c.name].outputs
+            if o.type == "Real"]
+
+
 def load_models(spec: SystemSpec) -> dict[str, ModelInfo]:
     """Every component's ModelInfo; a SystemFileError names the component and its source."""
     base = spec.path or Path(".")
@@ -596,7 +602,7 @@ class _Read:
     """One batched fmi2GetReal of a source in the stepping loop: every output it gives at
     that point (to the due destinations and, on a recorded point, to the recorder) in one
     call; ``runs`` copy slices of the values into the destinations' input buffers."""
-    __slots__ = ("src", "vrs", "c_vrs", "buf", "n", "runs", "seen")
+    __slots__ = ("src", "vrs", "c_vrs", "buf", "n", "runs", "seen", "vals")
 
     def __init__(self, src: str, vrs: list[int]):
         self.src, self.vrs, self.n = src, list(vrs), len(vrs)
@@ -604,6 +610,7 @@ class _Read:
         self.buf = (ctypes.c_double * self.n)()
         self.runs: list = []      # (_Set, first index here, first index there, length)
         self.seen: int | None = None    # the source's change count at the last read
+        self.vals: list[float] = []     # the values of the last read
 
 
 class _Set:
@@ -674,17 +681,12 @@ class Master:
             g[0].append(self.models[sc].vars[sv].vr)
             g[1].append(self.models[ec].vars[ev].vr)
         self.exchanges = [_Exchange(sc, s, ec, d, level) for (level, sc, ec), (s, d) in sorted(groups.items())]
-        self.columns = []   # (component, name, vr) of every recorded output
-        for c in spec.components:
-            for o in self.models[c.name].outputs:
-                if o.type == "Real":
-                    self.columns.append((c.name, o.name, o.vr))
+        self.columns = recorded_columns(spec, self.models)
         self._record_vrs = {}
         for cname, _, vr in self.columns:
             self._record_vrs.setdefault(cname, []).append(vr)
         self._record_len = [len(v) for v in self._record_vrs.values()]
         self._by_vr: dict[str, dict] = {}
-        self._gs = self.algorithm == "gauss-seidel"
         self._names = {c: {v.vr: v.name for v in m.vars.values() if v.type == "Real"}
                        for c, m in self.models.items()}
         #: life cycle of every instance (instantiated, terminated, freed, ...), kept after close
@@ -838,6 +840,13 @@ class Master:
         self._sets = {d: _Set(d, vrs) for d, vrs in into.items()}
         self._reads: dict[tuple, _Read] = {}
 
+    def _plan_for(self, phase: int, record: bool):
+        """The plan of a phase (made on first use, kept for the run)."""
+        plan = self._plan.get((phase, record))
+        if plan is None:
+            plan = self._plan[(phase, record)] = self._phase_plan(phase, record)
+        return plan
+
     def _phase_plan(self, phase: int, record: bool):
         """What a micro step of phase ``m mod N`` does: (actions, steps, rows).
 
@@ -855,7 +864,7 @@ class Master:
         first values are the recorded columns, in column order (None: read them apart)."""
         due = self._due(phase)
         exs = [ex for ex in self.exchanges if ex.dst in due]
-        plan = self._merged_plan(exs, due, record and self._gs)
+        plan = self._merged_plan(exs, record and self._gs)
         if plan is None:
             plan = self._level_plan(exs), None
         actions, rows = plan
@@ -895,15 +904,17 @@ class Master:
                 return True
         return False
 
-    def _merged_plan(self, exs, due, record: bool):
-        need: dict[str, list[int]] = {}
-        if record:
-            for c, vrs in self._record_vrs.items():
-                need[c] = list(vrs)
+    @staticmethod
+    def _needs(exs, first: dict[str, list[int]] | None = None) -> dict[str, list[int]]:
+        """Source -> the outputs to read for ``exs`` (once each), after ``first``'s."""
+        need = {c: list(vrs) for c, vrs in (first or {}).items()}
         for ex in exs:
             lst = need.setdefault(ex.src, [])
             lst.extend(vr for vr in dict.fromkeys(ex.src_vrs) if vr not in lst)
-        reads, sets = self._wire(need, exs)
+        return need
+
+    def _merged_plan(self, exs, record: bool):
+        reads, sets = self._wire(self._needs(exs, self._record_vrs if record else None), exs)
         inst = self.instances
         if not self._gs:
             return ([(True, r, inst[r.src].fmu) for r in reads.values()]
@@ -935,11 +946,7 @@ class Master:
         inst = self.instances
         for level in sorted({ex.level for ex in exs}):
             at = [ex for ex in exs if ex.level == level]
-            need: dict[str, list[int]] = {}
-            for ex in at:
-                lst = need.setdefault(ex.src, [])
-                lst.extend(vr for vr in dict.fromkeys(ex.src_vrs) if vr not in lst)
-            reads, sets = self._wire(need, at)
+            reads, sets = self._wire(self._needs(at), at)
             actions += [(True, r, inst[r.src].fmu) for r in reads.values()]
             actions += [(False, s, inst[s.dst].fmu) for s in sets.values()]
         return actions
@@ -963,7 +970,7 @@ class Master:
                 vals = a.buf[:]
                 if not all(map(isfinite, vals)):
                     self._nonfinite(a.src, a.vrs, vals, t)
-                a.seen = n_src
+                a.seen, a.vals = n_src, vals
                 for st, i, j, k in a.runs:
                     st.buf[j:j + k] = vals[i:i + k]
                     st.dirty = True
@@ -1033,11 +1040,7 @@ class Master:
         m, t = self.m, self.time_at(self.m)
         if self._plan is None:
             self._make_plan()
-        key = (m % self.N, record is not None)
-        plan = self._plan.get(key)
-        if plan is None:
-            plan = self._plan[key] = self._phase_plan(*key)
-        actions, steps, rows = plan
+        actions, steps, rows = self._plan_for(m % self.N, record is not None)
         self._transfer(actions, t)
         if record is not None:
             if rows is None:
@@ -1045,7 +1048,7 @@ class Master:
             else:
                 row = []
                 for r, k in zip(rows, self._record_len):
-                    row += r.buf[:k]
+                    row += r.vals[:k]
                 record(t, row)
         changes = self._changes
         for name, inst, h in steps:
@@ -1103,11 +1106,7 @@ class Master:
         outputs are those of the current instant (what the next step will also see)."""
         if self._plan is None:
             self._make_plan()
-        key = (self.m % self.N, False)
-        plan = self._plan.get(key)
-        if plan is None:
-            plan = self._plan[key] = self._phase_plan(*key)
-        self._transfer(plan[0], self.t)
+        self._transfer(self._plan_for(self.m % self.N, False)[0], self.t)
 
     # ------------------------------------------------------------------ state
     STATE_FORMAT = "deburr-master-state/1"

@@ -53,7 +53,7 @@ def test_merged_reads_and_sets_follow_the_feedthrough():
 
 def test_a_read_that_cannot_be_merged_falls_back_to_the_level_order():
     m = _master()
-    assert m._merged_plan(m.exchanges, {"S", "D"}, record=True) is None
+    assert m._merged_plan(m.exchanges, record=True) is None
     actions, _, rows = m._phase_plan(0, True)
     # level by level, as Master._exchange: S.b -> D.u, then D.y -> S.x; the recorded
     # columns are read apart, after the exchange (rows None: Master.sample)

@@ -882,10 +882,8 @@ def _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td,
     qs = [t1, t2, 0.0, 0.0, 0.0, 0.0]
     dqs = [w1, w12, 0.0, 0.0, 0.0, 0.0]
     arm = d.arm
-    if arm.fast is not None:
-        # M (upper triangle, row by row) and C q' + G in one call of the plant's scalar
-        # path: the values mass_matrix and bias return (they call the same function)
-        mh = arm_model._dyn22(arm.fast, qs, dqs, 0.0, 0.0)
+    mh = arm_model.mass_matrix_and_bias22(arm, qs, dqs)   # M and C q' + G in one call
+    if mh is not None:
         m00, m01, m11 = mh[0], mh[1], mh[6]
         Mf0, Mf1 = mh[2:6], mh[7:11]            # M[2 + j][0], M[2 + j][1]
         h = mh[21:27]

@@ -1078,6 +1078,16 @@ def bias(arm: Arm, q, dq) -> np.ndarray:
     return _m_and_h(arm, q, dq)[1]
 
 
+def mass_matrix_and_bias22(arm: Arm, q, dq):
+    """The two-link, two-mode path's M(q) (upper triangle, row by row: 21 floats) and
+    C(q, q') q' + G(q) (6 floats) in one evaluation, as a tuple of 27 floats: the values of
+    :func:`mass_matrix` and :func:`bias` (the same function); None without that path."""
+    ql, dql = _vec(arm, q, 6), _vec(arm, dq, 6)
+    if ql is None or dql is None:
+        return None
+    return _dyn22(arm.fast, ql, dql, 0.0, 0.0)
+
+
 def stiffness(arm: Arm) -> np.ndarray:
     """K (nq x nq): zero rigid block, K_jk = int EI phi_j'' phi_k'' dx per link."""
     return np.array(arm.K)

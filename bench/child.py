@@ -196,7 +196,7 @@ def task_profile(a):
         st = pstats.Stats(prof, stream=s)
         rows = []
         for (fn, line, name), (cc, nc, tt, ct, _) in sorted(
-                st.stats.items(), key=lambda kv: -kv[1][2])[:15]:
+                st.stats.items(), key=lambda kv: -kv[1][2])[:a.get("cprofile_n", 15)]:
             rows.append({"function": f"{Path(fn).name}:{line}({name})", "calls": nc,
                          "tottime_s": tt, "cumtime_s": ct})
         out["cprofile_top"] = rows

@@ -1,15 +1,24 @@
 """Recording, apart from stepping: rows streamed to a CSV file in fmpy's format.
 
-The file has a header ``"time","Plant.q_r[1]",...`` and one row per sample, values with
-full double precision (``repr``), exactly as ``fmpy.util.write_csv`` writes them, so
-``fmpy.util.read_csv`` reads it back into a structured array (:meth:`CsvRecorder.result`).
-Rows are flushed every ``flush_every`` samples and on close, so memory stays flat however
-long the run, and a failed run keeps what it had computed.
+The file has a header ``"time","Plant.q_r[1]",...`` and one row per sample, as
+``fmpy.util.write_csv`` lays it out, so ``fmpy.util.read_csv`` reads it back into a
+structured array (:meth:`CsvRecorder.result`). Values are written with 17 significant
+digits (``%.17g``), which gives back every double exactly (IEEE 754: 17 digits
+round-trip); fmpy's writer prints the shortest such text (``repr``), which costs a third
+more here (about 32 against 23 us for a row of 67 values), so ``0.1`` is written
+``0.10000000000000001`` and ``2.0`` is written ``2``: the same numbers.
+
+Rows go to the operating system every ``flush_every`` samples and on close, so memory
+stays flat however long the run, and a run that fails or is killed keeps what it had
+computed; they are forced to the disk (fsync) at most every ``sync_every`` seconds of wall
+time and on close (an fsync costs about 0.5 ms here: after every flush it was 1-2 % of the
+run).
 """
 from __future__ import annotations
 
 import errno
 import os
+import time
 from pathlib import Path
 
 
@@ -24,7 +33,7 @@ class CsvRecorder:
     raise :class:`OutputError`; the rows flushed before stay in the file (``rows_flushed``)."""
 
     def __init__(self, path: Path, columns: list[str], flush_every: int = 200,
-                 append: bool = False):
+                 append: bool = False, sync_every: float = 2.0):
         self.path = Path(path)
         self.columns = list(columns)
         header = ",".join(f'"{c}"' for c in ["time"] + self.columns) + "\n"
@@ -40,6 +49,9 @@ class CsvRecorder:
         self.rows = 0
         self.rows_flushed = 0
         self.flush_every = flush_every
+        self.sync_every = sync_every
+        self._synced = time.monotonic()
+        self._fmt = ",".join(["%.17g"] * (1 + len(self.columns))) + "\n"
         self.last_time = None
         self.error: str | None = None
         self.skip = 0              # samples to drop (the first row of a resumed run)
@@ -57,7 +69,7 @@ class CsvRecorder:
         except OSError:
             pass
         raise OutputError(f"cannot write {self.path}: {self.error} (the first "
-                          f"{self.rows_flushed} rows are on disk)") from None
+                          f"{self.rows_flushed} rows are in the file)") from None
 
     def sample(self, t: float, row) -> None:
         if len(row) != len(self.columns):
@@ -66,7 +78,7 @@ class CsvRecorder:
             self.skip -= 1
             return
         try:
-            self._f.write(repr(float(t)) + "," + ",".join(map(repr, map(float, row))) + "\n")
+            self._f.write(self._fmt % (t, *row))
         except OSError as exc:
             self._failed(exc)
         self.rows += 1
@@ -74,11 +86,16 @@ class CsvRecorder:
         if self.rows % self.flush_every == 0:
             self.flush()
 
-    def flush(self) -> None:
+    def flush(self, sync: bool | None = None) -> None:
+        """Rows to the operating system; to the disk too if ``sync``, or (None) if the last
+        fsync is ``sync_every`` seconds old."""
         if not self._f.closed:
             try:
                 self._f.flush()
-                os.fsync(self._f.fileno())
+                now = time.monotonic()
+                if sync or (sync is None and now - self._synced >= self.sync_every):
+                    self._synced = now
+                    os.fsync(self._f.fileno())
             except OSError as exc:
                 if exc.errno not in (errno.EINVAL, errno.ENOTSUP):   # fsync of a pipe, a device
                     self._failed(exc)
@@ -86,7 +103,7 @@ class CsvRecorder:
 
     def close(self) -> None:
         if not self._f.closed:
-            self.flush()
+            self.flush(sync=True)
             self._f.close()
 
     def __enter__(self):

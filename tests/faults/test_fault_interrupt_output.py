@@ -157,7 +157,7 @@ def test_disk_full_during_the_run(tmp_path, cli, chain, fmi_calls):
     code, _, err = cli("simulate", sc, "--out", out, "--quiet")
     assert code == 5
     assert err == (f"deburr: error: cannot write {out / 'full.csv'}: No space left on device "
-                   "(the first 0 rows are on disk)\n")
+                   "(the first 0 rows are in the file)\n")
     js = json.loads((out / "full.json").read_text())["variants"]["full"]
     assert js["status"] == "failed" and js["category"] == "output"
     assert js["rows"] == 0 and js["last_time"] is not None and js["message"] in err
@@ -202,7 +202,7 @@ def test_disk_full_after_some_rows_keeps_them(tmp_path, cli, chain, monkeypatch)
     monkeypatch.setattr(recorder, "open", fake_open, raising=False)
     sc = write_scenario(tmp_path / "fill.toml", system=chain(), stop_time=100.0)
     code, _, err = cli("simulate", sc, "--out", tmp_path / "out", "--quiet")
-    assert code == 5 and "No space left on device (the first 400 rows are on disk)" in err
+    assert code == 5 and "No space left on device (the first 400 rows are in the file)" in err
     res = read_csv(str(tmp_path / "out" / "fill.csv"))
     assert len(res) == 400
     js = json.loads((tmp_path / "out" / "fill.json").read_text())["variants"]["full"]

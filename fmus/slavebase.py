@@ -8,7 +8,7 @@ parameters, scalar or array ``name[1..n]``), then implements
   the initial state and outputs; runs once the parameters are known (lazily, so
   calculated parameters and initial outputs can be read in initialization mode);
 * ``step(self, t, h)``: advance from ``t`` to ``t + h`` using ``self.u`` (inputs) and
-  write ``self.y`` (outputs);
+  write the outputs into ``self.yv``;
 * ``evaluate(self)`` (optional): outputs at the current time from the current inputs and
   state, without advancing. It runs lazily when an output is read after an input was
   set: always for a direct-feedthrough slave (``FEEDTHROUGH = True``: the process's
@@ -22,6 +22,13 @@ group, the others in group ``None``) when one of them is first read after a step
 configure or a setFMUstate: at most once per step, and not at all when nobody reads. The
 finite check of the outputs after each step is then the slave's own: its ``step`` checks
 the state and raises ``ModelError`` (the base turns it into fmi2Discard with the message).
+
+Outputs live in one flat list ``self.yv`` of floats, every Real output in the order of
+its declaration (an array output ``name[1..n]`` as n consecutive elements); a slave
+writes them by slice (``self.out_slice(name)``), usually all at once from a model
+function that returns them in that order (``self.yv[:] = values``); ``self.y`` gives
+them by name (a dict made on request, for reading). A host's fmi2GetReal of consecutive
+outputs is then one list slice.
 
 Everything else (FMI bookkeeping, error logging, state save/restore) lives here, so the
 slave files stay a few lines of wiring around the pure model functions.
@@ -107,7 +114,10 @@ class DeburrSlave(Fmi2Slave):
         self._record_cls = None
         self.p: dict[str, float] = {}
         self.u: dict[str, np.ndarray | float] = {}
-        self.y: dict[str, np.ndarray | float] = {}
+        #: every Real output, in the order of declaration (see the module docstring)
+        self.yv: list[float] = []
+        #: output name -> (index of its first element in yv, size or None for a scalar)
+        self._yslot: dict[str, tuple[int, int | None]] = {}
         self.c: dict[str, np.ndarray | float] = {}
         self.params = None
         self.fmi_feedthrough: dict[str, bool] = {}
@@ -121,7 +131,8 @@ class DeburrSlave(Fmi2Slave):
         self._lazy_all: frozenset | None = None
         # value reference -> (kind, name, index) of the Real variables declared here, for
         # the batched get_real / set_real below (kind: 0 parameter, 1 input, 2 output,
-        # 3 calculated parameter); other variables take pythonfmu's generic path
+        # 3 calculated parameter; index: the array element, for an output its index in
+        # yv); other variables take pythonfmu's generic path
         self._real_vr: dict[int, tuple[int, str, int | None]] = {}
         #: get_real / set_real plans per tuple of value references (see _real_plan)
         self._get_plans: dict[tuple, object] = {}
@@ -152,18 +163,22 @@ class DeburrSlave(Fmi2Slave):
                  start: float = 0.0, discrete: bool = False, feedthrough: bool | None = None):
         """Declare a Real input / output / calculatedParameter, scalar or ``name[1..size]``.
         ``feedthrough`` (outputs): depends directly on the inputs (default FEEDTHROUGH)."""
-        store = {"input": self.u, "output": self.y, "calculatedParameter": self.c}[causality]
+        store = {"input": self.u, "output": None, "calculatedParameter": self.c}[causality]
         if causality == "calculatedParameter":
             variability, initial = Fmi2Variability.fixed, Fmi2Initial.calculated
         else:
             variability = Fmi2Variability.discrete if discrete else Fmi2Variability.continuous
             initial = None
-        if size is None:
+        if causality == "output":
+            j0 = len(self.yv)
+            self._yslot[name] = (j0, size)
+            self.yv.extend([float(start)] * (size or 1))
+        elif size is None:
             store[name] = float(start)
-            names = [(name, None)]
         else:
             store[name] = np.full(size, float(start))
-            names = [(f"{name}[{i + 1}]", i) for i in range(size)]
+        names = [(name, None)] if size is None else \
+            [(f"{name}[{i + 1}]", i) for i in range(size)]
         for fmi_name, i in names:
             self.fmi_units[fmi_name] = unit
             if causality == "output":
@@ -173,9 +188,13 @@ class DeburrSlave(Fmi2Slave):
                     (lambda n=name, i=i: float(self.u[n][i]))
                 setter = (lambda v, n=name: self._set_input(n, None, v)) if i is None else \
                     (lambda v, n=name, i=i: self._set_input(n, i, v))
+            elif causality == "output":
+                i = j0 + (i or 0)                 # its index in yv
+                getter = (lambda n=name, j=i: self._read_output(n, j))
+                setter = None
             else:
-                getter = (lambda n=name, s=store: self._read(s, n, None)) if i is None else \
-                    (lambda n=name, i=i, s=store: self._read(s, n, i))
+                getter = (lambda n=name: float(self.c[n])) if i is None else \
+                    (lambda n=name, i=i: float(self.c[n][i]))
                 setter = None
             var = Real(fmi_name, causality=_CAUSALITY[causality], variability=variability,
                        initial=initial, description=doc, getter=getter, setter=setter)
@@ -196,12 +215,23 @@ class DeburrSlave(Fmi2Slave):
             self.u[name][i] = value
         self._stale = True
 
-    def _read(self, store, name, i):
-        self._refresh(evaluate=store is self.y)
-        if self._pending and store is self.y:
+    def _read_output(self, name, j):
+        self._refresh(evaluate=True)
+        if self._pending:
             self._evaluate_pending(name)
-        v = store[name]
-        return float(v) if i is None else float(v[i])
+        return float(self.yv[j])
+
+    def out_slice(self, name: str) -> slice:
+        """Where output ``name`` lives in ``self.yv`` (a scalar: a slice of one)."""
+        j, size = self._yslot[name]
+        return slice(j, j + (size or 1))
+
+    @property
+    def y(self) -> dict:
+        """The outputs by name (floats, arrays for array outputs): a copy, for reading."""
+        yv = self.yv
+        return {n: (float(yv[j]) if size is None else np.array(yv[j:j + size]))
+                for n, (j, size) in self._yslot.items()}
 
     def _refresh(self, evaluate: bool):
         """Configure if parameters changed, evaluate the outputs if inputs changed. Never
@@ -222,7 +252,7 @@ class DeburrSlave(Fmi2Slave):
     def _mark_pending(self):
         """LAZY_OUTPUTS: every output group is to be evaluated on its next read."""
         if self._lazy_all is None:
-            self._lazy_all = frozenset(self.LAZY_GROUPS.get(n) for n in self.y)
+            self._lazy_all = frozenset(self.LAZY_GROUPS.get(n) for n in self._yslot)
         self._pending = set(self._lazy_all)
 
     def _evaluate_pending(self, name):
@@ -246,16 +276,13 @@ class DeburrSlave(Fmi2Slave):
         self._dirty = False
         self._stale = False
         self._pending = set()
-        for n, v in self.y.items():
-            if isinstance(v, np.ndarray):
-                v[:] = np.nan
-            else:
-                self.y[n] = float("nan")
+        self.yv[:] = [math.nan] * len(self.yv)
 
     def _real_plan(self, key: tuple):
         """How to read or write the Real variables ``key`` (value references) in one pass:
         (segments, kinds, lazy groups) or None for a variable not declared here. A segment
-        (kind, name, i0, i1) is a scalar (i0 None) or the slice [i0:i1] of an array."""
+        (kind, name, i0, i1) is a scalar (i0 None) or the slice [i0:i1] of an array; for
+        outputs (kind 2) always a slice of yv, consecutive outputs in one segment."""
         tab = self._real_vr
         segs, kinds, groups = [], set(), {}
         for vr in key:
@@ -266,6 +293,7 @@ class DeburrSlave(Fmi2Slave):
             kinds.add(kind)
             if kind == 2:
                 groups.setdefault(self.LAZY_GROUPS.get(name))    # in order of first read
+                name = None                                        # one list: yv
             last = segs[-1] if segs else None
             if (i is not None and last is not None and last[0] == kind and last[1] == name
                     and last[3] == i):
@@ -292,9 +320,16 @@ class DeburrSlave(Fmi2Slave):
             for g in groups:
                 if g in self._pending:
                     self._evaluate_group(g)
-        stores = (self.p, self.u, self.y, self.c)
+        if len(segs) == 1 and segs[0][0] == 2:      # consecutive outputs: one slice
+            _, _, i0, i1 = segs[0]
+            return self.yv[i0:i1]
+        stores = (self.p, self.u, None, self.c)
         out = []
+        yv = self.yv
         for kind, name, i0, i1 in segs:
+            if kind == 2:
+                out += yv[i0:i1]
+                continue
             v = stores[kind][name]
             if i0 is None:
                 out.append(float(v))
@@ -375,7 +410,7 @@ class DeburrSlave(Fmi2Slave):
             self.log(f"{type(self).__name__} '{self.instance_name}' failed at t = "
                      f"{current_time!r} s: {type(exc).__name__}: {exc}", Fmi2Status.error)
             return False
-        if not self.LAZY_OUTPUTS and not _all_finite(self.y):
+        if not self.LAZY_OUTPUTS and not _all_finite(self.yv):
             for n, v in self.y.items():
                 if not np.all(np.isfinite(v)):
                     self.log(f"{type(self).__name__} '{self.instance_name}': output {n} is not "
@@ -409,7 +444,7 @@ class DeburrSlave(Fmi2Slave):
         return {
             "p": dict(self.p), "dirty": self._dirty, "stale": self._stale, "in_init": self._in_init,
             "u": {k: enc(v) for k, v in self.u.items()},
-            "y": {k: enc(v) for k, v in self.y.items()},
+            "y": list(self.yv),
             "c": {k: enc(v) for k, v in self.c.items()},
             "hidden": {a: enc(getattr(self, a)) for a in self.STATE_ATTRS + self._COMMON_STATE_ATTRS
                        if hasattr(self, a)},
@@ -423,9 +458,10 @@ class DeburrSlave(Fmi2Slave):
         self.p = dict(state["p"])
         if not state["dirty"]:
             self._configure()
-        for store, key in ((self.u, "u"), (self.y, "y"), (self.c, "c")):
+        for store, key in ((self.u, "u"), (self.c, "c")):
             for k, v in state[key].items():
                 store[k] = dec(v)
+        self.yv[:] = [float(v) for v in state["y"]]
         for a, v in state["hidden"].items():
             setattr(self, a, dec(v))
         self._dirty, self._stale, self._in_init = state["dirty"], state["stale"], state["in_init"]
@@ -441,19 +477,11 @@ class DeburrSlave(Fmi2Slave):
         return json.loads(state.decode("utf-8"))
 
 
-def _all_finite(store) -> bool:
-    """True if every value of ``store`` (floats and float arrays) is finite, else most
-    likely False: ``v * 0.0`` is 0 for a finite v and NaN for NaN or +-Inf, so the sum is 0
-    exactly when all are finite; a sum of finite values overflowing to Inf (|v| near
+def _all_finite(values: list) -> bool:
+    """True if every float of ``values`` is finite, else most likely False: the sum is
+    NaN or +-Inf if one value is; a sum of finite values overflowing to Inf (|v| near
     1e308) also gives False, and the caller then checks each value exactly."""
-    acc = 0.0
-    for v in store.values():
-        if type(v) is float:
-            acc += v * 0.0
-        else:
-            acc += (sum(v.tolist()) if isinstance(v, np.ndarray) and v.ndim == 1
-                    else float(np.sum(v))) * 0.0
-    return acc == 0.0
+    return math.isfinite(sum(values))
 
 
 def on_grid(t: float, T: float, tol: float = 1e-9) -> tuple[int, bool]:

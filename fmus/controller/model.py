@@ -725,7 +725,11 @@ def _fast_constants(d: Design):
 
 
 def _floats(v, n: int) -> list:
-    out = v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]
+    t = type(v)
+    if t is tuple or t is list:
+        out = [*map(float, v)]
+    else:
+        out = v.tolist() if isinstance(v, np.ndarray) else [float(x) for x in v]
     if len(out) != n:
         raise ValueError(f"expected {n} values, got {len(out)}")
     return out
@@ -751,14 +755,15 @@ def _edge_terms(edge, x1, x2, v1, v2):
             -d1 / hyp, -d2 / hyp, d2 / hyp, -d1 / hyp)
 
 
-#: the last call of :func:`step`: (design, state and inputs as floats, (state, outputs))
+#: the last call of :func:`step_flat`: (design, state and inputs as floats, its result)
 _LAST: list = [None, None, None]
 
-
-def _copy_result(res):
-    xn, out = res
-    return xn.copy(), {k: (v.copy() if isinstance(v, np.ndarray) else v)
-                       for k, v in out.items()}
+#: (name, first index, size or None) of each output in the tuples of :func:`step_flat`
+_OUT_SLOTS = []
+for _n, _size, _, _ in OUTPUTS:
+    _j = _OUT_SLOTS[-1][1] + (_OUT_SLOTS[-1][2] or 1) if _OUT_SLOTS else 0
+    _OUT_SLOTS.append((_n, _j, _size))
+del _n, _size, _j
 
 
 def step(state, inputs, d: Design) -> tuple[np.ndarray, dict]:
@@ -774,9 +779,22 @@ def step(state, inputs, d: Design) -> tuple[np.ndarray, dict]:
     same design, state and inputs as the previous one returns (copies of) its result
     without computing it again (a host that evaluates the law twice at one sample pays
     once; the controller FMU itself commits the state its torque read computed)."""
+    xn, vals = step_flat(state, inputs, d)
+    return np.array(xn), {n: (vals[j] if size is None else np.array(vals[j:j + size]))
+                          for n, j, size in _OUT_SLOTS}
+
+
+def step_flat(state, inputs, d: Design) -> tuple[tuple, tuple]:
+    """:func:`step` in plain floats: (the state at k + 1, the outputs of sample k in the
+    order of ``OUTPUTS``, array outputs element by element: tau[1], tau[2], tau_bar[1],
+    ...), both tuples."""
     fc = d.fast if d.fast is not None else _fast_constants(d)
     if fc is None:
-        return step_reference(state, inputs, d)
+        xn, out = step_reference(state, inputs, d)
+        vals = []
+        for n, _, size in _OUT_SLOTS:
+            vals += np.asarray(out[n], float).tolist() if size else [float(out[n])]
+        return tuple(np.asarray(xn, float).tolist()), tuple(vals)
     x = _floats(state, N_STATE)
     t1, t2 = _floats(inputs["q_r"], 2)
     w1, w12 = _floats(inputs["dq_r"], 2)
@@ -787,10 +805,10 @@ def step(state, inputs, d: Design) -> tuple[np.ndarray, dict]:
     r_td, dr_td, ddr_td = float(inputs["r_td"]), float(inputs["dr_td"]), float(inputs["ddr_td"])
     key = (*x, t1, t2, w1, w12, *qf, *dqf, lam, f_t, r_td, dr_td, ddr_td)
     if _LAST[0] is d and _LAST[1] == key:
-        return _copy_result(_LAST[2])
+        return _LAST[2]
     res = _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td, d)
     _LAST[:] = [d, key, res]
-    return _copy_result(res)
+    return res
 
 
 def _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td, d):
@@ -926,13 +944,8 @@ def _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td,
             xi2 += v * v
 
     # --- adaptation, eq. 29 and eq. 36' with sigma (Remark 2), exact ZOH over T
-    xn = np.array([x[0] + 1.0]
-                  + [a1 * t + b1 * (-w * e_f) for t, w in zip(th1, W1)]
-                  + [a2 * t + b2 * (w * s) for t, w in zip(th2, W2)]
-                  + [tn0, tn1])
-    out = {"tau": np.array([tb0 + to0, tb1 + to1]), "tau_bar": np.array([tb0, tb1]),
-           "tau_f": np.array([to0, to1]), "theta_hat1": np.array(th1),
-           "theta_hat2": np.array(th2), "s": s, "e_t": e, "e_f": e_f, "f_mn": f_mn,
-           "f_mt": f_mt, "r_n": r_n, "r_t": r_t, "dr_n": dr_n, "dr_t": dr_t,
-           "eta_norm": math.sqrt(xi2)}
-    return xn, out
+    xn = (x[0] + 1.0, *[a1 * t + b1 * (-w * e_f) for t, w in zip(th1, W1)],
+          *[a2 * t + b2 * (w * s) for t, w in zip(th2, W2)], tn0, tn1)
+    # the outputs in the order of OUTPUTS
+    return xn, (tb0 + to0, tb1 + to1, tb0, tb1, to0, to1, *th1, *th2, s, e, e_f, f_mn, f_mt,
+                r_n, r_t, dr_n, dr_t, math.sqrt(xi2))

@@ -42,6 +42,8 @@ class Controller(DeburrSlave):
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", _UNIT.get(name, unit or "1"), doc, size=size,
                           discrete=True)
+        # the outputs in yv are model.step_flat's, in that order (model.OUTPUTS)
+        assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)
         self.state = None
         self._next = None     # (state, next state) of the last evaluation
         self.t0 = 0.0
@@ -63,7 +65,7 @@ class Controller(DeburrSlave):
 
     def evaluate(self):
         try:
-            xn, out = model.step(self.state, self.u, self.design)
+            xn, out = model.step_flat(self.state, self.u, self.design)
         except np.linalg.LinAlgError:
             if not self._in_init:
                 raise ModelError(f"the arm is at a singular configuration (q_r = "
@@ -72,21 +74,13 @@ class Controller(DeburrSlave):
             # outputs first): hold zero torque until the inputs are consistent
             self.log("Controller: inputs at initialization give a singular arm configuration; "
                      "torque held at 0 until they are set")
-            out = {k: (np.zeros_like(v) if isinstance(v, np.ndarray) else 0.0)
-                   for k, v in self.y.items()}
+            out = [0.0] * len(self.yv)
             self._next = None
         else:
             # the state of sample k + 1 from this state and these inputs: doStep commits
             # it (the base evaluates again before a step if an input was set since)
             self._next = (self.state, xn)
-        self._publish(out)
-
-    def _publish(self, out):
-        for k, v in out.items():
-            if isinstance(self.y[k], np.ndarray):
-                self.y[k][:] = v
-            else:
-                self.y[k] = float(v)
+        self.yv[:] = out
 
     def step(self, t, h):
         T = self.params.T
@@ -100,8 +94,7 @@ class Controller(DeburrSlave):
             self.state = nxt[1]                          # and inputs: outputs published
             return
         try:
-            self.state, out = model.step(self.state, self.u, self.design)
+            self.state, self.yv[:] = model.step_flat(self.state, self.u, self.design)
         except np.linalg.LinAlgError:
             raise ModelError(f"the arm is at a singular configuration (q_r = "
                              f"{list(self.u['q_r'])} rad): J_rq_r is not invertible") from None
-        self._publish(out)

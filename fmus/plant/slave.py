@@ -55,6 +55,11 @@ class Plant(DeburrSlave):
         self.add_real("tip_deflection", "output", "m", "tip position minus the rigid-arm tip "
                       "position at the same joint angles", size=2)
         self.add_real("energy", "output", "N.m", "kinetic + elastic (+ gravity) energy")
+        # where the outputs live in yv (declaration order above)
+        self._sl = {n: self.out_slice(n) for n in ("q_r", "dq_r", "q_f", "dq_f", "strain",
+                                                   "tip_deflection", "energy")}
+        self._j_tip = self.out_slice("x_tip").start
+        assert self.out_slice("v_tip").start == self._j_tip + 2
         self.x = None
 
     def configure(self):
@@ -71,25 +76,26 @@ class Plant(DeburrSlave):
     def _publish_tip(self):
         """x_tip and v_tip alone (model.tip_state: the values model.outputs gives)."""
         (px, py), (vx, vy) = model.tip_state(self.arm, self.x)
-        xt, vt = self.y["x_tip"], self.y["v_tip"]
-        xt[0], xt[1], vt[0], vt[1] = px, py, vx, vy
+        j = self._j_tip
+        self.yv[j:j + 4] = px, py, vx, vy
 
     def _publish(self):
         """Every output (the tip group too, unless read already since the step)."""
-        arm, x, y = self.arm, self.x, self.y
+        arm, x, yv, sl = self.arm, self.x, self.yv, self._sl
         if "tip" in self._pending:
             self._publish_tip()
             self._pending.discard("tip")
         N, nq = arm.N, arm.nq
-        y["q_r"][:] = x[:N]
-        y["q_f"][:] = x[N:nq]
-        y["dq_r"][:] = x[nq:nq + N]
-        y["dq_f"][:] = x[nq + N:]
+        xl = x.tolist()
+        yv[sl["q_r"]] = xl[:N]
+        yv[sl["q_f"]] = xl[N:nq]
+        yv[sl["dq_r"]] = xl[nq:nq + N]
+        yv[sl["dq_f"]] = xl[nq + N:]
         strain, tip_rigid, energy = model.state_signals(arm, x)
-        y["strain"][:] = strain
-        xt, td = y["x_tip"], y["tip_deflection"]
-        td[0], td[1] = xt[0] - tip_rigid[0], xt[1] - tip_rigid[1]
-        y["energy"] = energy
+        yv[sl["strain"]] = strain
+        j = self._j_tip
+        yv[sl["tip_deflection"]] = yv[j] - tip_rigid[0], yv[j + 1] - tip_rigid[1]
+        yv[sl["energy"]] = (energy,)
 
     def step(self, t, h):
         n_sub = max(1, math.ceil(h / self.params.h_max - 1e-9))

@@ -301,13 +301,22 @@ def initial_state(m=None) -> np.ndarray:
     return np.zeros(len(STATES))
 
 
+#: the output names in the order of ``OUTPUTS`` (of the tuples of ``outputs_flat``)
+OUTPUT_NAMES = tuple(n for n, _, _ in OUTPUTS)
+_I_RV = OUTPUT_NAMES.index("removed_volume")
+
+
 def outputs(state, inputs, m) -> dict:
     """All outputs (names of ``OUTPUTS``) for the state and the inputs
     ``(x_tip[1], x_tip[2], v_tip[1], v_tip[2])``. ``m``: ProcessSetup (or ProcessParams)."""
-    m = _setup(m)
-    out, _ = _signals(m, inputs)
-    out["removed_volume"] = float(state[0])
-    return out
+    return dict(zip(OUTPUT_NAMES, outputs_flat(state, inputs, _setup(m))))
+
+
+def outputs_flat(state, inputs, m: ProcessSetup) -> tuple:
+    """:func:`outputs` as a tuple of floats in the order of ``OUTPUTS`` (the FMU's)."""
+    vals, _ = _signals(m, inputs)
+    v = float(state[0])
+    return vals if vals[_I_RV] == v else vals[:_I_RV] + (v,) + vals[_I_RV + 1:]
 
 
 def _edge_scalars(edge: _edge.Edge, x1: float, x2: float, v1: float, v2: float):
@@ -331,19 +340,18 @@ def _edge_scalars(edge: _edge.Edge, x1: float, x2: float, v1: float, v2: float):
 _LAST: list = [None, None, None]
 
 
-def _signals(m: ProcessSetup, inputs) -> tuple[dict, float]:
-    """The outputs except ``removed_volume``, and the MRR, from the inputs: eq. 1-2 and 8
-    in plain floats (the same values as the pieces above: curved_state, b1_of,
-    normal_force, cutting_force, sgn_reg, mrr). The same setup and inputs as the previous
-    call give a copy of its result (the FMU evaluates the outputs when they are read,
-    then steps with the same inputs)."""
+def _signals(m: ProcessSetup, inputs) -> tuple[tuple, float]:
+    """The outputs (in the order of ``OUTPUTS``, with removed_volume 0), and the MRR, from
+    the inputs: eq. 1-2 and 8 in plain floats (the same values as the pieces above:
+    curved_state, b1_of, normal_force, cutting_force, sgn_reg, mrr). The same setup and
+    inputs as the previous call give its result again (the FMU evaluates the outputs when
+    they are read, then steps with the same inputs)."""
     key = (float(inputs[0]), float(inputs[1]), float(inputs[2]), float(inputs[3]))
     if _LAST[0] is m and _LAST[1] == key:
-        out, rate = _LAST[2]
-        return dict(out), rate
-    out, rate = _evaluate(m, *key)
-    _LAST[:] = [m, key, (out, rate)]
-    return dict(out), rate
+        return _LAST[2]
+    res = _evaluate(m, *key)
+    _LAST[:] = [m, key, res]
+    return res
 
 
 def _evaluate(m: ProcessSetup, x1: float, x2: float, v1: float, v2: float):
@@ -368,17 +376,10 @@ def _evaluate(m: ProcessSetup, x1: float, x2: float, v1: float, v2: float):
         lam = f_t = rate = 0.0
     s = min(1.0, max(-1.0, dr_t / p.v_reg))
     fs = f_t * s
-    return {
-        "F_tip[1]": -lam * n1 - fs * t1, "F_tip[2]": -lam * n2 - fs * t2,
-        "lambda": lam, "f_t": f_t,
-        "r_n": r_n, "r_t": r_t, "dr_n": dr_n, "dr_t": dr_t,
-        "burr_height": h_b,
-        "chamfer_depth": r_n if contact else 0.0,
-        "MRR": rate,
-        "removed_volume": 0.0,
-        "b1": b1,
-        "in_contact": 1.0 if contact else 0.0,
-    }, rate
+    # in the order of OUTPUTS: F_tip[1], F_tip[2], lambda, f_t, r_n, r_t, dr_n, dr_t,
+    # burr_height, chamfer_depth, MRR, removed_volume, b1, in_contact
+    return (-lam * n1 - fs * t1, -lam * n2 - fs * t2, lam, f_t, r_n, r_t, dr_n, dr_t, h_b,
+            r_n if contact else 0.0, rate, 0.0, b1, 1.0 if contact else 0.0), rate
 
 
 def derivatives(state, inputs, m) -> np.ndarray:
@@ -395,13 +396,18 @@ def step(state, inputs, t: float, h: float, m) -> tuple[np.ndarray, dict]:
     semantics). The removed volume grows by MRR(inputs) * h, exact for inputs constant
     over the step. Returns ``(new_state, outputs(new_state, inputs))``; ``t`` is unused
     (the process is time invariant) but kept for the common step signature."""
-    m = _setup(m)
+    v, vals = step_flat(float(state[0]), inputs, h, _setup(m))
+    return np.array([v]), dict(zip(OUTPUT_NAMES, vals))
+
+
+def step_flat(removed_volume: float, inputs, h: float, m: ProcessSetup) -> tuple[float, tuple]:
+    """:func:`step` in plain floats: (the new removed volume, the outputs as a tuple in
+    the order of ``OUTPUTS``)."""
     if not h >= 0.0:
         raise ValueError(f"step size h = {h!r} s must be >= 0")
-    out, rate = _signals(m, inputs)
-    v = float(state[0]) + h * rate
-    out["removed_volume"] = v
-    return np.array([v]), out
+    vals, rate = _signals(m, inputs)
+    v = removed_volume + h * rate
+    return v, vals[:_I_RV] + (v,) + vals[_I_RV + 1:]
 
 
 def contact_frequency(p: ProcessParams, mass: float) -> tuple[float, float]:

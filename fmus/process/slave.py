@@ -39,26 +39,22 @@ class Process(DeburrSlave):
                 continue
             self.add_real(name, "output", unit, doc,
                           feedthrough=name not in [s for s, _, _ in model.STATES])
-        self.state = model.initial_state()
+        # the outputs in yv are those of model.OUTPUTS, in that order (F_tip[1], F_tip[2], ...)
+        assert len(self.yv) == len(model.OUTPUT_NAMES)
+        self.state = [0.0]            # [removed_volume]
 
     def _inputs(self):
-        return (self.u["x_tip"][0], self.u["x_tip"][1], self.u["v_tip"][0], self.u["v_tip"][1])
-
-    def _publish(self, out):
-        y = self.y
-        y["F_tip"][0], y["F_tip"][1] = out["F_tip[1]"], out["F_tip[2]"]
-        for k, v in out.items():
-            if not k.startswith("F_tip"):
-                y[k] = float(v)
+        u = self.u
+        return u["x_tip"].tolist() + u["v_tip"].tolist()
 
     def configure(self):
         self.setup = model.setup(self.params)
-        self.state = model.initial_state(self.setup)
+        self.state = model.initial_state(self.setup).tolist()
         self.evaluate()
 
     def evaluate(self):
-        self._publish(model.outputs(self.state, self._inputs(), self.setup))
+        self.yv[:] = model.outputs_flat(self.state, self._inputs(), self.setup)
 
     def step(self, t, h):
-        self.state, out = model.step(self.state, self._inputs(), t, h, self.setup)
-        self._publish(out)
+        v, self.yv[:] = model.step_flat(self.state[0], self._inputs(), h, self.setup)
+        self.state = [v]

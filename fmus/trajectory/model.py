@@ -153,13 +153,22 @@ def hold(state: TrajectoryState, t: float, p: TrajectoryParams) -> tuple[float, 
     return state.r_td_k + (state.r_tc - state.r_td_k) * u, (state.r_tc - state.r_td_k) / p.T
 
 
+#: the output names in the order of ``OUTPUTS`` (of the tuples of ``outputs_flat``)
+OUTPUT_NAMES = tuple(n for n, _, _ in OUTPUTS)
+
+
 def outputs(state: TrajectoryState, t: float, p: TrajectoryParams) -> dict:
     """The outputs (names of ``OUTPUTS``) at time t (after the samples due at t)."""
+    return dict(zip(OUTPUT_NAMES, outputs_flat(state, t, p)))
+
+
+def outputs_flat(state: TrajectoryState, t: float, p: TrajectoryParams) -> tuple:
+    """:func:`outputs` as a tuple of floats in the order of ``OUTPUTS`` (r_td, dr_td,
+    ddr_td, r_tc, v_c, adapting)."""
     r, dr = hold(state, t, p)
     w, dw, ddw = pe_term(t, p)
-    return {"r_td": r + w, "dr_td": dr + dw, "ddr_td": 0.0 + ddw,
-            "r_tc": state.r_tc if state.k >= 0 else p.r_t0,
-            "v_c": state.v_c, "adapting": float(state.adapting)}
+    return (r + w, dr + dw, 0.0 + ddw, state.r_tc if state.k >= 0 else p.r_t0,
+            state.v_c, float(state.adapting))
 
 
 def initial_state(p: TrajectoryParams | None = None) -> TrajectoryState:
@@ -186,13 +195,20 @@ def init(inputs, p: TrajectoryParams, t0: float = 0.0) -> TrajectoryState:
 
 def step(state: TrajectoryState, inputs, t: float, h: float,
          p: TrajectoryParams) -> tuple[TrajectoryState, dict]:
+    """Advance the law over [t, t+h): :func:`step_flat`, with the outputs as a dict."""
+    state, vals = step_flat(state, inputs, t, h, p)
+    return state, dict(zip(OUTPUT_NAMES, vals))
+
+
+def step_flat(state: TrajectoryState, inputs, t: float, h: float,
+              p: TrajectoryParams) -> tuple[TrajectoryState, tuple]:
     """Advance the law over the communication step [t, t+h), 0 <= h <= T.
 
     Takes every sample k (next after ``state.k``; the first one is the grid point at or
     after t) with k*T < t + h - SAMPLE_TOL*T, using the inputs of time t (held over the
     step). A sample at t + h is left to the next step, which gets the inputs of t + h.
     With h = T/n on the grid every sample is thus taken at the start of a step with its
-    own inputs. Returns ``(new_state, outputs(new_state, t + h))``."""
+    own inputs. Returns ``(new_state, outputs_flat(new_state, t + h))``."""
     if not 0.0 <= h <= p.T * (1.0 + SAMPLE_TOL):
         raise ValueError(f"communication step h = {h!r} s must be in [0, T = {p.T!r} s]")
     tol = SAMPLE_TOL * p.T
@@ -200,4 +216,4 @@ def step(state: TrajectoryState, inputs, t: float, h: float,
     while sample_time(k, p) < t + h - tol:
         state = sample(state, inputs, k, p)
         k += 1
-    return state, outputs(state, t + h, p)
+    return state, outputs_flat(state, t + h, p)

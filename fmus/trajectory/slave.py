@@ -19,6 +19,8 @@ class Trajectory(DeburrSlave):
         for name, unit, doc in model.OUTPUTS:
             # r_td, dr_td, ddr_td move between samples when stepped finer than T
             self.add_real(name, "output", unit, doc, discrete=name in ("r_tc", "v_c", "adapting"))
+        # the outputs in yv are those of model.OUTPUTS, in that order
+        assert len(self.yv) == len(model.OUTPUT_NAMES)
         self.state = model.TrajectoryState()
         self.t0 = 0.0
 
@@ -32,12 +34,13 @@ class Trajectory(DeburrSlave):
         self.state = model.TrajectoryState(int(v[0]), *map(float, v[1:4]), int(v[4]))
 
     def _inputs(self):
-        return [self.u[n] for n, _, _ in model.INPUTS]
+        u = self.u
+        return u["r_t"], u["dr_t"], u["f_t"]
 
     def configure(self):
         model.validate(self.params)
         self.state = model.TrajectoryState()
-        self.y.update(model.outputs(self.state, self.t0, self.params))
+        self.yv[:] = model.outputs_flat(self.state, self.t0, self.params)
 
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.t0 = float(start_time)
@@ -45,8 +48,8 @@ class Trajectory(DeburrSlave):
     def evaluate(self):
         # initialization: the first sample r_td(t0) = r_tc(t0) from the initial inputs
         self.state = model.init(self._inputs(), self.params, self.t0)
-        self.y.update(model.outputs(self.state, self.t0, self.params))
+        self.yv[:] = model.outputs_flat(self.state, self.t0, self.params)
 
     def step(self, t, h):
-        self.state, out = model.step(self.state, self._inputs(), t, h, self.params)
-        self.y.update(out)
+        self.state, self.yv[:] = model.step_flat(self.state, self._inputs(), t, h,
+                                                 self.params)

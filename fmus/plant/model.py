@@ -1036,9 +1036,13 @@ _ZERO6 = (0.0,) * 6
 def _vec(arm: Arm, v, n: int):
     """``v`` as a list of n floats if the arm has the scalar path and v has shape (n,);
     otherwise None (the caller takes the generic path, with its own broadcasting and
-    errors)."""
+    errors). A list of n values whose first and last are floats is taken as it is (the
+    FMU's state and inputs, made by ``tolist``; checking every element cost more than
+    the conversion it saves)."""
     if arm.fast is None:
         return None
+    if type(v) is list and len(v) == n and type(v[0]) is float and type(v[-1]) is float:
+        return v                # already one (the FMU's state, its inputs): read only
     v = np.asarray(v, dtype=float)
     return v.tolist() if v.shape == (n,) else None
 
@@ -1269,6 +1273,9 @@ _TABLEAUX = {
 }
 
 
+_RK4_B = _TABLEAUX["rk4"][1].tolist()
+
+
 def _tableau(method: str):
     if method not in _TABLEAUX:
         if method != "dop853":
@@ -1310,6 +1317,21 @@ def step(arm: Arm, x, tau, F_tip, h: float, n_sub: int = 1, method: str = "dop85
             k[i, nq:] = forward_dynamics(arm, y[:nq], y[nq:], tau, F_tip)
         x = x + hs * (b @ k)
     return x
+
+
+def step_list(arm: Arm, x: list, tau, F_tip, h: float, n_sub: int = 1,
+              method: str = "dop853") -> list:
+    """:func:`step` on a list of floats, giving a list (the plant FMU's state): on the
+    two-link, two-mode arm with rk4 the scalar substeps directly, without step's array
+    round trips (the same arithmetic, so the same numbers); otherwise step's."""
+    if method == "rk4" and arm.fast is not None and len(x) == 12:
+        tl, Fl = _vec(arm, tau, 2), _vec(arm, F_tip, 2)
+        if tl is not None and Fl is not None:
+            try:
+                return _rk4_22(arm.fast, x, tl, Fl[0], Fl[1], h / n_sub, n_sub, _RK4_B)
+            except ValueError:      # a non-positive Cholesky pivot: step's generic path
+                pass
+    return step(arm, x, tau, F_tip, h, n_sub, method).tolist()
 
 
 def outputs(arm: Arm, x) -> dict:

@@ -64,7 +64,7 @@ class Plant(DeburrSlave):
 
     def configure(self):
         self.arm = model.build(self.params)
-        self.x = model.initial_state(self.arm)
+        self.x = model.initial_state(self.arm).tolist()     # [q; q'] as a list of floats
         self.c["mode_freq"][:] = model.mode_frequencies(self.arm)
 
     def evaluate_lazy(self, group):
@@ -86,11 +86,10 @@ class Plant(DeburrSlave):
             self._publish_tip()
             self._pending.discard("tip")
         N, nq = arm.N, arm.nq
-        xl = x.tolist()
-        yv[sl["q_r"]] = xl[:N]
-        yv[sl["q_f"]] = xl[N:nq]
-        yv[sl["dq_r"]] = xl[nq:nq + N]
-        yv[sl["dq_f"]] = xl[nq + N:]
+        yv[sl["q_r"]] = x[:N]
+        yv[sl["q_f"]] = x[N:nq]
+        yv[sl["dq_r"]] = x[nq:nq + N]
+        yv[sl["dq_f"]] = x[nq + N:]
         strain, tip_rigid, energy = model.state_signals(arm, x)
         yv[sl["strain"]] = strain
         j = self._j_tip
@@ -99,8 +98,9 @@ class Plant(DeburrSlave):
 
     def step(self, t, h):
         n_sub = max(1, math.ceil(h / self.params.h_max - 1e-9))
-        self.x = model.step(self.arm, self.x, self.u["tau"], self.u["F_tip"], h, n_sub,
-                            method="dop853" if self.params.integrator else "rk4")
-        if not np.isfinite(self.x).all():
+        u = self.u
+        self.x = x = model.step_list(self.arm, self.x, u["tau"].tolist(), u["F_tip"].tolist(),
+                                     h, n_sub, method="dop853" if self.params.integrator else "rk4")
+        if not (math.isfinite(sum(x)) or all(map(math.isfinite, x))):
             raise ModelError(f"the plant's state is not finite at t = {t + h!r} s: the "
                              "integration diverged")

@@ -108,7 +108,7 @@ def test_the_saved_state_holds_every_hidden_state(paused):
     st = json.loads(paused[1])
     assert st["format"] == M.Master.STATE_FORMAT and st["m"] == round(T1 / st["h_micro"])
     hidden = {c: json.loads(base64.b64decode(v["state"]))["hidden"] for c, v in st["components"].items()}
-    assert set(hidden["Plant"]) == {"x"} and len(hidden["Plant"]["x"]["__nd__"]) == 12
+    assert set(hidden["Plant"]) == {"x"} and len(hidden["Plant"]["x"]) == 12
     assert set(hidden["Process"]) == {"state"}
     assert hidden["Process"]["state"][0] > 0          # material removed by t1 ([m3], a list)
     assert set(hidden["Trajectory"]) == {"state_vec", "t0"} and hidden["Trajectory"]["state_vec"][0] > 0

@@ -258,14 +258,14 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
 
     def run(self, *a, **k):
         mod = sys.modules["_deburr_plant.plant.model"]
-        orig_step, calls = mod.step, [0]
+        orig_step, calls = mod.step_list, [0]   # what the plant slave steps with
 
         def step(*args, **kw):
             calls[0] += 1
             if calls[0] > 60 * N:           # 60 N plant steps of T / N: t = 0.2 s
                 time.sleep(30)
             return orig_step(*args, **kw)
-        monkeypatch.setattr(mod, "step", step)
+        monkeypatch.setattr(mod, "step_list", step)
         return orig_run(self, *a, **k)
     monkeypatch.setattr(M.Master, "run", run)
     out = tmp_path / "out"

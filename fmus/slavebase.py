@@ -7,7 +7,7 @@ parameters, scalar or array ``name[1..n]``), then implements
 * ``configure(self)``: build the model from ``self.params`` (validated record) and set
   the initial state and outputs; runs once the parameters are known (lazily, so
   calculated parameters and initial outputs can be read in initialization mode);
-* ``step(self, t, h)``: advance from ``t`` to ``t + h`` using ``self.u`` (inputs) and
+* ``step(self, t, h)``: advance from ``t`` to ``t + h`` using the inputs ``self.uv`` and
   write the outputs into ``self.yv``;
 * ``evaluate(self)`` (optional): outputs at the current time from the current inputs and
   state, without advancing. It runs lazily when an output is read after an input was
@@ -23,12 +23,13 @@ configure or a setFMUstate: at most once per step, and not at all when nobody re
 finite check of the outputs after each step is then the slave's own: its ``step`` checks
 the state and raises ``ModelError`` (the base turns it into fmi2Discard with the message).
 
-Outputs live in one flat list ``self.yv`` of floats, every Real output in the order of
-its declaration (an array output ``name[1..n]`` as n consecutive elements); a slave
-writes them by slice (``self.out_slice(name)``), usually all at once from a model
-function that returns them in that order (``self.yv[:] = values``); ``self.y`` gives
-them by name (a dict made on request, for reading). A host's fmi2GetReal of consecutive
-outputs is then one list slice.
+Inputs and outputs live in two flat lists of floats, ``self.uv`` and ``self.yv``, every
+Real input (output) in the order of its declaration, an array ``name[1..n]`` as n
+consecutive elements. A slave reads its inputs by slice (``self.in_slice(name)``) and
+writes its outputs by slice (``self.out_slice(name)``), usually all at once from a model
+function that returns them in that order (``self.yv[:] = values``); ``self.u`` and
+``self.y`` give them by name (dicts made on request, for reading). A host's fmi2SetReal
+or fmi2GetReal of consecutive variables is then one list slice.
 
 Everything else (FMI bookkeeping, error logging, state save/restore) lives here, so the
 slave files stay a few lines of wiring around the pure model functions.
@@ -113,7 +114,10 @@ class DeburrSlave(Fmi2Slave):
         self.fmi_units: dict[str, str] = {}
         self._record_cls = None
         self.p: dict[str, float] = {}
-        self.u: dict[str, np.ndarray | float] = {}
+        #: every Real input, in the order of declaration (see the module docstring)
+        self.uv: list[float] = []
+        #: input name -> (index of its first element in uv, size or None for a scalar)
+        self._uslot: dict[str, tuple[int, int | None]] = {}
         #: every Real output, in the order of declaration (see the module docstring)
         self.yv: list[float] = []
         #: output name -> (index of its first element in yv, size or None for a scalar)
@@ -131,8 +135,8 @@ class DeburrSlave(Fmi2Slave):
         self._lazy_all: frozenset | None = None
         # value reference -> (kind, name, index) of the Real variables declared here, for
         # the batched get_real / set_real below (kind: 0 parameter, 1 input, 2 output,
-        # 3 calculated parameter; index: the array element, for an output its index in
-        # yv); other variables take pythonfmu's generic path
+        # 3 calculated parameter; index: the array element, for an input or an output its
+        # index in uv or yv); other variables take pythonfmu's generic path
         self._real_vr: dict[int, tuple[int, str, int | None]] = {}
         #: get_real / set_real plans per tuple of value references (see _real_plan)
         self._get_plans: dict[tuple, object] = {}
@@ -163,16 +167,18 @@ class DeburrSlave(Fmi2Slave):
                  start: float = 0.0, discrete: bool = False, feedthrough: bool | None = None):
         """Declare a Real input / output / calculatedParameter, scalar or ``name[1..size]``.
         ``feedthrough`` (outputs): depends directly on the inputs (default FEEDTHROUGH)."""
-        store = {"input": self.u, "output": None, "calculatedParameter": self.c}[causality]
+        store = self.c
         if causality == "calculatedParameter":
             variability, initial = Fmi2Variability.fixed, Fmi2Initial.calculated
         else:
             variability = Fmi2Variability.discrete if discrete else Fmi2Variability.continuous
             initial = None
-        if causality == "output":
-            j0 = len(self.yv)
-            self._yslot[name] = (j0, size)
-            self.yv.extend([float(start)] * (size or 1))
+        if causality in ("input", "output"):
+            flat, slots = (self.uv, self._uslot) if causality == "input" else \
+                (self.yv, self._yslot)
+            j0 = len(flat)
+            slots[name] = (j0, size)
+            flat.extend([float(start)] * (size or 1))
         elif size is None:
             store[name] = float(start)
         else:
@@ -184,10 +190,9 @@ class DeburrSlave(Fmi2Slave):
             if causality == "output":
                 self.fmi_feedthrough[fmi_name] = self.FEEDTHROUGH if feedthrough is None else feedthrough
             if causality == "input":
-                getter = (lambda n=name: float(self.u[n])) if i is None else \
-                    (lambda n=name, i=i: float(self.u[n][i]))
-                setter = (lambda v, n=name: self._set_input(n, None, v)) if i is None else \
-                    (lambda v, n=name, i=i: self._set_input(n, i, v))
+                i = j0 + (i or 0)                 # its index in uv
+                getter = (lambda j=i: float(self.uv[j]))
+                setter = (lambda v, j=i: self._set_input(j, v))
             elif causality == "output":
                 i = j0 + (i or 0)                 # its index in yv
                 getter = (lambda n=name, j=i: self._read_output(n, j))
@@ -208,11 +213,8 @@ class DeburrSlave(Fmi2Slave):
         self.p[name] = value
         self._dirty = True
 
-    def _set_input(self, name, i, value):
-        if i is None:
-            self.u[name] = float(value)
-        else:
-            self.u[name][i] = value
+    def _set_input(self, j, value):
+        self.uv[j] = float(value)
         self._stale = True
 
     def _read_output(self, name, j):
@@ -225,6 +227,18 @@ class DeburrSlave(Fmi2Slave):
         """Where output ``name`` lives in ``self.yv`` (a scalar: a slice of one)."""
         j, size = self._yslot[name]
         return slice(j, j + (size or 1))
+
+    def in_slice(self, name: str) -> slice:
+        """Where input ``name`` lives in ``self.uv`` (a scalar: a slice of one)."""
+        j, size = self._uslot[name]
+        return slice(j, j + (size or 1))
+
+    @property
+    def u(self) -> dict:
+        """The inputs by name (floats, arrays for array inputs): a copy, for reading."""
+        uv = self.uv
+        return {n: (float(uv[j]) if size is None else np.array(uv[j:j + size]))
+                for n, (j, size) in self._uslot.items()}
 
     @property
     def y(self) -> dict:
@@ -282,7 +296,8 @@ class DeburrSlave(Fmi2Slave):
         """How to read or write the Real variables ``key`` (value references) in one pass:
         (segments, kinds, lazy groups) or None for a variable not declared here. A segment
         (kind, name, i0, i1) is a scalar (i0 None) or the slice [i0:i1] of an array; for
-        outputs (kind 2) always a slice of yv, consecutive outputs in one segment."""
+        inputs and outputs (kinds 1, 2) always a slice of uv or yv, consecutive ones in one
+        segment."""
         tab = self._real_vr
         segs, kinds, groups = [], set(), {}
         for vr in key:
@@ -293,7 +308,8 @@ class DeburrSlave(Fmi2Slave):
             kinds.add(kind)
             if kind == 2:
                 groups.setdefault(self.LAZY_GROUPS.get(name))    # in order of first read
-                name = None                                        # one list: yv
+            if kind in (1, 2):
+                name = None                                        # one list: uv or yv
             last = segs[-1] if segs else None
             if (i is not None and last is not None and last[0] == kind and last[1] == name
                     and last[3] == i):
@@ -323,12 +339,12 @@ class DeburrSlave(Fmi2Slave):
         if len(segs) == 1 and segs[0][0] == 2:      # consecutive outputs: one slice
             _, _, i0, i1 = segs[0]
             return self.yv[i0:i1]
-        stores = (self.p, self.u, None, self.c)
+        stores = (self.p, None, None, self.c)
         out = []
-        yv = self.yv
+        flat = (None, self.uv, self.yv)
         for kind, name, i0, i1 in segs:
-            if kind == 2:
-                out += yv[i0:i1]
+            if kind == 1 or kind == 2:
+                out += flat[kind][i0:i1]
                 continue
             v = stores[kind][name]
             if i0 is None:
@@ -349,17 +365,20 @@ class DeburrSlave(Fmi2Slave):
         if plan is False:
             return super().set_real(vrs, values)
         segs, kinds, _ = plan
+        if len(segs) == 1 and segs[0][0] == 1:      # consecutive inputs: one slice
+            _, _, i0, i1 = segs[0]
+            self.uv[i0:i1] = map(float, values)
+            self._stale = True
+            return
         j = 0
+        uv = self.uv
         for kind, name, i0, i1 in segs:
-            if i0 is None:
-                if kind == 0:
-                    self._set_param(name, values[j])
-                else:
-                    self.u[name] = float(values[j])
+            if kind == 0:                   # parameters are scalars
+                self._set_param(name, values[j])
                 j += 1
-            else:                           # array elements: inputs (parameters are scalars)
+            else:                           # inputs: a slice of uv
                 n = i1 - i0
-                self.u[name][i0:i1] = values[j:j + n]
+                uv[i0:i1] = map(float, values[j:j + n])
                 j += n
         if 1 in kinds:
             self._stale = True
@@ -443,7 +462,7 @@ class DeburrSlave(Fmi2Slave):
             return v
         return {
             "p": dict(self.p), "dirty": self._dirty, "stale": self._stale, "in_init": self._in_init,
-            "u": {k: enc(v) for k, v in self.u.items()},
+            "u": list(self.uv),
             "y": list(self.yv),
             "c": {k: enc(v) for k, v in self.c.items()},
             "hidden": {a: enc(getattr(self, a)) for a in self.STATE_ATTRS + self._COMMON_STATE_ATTRS
@@ -458,9 +477,9 @@ class DeburrSlave(Fmi2Slave):
         self.p = dict(state["p"])
         if not state["dirty"]:
             self._configure()
-        for store, key in ((self.u, "u"), (self.c, "c")):
-            for k, v in state[key].items():
-                store[k] = dec(v)
+        for k, v in state["c"].items():
+            self.c[k] = dec(v)
+        self.uv[:] = [float(v) for v in state["u"]]
         self.yv[:] = [float(v) for v in state["y"]]
         for a, v in state["hidden"].items():
             setattr(self, a, dec(v))

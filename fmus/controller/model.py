@@ -755,6 +755,19 @@ def _edge_terms(edge, x1, x2, v1, v2):
             -d1 / hyp, -d2 / hyp, d2 / hyp, -d1 / hyp)
 
 
+#: number of input values (INPUTS element by element)
+N_INPUTS = sum(size or 1 for _, size, _, _ in INPUTS)
+
+
+def _input_dict(values: list) -> dict:
+    """The inputs by name (as :func:`step` takes them) from the flat list of ``INPUTS``."""
+    out, j = {}, 0
+    for n, size, _, _ in INPUTS:
+        out[n] = float(values[j]) if size is None else np.array(values[j:j + size], float)
+        j += size or 1
+    return out
+
+
 #: the last call of :func:`step_flat`: (design, state and inputs as floats, its result)
 _LAST: list = [None, None, None]
 
@@ -787,23 +800,35 @@ def step(state, inputs, d: Design) -> tuple[np.ndarray, dict]:
 def step_flat(state, inputs, d: Design) -> tuple[tuple, tuple]:
     """:func:`step` in plain floats: (the state at k + 1, the outputs of sample k in the
     order of ``OUTPUTS``, array outputs element by element: tau[1], tau[2], tau_bar[1],
-    ...), both tuples."""
+    ...), both tuples. ``inputs``: a mapping as for :func:`step`, or a list of the 17
+    input values in the order of ``INPUTS`` element by element (the FMU's)."""
+    flat = type(inputs) is list
+    if flat and len(inputs) != N_INPUTS:
+        raise ValueError(f"expected {N_INPUTS} input values, got {len(inputs)}")
     fc = d.fast if d.fast is not None else _fast_constants(d)
     if fc is None:
-        xn, out = step_reference(state, inputs, d)
+        xn, out = step_reference(state, _input_dict(inputs) if flat else inputs, d)
         vals = []
         for n, _, size in _OUT_SLOTS:
             vals += np.asarray(out[n], float).tolist() if size else [float(out[n])]
         return tuple(np.asarray(xn, float).tolist()), tuple(vals)
     x = _floats(state, N_STATE)
-    t1, t2 = _floats(inputs["q_r"], 2)
-    w1, w12 = _floats(inputs["dq_r"], 2)
-    qf = _floats(inputs["q_f"], 4)
-    dqf = _floats(inputs["dq_f"], 4)
-    lam = float(inputs["lambda"])
-    f_t = float(inputs["f_t"])
-    r_td, dr_td, ddr_td = float(inputs["r_td"]), float(inputs["dr_td"]), float(inputs["ddr_td"])
-    key = (*x, t1, t2, w1, w12, *qf, *dqf, lam, f_t, r_td, dr_td, ddr_td)
+    if flat:
+        v = [*map(float, inputs)]
+        t1, t2, w1, w12 = v[:4]
+        qf, dqf = v[4:8], v[8:12]
+        lam, f_t, r_td, dr_td, ddr_td = v[12:]
+        key = (*x, *v)
+    else:
+        t1, t2 = _floats(inputs["q_r"], 2)
+        w1, w12 = _floats(inputs["dq_r"], 2)
+        qf = _floats(inputs["q_f"], 4)
+        dqf = _floats(inputs["dq_f"], 4)
+        lam = float(inputs["lambda"])
+        f_t = float(inputs["f_t"])
+        r_td, dr_td, ddr_td = (float(inputs["r_td"]), float(inputs["dr_td"]),
+                               float(inputs["ddr_td"]))
+        key = (*x, t1, t2, w1, w12, *qf, *dqf, lam, f_t, r_td, dr_td, ddr_td)
     if _LAST[0] is d and _LAST[1] == key:
         return _LAST[2]
     res = _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td, d)

@@ -44,6 +44,7 @@ class Controller(DeburrSlave):
                           discrete=True)
         # the outputs in yv are model.step_flat's, in that order (model.OUTPUTS)
         assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)
+        assert len(self.uv) == sum(size or 1 for _, size, _, _ in model.INPUTS)
         self.state = None
         self._next = None     # (state, next state) of the last evaluation
         self.t0 = 0.0
@@ -61,11 +62,11 @@ class Controller(DeburrSlave):
         self._next = None
 
     def _inputs(self):
-        return self.u
+        return self.uv              # in the order of model.INPUTS, element by element
 
     def evaluate(self):
         try:
-            xn, out = model.step_flat(self.state, self.u, self.design)
+            xn, out = model.step_flat(self.state, self.uv, self.design)
         except np.linalg.LinAlgError:
             if not self._in_init:
                 raise ModelError(f"the arm is at a singular configuration (q_r = "
@@ -94,7 +95,7 @@ class Controller(DeburrSlave):
             self.state = nxt[1]                          # and inputs: outputs published
             return
         try:
-            self.state, self.yv[:] = model.step_flat(self.state, self.u, self.design)
+            self.state, self.yv[:] = model.step_flat(self.state, self.uv, self.design)
         except np.linalg.LinAlgError:
             raise ModelError(f"the arm is at a singular configuration (q_r = "
                              f"{list(self.u['q_r'])} rad): J_rq_r is not invertible") from None

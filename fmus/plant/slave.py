@@ -58,6 +58,7 @@ class Plant(DeburrSlave):
         # where the outputs live in yv (declaration order above)
         self._sl = {n: self.out_slice(n) for n in ("q_r", "dq_r", "q_f", "dq_f", "strain",
                                                    "tip_deflection", "energy")}
+        self._sl_tau, self._sl_F = self.in_slice("tau"), self.in_slice("F_tip")
         self._j_tip = self.out_slice("x_tip").start
         assert self.out_slice("v_tip").start == self._j_tip + 2
         self.x = None
@@ -98,9 +99,9 @@ class Plant(DeburrSlave):
 
     def step(self, t, h):
         n_sub = max(1, math.ceil(h / self.params.h_max - 1e-9))
-        u = self.u
-        self.x = x = model.step_list(self.arm, self.x, u["tau"].tolist(), u["F_tip"].tolist(),
-                                     h, n_sub, method="dop853" if self.params.integrator else "rk4")
+        uv = self.uv
+        self.x = x = model.step_list(self.arm, self.x, uv[self._sl_tau], uv[self._sl_F], h,
+                                     n_sub, method="dop853" if self.params.integrator else "rk4")
         if not (math.isfinite(sum(x)) or all(map(math.isfinite, x))):
             raise ModelError(f"the plant's state is not finite at t = {t + h!r} s: the "
                              "integration diverged")

@@ -40,12 +40,11 @@ class Process(DeburrSlave):
             self.add_real(name, "output", unit, doc,
                           feedthrough=name not in [s for s, _, _ in model.STATES])
         # the outputs in yv are those of model.OUTPUTS, in that order (F_tip[1], F_tip[2], ...)
-        assert len(self.yv) == len(model.OUTPUT_NAMES)
+        assert len(self.yv) == len(model.OUTPUT_NAMES) and len(self.uv) == len(model.INPUTS)
         self.state = [0.0]            # [removed_volume]
 
     def _inputs(self):
-        u = self.u
-        return u["x_tip"].tolist() + u["v_tip"].tolist()
+        return self.uv              # x_tip[1], x_tip[2], v_tip[1], v_tip[2] (model.INPUTS)
 
     def configure(self):
         self.setup = model.setup(self.params)

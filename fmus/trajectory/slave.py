@@ -20,7 +20,7 @@ class Trajectory(DeburrSlave):
             # r_td, dr_td, ddr_td move between samples when stepped finer than T
             self.add_real(name, "output", unit, doc, discrete=name in ("r_tc", "v_c", "adapting"))
         # the outputs in yv are those of model.OUTPUTS, in that order
-        assert len(self.yv) == len(model.OUTPUT_NAMES)
+        assert len(self.yv) == len(model.OUTPUT_NAMES) and len(self.uv) == len(model.INPUTS)
         self.state = model.TrajectoryState()
         self.t0 = 0.0
 
@@ -34,8 +34,7 @@ class Trajectory(DeburrSlave):
         self.state = model.TrajectoryState(int(v[0]), *map(float, v[1:4]), int(v[4]))
 
     def _inputs(self):
-        u = self.u
-        return u["r_t"], u["dr_t"], u["f_t"]
+        return self.uv              # r_t, dr_t, f_t (model.INPUTS)
 
     def configure(self):
         model.validate(self.params)

@@ -9,11 +9,20 @@ import a module of the same name. The slave script pythonfmu loads is a one-line
 pythonfmu writes no units, no UnitDefinitions and no ModelStructure/InitialUnknowns;
 :func:`complete_model_description` adds them (units come from the slave's
 ``fmi_units``), and rewrites start values with full double precision.
+
+Each FMU also carries the bytecode of its Python files for the interpreter that built it
+(``__pycache__/*.cpython-3XX.pyc``, PEP 552 checked-hash pycs, :func:`bytecode`): a host
+extracts an FMU into a fresh folder, often with ``PYTHONDONTWRITEBYTECODE`` set, so
+without them every run compiled the sources again (65 ms of a run's 270 ms start-up
+here). Python reads such a pyc only if its version tag matches and the source's hash is
+the one recorded (an edited source is compiled again); another Python version ignores it.
 """
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import os
+import py_compile
 import shlex
 import shutil
 import subprocess
@@ -256,11 +265,30 @@ def complete_model_description(fmu: Path, instance) -> None:
             ET.SubElement(iu, "Unknown", index=str(i))
     ET.indent(root)
     entries["modelDescription.xml"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+    entries.update(bytecode(entries))
     tmp = fmu.with_suffix(".tmp")
     with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         for n, data in entries.items():
             z.writestr(n, data)
     tmp.replace(fmu)
+
+
+def bytecode(entries: dict[str, bytes]) -> dict[str, bytes]:
+    """Checked-hash pycs of every ``resources/**.py`` of an FMU's entries, for this
+    interpreter: archive name -> pyc bytes (see the module docstring)."""
+    out = {}
+    with tempfile.TemporaryDirectory(prefix="deburr_pyc_") as tmp:
+        for name, data in entries.items():
+            if not (name.startswith("resources/") and name.endswith(".py")):
+                continue
+            src = Path(tmp) / name
+            src.parent.mkdir(parents=True, exist_ok=True)
+            src.write_bytes(data)
+            pyc = Path(importlib.util.cache_from_source(str(src)))
+            py_compile.compile(str(src), cfile=str(pyc), dfile=name, doraise=True,
+                               invalidation_mode=py_compile.PycInvalidationMode.CHECKED_HASH)
+            out[pyc.relative_to(tmp).as_posix()] = pyc.read_bytes()
+    return out
 
 
 SYSTEM_MODULES = ("__init__.py", "master.py", "ssp.py", "recorder.py", "system_slave.py")

@@ -34,6 +34,24 @@ def test_every_real_has_a_description_and_the_interface_units(dist, name):
     assert iu is not None and len(iu) > 0
 
 
+@pytest.mark.parametrize("name", FMUS)
+def test_every_python_file_has_the_bytecode_of_its_source(dist, name):
+    """The pycs the build adds (orchestration/build.py, bytecode) are checked-hash pycs of
+    this interpreter for exactly the sources beside them: Python would use them, and an
+    edited source would be compiled again rather than run stale."""
+    import importlib.util
+    with zipfile.ZipFile(dist / "fmus" / f"{name}.fmu") as z:
+        files = {n: z.read(n) for n in z.namelist()}
+    sources = [n for n in files if n.startswith("resources/") and n.endswith(".py")]
+    assert len(sources) > 5
+    for n in sources:
+        pyc = importlib.util.cache_from_source(n)
+        data = files[pyc]
+        assert data[:4] == importlib.util.MAGIC_NUMBER, n
+        assert int.from_bytes(data[4:8], "little") == 0b11, n      # hash-based, checked
+        assert data[8:16] == importlib.util.source_hash(files[n]), n
+
+
 def test_plant_interface_names(dist):
     with zipfile.ZipFile(dist / "fmus" / "Plant.fmu") as z:
         root = ET.fromstring(z.read("modelDescription.xml"))

@@ -364,6 +364,8 @@ class DeburrSlave(Fmi2Slave):
             plan = self._set_plans[key] = plan or False
         if plan is False:
             return super().set_real(vrs, values)
+        if len(values) != len(key):
+            raise ValueError(f"{len(values)} values for {len(key)} value references")
         segs, kinds, _ = plan
         if len(segs) == 1 and segs[0][0] == 1:      # consecutive inputs: one slice
             _, _, i0, i1 = segs[0]
@@ -479,6 +481,8 @@ class DeburrSlave(Fmi2Slave):
             self._configure()
         for k, v in state["c"].items():
             self.c[k] = dec(v)
+        if len(state["u"]) != len(self.uv) or len(state["y"]) != len(self.yv):
+            raise ValueError("the FMU state was saved by an FMU with other inputs or outputs")
         self.uv[:] = [float(v) for v in state["u"]]
         self.yv[:] = [float(v) for v in state["y"]]
         for a, v in state["hidden"].items():

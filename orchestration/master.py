@@ -431,6 +431,29 @@ def py_modules(path: Path) -> dict[str, tuple]:
     return {m: tuple(sorted(v)) for m, v in mods.items()}
 
 
+def _fmi_function(fmu, fname: str):
+    """The stepping loop's way to call ``fname`` of an fmpy FMU object: the ctypes function
+    itself when fmpy's per-call layer (``_FMU._call``) would only call it and check its
+    status, else fmpy's method (a call logger is set, or ``_call`` was replaced: by a spy,
+    for instance). Either returns the FMI status; fmpy's method has already raised for one
+    above fmi2Warning, for the ctypes function the caller raises :func:`_status_error`.
+    Saves two Python calls per FMI call (about 12 per controller sample)."""
+    call = getattr(type(fmu), "_call", None)
+    genuine = (getattr(call, "__module__", None) == "fmpy.fmi1"
+               and getattr(call, "__qualname__", None) == "_FMU._call")
+    f = getattr(fmu, "_functions", {}).get(fname)
+    if (not genuine or fmu.fmiCallLogger is not None or f is None
+            or f.restype is not ctypes.c_int):
+        return getattr(fmu, fname, None)
+    return f
+
+
+def _status_error(fname: str, status: int) -> Exception:
+    """What fmpy raises for an FMI status above fmi2Warning."""
+    from fmpy import fmi1
+    return fmi1.FMICallException(function=fname, status=status)
+
+
 def _py_module_collisions(spec, models) -> list[str]:
     """pythonfmu FMUs share ``sys.modules``: two FMUs bringing different Python modules of
     the same name would make the second run the first one's code (or fail). Refused: within
@@ -841,6 +864,9 @@ class Master:
             into.setdefault(ex.dst, []).extend(ex.dst_vrs)
         self._sets = {d: _Set(d, vrs) for d, vrs in into.items()}
         self._reads: dict[tuple, _Read] = {}
+        self._fns = {n: tuple(_fmi_function(inst.fmu, f) for f in
+                              ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep"))
+                     for n, inst in self.instances.items()}
 
     def _plan_for(self, phase: int, record: bool):
         """The plan of a phase (made on first use, kept for the run)."""
@@ -870,7 +896,11 @@ class Master:
         if plan is None:
             plan = self._level_plan(exs), None
         actions, rows = plan
-        steps = [(n, inst, self.h[n]) for n, inst in self.instances.items() if n in due]
+        fns = self._fns
+        actions = [(is_read, a, fmu, fns[a.src if is_read else a.dst][0 if is_read else 1])
+                   for is_read, a, fmu in actions]
+        steps = [(n, inst, self.h[n], fns[n][2]) for n, inst in self.instances.items()
+                 if n in due]
         return actions, steps, rows
 
     def _wire(self, need: dict[str, list[int]], exs):
@@ -960,13 +990,15 @@ class Master:
         in the buffers it fills; a set is skipped when none of its sources was read anew."""
         changes = self._changes
         isfinite = math.isfinite
-        for is_read, a, fmu in actions:
+        for is_read, a, fmu, fn in actions:
             if is_read:
                 n_src = changes[a.src]
                 if a.seen == n_src:
                     continue
                 try:
-                    fmu.fmi2GetReal(fmu.component, a.c_vrs, a.n, a.buf)
+                    status = fn(fmu.component, a.c_vrs, a.n, a.buf)
+                    if status > 1:
+                        raise _status_error("fmi2GetReal", status)
                 except Exception as exc:  # noqa: BLE001
                     self._fail(a.src, "getReal", exc, t)
                 vals = a.buf[:]
@@ -978,7 +1010,9 @@ class Master:
                     st.dirty = True
             elif a.dirty:
                 try:
-                    fmu.fmi2SetReal(fmu.component, a.c_vrs, a.n, a.buf)
+                    status = fn(fmu.component, a.c_vrs, a.n, a.buf)
+                    if status > 1:
+                        raise _status_error("fmi2SetReal", status)
                 except Exception as exc:  # noqa: BLE001
                     self._fail(a.dst, "setReal", exc, t)
                 a.dirty = False
@@ -1053,11 +1087,13 @@ class Master:
                     row += r.vals[:k]
                 record(t, row)
         changes = self._changes
-        for name, inst, h in steps:
+        for name, inst, h, fn in steps:
             fmu = inst.fmu
             changes[name] += 1
             try:
-                fmu.fmi2DoStep(fmu.component, t, h, 1)
+                status = fn(fmu.component, t, h, 1)
+                if status > 1:
+                    raise _status_error("fmi2DoStep", status)
             except Exception as exc:  # noqa: BLE001
                 self._fail(name, "doStep", exc, t)
         self.m = m + 1

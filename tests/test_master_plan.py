@@ -40,7 +40,7 @@ def _master(algorithm="gauss-seidel"):
 
 def _order(actions):
     return [("get" if is_read else "set", a.src if is_read else a.dst, list(a.vrs))
-            for is_read, a, _ in actions]
+            for is_read, a, *_ in actions]
 
 
 def test_merged_reads_and_sets_follow_the_feedthrough():
@@ -48,7 +48,7 @@ def test_merged_reads_and_sets_follow_the_feedthrough():
     actions, steps, rows = m._phase_plan(0, False)
     assert _order(actions) == [("get", "S", [2]), ("set", "D", [0]), ("get", "D", [1]),
                                ("set", "S", [0])]
-    assert rows is None and [n for n, _, _ in steps] == ["S", "D"]
+    assert rows is None and [n for n, *_ in steps] == ["S", "D"]
 
 
 def test_a_read_that_cannot_be_merged_falls_back_to_the_level_order():
@@ -70,7 +70,7 @@ def test_recorded_columns_ride_on_the_exchange_reads():
     assert _order(actions) == [("get", "S", [1, 2]), ("set", "D", [0]), ("get", "D", [1]),
                                ("set", "S", [0])]
     assert [r.src for r in rows] == ["S", "D"]
-    runs = {a.src: [(st.dst, i, j, k) for st, i, j, k in a.runs] for r, a, _ in actions if r}
+    runs = {a.src: [(st.dst, i, j, k) for st, i, j, k in a.runs] for r, a, *_ in actions if r}
     assert runs == {"S": [("D", 1, 0, 1)], "D": [("S", 0, 0, 1)]}
 
 

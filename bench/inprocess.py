@@ -75,18 +75,32 @@ def cell_from_scenario(sc, coupling_divisor: int | None = None) -> Cell:
                 divisor=int(div))
 
 
-def _columns_getter(columns):
-    """(component, key, index) per CSV column "Comp.name" / "Comp.name[i]": where the
-    in-process loop holds each value (the Process's outputs are keyed with the index)."""
-    specs = []
-    for c in columns:
-        comp, var = c.split(".", 1)
-        if comp != "Process" and var.endswith("]"):
-            base, i = var[:-1].split("[")
-            specs.append((comp, base, int(i) - 1))
-        else:
-            specs.append((comp, var, None))
-    return specs
+#: the plant FMU's outputs in the order it declares them (fmus/plant/slave.py): (name, size)
+PLANT_OUTPUTS = (("q_r", 2), ("dq_r", 2), ("q_f", 4), ("dq_f", 4), ("x_tip", 2), ("v_tip", 2),
+                 ("strain", 2), ("tip_deflection", 2), ("energy", None))
+
+
+def _flat_names(outputs) -> list[str]:
+    """Column names "name" / "name[i]" of (name, size) outputs, element by element."""
+    out = []
+    for n, size in outputs:
+        out += [n] if size is None else [f"{n}[{i + 1}]" for i in range(size)]
+    return out
+
+
+def _columns_index(columns):
+    """(component, index in that component's flat outputs) per CSV column "Comp.name[i]":
+    the outputs as the four slaves hold them (declaration order, element by element)."""
+    from fmus.process import model as prm
+    from fmus.trajectory import model as tm
+    from fmus.controller import model as cm
+    names = {"Plant": _flat_names(PLANT_OUTPUTS),
+             "Process": list(prm.OUTPUT_NAMES),
+             "Trajectory": list(tm.OUTPUT_NAMES),
+             "Controller": _flat_names((n, size) for n, size, _, _ in cm.OUTPUTS)}
+    index = {c: {n: j for j, n in enumerate(ns)} for c, ns in names.items()}
+    return [(c.split(".", 1)[0], index[c.split(".", 1)[0]][c.split(".", 1)[1]])
+            for c in columns]
 
 
 def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, columns=None):
@@ -95,7 +109,10 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
     master's recorder sees them): ``time``, ``lambda``, ``r_t``, ``f_t``, ``tau1``,
     ``tau2``, ``x_tip1``, ``x_tip2`` (empty lists with ``record=False``).
 
-    The plant's signals come from ``plant.model.outputs`` (as the plant FMU takes them).
+    The models are called as the four FMU slaves call them, with their values in plain
+    floats: ``plant.model.step_list``, ``tip_state`` and ``state_signals``;
+    ``process.model.outputs_flat`` and ``step_flat``; ``trajectory.model.step_flat``;
+    ``controller.model.step_flat`` with the inputs as one list.
 
     ``csv`` (a path) with ``columns`` (the co-simulation's recorded columns, "Comp.name[i]"):
     also write every one of those outputs at every sample through the master's recorder
@@ -115,74 +132,67 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
     n_sub = max(1, math.ceil(h / cell.plant.h_max - 1e-9))
     method = "dop853" if cell.plant.integrator else "rk4"
     nq, NR = arm.nq, arm.N
+    iF, il, ift, irt, idrt = (prm.OUTPUT_NAMES.index(n) for n in
+                              ("F_tip[1]", "lambda", "f_t", "r_t", "dr_t"))
+
+    def plant_outputs(x, tip):
+        """The plant's outputs, as its slave publishes them."""
+        strain, tip_rigid, energy = pm.state_signals(arm, x)
+        (px, py), (vx, vy) = tip
+        return (x[:NR] + x[nq:nq + NR] + x[NR:nq] + x[nq + NR:] + [px, py, vx, vy]
+                + list(strain) + [px - tip_rigid[0], py - tip_rigid[1], energy])
 
     # --- initial values (the master's initialization exchange)
-    x = pm.initial_state(arm)
-    po = pm.outputs(arm, x)                           # as the plant FMU publishes them
-    x_tip, v_tip = po["x_tip"], po["v_tip"]
-    pstate = prm.initial_state(proc)
-    pin = (x_tip[0], x_tip[1], v_tip[0], v_tip[1])
-    pout = prm.outputs(pstate, pin, proc)
-    tstate = tm.init((pout["r_t"], pout["dr_t"], pout["f_t"]), tp, t0)
-    tout = tm.outputs(tstate, t0, tp)     # the trajectory FMU's outputs after initialization
+    x = pm.initial_state(arm).tolist()
+    tip = pm.tip_state(arm, x)
+    vol = 0.0
+    pin = [*tip[0], *tip[1]]
+    pout = prm.outputs_flat([vol], pin, proc)
+    tstate = tm.init((pout[irt], pout[idrt], pout[ift]), tp, t0)
+    tout = tm.outputs_flat(tstate, t0, tp)   # the trajectory FMU's outputs after init
     cstate = cm.initial_state(d)
-    u = {"q_r": x[:NR].copy(), "dq_r": x[nq:nq + NR].copy(), "q_f": x[NR:nq].copy(),
-         "dq_f": x[nq + NR:].copy(), "lambda": 0.0, "f_t": 0.0, "r_td": 0.0, "dr_td": 0.0,
-         "ddr_td": 0.0}
-    tau = np.zeros(NR)
-    F = np.zeros(2)
+    tau = [0.0] * NR
     rec = {k: [] for k in ("time", "lambda", "r_t", "f_t", "tau1", "tau2", "x_tip1",
                            "x_tip2")}
     writer = specs = None
     if csv is not None:
         from orchestration.recorder import CsvRecorder
         writer = CsvRecorder(Path(csv), list(columns))
-        specs = _columns_getter(columns)
-        plant_out = {}
+        specs = _columns_index(columns)
     for m in range(n_total + 1):
         t = t0 + m * h
         sample = m % N == 0
         # exchange: plant -> process (and controller), process -> plant (feedthrough)
-        pin = (x_tip[0], x_tip[1], v_tip[0], v_tip[1])
-        pout = prm.outputs(pstate, pin, proc)
-        F[0], F[1] = pout["F_tip[1]"], pout["F_tip[2]"]
+        pin = [*tip[0], *tip[1]]
+        pout = prm.outputs_flat([vol], pin, proc)
+        F = [pout[iF], pout[iF + 1]]
         if sample:
-            u["q_r"][:] = x[:NR]
-            u["dq_r"][:] = x[nq:nq + NR]
-            u["q_f"][:] = x[NR:nq]
-            u["dq_f"][:] = x[nq + NR:]
-            u["lambda"], u["f_t"] = pout["lambda"], pout["f_t"]
-            u["r_td"], u["dr_td"], u["ddr_td"] = tout["r_td"], tout["dr_td"], tout["ddr_td"]
-            cnext, cout = cm.step(cstate, u, d)      # torque of sample k (feedthrough)
-            tau[:] = cout["tau"]
+            u = (x[:NR] + x[nq:nq + NR] + x[NR:nq] + x[nq + NR:]
+                 + [pout[il], pout[ift], tout[0], tout[1], tout[2]])
+            cnext, cout = cm.step_flat(cstate, u, d)   # torque of sample k (feedthrough)
+            tau = list(cout[:NR])
             if writer is not None:
-                strain, tip_rigid, energy = pm.state_signals(arm, x)
-                plant_out.update(po)
-                plant_out["tip_deflection"] = (x_tip[0] - tip_rigid[0], x_tip[1] - tip_rigid[1])
-                plant_out["energy"] = energy
-                src = {"Plant": plant_out, "Process": pout, "Trajectory": tout,
+                src = {"Plant": plant_outputs(x, tip), "Process": pout, "Trajectory": tout,
                        "Controller": cout}
-                writer.sample(t, [float(src[c][k]) if i is None else float(src[c][k][i])
-                                  for c, k, i in specs])
+                writer.sample(t, [src[c][j] for c, j in specs])
             if record:
                 rec["time"].append(t)
-                rec["lambda"].append(pout["lambda"])
-                rec["r_t"].append(pout["r_t"])
-                rec["f_t"].append(pout["f_t"])
+                rec["lambda"].append(pout[il])
+                rec["r_t"].append(pout[irt])
+                rec["f_t"].append(pout[ift])
                 rec["tau1"].append(tau[0])
                 rec["tau2"].append(tau[1])
-                rec["x_tip1"].append(x_tip[0])
-                rec["x_tip2"].append(x_tip[1])
+                rec["x_tip1"].append(tip[0][0])
+                rec["x_tip2"].append(tip[0][1])
         if m == n_total:
             break
         # steps: plant, process, trajectory, controller
-        x = pm.step(arm, x, tau, F, h, n_sub, method=method)
-        po = pm.outputs(arm, x)
-        x_tip, v_tip = po["x_tip"], po["v_tip"]
-        pstate, _ = prm.step(pstate, pin, t, h, proc)
+        x = pm.step_list(arm, x, tau, F, h, n_sub, method=method)
+        tip = pm.tip_state(arm, x)
+        vol, _ = prm.step_flat(vol, pin, h, proc)
         if sample:
             # the hold at t + T, as the trajectory FMU publishes it after this step
-            tstate, tout = tm.step(tstate, (pout["r_t"], pout["dr_t"], pout["f_t"]), t, T, tp)
+            tstate, tout = tm.step_flat(tstate, (pout[irt], pout[idrt], pout[ift]), t, T, tp)
             cstate = cnext
     if writer is not None:
         writer.close()

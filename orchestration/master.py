@@ -434,13 +434,15 @@ def py_modules(path: Path) -> dict[str, tuple]:
 def _fmi_function(fmu, fname: str):
     """The stepping loop's way to call ``fname`` of an fmpy FMU object: the ctypes function
     itself when fmpy's per-call layer (``_FMU._call``) would only call it and check its
-    status, else fmpy's method (a call logger is set, or ``_call`` was replaced: by a spy,
-    for instance). Either returns the FMI status; fmpy's method has already raised for one
-    above fmi2Warning, for the ctypes function the caller raises :func:`_status_error`.
-    Saves two Python calls per FMI call (about 12 per controller sample)."""
+    status, else fmpy's method (a call logger is set, or ``_call`` or the method itself was
+    replaced: by a spy or a timer, for instance). Either returns the FMI status; fmpy's
+    method has already raised for one above fmi2Warning, for the ctypes function the
+    caller raises :func:`_status_error`. Saves two Python calls per FMI call (about 12 per
+    controller sample)."""
     call = getattr(type(fmu), "_call", None)
     genuine = (getattr(call, "__module__", None) == "fmpy.fmi1"
-               and getattr(call, "__qualname__", None) == "_FMU._call")
+               and getattr(call, "__qualname__", None) == "_FMU._call"
+               and fname not in getattr(fmu, "__dict__", {}))
     f = getattr(fmu, "_functions", {}).get(fname)
     if (not genuine or fmu.fmiCallLogger is not None or f is None
             or f.restype is not ctypes.c_int):
@@ -1002,7 +1004,8 @@ class Master:
                 except Exception as exc:  # noqa: BLE001
                     self._fail(a.src, "getReal", exc, t)
                 vals = a.buf[:]
-                if not all(map(isfinite, vals)):
+                # the sum is finite if every value is (it may overflow: then look at each)
+                if not isfinite(sum(vals)) and not all(map(isfinite, vals)):
                     self._nonfinite(a.src, a.vrs, vals, t)
                 a.seen, a.vals = n_src, vals
                 for st, i, j, k in a.runs:

@@ -116,6 +116,8 @@ def test_the_stepping_loop_calls_ctypes_only_where_fmpy_would_do_nothing_else(fa
         assert M._fmi_function(fmu, "fmi2GetReal") == fmu.fmi2GetReal
     finally:
         fmi1._FMU._call = orig
+    fmu.fmi2SetReal = timed = lambda *a: 0           # replaced on the object: honored
+    assert M._fmi_function(fmu, "fmi2SetReal") is timed
 
 
 def test_fmu_that_returns_error(tmp_path, cli, fault_fmus, fmi_calls):

@@ -141,6 +141,9 @@ class DeburrSlave(Fmi2Slave):
         #: get_real / set_real plans per tuple of value references (see _real_plan)
         self._get_plans: dict[tuple, object] = {}
         self._set_plans: dict[tuple, object] = {}
+        #: the last list of value references read / set and its plan
+        self._last_get: tuple = (None, None)
+        self._last_set: tuple = (None, None)
 
     # ------------------------------------------------------------------ declaration
     def add_params(self, record_cls, skip: tuple[str, ...] = ()):
@@ -323,10 +326,15 @@ class DeburrSlave(Fmi2Slave):
         (configure once if parameters changed, evaluate the outputs once if inputs changed,
         the lazy output groups read), without a Python call per variable: the plan of each
         list of value references is made once (contiguous array elements as one slice)."""
-        key = tuple(vrs)
-        plan = self._get_plans.get(key)
-        if plan is None:
-            plan = self._get_plans[key] = self._real_plan(key) or False
+        last = self._last_get
+        if vrs == last[0]:        # a host reads the same list again and again: compare it
+            plan = last[1]
+        else:
+            key = tuple(vrs)
+            plan = self._get_plans.get(key)
+            if plan is None:
+                plan = self._get_plans[key] = self._real_plan(key) or False
+            self._last_get = (list(vrs), plan)
         if plan is False:         # a variable not declared through add_real / add_params
             return super().get_real(vrs)
         segs, kinds, groups = plan
@@ -355,17 +363,22 @@ class DeburrSlave(Fmi2Slave):
 
     def set_real(self, vrs, values):
         """Batched fmi2SetReal (the same effect as pythonfmu's loop over the setters)."""
-        key = tuple(vrs)
-        plan = self._set_plans.get(key)
-        if plan is None:
-            plan = self._real_plan(key)
-            if plan is not None and not plan[1] <= {0, 1}:
-                plan = None               # not settable: pythonfmu's path says so
-            plan = self._set_plans[key] = plan or False
+        last = self._last_set
+        if vrs == last[0]:
+            plan = last[1]
+        else:
+            key = tuple(vrs)
+            plan = self._set_plans.get(key)
+            if plan is None:
+                plan = self._real_plan(key)
+                if plan is not None and not plan[1] <= {0, 1}:
+                    plan = None               # not settable: pythonfmu's path says so
+                plan = self._set_plans[key] = plan or False
+            self._last_set = (list(vrs), plan)
         if plan is False:
             return super().set_real(vrs, values)
-        if len(values) != len(key):
-            raise ValueError(f"{len(values)} values for {len(key)} value references")
+        if len(values) != len(vrs):
+            raise ValueError(f"{len(values)} values for {len(vrs)} value references")
         segs, kinds, _ = plan
         if len(segs) == 1 and segs[0][0] == 1:      # consecutive inputs: one slice
             _, _, i0, i1 = segs[0]

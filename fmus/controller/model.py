@@ -905,18 +905,24 @@ def _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td,
         gc1, gc12 = g * math.cos(t1), g * math.cos(t1 + t2)
     else:
         gc1 = gc12 = 0.0
-    Y0 = (aa0, aa1, c2 * (2 * aa0 + aa1) + cor1, 0.0, -gc1, -gc12)
-    Y1 = (0.0, aa0 + aa1, c2 * aa0 + cor2, aa1, 0.0, -gc12)
-    W1 = [i00 * y0 + i10 * y1 for y0, y1 in zip(Y0, Y1)]     # rows of J^-T Y
-    W2 = [i01 * y0 + i11 * y1 for y0, y1 in zip(Y0, Y1)]
+    # the regressor Y (2 x 6): rows Y0 = (y00..y05), Y1 = (y10..y15); W1, W2: the rows
+    # of J^-T Y, (w10..w15) and (w20..w25)
+    y00, y01, y02, y03, y04, y05 = aa0, aa1, c2 * (2 * aa0 + aa1) + cor1, 0.0, -gc1, -gc12
+    y10, y11, y12, y13, y14, y15 = 0.0, aa0 + aa1, c2 * aa0 + cor2, aa1, 0.0, -gc12
+    w10, w11, w12_, w13, w14, w15 = (i00 * y00 + i10 * y10, i00 * y01 + i10 * y11,
+                                     i00 * y02 + i10 * y12, i00 * y03 + i10 * y13,
+                                     i00 * y04 + i10 * y14, i00 * y05 + i10 * y15)
+    w20, w21, w22, w23, w24, w25 = (i01 * y00 + i11 * y10, i01 * y01 + i11 * y11,
+                                    i01 * y02 + i11 * y12, i01 * y03 + i11 * y13,
+                                    i01 * y04 + i11 * y14, i01 * y05 + i11 * y15)
     A0, A1, A2, A3, A4, A5 = th1
     B0, B1, B2, B3, B4, B5 = th2
     f_tc = -f_t * min(1.0, max(-1.0, dr_td / v_reg))
-    f_mt = -(W2[0] * B0 + W2[1] * B1 + W2[2] * B2 + W2[3] * B3 + W2[4] * B4
-             + W2[5] * B5) - f_tc - K_p * s                               # eq. 28
+    f_mt = -(w20 * B0 + w21 * B1 + w22 * B2 + w23 * B3 + w24 * B4
+             + w25 * B5) - f_tc - K_p * s                                 # eq. 28
     e_f = lambda_d - lam
-    f_mn = -(W1[0] * A0 + W1[1] * A1 + W1[2] * A2 + W1[3] * A3 + W1[4] * A4
-             + W1[5] * A5) + lambda_d - K_dn * dr_n
+    f_mn = -(w10 * A0 + w11 * A1 + w12_ * A2 + w13 * A3 + w14 * A4
+             + w15 * A5) + lambda_d - K_dn * dr_n
     tb0 = J00 * f_mn + J10 * f_mt                     # tau_bar = J' [f_mn; f_mt]
     tb1 = J01 * f_mn + J11 * f_mt
 
@@ -942,35 +948,53 @@ def _step_scalar(fc, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td,
     gP2 = P2x * F1 + P2y * F2
     gn1 = -sa1 * F1 + ca1 * F2
     gn2 = -s12_ * F1 + c12 * F2
-    Q = [P1x * F1 + P1y * F2 + gP2 - h[0] + tb0, gP2 - h[1] + tb1,
-         p11 * gn1 + s11 * gP2 - h[2], p12 * gn1 + s12 * gP2 - h[3],
-         p21 * gn2 - h[4], p22 * gn2 - h[5]]
+    Q0 = P1x * F1 + P1y * F2 + gP2 - h[0] + tb0
+    Q1 = gP2 - h[1] + tb1
     dm = m00 * m11 - m01 * m01
-    ar0 = (m11 * Q[0] - m01 * Q[1]) / dm                 # M_rr^-1 Q_r
-    ar1 = (m00 * Q[1] - m01 * Q[0]) / dm
-    z = [Q[2 + j] - (Mf0[j] * ar0 + Mf1[j] * ar1) for j in range(N_F)]
+    ar0 = (m11 * Q0 - m01 * Q1) / dm                     # M_rr^-1 Q_r
+    ar1 = (m00 * Q1 - m01 * Q0) / dm
+    # z = Q_f - M_fr M_rr^-1 Q_r (Q_f = Q[2:6])
+    z0 = (p11 * gn1 + s11 * gP2 - h[2]) - (Mf0[0] * ar0 + Mf1[0] * ar1)
+    z1 = (p12 * gn1 + s12 * gP2 - h[3]) - (Mf0[1] * ar0 + Mf1[1] * ar1)
+    z2 = (p21 * gn2 - h[4]) - (Mf0[2] * ar0 + Mf1[2] * ar1)
+    z3 = (p22 * gn2 - h[5]) - (Mf0[3] * ar0 + Mf1[3] * ar1)
     q0, q1, q2, q3 = qf
     u0, u1, u2, u3 = dqf
-    eta = ([k0 * q0 + k1 * q1 + k2 * q2 + k3 * q3 - zj for (k0, k1, k2, k3), zj in zip(Kf, z)]
-           + [k0 * u0 + k1 * u1 + k2 * u2 + k3 * u3 for k0, k1, k2, k3 in Kf])
+    # eta = (K q_f - z, K dq_f), K = Kf (4 x 4)
+    (k00, k01, k02, k03), (k10, k11, k12, k13), (k20, k21, k22, k23), \
+        (k30, k31, k32, k33) = Kf
+    y0 = k00 * q0 + k01 * q1 + k02 * q2 + k03 * q3 - z0
+    y1 = k10 * q0 + k11 * q1 + k12 * q2 + k13 * q3 - z1
+    y2 = k20 * q0 + k21 * q1 + k22 * q2 + k23 * q3 - z2
+    y3 = k30 * q0 + k31 * q1 + k32 * q2 + k33 * q3 - z3
+    y4 = k00 * u0 + k01 * u1 + k02 * u2 + k03 * u3
+    y5 = k10 * u0 + k11 * u1 + k12 * u2 + k13 * u3
+    y6 = k20 * u0 + k21 * u1 + k22 * u2 + k23 * u3
+    y7 = k30 * u0 + k31 * u1 + k32 * u2 + k33 * u3
     if fast_on:
         to0, to1 = tf0, tf1
-        y0, y1, y2, y3, y4, y5, y6, y7 = eta
         bd0, bd1 = (c0 * y0 + c1 * y1 + c2 * y2 + c3 * y3 + c4 * y4 + c5 * y5 + c6 * y6
                     + c7 * y7 for c0, c1, c2, c3, c4, c5, c6, c7 in Bd)
         tn0 = Ad[0][0] * tf0 + Ad[0][1] * tf1 + bd0
         tn1 = Ad[1][0] * tf0 + Ad[1][1] * tf1 + bd1
     else:
         to0 = to1 = tn0 = tn1 = 0.0
+    # |xi_eta|^2 = |Si1 eta[:4]|^2 + |Si2 eta[4:]|^2
     xi2 = 0.0
-    for Si, (y0, y1, y2, y3) in ((Si1, eta[:N_F]), (Si2, eta[N_F:])):
-        for k0, k1, k2, k3 in Si:
-            v = k0 * y0 + k1 * y1 + k2 * y2 + k3 * y3
-            xi2 += v * v
+    for k0, k1, k2, k3 in Si1:
+        v = k0 * y0 + k1 * y1 + k2 * y2 + k3 * y3
+        xi2 += v * v
+    for k0, k1, k2, k3 in Si2:
+        v = k0 * y4 + k1 * y5 + k2 * y6 + k3 * y7
+        xi2 += v * v
 
     # --- adaptation, eq. 29 and eq. 36' with sigma (Remark 2), exact ZOH over T
-    xn = (x[0] + 1.0, *[a1 * t + b1 * (-w * e_f) for t, w in zip(th1, W1)],
-          *[a2 * t + b2 * (w * s) for t, w in zip(th2, W2)], tn0, tn1)
+    xn = (x[0] + 1.0,
+          a1 * A0 + b1 * (-w10 * e_f), a1 * A1 + b1 * (-w11 * e_f), a1 * A2 + b1 * (-w12_ * e_f),
+          a1 * A3 + b1 * (-w13 * e_f), a1 * A4 + b1 * (-w14 * e_f), a1 * A5 + b1 * (-w15 * e_f),
+          a2 * B0 + b2 * (w20 * s), a2 * B1 + b2 * (w21 * s), a2 * B2 + b2 * (w22 * s),
+          a2 * B3 + b2 * (w23 * s), a2 * B4 + b2 * (w24 * s), a2 * B5 + b2 * (w25 * s),
+          tn0, tn1)
     # the outputs in the order of OUTPUTS
     return xn, (tb0 + to0, tb1 + to1, tb0, tb1, to0, to1, *th1, *th2, s, e, e_f, f_mn, f_mt,
                 r_n, r_t, dr_n, dr_t, math.sqrt(xi2))

@@ -290,8 +290,63 @@ def task_libcosim(a):
     return {"wall": t2 - t, "loop": t2 - t1, "stop_time": a["stop_time"], "r_t_end": probe}
 
 
+def task_fmi_floor(a):
+    """What one FMI call into our FMUs costs with no model work in it: after a short run,
+    fmi2GetReal of every output (already computed: a list slice in the slave) and
+    fmi2SetReal of every input (the values they hold), through the ctypes functions as the
+    stepping loop calls them, and fmi2DoStep of the Process (steps of 1 us: its model
+    work is one multiply-add); best of 7 x 3000 calls each. Times per call, in us; the
+    sum per controller sample (4 reads, 4 sets, 4 doSteps) is the least the stepping loop
+    pays for FMI whatever the models and the master do."""
+    import ctypes
+    import timeit
+    from orchestration import master as M, run
+    from orchestration.ssp import read_ssp
+    sc = _scenario(a)
+    sc.stop_time = 0.1
+    out = {}
+    with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
+        spec = read_ssp(Path(a["ssp"]), Path(tmp) / "ssp")
+        run._apply_master_settings(spec, sc)
+        m = M.Master(spec, overrides=sc.parameters)
+        try:
+            m.initialize()
+            m.run(sc.stop_time)
+
+            def best(fn, n=3000):
+                return 1e6 * min(timeit.repeat(fn, number=n, repeat=7)) / n
+            for name, inst in m.instances.items():
+                fmu, c = inst.fmu, inst.fmu.component
+                real = [v for v in m.models[name].vars.values() if v.type == "Real"]
+                outs = [v.vr for v in real if v.causality == "output"]
+                ins = [v.vr for v in real if v.causality == "input"]
+                get, put = fmu._functions["fmi2GetReal"], fmu._functions["fmi2SetReal"]
+                vo, bo = (ctypes.c_uint * len(outs))(*outs), (ctypes.c_double * len(outs))()
+                vi, bi = (ctypes.c_uint * len(ins))(*ins), (ctypes.c_double * len(ins))()
+                get(c, vi, len(ins), bi)
+                get(c, vo, len(outs), bo)        # evaluates what is due, once
+                out[name] = {"outputs": len(outs), "getReal_us": best(lambda: get(c, vo, len(outs), bo)),
+                             "inputs": len(ins), "setReal_us": best(lambda: put(c, vi, len(ins), bi))}
+                get(c, vo, len(outs), bo)
+            # consecutive steps of 1 us of the Process (time invariant; its model work is
+            # one multiply-add on the removed volume, the inputs held)
+            pr = m.instances["Process"].fmu
+            step, clock = pr._functions["fmi2DoStep"], [m.t]
+
+            def one():
+                step(pr.component, clock[0], 1e-6, 1)
+                clock[0] += 1e-6
+            out["Process"]["doStep_us"] = best(one)
+        finally:
+            m.close()
+    out["per_sample_us"] = sum(v["getReal_us"] + v["setReal_us"] for k, v in out.items()
+                               if isinstance(v, dict)) + 4 * out["Process"]["doStep_us"]
+    return out
+
+
 TASKS = {"cosim": task_cosim, "profile": task_profile, "inprocess": task_inprocess,
-         "reference": task_reference, "ours_ssp": task_ours_ssp, "libcosim": task_libcosim}
+         "reference": task_reference, "ours_ssp": task_ours_ssp, "libcosim": task_libcosim,
+         "fmi_floor": task_fmi_floor}
 
 
 def main() -> None:

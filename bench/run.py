@@ -367,6 +367,8 @@ def main(argv=None) -> int:
                 "cprofile_as_is": run(dict(base, kind="profile", cprofile=True,
                                            label="cProfile, as is"))["cprofile_top"],
             }
+            results["fmi_floor"] = run(dict(base, kind="fmi_floor",
+                                            label="FMI calls without model work"))
 
         def accuracy_section():
             # -- 4. accuracy
@@ -470,6 +472,16 @@ def targets(r: dict) -> list[dict]:
             ov["cosim_over_inprocess_as_is"] <= 1.25)
         add("co-simulation / in-process, alternative setting", "<= 1.25",
             f"{ov['cosim_over_inprocess_alt']:.2f}", ov["cosim_over_inprocess_alt"] <= 1.25)
+    fl = r.get("fmi_floor")
+    if fl:
+        note = ""
+        tm = r.get("timings", {}).get("inprocess_default")
+        if tm:
+            per = 1e6 * tm["loop_s"] / round(r["stop_time_s"] / r["T_s"])
+            note = (f"; with the in-process {per:.0f} us per sample: co-simulation / in-process "
+                    f">= {(per + fl['per_sample_us']) / per:.2f} for any master")
+        add("FMI calls alone (no model work): 4 getReal + 4 setReal + 4 doStep per sample",
+            "(measured)", f"{fl['per_sample_us']:.1f} us per sample" + note, None)
     p = r.get("peer")
     if p:
         add("libcosimpy / ours, same SSP (T = 4 ms, coupling 0.4 ms): stepping (end to end)",

@@ -244,22 +244,44 @@ def task_reference(a):
 
 
 def task_ours_ssp(a):
-    """Our master on an SSP file as it is (its own step sizes), no recording."""
+    """Our master on an SSP file as it is (its own step sizes), no recording. With
+    ``fmu_time``: timers around every FMI call of the stepping loop, and their sum (the
+    time inside the FMUs, which any master pays)."""
     from orchestration import master as M
     from orchestration.ssp import read_ssp
+    inside = [0.0]
+
+    def timed(fn):
+        pc = time.perf_counter
+
+        def g(*args):
+            t0 = pc()
+            try:
+                return fn(*args)
+            finally:
+                inside[0] += pc() - t0
+        return g
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
         t = time.perf_counter()
         spec = read_ssp(Path(a["ssp"]), Path(tmp) / "ssp")
         m = M.Master(spec, algorithm=a.get("algorithm"))
         try:
             m.initialize()
+            if a.get("fmu_time"):
+                for inst in m.instances.values():
+                    f = inst.fmu
+                    for name in ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep"):
+                        setattr(f, name, timed(getattr(f, name)))
             t1 = time.perf_counter()
             m.run(float(a["stop_time"]))
             t2 = time.perf_counter()
             probe = m.get_parameter("Process", "r_t")
         finally:
             m.close()
-    return {"wall": t2 - t, "loop": t2 - t1, "stop_time": a["stop_time"], "r_t_end": probe}
+    out = {"wall": t2 - t, "loop": t2 - t1, "stop_time": a["stop_time"], "r_t_end": probe}
+    if a.get("fmu_time"):
+        out["inside_fmus_s"] = inside[0]
+    return out
 
 
 def task_libcosim(a):

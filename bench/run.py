@@ -369,6 +369,10 @@ def main(argv=None) -> int:
             }
             results["fmi_floor"] = run(dict(base, kind="fmi_floor",
                                             label="FMI calls without model work"))
+            if "peer" not in skip:
+                results["peer_inside_fmus"] = run({
+                    "kind": "ours_ssp", "label": "ours, 4 ms SSP, timers on the FMI calls",
+                    "ssp": ssps["peer"], "stop_time": stop, "fmu_time": True})
 
         def accuracy_section():
             # -- 4. accuracy
@@ -484,9 +488,14 @@ def targets(r: dict) -> list[dict]:
             "(measured)", f"{fl['per_sample_us']:.1f} us per sample" + note, None)
     p = r.get("peer")
     if p:
+        pin = r.get("peer_inside_fmus")
+        bound = ""
+        if pin:
+            bound = (f"; inside the FMUs {pin['inside_fmus_s']:.2f} s of our loop: any master "
+                     f"<= {p['libcosim_loop_s'] / pin['inside_fmus_s']:.2f}")
         add("libcosimpy / ours, same SSP (T = 4 ms, coupling 0.4 ms): stepping (end to end)",
             ">= 3", f"{p['libcosim_over_ours_loop']:.2f} ({p['libcosim_over_ours_wall']:.2f}); "
-            f"{p['libcosim_loop_s']:.2f} s vs {p['ours_loop_s']:.2f} s",
+            f"{p['libcosim_loop_s']:.2f} s vs {p['ours_loop_s']:.2f} s" + bound,
             p["libcosim_over_ours_loop"] >= 3)
     pr = r.get("profile")
     if pr:

@@ -333,15 +333,20 @@ def main(argv=None) -> int:
             cd, cf = med["cosim_default"], med["cosim_alt"]
             results["rtf"] = {
                 "scenario_as_is": {"divisor": default_div, "loop": stop / cd["loop_s"],
-                                   "end_to_end": stop / cd["wall_s"]},
+                                   "end_to_end": stop / cd["wall_s"],
+                                   "loop_best": stop / min(cd["loops_s"])},
                 "alt_setting": {"divisor": alt["divisor"], "set": alt["set"],
-                                 "loop": stop / cf["loop_s"], "end_to_end": stop / cf["wall_s"]},
+                                 "loop": stop / cf["loop_s"], "end_to_end": stop / cf["wall_s"],
+                                 "loop_best": stop / min(cf["loops_s"])},
             }
             results["overhead"] = {
                 "cosim_over_inprocess_as_is": cd["loop_s"] / med["inprocess_default"]["loop_s"],
                 "cosim_over_inprocess_no_recording":
                     med["ours_norecord"]["loop_s"] / med["inprocess_norecord"]["loop_s"],
                 "cosim_over_inprocess_alt": cf["loop_s"] / med["inprocess_alt"]["loop_s"],
+                # the fastest repetition of each: the machine's noise only adds time
+                "cosim_over_inprocess_as_is_best": min(cd["loops_s"])
+                / min(med["inprocess_default"]["loops_s"]),
             }
             if "peer" not in skip:
                 lc, ours = med["libcosim_peer"], med["ours_peer"]
@@ -440,6 +445,7 @@ def targets(r: dict) -> list[dict]:
         ok = x["loop"] >= 20 and (dev is not None and dev <= 0.01)
         add(f"RTF, 1 core, {label}: stepping loop (end to end)", ">= 20, accuracy <= 1 % lambda_d",
             f"{x['loop']:.1f} ({x['end_to_end']:.1f})"
+            + (f", fastest run {x['loop_best']:.1f}" if "loop_best" in x else "")
             + (f", accuracy {100 * dev:.2f} %" if dev is not None else ""), ok)
     if acc:
         d = acc["default"]
@@ -472,6 +478,8 @@ def targets(r: dict) -> list[dict]:
             "<= 1.25",
             f"{ov['cosim_over_inprocess_as_is']:.2f} (neither recording: "
             f"{ov['cosim_over_inprocess_no_recording']:.2f})"
+            + (f", fastest runs {ov['cosim_over_inprocess_as_is_best']:.2f}"
+               if "cosim_over_inprocess_as_is_best" in ov else "")
             + ("" if r.get("inprocess_csv_equals_cosim_csv", True) else " CSVs DIFFER"),
             ov["cosim_over_inprocess_as_is"] <= 1.25)
         add("co-simulation / in-process, alternative setting", "<= 1.25",

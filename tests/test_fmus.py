@@ -70,6 +70,51 @@ def test_plant_interface_names(dist):
             assert by[f"{n}[{i}]"].get("causality") == "output"
 
 
+def test_plant_outputs_read_one_by_one_equal_those_read_together(dist, tmp_path):
+    """The plant computes its outputs on read, per group (tip; joint and modal
+    coordinates; strain, tip deflection, energy): read one at a time in reverse order
+    (each group first reached through another output) they equal one read of all, and
+    the energy is the model's total energy of the state the coordinates give."""
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+    from fmus.plant import model
+    from fmus.plant.slave import PlantFmuParams
+    path = str(dist / "fmus" / "Plant.fmu")
+    md = read_model_description(path)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    outs = [v.name for v in md.modelVariables if v.causality == "output"]
+    unz = extract(path, str(tmp_path / "unz"))
+    fmus = []
+    for name in ("together", "one_by_one"):
+        f = FMU2Slave(guid=md.guid, unzipDirectory=unz, instanceName=name,
+                      modelIdentifier=md.coSimulation.modelIdentifier)
+        f.instantiate()
+        f.setupExperiment(startTime=0.0)
+        f.enterInitializationMode()
+        f.exitInitializationMode()
+        fmus.append(f)
+    try:
+        h = 1e-3
+        for k in range(20):
+            for f in fmus:
+                f.setReal([vr["tau[1]"], vr["tau[2]"], vr["F_tip[1]"], vr["F_tip[2]"]],
+                          [0.3 * math.sin(k), -0.2, 0.5, -0.1 * k])
+                f.doStep(k * h, h)
+            together = dict(zip(outs, fmus[0].getReal([vr[n] for n in outs])))
+            alone = {n: fmus[1].getReal([vr[n]])[0] for n in reversed(outs)}
+            assert alone == together, k
+        arm = model.build(PlantFmuParams())
+        x = np.array([together[f"q_r[{i}]"] for i in (1, 2)]
+                     + [together[f"q_f[{i}]"] for i in range(1, 5)]
+                     + [together[f"dq_r[{i}]"] for i in (1, 2)]
+                     + [together[f"dq_f[{i}]"] for i in range(1, 5)])
+        assert together["energy"] == pytest.approx(model.total_energy(arm, x), rel=1e-13)
+    finally:
+        for f in fmus:
+            f.terminate()
+            f.freeInstance()
+
+
 def test_plant_fmu_equals_pure_functions(dist):
     """A sinusoidal torque input through fmpy.simulate_fmu == model.step on the same grid."""
     from fmus.plant import model

@@ -27,11 +27,14 @@ class Plant(DeburrSlave):
     """Two-link planar flexible manipulator, assumed modes, Lagrangian closed form (Lin & Fu eq. 6-12; De Luca & Siciliano 1991)."""
 
     STATE_ATTRS = ("x",)
-    #: the outputs are computed on read after a step (a step only advances x), in two
-    #: groups: the tip signals, read at every coupling step, and the rest (joint and modal
-    #: coordinates, strain, tip deflection, energy), read at controller samples and records
+    #: the outputs are computed on read after a step (a step only advances x), in three
+    #: groups: the tip signals, read at every coupling step; the joint and modal
+    #: coordinates (copies of the state), read by the controller at its samples; and the
+    #: strain, tip deflection and energy, which cost a mass matrix and are read only by a
+    #: recorder or a host that asks for them
     LAZY_OUTPUTS = True
-    LAZY_GROUPS = {"x_tip": "tip", "v_tip": "tip"}
+    LAZY_GROUPS = {"x_tip": "tip", "v_tip": "tip", "strain": "signals",
+                   "tip_deflection": "signals", "energy": "signals"}
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -71,8 +74,10 @@ class Plant(DeburrSlave):
     def evaluate_lazy(self, group):
         if group == "tip":
             self._publish_tip()
+        elif group == "signals":
+            self._publish_signals()
         else:
-            self._publish()
+            self._publish_state()
 
     def _publish_tip(self):
         """x_tip and v_tip alone (model.tip_state: the values model.outputs gives)."""
@@ -80,17 +85,22 @@ class Plant(DeburrSlave):
         j = self._j_tip
         self.yv[j:j + 4] = px, py, vx, vy
 
-    def _publish(self):
-        """Every output (the tip group too, unless read already since the step)."""
+    def _publish_state(self):
+        """q_r, dq_r, q_f, dq_f: the state itself."""
         arm, x, yv, sl = self.arm, self.x, self.yv, self._sl
-        if "tip" in self._pending:
-            self._publish_tip()
-            self._pending.discard("tip")
         N, nq = arm.N, arm.nq
         yv[sl["q_r"]] = x[:N]
         yv[sl["q_f"]] = x[N:nq]
         yv[sl["dq_r"]] = x[nq:nq + N]
         yv[sl["dq_f"]] = x[nq + N:]
+
+    def _publish_signals(self):
+        """strain, tip_deflection, energy (and the tip group first, which the deflection
+        needs, unless read already since the step)."""
+        arm, x, yv, sl = self.arm, self.x, self.yv, self._sl
+        if "tip" in self._pending:
+            self._publish_tip()
+            self._pending.discard("tip")
         strain, tip_rigid, energy = model.state_signals(arm, x)
         yv[sl["strain"]] = strain
         j = self._j_tip

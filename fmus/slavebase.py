@@ -495,7 +495,11 @@ class DeburrSlave(Fmi2Slave):
         for k, v in state["c"].items():
             self.c[k] = dec(v)
         if len(state["u"]) != len(self.uv) or len(state["y"]) != len(self.yv):
-            raise ValueError("the FMU state was saved by an FMU with other inputs or outputs")
+            # not raised: an exception here is fmi2Fatal in pythonfmu (see _refresh); the
+            # instance refuses every later step with this message instead
+            self._fail_instance("the FMU state to restore was saved by an FMU with other "
+                                "inputs or outputs")
+            return
         self.uv[:] = [float(v) for v in state["u"]]
         self.yv[:] = [float(v) for v in state["y"]]
         for a, v in state["hidden"].items():

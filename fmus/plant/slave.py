@@ -5,8 +5,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import numpy as np
-
 from ..params import param
 from ..slavebase import DeburrSlave, ModelError
 from . import model

@@ -75,11 +75,6 @@ def cell_from_scenario(sc, coupling_divisor: int | None = None) -> Cell:
                 divisor=int(div))
 
 
-#: the plant FMU's outputs in the order it declares them (fmus/plant/slave.py): (name, size)
-PLANT_OUTPUTS = (("q_r", 2), ("dq_r", 2), ("q_f", 4), ("dq_f", 4), ("x_tip", 2), ("v_tip", 2),
-                 ("strain", 2), ("tip_deflection", 2), ("energy", None))
-
-
 def _flat_names(outputs) -> list[str]:
     """Column names "name" / "name[i]" of (name, size) outputs, element by element."""
     out = []
@@ -91,10 +86,11 @@ def _flat_names(outputs) -> list[str]:
 def _columns_index(columns):
     """(component, index in that component's flat outputs) per CSV column "Comp.name[i]":
     the outputs as the four slaves hold them (declaration order, element by element)."""
+    from fmus.plant import model as pm
     from fmus.process import model as prm
     from fmus.trajectory import model as tm
     from fmus.controller import model as cm
-    names = {"Plant": _flat_names(PLANT_OUTPUTS),
+    names = {"Plant": _flat_names((n, size) for n, size, _, _ in pm.OUTPUTS),
              "Process": list(prm.OUTPUT_NAMES),
              "Trajectory": list(tm.OUTPUT_NAMES),
              "Controller": _flat_names((n, size) for n, size, _, _ in cm.OUTPUTS)}
@@ -136,7 +132,7 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
                               ("F_tip[1]", "lambda", "f_t", "r_t", "dr_t"))
 
     def plant_outputs(x, tip):
-        """The plant's outputs, as its slave publishes them."""
+        """The plant's outputs as its slave publishes them, in the order of pm.OUTPUTS."""
         strain, tip_rigid, energy = pm.state_signals(arm, x)
         (px, py), (vx, vy) = tip
         return (x[:NR] + x[nq:nq + NR] + x[NR:nq] + x[nq + NR:] + [px, py, vx, vy]

@@ -898,12 +898,14 @@ class Master:
         if plan is None:
             plan = self._level_plan(exs), None
         actions, rows = plan
-        fns = self._fns
-        actions = [(is_read, a, fmu, fns[a.src if is_read else a.dst][0 if is_read else 1])
-                   for is_read, a, fmu in actions]
-        steps = [(n, inst, self.h[n], fns[n][2]) for n, inst in self.instances.items()
+        steps = [(n, inst, self.h[n], self._fns[n][2]) for n, inst in self.instances.items()
                  if n in due]
         return actions, steps, rows
+
+    def _action(self, is_read: bool, obj):
+        """A plan entry: (is_read, the read or set object, its FMU, the FMI function)."""
+        name = obj.src if is_read else obj.dst
+        return is_read, obj, self.instances[name].fmu, self._fns[name][0 if is_read else 1]
 
     def _wire(self, need: dict[str, list[int]], exs):
         """The read objects of ``need`` (source -> outputs to read) with the runs that copy
@@ -951,8 +953,8 @@ class Master:
         reads, sets = self._wire(self._needs(exs, self._record_vrs if record else None), exs)
         inst = self.instances
         if not self._gs:
-            return ([(True, r, inst[r.src].fmu) for r in reads.values()]
-                    + [(False, s, inst[s.dst].fmu) for s in sets.values()]), None
+            return ([self._action(True, r) for r in reads.values()]
+                    + [self._action(False, s) for s in sets.values()]), None
         before = {(True, n): set() for n in reads}
         before.update({(False, n): set() for n in sets})
         for ex in exs:
@@ -968,8 +970,7 @@ class Master:
                 return None               # one read per source cannot respect the order
             a = min(ready, key=lambda a: (not a[0], order[a[1]]))
             done.add(a)
-            obj = reads[a[1]] if a[0] else sets[a[1]]
-            actions.append((a[0], obj, inst[a[1]].fmu))
+            actions.append(self._action(a[0], reads[a[1]] if a[0] else sets[a[1]]))
         rows = [reads[c] for c in self._record_vrs] if record else None
         return actions, rows
 
@@ -977,12 +978,11 @@ class Master:
         """Gauss-Seidel with reads per (source, dependency level) and sets per
         (destination, level), level by level: the order of :meth:`_exchange`."""
         actions = []
-        inst = self.instances
         for level in sorted({ex.level for ex in exs}):
             at = [ex for ex in exs if ex.level == level]
             reads, sets = self._wire(self._needs(at), at)
-            actions += [(True, r, inst[r.src].fmu) for r in reads.values()]
-            actions += [(False, s, inst[s.dst].fmu) for s in sets.values()]
+            actions += [self._action(True, r) for r in reads.values()]
+            actions += [self._action(False, s) for s in sets.values()]
         return actions
 
     def _transfer(self, actions, t: float):

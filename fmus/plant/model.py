@@ -140,6 +140,23 @@ class PlantParams:
 #: the default lab arm (the record's defaults)
 LAB_ARM = PlantParams()
 
+#: the plant FMU's outputs (two links, two modes each), in the order it declares them:
+#: (name, size or None, unit, meaning)
+OUTPUTS = (
+    ("q_r", 2, "rad", "joint angles theta_1, theta_2 (theta_2 relative to link 1's tip frame)"),
+    ("dq_r", 2, "rad/s", "joint rates"),
+    ("q_f", 4, "1", "modal coordinates (link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 "
+                    "mode 2), in m.kg^(1/2): the modes have unit generalized mass (FMI units "
+                    "cannot express the half power)"),
+    ("dq_f", 4, "1", "modal coordinate rates, in m.kg^(1/2)/s"),
+    ("x_tip", 2, "m", "tool tip position, world frame"),
+    ("v_tip", 2, "m/s", "tool tip velocity, world frame"),
+    ("strain", 2, "1", "bending strain at the root surface of each link (strain gauges)"),
+    ("tip_deflection", 2, "m", "tip position minus the rigid-arm tip position at the same "
+                               "joint angles"),
+    ("energy", None, "N.m", "kinetic + elastic (+ gravity) energy"),
+)
+
 REFERENCE_SOURCE = ("De Luca & Siciliano, IEEE T-SMC 21(4):826-839, 1991, numerical example "
                     "(the issue's reference set); zeta, thickness, rotor inertia and initial "
                     "angles are not part of it")

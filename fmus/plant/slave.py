@@ -42,20 +42,8 @@ class Plant(DeburrSlave):
                       "link 2 mode 2", size=4)
         self.add_real("tau", "input", "N.m", "joint torques", size=2)
         self.add_real("F_tip", "input", "N", "force on the tool tip, world frame", size=2)
-        self.add_real("q_r", "output", "rad", "joint angles theta_1, theta_2 (theta_2 relative "
-                      "to link 1's tip frame)", size=2)
-        self.add_real("dq_r", "output", "rad/s", "joint rates", size=2)
-        self.add_real("q_f", "output", "1", "modal coordinates (link 1 mode 1, link 1 mode 2, "
-                      "link 2 mode 1, link 2 mode 2), in m.kg^(1/2): the modes have unit "
-                      "generalized mass (FMI units cannot express the half power)", size=4)
-        self.add_real("dq_f", "output", "1", "modal coordinate rates, in m.kg^(1/2)/s", size=4)
-        self.add_real("x_tip", "output", "m", "tool tip position, world frame", size=2)
-        self.add_real("v_tip", "output", "m/s", "tool tip velocity, world frame", size=2)
-        self.add_real("strain", "output", "1", "bending strain at the root surface of each link "
-                      "(strain gauges)", size=2)
-        self.add_real("tip_deflection", "output", "m", "tip position minus the rigid-arm tip "
-                      "position at the same joint angles", size=2)
-        self.add_real("energy", "output", "N.m", "kinetic + elastic (+ gravity) energy")
+        for name, size, unit, doc in model.OUTPUTS:
+            self.add_real(name, "output", unit, doc, size=size)
         # where the outputs live in yv (declaration order above)
         self._sl = {n: self.out_slice(n) for n in ("q_r", "dq_r", "q_f", "dq_f", "strain",
                                                    "tip_deflection", "energy")}

@@ -16,7 +16,7 @@ INPUTS = ("x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]")
 
 def Log():
     """FMI callbacks that collect the messages (instance, status, message), kept alive for
-    the whole session, and not routed through fmpy's logger proxy: that proxy forwards to
+    the whole test run, and not routed through fmpy's logger proxy: that proxy forwards to
     one global callback, the last one registered, which may have been freed since, and an
     FMU logging through it then crashes."""
     return _Logger(proxy=False)

@@ -6,10 +6,10 @@ fmi2DoStep, get outputs, free, dlclose, exit).
 * Our Python FMUs run there with libpython preloaded (LD_PRELOAD), PYTHONHOME set to its
   Python and PYTHONPATH to the site-packages with numpy and scipy, and the host exits
   with status 0.
-* Why it did not before: pythonfmu 0.7.0 releases its interpreter state twice at process
-  exit, which aborts the host ("free(): corrupted unsorted chunks"). The plain pythonfmu
-  script aborts; the namespace guard alone (NAMESPACE_REFS) does not help; the exit guard
-  (EXIT_GUARD, orchestration/build.py) removes the abort.
+* Without the guards they do not: pythonfmu 0.7.0 releases its interpreter state twice
+  at process exit, which aborts the host ("free(): corrupted unsorted chunks"). The plain
+  pythonfmu script aborts; the namespace guard alone (NAMESPACE_REFS) does not help; the
+  exit guard (EXIT_GUARD, orchestration/build.py) removes the abort.
 * The namespace over-release, measured in a Python host: the namespace's reference count
   falls by one per instantiation (plain script: 0 after the first).
 """

@@ -22,3 +22,8 @@ def test_readme_starts_with_two_commands():
 def test_ci_runs_the_readme_test_command():
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
     assert readme_commands()[1] in ci
+
+
+def test_readme_stays_short():
+    """How to use the tool stays findable: the details live in docs/."""
+    assert len((ROOT / "README.md").read_bytes()) < 10_000

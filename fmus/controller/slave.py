@@ -7,8 +7,6 @@ over [t_k, t_k + T); ``doStep(t_k, T)`` then commits the controller's state
 (adaptive estimates, fast-controller state) to sample k + 1."""
 from __future__ import annotations
 
-import numpy as np
-
 from ..slavebase import DeburrSlave, on_grid, ModelError
 from . import model
 
@@ -46,7 +44,7 @@ class Controller(DeburrSlave):
         assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)
         assert len(self.uv) == sum(size or 1 for _, size, _, _ in model.INPUTS)
         self.state = None
-        self._next = None     # (state, next state) of the last evaluation
+        self._last = None     # (state, inputs, model.step_flat of them): see _law
         self.t0 = 0.0
 
     def setup_experiment(self, start_time, stop_time, tolerance):
@@ -59,29 +57,34 @@ class Controller(DeburrSlave):
                       margin_ratio=f["ratio"], max_real_eig=f["max_real_workspace"],
                       max_spectral_radius=f["max_spectral_radius"])
         self.state = model.initial_state(self.design)
-        self._next = None
+        self._last = None
 
-    def _inputs(self):
-        return self.uv              # in the order of model.INPUTS, element by element
+    def _law(self):
+        """``model.step_flat`` at the current state and inputs (``self.uv``, in the order of
+        model.INPUTS element by element), computed once for each state and input values:
+        the torque read evaluates it, doStep commits the state it computed."""
+        last = self._last
+        if last is None or last[0] is not self.state or last[1] != self.uv:
+            last = self._last = (self.state, list(self.uv),
+                                 model.step_flat(self.state, self.uv, self.design))
+        return last[2]
+
+    def _singular(self) -> ModelError:
+        return ModelError(f"the arm is at a singular configuration (q_r = "
+                          f"{list(self.u['q_r'])} rad): J_rq_r is not invertible")
 
     def evaluate(self):
-        try:
-            xn, out = model.step_flat(self.state, self.uv, self.design)
-        except np.linalg.LinAlgError:
-            if not self._in_init:
-                raise ModelError(f"the arm is at a singular configuration (q_r = "
-                                 f"{list(self.u['q_r'])} rad): J_rq_r is not invertible") from None
-            # initialization before the inputs are connected (some masters read the
-            # outputs first): hold zero torque until the inputs are consistent
-            self.log("Controller: inputs at initialization give a singular arm configuration; "
-                     "torque held at 0 until they are set")
-            out = [0.0] * len(self.yv)
-            self._next = None
-        else:
-            # the state of sample k + 1 from this state and these inputs: doStep commits
-            # it (the base evaluates again before a step if an input was set since)
-            self._next = (self.state, xn)
-        self.yv[:] = out
+        res = self._law()
+        if res is not None:
+            self.yv[:] = res[1]
+            return
+        if not self._in_init:
+            raise self._singular()
+        # initialization before the inputs are connected (some masters read the outputs
+        # first): hold zero torque until the inputs are consistent
+        self.log("Controller: inputs at initialization give a singular arm configuration; "
+                 "torque held at 0 until they are set")
+        self.yv[:] = [0.0] * len(self.yv)
 
     def step(self, t, h):
         T = self.params.T
@@ -89,13 +92,7 @@ class Controller(DeburrSlave):
         if not ok or abs(h - T) > 1e-9 * T:
             raise ModelError(f"the controller samples at T = {T!r} s: doStep({t!r}, {h!r}) "
                              "is not one sample period on the grid t0 + k T")
-        nxt = self._next
-        self._next = None
-        if nxt is not None and nxt[0] is self.state:     # evaluated from this state
-            self.state = nxt[1]                          # and inputs: outputs published
-            return
-        try:
-            self.state, self.yv[:] = model.step_flat(self.state, self.uv, self.design)
-        except np.linalg.LinAlgError:
-            raise ModelError(f"the arm is at a singular configuration (q_r = "
-                             f"{list(self.u['q_r'])} rad): J_rq_r is not invertible") from None
+        res = self._law()
+        if res is None:
+            raise self._singular()
+        self.state, self.yv[:] = res

@@ -1,9 +1,12 @@
-"""Workpiece edge geometry: curved coordinates r = [r_n, r_t] of a point x (paper eq. 8).
+"""Workpiece edge geometry: curved coordinates r = [r_n, r_t] of a point x (paper eq. 8),
+and the regularized sign of a speed along the edge.
 
 r_n = Phi(x) is the signed distance normal to the edge, positive *into* the workpiece
 (so r_n > 0 is penetration, i.e. chamfer depth while cutting); r_t = Psi(x) is the arc
 length along the edge. Both the process FMU (contact) and the controller FMU (its own
-curved coordinates, eq. 8-10) use these functions, so they agree on the convention.
+curved coordinates, eq. 8-10) use this module, so they agree on the convention and on
+every bit of the arithmetic. (The native process model, ``native/model.c``, carries the
+same formulas in C, tied by ``tests/native``.)
 
 Edges
 -----
@@ -15,7 +18,9 @@ Edges
     so that at the point of the arc nearest the base (x1 = c1 - R) r_t = 0, and
     r_t grows with x2 there, as on the straight edge.
 
-All functions are pure and work on plain floats / small numpy arrays.
+Two forms of the same formulas: :func:`local` and :func:`jacobian_rate` in plain floats
+(what the FMUs' step functions call), and :func:`curved`, :func:`jacobian`,
+:func:`jacobian_dot`, :func:`frame` on points and small numpy arrays, built on them.
 """
 from __future__ import annotations
 
@@ -44,53 +49,81 @@ class Edge:
             raise ValueError(f"edge radius R = {self.R!r} m must be > 0")
 
 
+def of(record) -> Edge:
+    """The edge of a parameter record with the fields ``edge_kind, L, c1, c2, R`` (the
+    process and the controller records both have them)."""
+    return Edge(kind=int(record.edge_kind), L=record.L, c1=record.c1, c2=record.c2,
+                R=record.R)
+
+
+def sgn_reg(v: float, v_reg: float) -> float:
+    """Regularized sign clip(v / v_reg, -1, 1): sgn(v) for |v| >= v_reg, linear below (the
+    direction of the cutting force along the edge, in the process and in the controller)."""
+    return min(1.0, max(-1.0, v / v_reg))
+
+
+# --------------------------------------------------------------------------- plain floats
+
+def local(edge: Edge, x1: float, x2: float) -> tuple:
+    """Everything eq. 8 needs at the point (x1, x2), as a tuple of floats::
+
+        (r_n, r_t, E00, E01, E10, E11, n1, n2, t1, t2)
+
+    r = (r_n, r_t); E = dr/dx (rows grad Phi, grad Psi), so dr = E v; n, t the unit normal
+    (into the workpiece, along +r_n) and unit tangent (along +r_t) at the foot point."""
+    if edge.kind == STRAIGHT:
+        return x1 - edge.L, x2, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0
+    R = edge.R
+    d1, d2 = x1 - edge.c1, x2 - edge.c2
+    rho2 = d1 * d1 + d2 * d2
+    rho = math.sqrt(rho2)
+    hyp = math.hypot(d1, d2)
+    return (R - hyp, R * math.atan2(d2, -d1),
+            -d1 / rho, -d2 / rho, R * d2 / rho2, -R * d1 / rho2,
+            -d1 / hyp, -d2 / hyp, d2 / hyp, -d1 / hyp)
+
+
+def jacobian_rate(edge: Edge, x1: float, x2: float, v1: float, v2: float) -> tuple:
+    """d/dt of E = dr/dx along the velocity (v1, v2): ``(Ed00, Ed01, Ed10, Ed11)``."""
+    if edge.kind == STRAIGHT:
+        return 0.0, 0.0, 0.0, 0.0
+    R = edge.R
+    d1, d2 = x1 - edge.c1, x2 - edge.c2
+    rho2 = d1 * d1 + d2 * d2
+    rho = math.sqrt(rho2)
+    drho = (d1 * v1 + d2 * v2) / rho
+    # d/dt(-d/rho) = -(v rho - d drho)/rho^2;  d/dt(R d2/rho2) = R (v2 rho2 - 2 d2 rho drho)/rho2^2
+    return (-(v1 * rho - d1 * drho) / rho2, -(v2 * rho - d2 * drho) / rho2,
+            R * (v2 * rho2 - 2.0 * d2 * rho * drho) / rho2 ** 2,
+            -R * (v1 * rho2 - 2.0 * d1 * rho * drho) / rho2 ** 2)
+
+
+# --------------------------------------------------------------------------- arrays
+
 def curved(edge: Edge, x) -> tuple[float, float]:
     """Curved coordinates (r_n, r_t) of the point x = (x1, x2) (eq. 8: r = [Phi(x); Psi(x)])."""
-    if edge.kind == STRAIGHT:
-        return x[0] - edge.L, x[1]
-    d1, d2 = x[0] - edge.c1, x[1] - edge.c2
-    rho = math.hypot(d1, d2)
-    return edge.R - rho, edge.R * math.atan2(d2, -d1)
+    r_n, r_t = local(edge, float(x[0]), float(x[1]))[:2]
+    return r_n, r_t
 
 
 def jacobian(edge: Edge, x) -> np.ndarray:
     """dr/dx (2x2): rows grad Phi and grad Psi."""
-    if edge.kind == STRAIGHT:
-        return np.eye(2)
-    d1, d2 = x[0] - edge.c1, x[1] - edge.c2
-    rho2 = d1 * d1 + d2 * d2
-    rho = math.sqrt(rho2)
-    return np.array([[-d1 / rho, -d2 / rho],
-                     [edge.R * d2 / rho2, -edge.R * d1 / rho2]])
+    E00, E01, E10, E11 = local(edge, float(x[0]), float(x[1]))[2:6]
+    return np.array([[E00, E01], [E10, E11]])
 
 
 def jacobian_dot(edge: Edge, x, v) -> np.ndarray:
     """d/dt (dr/dx) along the velocity v (2x2)."""
-    if edge.kind == STRAIGHT:
-        return np.zeros((2, 2))
-    d1, d2 = x[0] - edge.c1, x[1] - edge.c2
-    v1, v2 = v[0], v[1]
-    rho2 = d1 * d1 + d2 * d2
-    rho = math.sqrt(rho2)
-    drho = (d1 * v1 + d2 * v2) / rho
-    # d/dt(-d/rho) = -(v rho - d drho)/rho^2
-    r1 = [-(v1 * rho - d1 * drho) / rho2, -(v2 * rho - d2 * drho) / rho2]
-    # d/dt(R d2/rho2) = R (v2 rho2 - d2 * 2 rho drho)/rho2^2
-    r2 = [edge.R * (v2 * rho2 - 2.0 * d2 * rho * drho) / rho2 ** 2,
-          -edge.R * (v1 * rho2 - 2.0 * d1 * rho * drho) / rho2 ** 2]
-    return np.array([r1, r2])
+    F00, F01, F10, F11 = jacobian_rate(edge, float(x[0]), float(x[1]), float(v[0]),
+                                       float(v[1]))
+    return np.array([[F00, F01], [F10, F11]])
 
 
 def frame(edge: Edge, x) -> tuple[np.ndarray, np.ndarray]:
     """Unit normal n (pointing into the workpiece, along +r_n) and unit tangent t
     (along +r_t) at the foot point of x on the edge, world frame."""
-    if edge.kind == STRAIGHT:
-        return np.array([1.0, 0.0]), np.array([0.0, 1.0])
-    d1, d2 = x[0] - edge.c1, x[1] - edge.c2
-    rho = math.hypot(d1, d2)
-    n = np.array([-d1 / rho, -d2 / rho])
-    t = np.array([d2 / rho, -d1 / rho])
-    return n, t
+    n1, n2, t1, t2 = local(edge, float(x[0]), float(x[1]))[6:]
+    return np.array([n1, n2]), np.array([t1, t2])
 
 
 def point(edge: Edge, r_n: float, r_t: float) -> np.ndarray:

@@ -217,7 +217,7 @@ def setup(p: ProcessParams | None = None) -> ProcessSetup:
     """Validate ``p`` (default: the default record), build the edge, load the burr table."""
     p = ProcessParams() if p is None else p
     validate(p)
-    e = _edge.Edge(kind=int(p.edge_kind), L=p.L, c1=p.c1, c2=p.c2, R=p.R)
+    e = _edge.of(p)
     if p.burr_table:
         r, h = load_burr_table(p.burr_table)
         return ProcessSetup(p, e, tuple(r), tuple(h), True)
@@ -282,11 +282,6 @@ def cutting_force(p: ProcessParams, b1: float, r_n: float, dr_n: float, dr_t: fl
     return b1 * abs(dr_t) + p.b2 * abs(dr_n) + p.b3
 
 
-def sgn_reg(v: float, v_reg: float) -> float:
-    """Regularized sign: v / v_reg clipped to [-1, 1] (exactly sgn(v) for |v| >= v_reg)."""
-    return min(1.0, max(-1.0, v / v_reg))
-
-
 def mrr(m: ProcessSetup, r_n: float, r_t: float, dr_t: float) -> float:
     """Eq. 1: MRR = (A_c + A_b) |v_t| with v_t = dr_t, in contact only [m3/s]."""
     if r_n <= 0.0:
@@ -314,50 +309,26 @@ def outputs(state, inputs, m) -> dict:
 
 def outputs_flat(state, inputs, m: ProcessSetup) -> tuple:
     """:func:`outputs` as a tuple of floats in the order of ``OUTPUTS`` (the FMU's)."""
-    vals, _ = _signals(m, inputs)
+    return outputs_of(state, signals(m, inputs))
+
+
+def outputs_of(state, sig: tuple[tuple, float]) -> tuple:
+    """:func:`outputs_flat` from the :func:`signals` of the inputs."""
+    vals = sig[0]
     v = float(state[0])
     return vals if vals[_I_RV] == v else vals[:_I_RV] + (v,) + vals[_I_RV + 1:]
 
 
-def _edge_scalars(edge: _edge.Edge, x1: float, x2: float, v1: float, v2: float):
-    """(r_n, r_t, dr_n, dr_t, n1, n2, t1, t2) in plain floats: ``edge.curved``,
-    ``edge.jacobian @ v`` and ``edge.frame``, with the same arithmetic."""
-    if edge.kind == _edge.STRAIGHT:
-        # jacobian = I: the same sums as J[0, 0] v1 + J[0, 1] v2 with J = I
-        return (x1 - edge.L, x2, 1.0 * v1 + 0.0 * v2, 0.0 * v1 + 1.0 * v2,
-                1.0, 0.0, 0.0, 1.0)
-    d1, d2 = x1 - edge.c1, x2 - edge.c2
-    rho_h = math.hypot(d1, d2)
-    rho2 = d1 * d1 + d2 * d2
-    rho = math.sqrt(rho2)
-    R = edge.R
-    return (R - rho_h, R * math.atan2(d2, -d1),
-            (-d1 / rho) * v1 + (-d2 / rho) * v2, (R * d2 / rho2) * v1 + (-R * d1 / rho2) * v2,
-            -d1 / rho_h, -d2 / rho_h, d2 / rho_h, -d1 / rho_h)
-
-
-#: the last evaluation of :func:`_signals`: (setup, inputs, (outputs, MRR))
-_LAST: list = [None, None, None]
-
-
-def _signals(m: ProcessSetup, inputs) -> tuple[tuple, float]:
+def signals(m: ProcessSetup, inputs) -> tuple[tuple, float]:
     """The outputs (in the order of ``OUTPUTS``, with removed_volume 0), and the MRR, from
-    the inputs: eq. 1-2 and 8 in plain floats (the same values as the pieces above:
-    curved_state, b1_of, normal_force, cutting_force, sgn_reg, mrr). The same setup and
-    inputs as the previous call give its result again (the FMU evaluates the outputs when
-    they are read, then steps with the same inputs)."""
-    key = (float(inputs[0]), float(inputs[1]), float(inputs[2]), float(inputs[3]))
-    if _LAST[0] is m and _LAST[1] == key:
-        return _LAST[2]
-    res = _evaluate(m, *key)
-    _LAST[:] = [m, key, res]
-    return res
-
-
-def _evaluate(m: ProcessSetup, x1: float, x2: float, v1: float, v2: float):
-    """The body of :func:`_signals`."""
+    the inputs ``(x_tip[1], x_tip[2], v_tip[1], v_tip[2])``: eq. 1-2 and 8 in plain floats,
+    the same values as the pieces above (curved_state, b1_of, normal_force, cutting_force,
+    edge.sgn_reg, mrr; ``tests/process/test_process_fast.py``)."""
     p = m.p
-    r_n, r_t, dr_n, dr_t, n1, n2, t1, t2 = _edge_scalars(m.edge, x1, x2, v1, v2)
+    x1, x2, v1, v2 = float(inputs[0]), float(inputs[1]), float(inputs[2]), float(inputs[3])
+    r_n, r_t, E00, E01, E10, E11, n1, n2, t1, t2 = _edge.local(m.edge, x1, x2)
+    dr_n = E00 * v1 + E01 * v2
+    dr_t = E10 * v1 + E11 * v2
     contact = r_n > 0.0
     b = m.bounds
     if r_t < b[0] or r_t >= b[-1]:
@@ -374,8 +345,7 @@ def _evaluate(m: ProcessSetup, x1: float, x2: float, v1: float, v2: float):
         rate = (0.5 * r_n * r_n + A_b) * abs(dr_t)
     else:
         lam = f_t = rate = 0.0
-    s = min(1.0, max(-1.0, dr_t / p.v_reg))
-    fs = f_t * s
+    fs = f_t * _edge.sgn_reg(dr_t, p.v_reg)
     # in the order of OUTPUTS: F_tip[1], F_tip[2], lambda, f_t, r_n, r_t, dr_n, dr_t,
     # burr_height, chamfer_depth, MRR, removed_volume, b1, in_contact
     return (-lam * n1 - fs * t1, -lam * n2 - fs * t2, lam, f_t, r_n, r_t, dr_n, dr_t, h_b,
@@ -403,9 +373,14 @@ def step(state, inputs, t: float, h: float, m) -> tuple[np.ndarray, dict]:
 def step_flat(removed_volume: float, inputs, h: float, m: ProcessSetup) -> tuple[float, tuple]:
     """:func:`step` in plain floats: (the new removed volume, the outputs as a tuple in
     the order of ``OUTPUTS``)."""
+    return step_of(removed_volume, signals(m, inputs), h)
+
+
+def step_of(removed_volume: float, sig: tuple[tuple, float], h: float) -> tuple[float, tuple]:
+    """:func:`step_flat` from the :func:`signals` of the inputs held over the step."""
     if not h >= 0.0:
         raise ValueError(f"step size h = {h!r} s must be >= 0")
-    vals, rate = _signals(m, inputs)
+    vals, rate = sig
     v = removed_volume + h * rate
     return v, vals[:_I_RV] + (v,) + vals[_I_RV + 1:]
 

@@ -42,18 +42,29 @@ class Process(DeburrSlave):
         # the outputs in yv are those of model.OUTPUTS, in that order (F_tip[1], F_tip[2], ...)
         assert len(self.yv) == len(model.OUTPUT_NAMES) and len(self.uv) == len(model.INPUTS)
         self.state = [0.0]            # [removed_volume]
+        self._sig_inputs = None       # the inputs of self._sig
+        self._sig = None              # model.signals of those inputs
+
+    def _signals(self):
+        """``model.signals`` of the current inputs, computed once for each input values
+        (the outputs are read after the inputs are set, then the step holds them)."""
+        if self._sig_inputs != self.uv:
+            self._sig = model.signals(self.setup, self.uv)
+            self._sig_inputs = list(self.uv)
+        return self._sig
 
     def _inputs(self):
         return self.uv              # x_tip[1], x_tip[2], v_tip[1], v_tip[2] (model.INPUTS)
 
     def configure(self):
         self.setup = model.setup(self.params)
+        self._sig_inputs = None
         self.state = model.initial_state(self.setup).tolist()
         self.evaluate()
 
     def evaluate(self):
-        self.yv[:] = model.outputs_flat(self.state, self._inputs(), self.setup)
+        self.yv[:] = model.outputs_of(self.state, self._signals())
 
     def step(self, t, h):
-        v, self.yv[:] = model.step_flat(self.state[0], self._inputs(), h, self.setup)
+        v, self.yv[:] = model.step_of(self.state[0], self._signals(), h)
         self.state = [v]

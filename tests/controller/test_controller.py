@@ -80,7 +80,7 @@ def test_record_defaults_are_valid_and_documented():
     assert "Gamma1_inv" in table(c.ControllerParams)
     # the nominal copy is the plant record's default (LAB_ARM), field by field
     for f in dataclasses.fields(arm_model.PlantParams):
-        if f.name not in c._NOMINAL_SKIP:
+        if f.name not in c.NOMINAL_SKIP:
             assert getattr(p, "nom_" + f.name) == getattr(arm_model.LAB_ARM, f.name)
 
 

@@ -1,5 +1,5 @@
 """The process outputs in plain floats (model.outputs / model.step) equal the composition
-of the documented pieces (curved_state, b1_of, normal_force, cutting_force, sgn_reg, mrr,
+of the documented pieces (curved_state, b1_of, normal_force, cutting_force, edge.sgn_reg, mrr,
 edge.frame) bit for bit, for both edge shapes and a burr table."""
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ def _outputs_from_pieces(state, inputs, m):
     lam = pm.normal_force(p, r_n, dr_n)
     f_t = pm.cutting_force(p, b1, r_n, dr_n, dr_t)
     n, t = E.frame(m.edge, x)
-    s = pm.sgn_reg(dr_t, p.v_reg)
+    s = E.sgn_reg(dr_t, p.v_reg)
     F = -lam * n - f_t * s * t
     return {"F_tip[1]": float(F[0]), "F_tip[2]": float(F[1]), "lambda": lam, "f_t": f_t,
             "r_n": r_n, "r_t": r_t, "dr_n": dr_n, "dr_t": dr_t,

@@ -83,7 +83,7 @@ def component_records():
     from fmus.trajectory.model import TrajectoryParams
     records = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams}
     try:
-        from fmus.controller.model import ControllerParams
+        from fmus.controller.params import ControllerParams
         records["Controller"] = ControllerParams
     except ImportError:  # pragma: no cover - during development
         pass

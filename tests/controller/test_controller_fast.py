@@ -74,3 +74,35 @@ def test_a_repeated_call_returns_the_same_result_in_fresh_arrays():
     x3_ref, _ = C.step_reference(x, u2, d)
     np.testing.assert_allclose(x3, x3_ref, rtol=1e-12, atol=1e-12)
     assert not np.array_equal(x3, x2)
+
+
+def test_flat_inputs_give_the_same_bits_as_the_mapping():
+    d = C.design(C.ControllerParams(edge_kind=1))
+    rng = np.random.default_rng(11)
+    ws = C.workspace_configurations(d.p, n=5)
+    for _ in range(20):
+        x, u = _random_sample(rng, d, ws)
+        flat = [v for n, size, _, _ in C.INPUTS
+                for v in (np.atleast_1d(u[n]).tolist() if size else [u[n]])]
+        assert C.step_flat(x, flat, d) == C.step_flat(x, u, d)
+
+
+def test_step_flat_is_none_at_a_singular_configuration():
+    d = C.design()
+    flat = [0.0] * C.N_INPUTS               # q_r = 0: the arm stretched, J_rq_r singular
+    assert C.step_flat(C.initial_state(d), flat, d) is None
+
+
+def test_the_slow_point_terms_are_the_arm_models_mass_matrix_and_bias():
+    from fmus.controller import fast
+    from fmus.plant import model as arm_model
+    d = C.design()
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        qs = [*rng.normal(size=2), 0.0, 0.0, 0.0, 0.0]
+        dqs = [*rng.normal(size=2), 0.0, 0.0, 0.0, 0.0]
+        t = fast.slow_point_dynamics(d.arm, qs, dqs)
+        M = arm_model.mass_matrix(d.arm, qs)
+        assert [t.m00, t.m01, t.m11] == [M[0, 0], M[0, 1], M[1, 1]]
+        assert list(t.Mf0) == M[2:, 0].tolist() and list(t.Mf1) == M[2:, 1].tolist()
+        assert list(t.h) == arm_model.bias(d.arm, qs, dqs).tolist()

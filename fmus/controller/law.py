@@ -42,11 +42,15 @@ theta_2 of eq. 23/24 equal this vector (two separate estimates, as in the paper)
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..process import edge as _edge
 from ..plant import model as arm_model
+
+if TYPE_CHECKING:
+    from .design import Design
 
 N_R = 2          # rigid coordinates (joint angles)
 N_F = 4          # modal coordinates (2 links x 2 modes)
@@ -109,7 +113,7 @@ def joint_regressor(q_r, dq_r, v, a, g: float) -> np.ndarray:
 # Kinematics in curved coordinates (eq. 8-10) and the slow model (eq. 16-21)
 # --------------------------------------------------------------------------------------
 
-def curved_kinematics(d, q, dq) -> dict:
+def curved_kinematics(d: Design, q, dq) -> dict:
     """Tool tip in curved coordinates with the deflections (eq. 8-9).
 
     Returns x (world), r, dr, J (2 x 6: [J_rq_r, J_rq_f] = (dr/dx) J_tip) and Jdot."""
@@ -126,7 +130,7 @@ def curved_kinematics(d, q, dq) -> dict:
     return {"x": x, "v": v, "r": r, "dr": J @ dq, "J": J, "Jdot": Ed @ Jx + E @ Jxd}
 
 
-def slow_jacobian(d, q, dq) -> tuple[np.ndarray, np.ndarray]:
+def slow_jacobian(d: Design, q, dq) -> tuple[np.ndarray, np.ndarray]:
     """J = J_rq_r and its rate at (q, dq) (2x2): the Jacobian of the slow model."""
     k = curved_kinematics(d, q, dq)
     return k["J"][:, :N_R], k["Jdot"][:, :N_R]
@@ -159,7 +163,7 @@ def regressors(q_r, dq_r, J, Jdot, u: float, du: float, g: float) -> np.ndarray:
     return Ji.T @ joint_regressor(q_r, dq_r, v, a, g)
 
 
-def quasi_static_z(d, q_r, dq_r, tau_bar, F_tip) -> np.ndarray:
+def quasi_static_z(d: Design, q_r, dq_r, tau_bar, F_tip) -> np.ndarray:
     """z_bar of eq. 15 from the nominal model: K q_f with q_f'' = 0 at the slow point
     q = [q_r; 0], dq = [q_r'; 0], torque tau_bar and tip force F_tip (world)::
 
@@ -188,7 +192,8 @@ STATE_LAYOUT = {
 }
 N_STATE = 3 + 2 * N_THETA
 
-#: input names, sizes, units and meanings (keys of the ``inputs`` mapping of :func:`step_reference`)
+#: input names, sizes, units and meanings (keys of the ``inputs`` mapping of
+#: :func:`step_reference`)
 INPUTS = (
     ("q_r", 2, "rad", "joint angles theta_1, theta_2 (encoders)"),
     ("dq_r", 2, "rad/s", "joint rates (encoders)"),
@@ -202,7 +207,8 @@ INPUTS = (
     ("ddr_td", None, "m/s2", "desired tangential acceleration"),
 )
 
-#: output names, sizes, units and meanings (keys of the dict returned by :func:`step_reference`)
+#: output names, sizes, units and meanings (keys of the dict returned by
+#: :func:`step_reference`)
 OUTPUTS = (
     ("tau", 2, "N.m", "joint torques tau = tau_bar + tau_f (eq. 42)"),
     ("tau_bar", 2, "N.m", "slow torque J_rq_r' [f_mn; f_mt] (eq. 17)"),
@@ -222,7 +228,7 @@ OUTPUTS = (
 )
 
 
-def initial_state(d, theta_hat1=None, theta_hat2=None) -> np.ndarray:
+def initial_state(d: Design, theta_hat1=None, theta_hat2=None) -> np.ndarray:
     """State at k = 0: theta_hat = the nominal theta (or the given), tau_f = 0."""
     x = np.zeros(N_STATE)
     x[STATE_LAYOUT["theta_hat1"]] = d.theta0 if theta_hat1 is None else theta_hat1
@@ -236,9 +242,9 @@ def unpack(state) -> dict:
     return {k: state[s].copy() for k, s in STATE_LAYOUT.items()}
 
 
-def step_reference(state, inputs, d) -> tuple[np.ndarray, dict]:
+def step_reference(state, inputs, d: Design) -> tuple[np.ndarray, dict]:
     """One sample of the composite law (eq. 25-29, 33-36, 15, 39, 42), in the matrix form
-    of the paper; :func:`fast.step` computes the same in scalars (faster; equal to 1e-12,
+    of the paper; :func:`fast.step` computes the same in scalars (equal to 1e-12,
     ``tests/controller/test_controller_fast.py``).
 
     ``inputs``: mapping with the names of ``INPUTS`` (measured at t_k = k T). Returns the

@@ -2,21 +2,10 @@
 (the torque is read, then doStep commits that state), and again when either changes."""
 from __future__ import annotations
 
+from unittest import mock
+
 from fmus.controller import model as cm
 from fmus.controller.slave import Controller
-
-
-def _counting(monkeypatch, module, name):
-    """Count the calls of ``module.name`` (the calls of the slave; the test calls the
-    original, which the module's attribute no longer is)."""
-    calls = []
-    f = getattr(module, name)
-
-    def counted(*args):
-        calls.append(args)
-        return f(*args)
-    monkeypatch.setattr(module, name, counted)
-    return calls
 
 
 def _controller_inputs(d):
@@ -32,17 +21,18 @@ def test_the_controller_computes_the_law_once_per_state_and_inputs(monkeypatch):
     s._stale = True
     s.exit_initialization_mode()
     step_flat = cm.step_flat
-    calls = _counting(monkeypatch, cm, "step_flat")
+    calls = mock.Mock(wraps=step_flat)          # counts the slave's calls
+    monkeypatch.setattr(cm, "step_flat", calls)
     x0 = s.state
     s.evaluate()
     s.evaluate()                                  # same state and inputs: no new call
-    assert len(calls) == 0
+    assert calls.call_count == 0
     assert tuple(s.yv) == step_flat(x0, list(s.uv), s.design)[1]
     s.uv[12] = 2.5                                # new lambda: computed anew
     s.evaluate()
     expected = step_flat(x0, list(s.uv), s.design)
-    assert len(calls) == 1 and tuple(s.yv) == expected[1]
+    assert calls.call_count == 1 and tuple(s.yv) == expected[1]
     assert s.do_step(0.0, s.params.T)             # commits the state of the torque read
-    assert s.state == expected[0] and len(calls) == 1
+    assert s.state == expected[0] and calls.call_count == 1
     s.evaluate()                                  # new state: computed anew
-    assert len(calls) == 2 and tuple(s.yv) == step_flat(s.state, list(s.uv), s.design)[1]
+    assert calls.call_count == 2 and tuple(s.yv) == step_flat(s.state, list(s.uv), s.design)[1]

@@ -205,7 +205,7 @@ def task_profile(a):
 
 def _columns(ssp: str) -> list[str]:
     """The co-simulation's recorded columns (``master.recorded_columns``)."""
-    from orchestration.master import load_models, recorded_columns
+    from orchestration.wiring import load_models, recorded_columns
     from orchestration.ssp import read_ssp
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
         spec = read_ssp(Path(ssp), Path(tmp) / "ssp")
@@ -305,7 +305,7 @@ def task_libcosim(a):
     t2 = time.perf_counter()
     obs = CosimObserver.create_last_value()       # after the loop: it costs nothing there
     ex.add_observer(obs)
-    from orchestration.master import read_model
+    from orchestration.wiring import read_model
     info = read_model(Path(tmp) / "resources" / "Process.fmu")
     probe = obs.last_real_values(ex.slave_index_from_instance_name("Process"),
                                  [info.vars["r_t"].vr])[0]

@@ -291,7 +291,8 @@ def bytecode(entries: dict[str, bytes]) -> dict[str, bytes]:
     return out
 
 
-SYSTEM_MODULES = ("__init__.py", "master.py", "ssp.py", "recorder.py", "system_slave.py")
+SYSTEM_MODULES = ("__init__.py", "aborts.py", "archive.py", "instance.py", "master.py", "plan.py",
+                  "pymodules.py", "recorder.py", "ssp.py", "system_slave.py", "wiring.py")
 
 
 def build_system_fmu(dist: Path) -> Path:

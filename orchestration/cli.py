@@ -18,6 +18,9 @@ import argparse
 import sys
 from pathlib import Path
 
+from . import build, checks, interface, run, scenario as scen, system
+from .aborts import Interrupted
+
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INVALID, EXIT_SIMULATION, EXIT_OUTPUT, EXIT_INTERRUPT = \
     0, 1, 2, 3, 4, 5, 130
 
@@ -31,7 +34,6 @@ class CliError(Exception):
 
 
 def _cmd_build(args) -> int:
-    from . import build
     for role in args.only or []:
         if role not in build.ROLES:
             raise CliError(f"unknown FMU role {role!r}; known: {', '.join(build.ROLES)}")
@@ -40,14 +42,12 @@ def _cmd_build(args) -> int:
     for f in built:
         print(f"built {f}")
     if not args.only:
-        from . import system
         for f in system.build_system(dist):
             print(f"built {f}")
     return EXIT_OK
 
 
 def _cmd_validate(args) -> int:
-    from . import checks
     problems = checks.validate_paths([Path(f) for f in args.files] if args.files else None,
                                      dist=Path(args.dist))
     for p in problems:
@@ -60,7 +60,6 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
-    from . import scenario as scen, run
     sc = scen.load(Path(args.scenario), overrides=args.set or [])
     if args.no_ablations:
         sc.ablations = {}
@@ -80,7 +79,6 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_check_interface(args) -> int:
-    from . import interface
     diffs = interface.compare(Path(args.a), Path(args.b), starts=args.starts)
     for d in diffs:
         print(d)
@@ -131,7 +129,6 @@ def main(argv=None) -> int:
                    help="also compare the start values of parameters and inputs")
     p.set_defaults(func=_cmd_check_interface)
     args = parser.parse_args(argv)
-    from .master import Interrupted
     try:
         return args.func(args)
     except (KeyboardInterrupt, Interrupted) as exc:

@@ -2,9 +2,10 @@
 FMUs' modelDescriptions so that the documented contract is what the FMUs declare."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
-from .master import read_model
+from .wiring import read_model
 
 ROLES = {"Plant": "plant: the flexible arm", "Process": "process: edge, contact, burr, cutting force",
          "Trajectory": "trajectory: on-line cutting trajectory modification",
@@ -70,7 +71,6 @@ def render(dist: Path) -> str:
 
 
 if __name__ == "__main__":
-    import sys
     root = Path(__file__).resolve().parent.parent
     (root / "docs").mkdir(exist_ok=True)
     (root / "docs" / "interfaces.md").write_text(render(Path(sys.argv[1] if len(sys.argv) > 1 else "dist")))

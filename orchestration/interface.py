@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from .master import read_model
+from .wiring import read_model
 
 #: the causalities that make up a role's interface
 KINDS = ("parameter", "calculatedParameter", "input", "output")

@@ -8,9 +8,17 @@ it is a Jacobi scheme, so compare it with our master's ``jacobi`` mode.
 """
 from __future__ import annotations
 
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
 import numpy as np
 
-from .master import read_model
+from .archive import safe_extract
+from .wiring import read_model
 
 
 def run_libcosim(ssp_path, stop_time: float, base_step: float, columns: list[tuple[str, str]],
@@ -23,11 +31,6 @@ def run_libcosim(ssp_path, stop_time: float, base_step: float, columns: list[tup
     binaries, and unloading a pythonfmu binary from a live interpreter crashes that
     interpreter later (README, pythonfmu workarounds). The child writes its rows before
     it exits; its exit status is not trusted for more than that."""
-    import json
-    import subprocess
-    import sys
-    import tempfile
-    from pathlib import Path
     with tempfile.TemporaryDirectory(prefix="deburr_cosim_run_") as tmp:
         out = Path(tmp) / "rows.npy"
         args = json.dumps({"ssp": str(ssp_path), "stop": stop_time, "step": base_step,
@@ -43,9 +46,7 @@ def run_libcosim(ssp_path, stop_time: float, base_step: float, columns: list[tup
 
 def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_every: int = 1):
     """The libcosim run itself (in the current process; see run_libcosim)."""
-    import tempfile
-    import zipfile
-    from pathlib import Path
+    # libcosimpy is an optional test dependency, loaded in the child process only
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -56,8 +57,7 @@ def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_ever
         raise ValueError(f"base step {base_step!r} s is not a whole number of nanoseconds")
     n_steps = round(stop_time / base_step)
     with tempfile.TemporaryDirectory(prefix="deburr_cosim_") as tmp:
-        with zipfile.ZipFile(ssp_path) as z:
-            z.extractall(tmp)
+        safe_extract(Path(ssp_path), Path(tmp), "SSP")
         execution = CosimExecution.from_ssp_file(str(Path(tmp)), step_size=ns)
         observer = CosimObserver.create_last_value()
         execution.add_observer(observer)
@@ -84,9 +84,6 @@ def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_ever
 
 
 if __name__ == "__main__":
-    import json
-    import os
-    import sys
     a = json.loads(sys.argv[1])
     rows = _run_here(a["ssp"], a["stop"], a["step"], [tuple(c) for c in a["columns"]], a["every"])
     tmp = a["out"] + ".part.npy"

@@ -13,6 +13,7 @@ has the rows but no deburring figures, and no plot is drawn.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import os
@@ -23,10 +24,12 @@ import time
 from pathlib import Path
 
 from . import report
-from .master import Master, MasterError, Interrupted, StateError, interrupt_handlers
+from .aborts import Interrupted, interrupt_handlers
+from .archive import SystemFileError, Unpacked
+from .master import Master, MasterError, StateError
 from .recorder import CsvRecorder, OutputError
 from .scenario import Scenario, ScenarioError
-from .ssp import SystemFileError, read_ssp
+from .ssp import read_extracted
 
 __all__ = ["run_scenario", "run_one", "OutputError", "Interrupted", "DEFAULT_STEP_TIMEOUT"]
 
@@ -104,22 +107,27 @@ def _apply_master_settings(spec, sc: Scenario):
 
 def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progress=None,
             algorithm=None, ctx: dict | None = None, step_timeout: float | None = None,
-            resume: bytes | None = None, save_state: Path | None = None):
+            resume: bytes | None = None, save_state: Path | None = None,
+            unpacked: Unpacked | None = None):
     """One run: returns (recorder, figures dict, algorithm). Raises MasterError (or
     OutputError, Interrupted) on failure after closing the CSV (which keeps the rows so far)
     and freeing every FMU. ``ctx`` receives ``master``, ``recorder`` and ``instances`` (the
     life cycle of each instance) for the failure record. ``resume``: a saved master state
     (:meth:`Master.get_state`) to continue from, appending to ``csv_path``; ``save_state``:
-    write the state at the stop time there."""
+    write the state at the stop time there. ``unpacked``: where the SSP and its FMUs are
+    extracted, shared by the runs of one scenario (None: a temporary folder of this run)."""
     ctx = {} if ctx is None else ctx
     params = {c: dict(v) for c, v in sc.parameters.items()}
     for c, v in (overrides or {}).items():
         params.setdefault(c, {}).update(v)
-    with tempfile.TemporaryDirectory(prefix="deburr_ssp_") as tmp:
-        spec = read_ssp(ssp_path, Path(tmp))
+    with contextlib.ExitStack() as stack:
+        if unpacked is None:
+            unpacked = Unpacked(Path(stack.enter_context(
+                tempfile.TemporaryDirectory(prefix="deburr_ssp_"))))
+        spec = read_extracted(ssp_path, unpacked.folder(ssp_path, "SSP", "ssp"))
         sc2 = Scenario(**{**sc.__dict__, "parameters": params})
         _apply_master_settings(spec, sc2)
-        m = Master(spec, overrides=sc2.parameters, algorithm=algorithm,
+        m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
                    step_timeout=step_timeout)
         ctx["master"] = m
         try:
@@ -217,7 +225,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
         except (OSError, ValueError):
             pass
     cell = True
-    with interrupt_handlers():
+    with interrupt_handlers(), tempfile.TemporaryDirectory(prefix="deburr_run_") as tmp:
+        unpacked = Unpacked(Path(tmp))    # every variant runs the same extracted FMUs
         for label, ov in variants:
             stem = sc.name if label == "full" else f"{sc.name}__{label}"
             csv_path = out / f"{stem}.csv"
@@ -227,7 +236,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             try:
                 rec, fig, algorithm = run_one(sc, ssp_path, csv_path, ov, progress=bar, ctx=ctx,
                                               step_timeout=step_timeout, resume=blob,
-                                              save_state=save_state)
+                                              save_state=save_state, unpacked=unpacked)
             except (MasterError, OutputError, Interrupted, KeyboardInterrupt) as exc:
                 if bar:
                     sys.stderr.write("\n")

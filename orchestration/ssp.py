@@ -2,8 +2,7 @@
 
 :func:`write_ssp` writes one from a :class:`SystemSpec`; :func:`read_ssp` reads one back
 (our own or another tool's, within the subset used here: one system of FMU components,
-inline parameter bindings, connections, DefaultExperiment, our master annotation);
-:func:`check_file` lists the problems of an SSP file without running it.
+inline parameter bindings, connections, DefaultExperiment, our master annotation).
 
 Master settings are stored as an annotation of type ``org.deburr.master`` on the
 DefaultExperiment: the co-simulation algorithm (``gauss-seidel`` or ``jacobi``), the
@@ -12,11 +11,12 @@ macro step and each component's communication step.
 from __future__ import annotations
 
 import math
-import posixpath
 import zipfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from .archive import SystemFileError, safe_extract
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -28,13 +28,6 @@ NS = {
 for _p, _u in NS.items():
     ET.register_namespace(_p, _u)
 MASTER_ANNOTATION = "org.deburr.master"
-#: refuse SSP/FMU archives that would unpack to more than this (zip bombs)
-MAX_UNPACKED = 2 * 1024 ** 3
-
-
-class SystemFileError(Exception):
-    """An SSP/FMU file that cannot be used; the message names the file and the reason."""
-    exit_code = 2
 
 
 def _q(prefix, tag):
@@ -134,49 +127,6 @@ def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
     return path
 
 
-def archive_problems(archive: Path) -> list[str]:
-    """What makes a zip archive unsafe to extract, without extracting it: entries that
-    would be written outside the extraction folder (``../``, absolute paths, drive letters,
-    backslash forms of these), symbolic links, and more than :data:`MAX_UNPACKED` bytes
-    when unpacked (declared sizes; Python's zipfile never writes more than declared)."""
-    problems = []
-    with zipfile.ZipFile(archive) as z:
-        total = 0
-        for info in z.infolist():
-            name = info.filename
-            flat = name.replace("\\", "/")
-            norm = posixpath.normpath(flat)
-            if flat.startswith("/") or norm == ".." or norm.startswith("../") or \
-                    ":" in flat.split("/")[0] or "\0" in name:
-                problems.append(f"{archive}: entry {name!r} would be written outside the "
-                                "extraction folder")
-            elif (info.external_attr >> 16) & 0o170000 == 0o120000:
-                problems.append(f"{archive}: entry {name!r} is a symbolic link")
-            total += info.file_size
-        if total > MAX_UNPACKED:
-            problems.append(f"{archive}: unpacks to {total} bytes, more than the limit of "
-                            f"{MAX_UNPACKED} bytes")
-    return problems
-
-
-def safe_extract(archive: Path, dest: Path, what: str = "archive") -> None:
-    """Extract a zip archive, refusing entries outside ``dest``, links and zip bombs."""
-    if not archive.exists():
-        raise SystemFileError(f"{archive}: no such file")
-    if not zipfile.is_zipfile(archive):
-        raise SystemFileError(f"{archive}: not a valid {what} (not a zip archive)")
-    try:
-        problems = archive_problems(archive)
-        if problems:
-            raise SystemFileError(problems[0])
-        with zipfile.ZipFile(archive) as z:
-            z.extractall(dest)
-    except (zipfile.BadZipFile, zipfile.LargeZipFile, NotImplementedError, EOFError) as exc:
-        raise SystemFileError(f"{archive}: not a valid {what}: {exc}") from None
-    except OSError as exc:
-        raise SystemFileError(f"{archive}: cannot be extracted: {exc.strerror or exc}") from None
-
-
 def read_ssd(text: bytes, where: str = "SystemStructure.ssd") -> SystemSpec:
     """Parse a SystemStructure.ssd into a :class:`SystemSpec`."""
     try:
@@ -259,6 +209,11 @@ def _read_ssd(text: bytes, where: str) -> SystemSpec:
 def read_ssp(path: Path, extract_to: Path) -> SystemSpec:
     """Extract an SSP archive safely and read its system structure."""
     safe_extract(path, extract_to, "SSP")
+    return read_extracted(path, extract_to)
+
+
+def read_extracted(path: Path, extract_to: Path) -> SystemSpec:
+    """The system structure of the SSP ``path`` extracted into ``extract_to``."""
     ssd = extract_to / "SystemStructure.ssd"
     if not ssd.exists():
         raise SystemFileError(f"{path}: no SystemStructure.ssd in the archive")
@@ -271,24 +226,3 @@ def read_ssp(path: Path, extract_to: Path) -> SystemSpec:
         if not f.exists():
             raise SystemFileError(f"{path}: component {c.name}: {c.source} is not in the archive")
     return spec
-
-
-def check_file(path: Path) -> list[str]:
-    """Every problem of an SSP file: readable, FMUs valid, connections well formed."""
-    import tempfile
-    from . import master
-    with tempfile.TemporaryDirectory(prefix="deburr_ssp_") as tmp:
-        try:
-            spec = read_ssp(path, Path(tmp))
-        except SystemFileError as exc:
-            return [str(exc)]
-        problems = []
-        for c in spec.components:
-            from .checks import validate_fmu
-            problems += [p.replace(str(Path(tmp) / c.source), c.source)
-                         for p in validate_fmu(Path(tmp) / c.source)]
-        try:
-            problems += master.check_system(spec)
-        except SystemFileError as exc:
-            problems.append(str(exc))
-        return problems

@@ -9,6 +9,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import ssp as _ssp
+from .build import UNITS, build_system_fmu
+from .scenario import load
+from .wiring import read_model
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
@@ -64,9 +67,7 @@ def spec_from_scenario(sc, name: str = "DeburringSystem",
 
 
 def _connectors(fmus: dict[str, Path]):
-    from .master import read_model
     out, units = {}, {}
-    from .build import UNITS
     for c, f in fmus.items():
         info = read_model(f)
         out[c] = [(v.name, v.causality, v.unit) for v in info.vars.values()
@@ -84,7 +85,6 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
     the paper scenario. ``components`` (component -> FMU file in ``dist/fmus``, default
     :data:`COMPONENTS`) chooses the implementation of each role, e.g.
     :data:`NATIVE_COMPONENTS` for ``DeburringSystemNative.ssp``."""
-    from .scenario import load
     sc = load(scenario_path)
     components = components or COMPONENTS
     spec = spec_from_scenario(sc, name=name, components=components)
@@ -99,6 +99,5 @@ def build_system(dist: Path) -> list[Path]:
     out = [build_ssp(dist)]
     if (dist / "fmus" / NATIVE_COMPONENTS["Process"]).exists():
         out.append(build_ssp(dist, components=NATIVE_COMPONENTS, name="DeburringSystemNative"))
-    from .build import build_system_fmu
     out.append(build_system_fmu(dist))
     return out

@@ -14,8 +14,10 @@ from pathlib import Path
 from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Real, DefaultExperiment
 from pythonfmu.enums import Fmi2Status
 
+from .archive import SystemFileError, Unpacked
 from .master import Master, MasterError
-from .ssp import read_ssp, SystemFileError
+from .ssp import read_ssp
+from .wiring import load_models
 
 SSP_NAME = "DeburringSystem.ssp"
 
@@ -96,7 +98,6 @@ class DeburringSystem(Fmi2Slave):
         tmp = tempfile.mkdtemp(prefix="deburr_sysfmu_")
         try:
             spec = read_ssp(ssp, Path(tmp))
-            from .master import load_models
             models = load_models(spec)
             for c, m in models.items():
                 for v in m.vars.values():
@@ -118,7 +119,7 @@ class DeburringSystem(Fmi2Slave):
             for name, (_, _, targets) in PARAMETERS.items():
                 for comp, par in targets:
                     overrides.setdefault(comp, {})[par] = self.values[name]
-            self.master = Master(self.spec, overrides=overrides, workdir=Path(self._tmp) / "run")
+            self.master = Master(self.spec, overrides=overrides, unpacked=Unpacked(Path(self._tmp) / "run"))
             self.master.initialize()
             self._publish()
         except (MasterError, SystemFileError) as exc:

@@ -180,11 +180,11 @@ def test_plant_fmu_refuses_bad_parameter(dist):
     from fmpy import read_model_description, extract
     from fmpy.fmi2 import FMU2Slave
     from fmpy.fmi1 import FMICallException
-    from orchestration.master import _Logger
+    from orchestration.instance import Logger
     path = str(dist / "fmus" / "Plant.fmu")
     md = read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
-    log = _Logger()
+    log = Logger()
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bad")
     fmu.instantiate(callbacks=log.callbacks, loggingOn=True)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration import master as M, ssp as S, system
+from orchestration import master as M, ssp as S, system, wiring as W
 from orchestration.recorder import CsvRecorder
 from orchestration.scenario import load
 
@@ -20,7 +20,7 @@ def spec(dist_system, tmp_path_factory):
 
 
 def test_the_built_system_is_fit_to_run(spec):
-    assert M.check_system(spec) == []
+    assert W.check_system(spec) == []
 
 
 def test_ssp_round_trip(spec, tmp_path, dist_system):
@@ -37,7 +37,7 @@ def test_ssp_round_trip(spec, tmp_path, dist_system):
 def _broken(spec, change):
     s = copy.deepcopy(spec)
     change(s)
-    return M.check_system(s)
+    return W.check_system(s)
 
 
 def test_output_to_output_connection_is_refused(spec):

@@ -1,4 +1,4 @@
-"""The stepping loop's batched exchange plan (``Master._phase_plan``) on a system made for
+"""The stepping loop's batched exchange plan (``plan.Plans.phase``) on a system made for
 it, without FMUs: one read per source and one set per destination where the feedthrough
 dependencies allow it, the order of the one-connection-at-a-time exchange where they do
 not (a source whose read outputs sit on both sides of another component's feedthrough)."""
@@ -6,36 +6,33 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-from orchestration import master as M
+from orchestration import plan as P, wiring as W
 
 
 def _var(name, vr, causality, depends=None):
-    return M.Var(name, vr, "Real", causality, "continuous", None, 0.0, depends)
+    return W.Var(name, vr, "Real", causality, "continuous", None, 0.0, depends)
 
 
 def _master(algorithm="gauss-seidel"):
     """S: input x, outputs a (depends on x) and b (on nothing); D: input u, output y
     (depends on u). Connections S.b -> D.u, D.y -> S.x: no algebraic loop, but a read of
     S's a and b together must come both before D's set (b) and after S's set (a)."""
-    S = M.ModelInfo(path=None, md=None, vars={"x": _var("x", 0, "input"),
+    S = W.ModelInfo(path=None, md=None, vars={"x": _var("x", 0, "input"),
                                               "a": _var("a", 1, "output", ["x"]),
                                               "b": _var("b", 2, "output", [])})
-    D = M.ModelInfo(path=None, md=None, vars={"u": _var("u", 0, "input"),
+    D = W.ModelInfo(path=None, md=None, vars={"u": _var("u", 0, "input"),
                                               "y": _var("y", 1, "output", ["u"])})
     spec = SimpleNamespace(connections=[("S", "b", "D", "u"), ("D", "y", "S", "x")])
     models = {"S": S, "D": D}
-    lv = M.levels(spec, models)
-    m = object.__new__(M.Master)
-    m.models = models
-    m.algorithm = algorithm
-    m.instances = {"S": SimpleNamespace(fmu="fmu S"), "D": SimpleNamespace(fmu="fmu D")}
-    m.exchanges = [M._Exchange("S", [2], "D", [0], lv[("S", "b")]),
-                   M._Exchange("D", [1], "S", [0], lv[("D", "y")])]
-    m._record_vrs = {"S": [1, 2], "D": [1]}
-    m._by_vr = {}
-    m.N, m.every, m.h = 1, {"S": 1, "D": 1}, {"S": 0.1, "D": 0.1}
-    m._make_plan()
-    return m
+    lv = W.levels(spec, models)
+    calls = {n: SimpleNamespace(component=f"fmu {n}", get_real=None, set_real=None, do_step=None)
+             for n in ("S", "D")}
+    exchanges = [P.Exchange("S", [2], "D", [0], lv[("S", "b")]),
+                 P.Exchange("D", [1], "S", [0], lv[("D", "y")])]
+    assert exchanges == P.exchanges(spec, models)
+    return P.Plans(models, exchanges, calls, every={"S": 1, "D": 1}, h={"S": 0.1, "D": 0.1},
+                   record_vrs={"S": [1, 2], "D": [1]},
+                   gauss_seidel=algorithm == "gauss-seidel")
 
 
 def _order(actions):
@@ -45,7 +42,7 @@ def _order(actions):
 
 def test_merged_reads_and_sets_follow_the_feedthrough():
     m = _master()
-    actions, steps, rows = m._phase_plan(0, False)
+    actions, steps, rows = m.phase(0, False)
     assert _order(actions) == [("get", "S", [2]), ("set", "D", [0]), ("get", "D", [1]),
                                ("set", "S", [0])]
     assert rows is None and [n for n, *_ in steps] == ["S", "D"]
@@ -53,8 +50,8 @@ def test_merged_reads_and_sets_follow_the_feedthrough():
 
 def test_a_read_that_cannot_be_merged_falls_back_to_the_level_order():
     m = _master()
-    assert m._merged_plan(m.exchanges, record=True) is None
-    actions, _, rows = m._phase_plan(0, True)
+    assert m.merged(m.exchanges, record=True) is None
+    actions, _, rows = m.phase(0, True)
     # level by level, as Master._exchange: S.b -> D.u, then D.y -> S.x; the recorded
     # columns are read apart, after the exchange (rows None: Master.sample)
     assert _order(actions) == [("get", "S", [2]), ("set", "D", [0]), ("get", "D", [1]),
@@ -65,8 +62,8 @@ def test_a_read_that_cannot_be_merged_falls_back_to_the_level_order():
 def test_recorded_columns_ride_on_the_exchange_reads():
     m = _master()
     m.models["S"].vars["a"].depends = []       # a no longer depends on x: S read once
-    m._make_plan()
-    actions, _, rows = m._phase_plan(0, True)
+    m = P.Plans(m.models, m.exchanges, m.calls, m.every, m.h, m.record_vrs, m.gauss_seidel)
+    actions, _, rows = m.phase(0, True)
     assert _order(actions) == [("get", "S", [1, 2]), ("set", "D", [0]), ("get", "D", [1]),
                                ("set", "S", [0])]
     assert [r.src for r in rows] == ["S", "D"]
@@ -76,6 +73,6 @@ def test_recorded_columns_ride_on_the_exchange_reads():
 
 def test_jacobi_reads_every_source_before_any_set():
     m = _master("jacobi")
-    actions, _, rows = m._phase_plan(0, True)
+    actions, _, rows = m.phase(0, True)
     kinds = [k for k, _, _ in _order(actions)]
     assert kinds == ["get", "get", "set", "set"] and rows is None

@@ -21,8 +21,8 @@ def test_system_fmu_validates(dist_system):
 
 
 def test_ssp_check_reports_no_problem(dist_system):
-    from orchestration.ssp import check_file
-    assert check_file(dist_system / "DeburringSystem.ssp") == []
+    from orchestration.checks import validate_ssp
+    assert validate_ssp(dist_system / "DeburringSystem.ssp") == []
 
 
 def test_system_fmu_equals_the_master(dist_system, tmp_path):

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration import master as M
+from orchestration import master as M, ssp as S
 
 from fault_helpers import assert_all_freed, write_scenario, write_system
 from faulty_fmus import MODES, lifecycle
@@ -85,39 +85,35 @@ def test_fmu_that_returns_discard(tmp_path, cli, chain, fmi_calls, fault_log):
 @pytest.mark.parametrize("mode,at,status,message", [
     ("raise", 0.5, "fmi2Fatal", "RuntimeError('injected fault: the model raised at t = 0.5')"),
     ("discard", 0.3, "fmi2Discard", "injected fault: step from t = 0.30000000000000004 discarded")])
-def test_a_failure_reads_the_same_through_the_direct_ctypes_calls(tmp_path, cli, chain, mode,
-                                                                  at, status, message):
-    """Without a spy on fmpy's _call (fmi_calls), the stepping loop calls the FMI functions
-    through ctypes directly (master._fmi_function): the status above fmi2Warning gives the
-    same error, exit code and failure record as through fmpy (the tests above)."""
+def test_a_failure_reads_the_same_without_the_call_spy(tmp_path, cli, chain, mode, at, status,
+                                                     message):
+    """Without the spy on fmpy's calls (fmi_calls), the stepping loop's status checks give
+    the same error, exit code and failure record as with it (the tests above)."""
     code, err, res, js, _ = simulate(cli, tmp_path, chain(mode=MODES[mode], fail_at=at))
     assert code == 4
     assert err == f"deburr: error: Src failed in doStep at t = {at} s ({status}): {message}\n"
     check_failure(js, res, "Src", at, "fmu-status", rows=round(at / 0.1) + 1)
 
 
-def test_the_stepping_loop_calls_ctypes_only_where_fmpy_would_do_nothing_else(fault_fmus,
-                                                                            tmp_path):
-    """fmpy's method where a call logger is set or _call is replaced; else its ctypes
-    function (the object fmpy's _call would call)."""
-    from fmpy import extract, fmi1, read_model_description
-    from fmpy.fmi2 import FMU2Slave
-    path = str(fault_fmus["Sink"])
-    md = read_model_description(path)
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path, str(tmp_path / "unz")),
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="x")
-    assert M._fmi_function(fmu, "fmi2DoStep") is fmu._functions["fmi2DoStep"]
-    fmu.fmiCallLogger = print
-    assert M._fmi_function(fmu, "fmi2DoStep") == fmu.fmi2DoStep
-    fmu.fmiCallLogger = None
-    orig = fmi1._FMU._call
-    try:
-        fmi1._FMU._call = lambda self, *a: orig(self, *a)
-        assert M._fmi_function(fmu, "fmi2GetReal") == fmu.fmi2GetReal
-    finally:
-        fmi1._FMU._call = orig
-    fmu.fmi2SetReal = timed = lambda *a: 0           # replaced on the object: honored
-    assert M._fmi_function(fmu, "fmi2SetReal") is timed
+def test_the_stepping_loop_calls_fmpys_own_functions(tmp_path, chain):
+    """The stepping loop calls each instance's fmpy functions (fmi2GetReal, fmi2SetReal,
+    fmi2DoStep) with buffers made once: fmpy's call logger and a function replaced on the
+    object see every call."""
+    logged, steps = [], []
+    with M.Master(S.read_ssp(chain(), tmp_path / "x")) as m:
+        m.initialize()
+        m.instances["Src"].fmu.fmiCallLogger = logged.append
+        fmu = m.instances["Sink"].fmu
+        orig = fmu.fmi2DoStep
+
+        def step(*args):
+            steps.append(args[1])
+            return orig(*args)
+        fmu.fmi2DoStep = step
+        m.run(0.3)
+    assert steps == [0.0, 0.1, 0.2]
+    assert sum(msg.startswith("fmi2DoStep") for msg in logged) == 3
+    assert any(msg.startswith("fmi2GetReal") for msg in logged)
 
 
 def test_fmu_that_returns_error(tmp_path, cli, fault_fmus, fmi_calls):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import master as M, ssp as S
+from orchestration import archive as A, master as M, ssp as S
 
 from fault_helpers import write_scenario, write_system
 from faulty_fmus import MODES
@@ -128,12 +128,12 @@ def test_ssp_huge_when_unpacked(tmp_path, cli, good_ssp):
     bad = rezip(good_ssp, tmp_path / "bomb.ssp", add=[("resources/big.bin", b"0" * 16)])
     forge_size(bad, "resources/big.bin", 3 * 1024 ** 3)
     err = simulate_refused(cli, tmp_path, bad)
-    assert f"{bad}: unpacks to " in err and f"more than the limit of {S.MAX_UNPACKED} bytes" in err
+    assert f"{bad}: unpacks to " in err and f"more than the limit of {A.MAX_UNPACKED} bytes" in err
 
 
 def test_ssp_zip_bomb_of_real_data(tmp_path, cli, good_ssp, monkeypatch):
     """A genuinely compressible bomb (8 MB of zeros in a few kB), with the limit lowered."""
-    monkeypatch.setattr(S, "MAX_UNPACKED", 4 * 1024 ** 2)
+    monkeypatch.setattr(A, "MAX_UNPACKED", 4 * 1024 ** 2)
     bad = tmp_path / "zeros.ssp"
     with zipfile.ZipFile(good_ssp) as zi, zipfile.ZipFile(bad, "w", zipfile.ZIP_DEFLATED) as zo:
         for i in zi.infolist():

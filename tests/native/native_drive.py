@@ -9,7 +9,7 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from orchestration.master import _Logger
+from orchestration.instance import Logger
 
 INPUTS = ("x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]")
 
@@ -19,7 +19,7 @@ def Log():
     the whole session, and not routed through fmpy's logger proxy: that proxy forwards to
     one global callback, the last one registered, which may have been freed since, and an
     FMU logging through it then crashes."""
-    return _Logger(proxy=False)
+    return Logger(proxy=False)
 
 
 def slave(fmu, unzip, name):

@@ -35,7 +35,7 @@ def test_the_native_ssp_swaps_only_the_process_source(dist_system, native_fmu):
         assert a.connections == b.connections
         assert [(c.name, c.parameters, c.step_divisor) for c in a.components] == \
             [(c.name, c.parameters, c.step_divisor) for c in b.components]
-        from orchestration.master import check_system
+        from orchestration.wiring import check_system
         assert check_system(b) == []
 
 

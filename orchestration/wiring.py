@@ -1,0 +1,195 @@
+"""The system's wiring: what each FMU's modelDescription declares (:func:`read_model`) and
+the check of a system before it runs (:func:`check_system`): connections go from an output
+to an input of existing variables, types and units agree, every input is connected or bound
+to a value, and there is no algebraic loop among direct-feedthrough outputs (variable graph:
+connection edges output -> input, ModelStructure dependencies input -> output)."""
+from __future__ import annotations
+
+import graphlib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from fmpy import read_model_description
+
+from .archive import SystemFileError, check_zip
+from .ssp import ComponentSpec, SystemSpec
+
+
+@dataclass
+class Var:
+    name: str
+    vr: int
+    type: str
+    causality: str
+    variability: str
+    unit: str | None
+    start: object
+    depends: list[str] | None = None     # inputs an output depends on (None: all)
+
+
+@dataclass
+class ModelInfo:
+    """What the master needs of one FMU's modelDescription."""
+    path: Path
+    md: object
+    vars: dict[str, Var] = field(default_factory=dict)
+
+    @property
+    def inputs(self):
+        return [v for v in self.vars.values() if v.causality == "input"]
+
+    @property
+    def outputs(self):
+        return [v for v in self.vars.values() if v.causality == "output"]
+
+
+def read_model(path: Path) -> ModelInfo:
+    """Read an FMU's modelDescription into a :class:`ModelInfo` (safe extraction check)."""
+    check_zip(path, "FMU", "modelDescription.xml")
+    try:
+        md = read_model_description(str(path), validate=False)
+    except Exception as exc:  # noqa: BLE001
+        raise SystemFileError(f"{path}: cannot read modelDescription.xml: {exc}") from None
+    if md.coSimulation is None:
+        raise SystemFileError(f"{path}: not a co-simulation FMU")
+    info = ModelInfo(path=path, md=md)
+    for v in md.modelVariables:
+        info.vars[v.name] = Var(v.name, v.valueReference, v.type, v.causality, v.variability,
+                                getattr(v, "unit", None) or (v.declaredType.unit if v.declaredType else None),
+                                v.start)
+    for u in md.outputs or []:
+        if u.dependencies is not None:          # absent attribute: depends on every input
+            info.vars[u.variable.name].depends = [d.name for d in u.dependencies]
+    return info
+
+
+def recorded_columns(spec: SystemSpec, models: dict[str, ModelInfo]) -> list[tuple]:
+    """(component, name, vr) of every Real output, in the order the master records them."""
+    return [(c.name, o.name, o.vr) for c in spec.components for o in models[c.name].outputs
+            if o.type == "Real"]
+
+
+def read_component(spec: SystemSpec, c: ComponentSpec) -> ModelInfo:
+    """The ModelInfo of one component; a SystemFileError names it and its source."""
+    path = (spec.path or Path(".")) / c.source
+    try:
+        return read_model(path)
+    except SystemFileError as exc:
+        raise SystemFileError(f"component {c.name}: " + str(exc).replace(str(path), c.source)) \
+            from None
+
+
+def load_models(spec: SystemSpec) -> dict[str, ModelInfo]:
+    """Every component's ModelInfo; a SystemFileError names the component and its source."""
+    return {c.name: read_component(spec, c) for c in spec.components}
+
+
+def _graph(spec, models):
+    """Variable graph: nodes (component, variable); edges connection and feedthrough."""
+    edges = {}
+    for sc, sv, ec, ev in spec.connections:
+        edges.setdefault((sc, sv), []).append((ec, ev))
+    for cname, m in models.items():
+        for o in m.outputs:
+            deps = o.depends if o.depends is not None else [i.name for i in m.inputs]
+            for d in deps:
+                edges.setdefault((cname, d), []).append((cname, o.name))
+    return edges
+
+
+def _predecessors(spec, models):
+    """The variable graph as node -> the nodes with an edge into it."""
+    preds = {}
+    for n, succs in _graph(spec, models).items():
+        for m in succs:
+            preds.setdefault(m, []).append(n)
+    return preds
+
+
+def find_loop(spec, models):
+    """An algebraic loop as a list of 'Comp.var' names (first = last), or None."""
+    try:
+        graphlib.TopologicalSorter(_predecessors(spec, models)).prepare()
+    except graphlib.CycleError as exc:
+        return [f"{c}.{v}" for c, v in exc.args[1]]
+    return None
+
+
+def levels(spec, models):
+    """Dependency level of each connection's source output (0: state outputs): one more
+    than its inputs' sources for an output fed through from inputs."""
+    incoming = _predecessors(spec, models)
+    level = {}
+    try:
+        order = list(graphlib.TopologicalSorter(incoming).static_order())
+    except graphlib.CycleError:
+        raise SystemFileError("algebraic loop") from None
+    for n in order:
+        preds = incoming.get(n, [])
+        comp, var = n
+        v = models[comp].vars.get(var)
+        bump = 1 if (v is not None and v.causality == "output" and preds) else 0
+        level[n] = (max(level[p] for p in preds) + bump) if preds else 0
+    return {(sc, sv): level[(sc, sv)] for sc, sv, _, _ in spec.connections}
+
+
+def check_system(spec: SystemSpec, models: dict[str, ModelInfo] | None = None) -> list[str]:
+    """Every problem of the system, as messages (empty list: fit to run)."""
+    problems = []
+    if models is None:
+        models = {}
+        for c in spec.components:
+            try:
+                models[c.name] = read_component(spec, c)
+            except SystemFileError as exc:
+                problems.append(str(exc))
+        if problems:
+            return problems
+    names = [c.name for c in spec.components]
+    for n in set(names):
+        if names.count(n) > 1:
+            problems.append(f"component name {n!r} is used twice")
+    connected = set()
+    for sc, sv, ec, ev in spec.connections:
+        where = f"connection {sc}.{sv} -> {ec}.{ev}"
+        if sc not in models or ec not in models:
+            problems.append(f"{where}: unknown component {sc if sc not in models else ec!r}")
+            continue
+        s, e = models[sc].vars.get(sv), models[ec].vars.get(ev)
+        if s is None:
+            problems.append(f"{where}: {sc} has no variable {sv!r}")
+        if e is None:
+            problems.append(f"{where}: {ec} has no variable {ev!r}")
+        if s is None or e is None:
+            continue
+        if s.causality != "output":
+            problems.append(f"{where}: start {sc}.{sv} is an {s.causality}, not an output")
+        if e.causality != "input":
+            problems.append(f"{where}: end {ec}.{ev} is an {e.causality}, not an input")
+        if s.type != e.type:
+            problems.append(f"{where}: types differ ({s.type} -> {e.type})")
+        if (s.unit or "") != (e.unit or ""):
+            problems.append(f"{where}: units differ ({s.unit or '1'} -> {e.unit or '1'})")
+        if (ec, ev) in connected:
+            problems.append(f"{where}: input {ec}.{ev} is connected twice")
+        connected.add((ec, ev))
+    for c in spec.components:
+        m = models.get(c.name)
+        for p in c.parameters:
+            v = m.vars.get(p)
+            if v is None:
+                problems.append(f"component {c.name}: parameter binding {p!r}: no such variable")
+            elif v.causality not in ("parameter", "input"):
+                problems.append(f"component {c.name}: parameter binding {p!r}: it is an "
+                                f"{v.causality}, not a parameter")
+        for i in m.inputs:
+            if (c.name, i.name) not in connected and i.name not in c.parameters:
+                problems.append(f"component {c.name}: input {i.name!r} is neither connected "
+                                "nor given a value")
+        if c.step_divisor < 1:
+            problems.append(f"component {c.name}: step divisor {c.step_divisor} must be >= 1")
+    if not problems:
+        loop = find_loop(spec, models)
+        if loop:
+            problems.append("algebraic loop among direct-feedthrough outputs: " + " -> ".join(loop))
+    return problems

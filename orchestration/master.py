@@ -155,7 +155,7 @@ class Master:
         raise MasterError(f"{cname} returned a non-finite output at t = {t:.9g} s: "
                           + ", ".join(bad), cname, t, kind="non-finite")
 
-    def _call(self, cname, what, t, fn, *args, alarm=None):
+    def _guarded(self, cname, what, t, fn, *args, alarm=None):
         """One guarded FMI call (initialization phase: each call armed on its own)."""
         n0 = len(self.logger.messages)
         try:
@@ -196,25 +196,25 @@ class Master:
         for c in self.spec.components:
             info = self.models[c.name]
             unzip = self.unpacked.folder(info.path, "FMU", c.name)
-            inst = self._call(c.name, "instantiate", t0, Instance, c.name, info, unzip,
-                              self.logger, alarm=alarm)
+            inst = self._guarded(c.name, "instantiate", t0, Instance, c.name, info, unzip,
+                                 self.logger, alarm=alarm)
             self.instances[c.name] = inst
             pymodules.loaded(c.name, info.path)
         for c in self.spec.components:
             inst = self.instances[c.name]
             values = dict(c.parameters)
             values.update(self.overrides.get(c.name, {}))
-            self._call(c.name, "setupExperiment", t0, inst.setup_experiment, t0, alarm=alarm)
-            self._call(c.name, "initialization (parameters)", t0, inst.set_values, values,
-                       alarm=alarm)
-            self._call(c.name, "enterInitializationMode", t0, inst.enter_initialization_mode,
-                       alarm=alarm)
+            self._guarded(c.name, "setupExperiment", t0, inst.setup_experiment, t0, alarm=alarm)
+            self._guarded(c.name, "initialization (parameters)", t0, inst.set_values, values,
+                          alarm=alarm)
+            self._guarded(c.name, "enterInitializationMode", t0, inst.enter_initialization_mode,
+                          alarm=alarm)
         alarm.arm()
         self._initial_exchange(t0)
         alarm.disarm()
         for name, inst in self.instances.items():
-            self._call(name, "exitInitializationMode", t0, inst.exit_initialization_mode,
-                       alarm=alarm)
+            self._guarded(name, "exitInitializationMode", t0, inst.exit_initialization_mode,
+                          alarm=alarm)
 
     def _initial_exchange(self, t0: float):
         """Exchange in dependency order until the initial values are consistent: in
@@ -413,8 +413,8 @@ class Master:
         self.check_state_support()
         comps = {}
         for name, inst in self.instances.items():
-            data = self._call(name, "getFMUstate + serializeFMUstate", self.t,
-                              inst.save_state)
+            data = self._guarded(name, "getFMUstate + serializeFMUstate", self.t,
+                                 inst.save_state)
             comps[name] = {"guid": inst.info.md.guid, "state": base64.b64encode(data).decode()}
         return json.dumps({"format": self.STATE_FORMAT, "system": self.spec.name,
                            "start_time": self.spec.start_time, "h_micro": self.h_micro,
@@ -445,8 +445,8 @@ class Master:
                 raise StateError(f"the saved state of {name} is of another FMU (guid "
                                  f"{c['guid']}, this one {inst.info.md.guid})")
             data = base64.b64decode(c["state"])
-            self._call(name, "deSerializeFMUstate + setFMUstate", st["time"],
-                       inst.restore_state, data)
+            self._guarded(name, "deSerializeFMUstate + setFMUstate", st["time"],
+                          inst.restore_state, data)
         self._plans = None            # restored states: every transfer is made afresh
         self.m = int(st["m"])
         self.t = self.time_at(self.m)

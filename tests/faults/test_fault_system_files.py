@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import archive as A, master as M, ssp as S
+from orchestration import archive as A, ssp as S
 
 from fault_helpers import write_scenario, write_system
 from faulty_fmus import MODES

@@ -209,7 +209,7 @@ def test_validate_reports_every_problem_of_a_bad_fmu(tmp_path, cli, fault_fmus):
     assert code == 3
     assert "entry '../evil' would be written outside the extraction folder" in out
     assert "entry 'resources/l' is a symbolic link" in out
-    assert f"{notzip}: not an FMU (not a zip archive)" in out
+    assert f"{notzip}: not a valid FMU (not a zip archive)" in out
     assert "problem(s) found" in out
 
 

@@ -2,23 +2,11 @@
 FMU with RK4 on an exact substep grid. A thin wrapper over :mod:`.model`."""
 from __future__ import annotations
 
-import dataclasses
 import math
 
-from ..params import param
 from ..slavebase import DeburrSlave, ModelError
 from . import model
-
-
-@dataclasses.dataclass(frozen=True)
-class PlantFmuParams(model.PlantParams):
-    """The arm's parameters plus the FMU's integrator setting."""
-    h_max: float = param(1.0e-3, "s", "largest internal integrator substep; a communication "
-                         "step h is split into ceil(h / h_max) equal substeps", lo=0.0,
-                         lo_open=True, source="integrator error study in fmus/plant/readme.md")
-    integrator: int = param(0, "1", "internal integrator: 0 classical RK4 (4 evaluations per "
-                            "substep), 1 Dormand-Prince 8th order on the fixed grid (12)",
-                            lo=0, hi=1, source="fmus/plant/readme.md (integrator)")
+from .params import PlantFmuParams
 
 
 class Plant(DeburrSlave):

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from fmus.plant import model
+from fmus.plant import model, reference
 
 REF = model.REFERENCE_DE_LUCA
 LAB = model.LAB_ARM
@@ -207,11 +207,15 @@ def test_fast_path_equals_stacked_body_form(name):
     body-row form M = Jb^T W Jb, C = Jb^T W Jb' used by coriolis_matrix."""
     arm = ARMS[name]
     for q, dq in states(arm, 20, 8):
-        _, Jb, Jbd, _, _, _ = model._bodies(arm, q, dq)
+        _, Jb, Jbd, _, _, _ = reference.body_rows(arm, q, dq)
         M = Jb.T @ arm.W @ Jb
         np.testing.assert_allclose(model.mass_matrix(arm, q), M, atol=1e-13 * np.abs(M).max())
         h = model.coriolis_matrix(arm, q, dq) @ dq + model.gravity_vector(arm, q)
         np.testing.assert_allclose(model.bias(arm, q, dq), h, atol=1e-12 * (np.abs(h).max() + 1))
+        # the tip Jacobian by the recursion over the links' tips: the stacked form's tip rows
+        J = reference.tip_jacobian(arm, q)
+        np.testing.assert_allclose(reference.tip_jacobian_by_links(arm, q), J,
+                                   atol=1e-14 * np.abs(J).max())
 
 
 def _zoh_tau(k):

@@ -1,7 +1,7 @@
 """The closed-form scalar path (two links, two modes) against the generic N-link path.
 
 ``dataclasses.replace(arm, fast=None)`` is the same arm without the scalar constants: every
-public function then takes the generic path (link-frame ``_m_and_h``, ``_bodies``, LU solve),
+public function then takes the generic path (``reference.mass_matrix_and_bias``, ``body_rows``, LU solve),
 so the two are compared through the public API at 200 random states per arm. M is also
 checked against the stacked body form ``Jb^T W Jb`` and ``C q'`` against ``coriolis_matrix``
 (always the stacked form).
@@ -20,7 +20,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fmus.plant import model
+from fmus.plant import dynamics, integrators, model, reference
 
 REF = model.REFERENCE_DE_LUCA
 LAB = model.LAB_ARM
@@ -74,7 +74,7 @@ def test_fast_path_equals_generic_path(name):
         # M: against the generic link-frame form and the stacked body form
         M = model.mass_matrix(arm, q)
         Mg = model.mass_matrix(gen, q)
-        _, Jb, _, _, _, _ = model._bodies(arm, q, dq)
+        _, Jb, _, _, _, _ = reference.body_rows(arm, q, dq)
         close(M, Mg)
         close(M, Jb.T @ arm.W @ Jb)
         assert np.array_equal(M, M.T)
@@ -112,9 +112,42 @@ def test_fast_path_equals_generic_path(name):
         assert worst_cond <= 1e3          # so the raw 1e-12 check ran at every state
 
 
+@pytest.mark.parametrize("name", ARMS)
+def test_fmu_signal_functions_give_the_public_functions_values(name):
+    """What the Plant FMU and the controller call in floats (step_list, tip_state,
+    state_signals, mass_matrix_and_bias22) gives exactly the values of the public functions
+    on the same arm, and those of the generic path to rounding."""
+    arm = ARMS[name]
+    gen = generic(arm)
+    for q, dq, tau, F in states(arm, 40, 24):
+        x = np.concatenate([q, dq])
+        xl = x.tolist()
+        mh = model.mass_matrix_and_bias22(arm, q, dq)
+        assert len(mh) == 27 and mh.t2_t2 == mh[6] and mh.h_d22 == mh[26]
+        assert np.array_equal(np.array(mh[:21])[dynamics.SYM6], model.mass_matrix(arm, q))
+        assert np.array_equal(np.array(mh[21:]), model.bias(arm, q, dq))
+        assert model.mass_matrix_and_bias22(gen, q, dq) is None
+        strain, tip_rigid, energy = model.state_signals(arm, xl)
+        q_rigid = np.concatenate([q[:2], np.zeros(4)])
+        assert strain == tuple(model.root_strain(arm, q).tolist())
+        assert tip_rigid == tuple(model.tip_position(arm, q_rigid).tolist())
+        assert energy == model.total_energy(arm, x)
+        strain_g, tip_rigid_g, energy_g = model.state_signals(gen, xl)
+        close(strain, strain_g)
+        close(tip_rigid, tip_rigid_g)
+        close(energy, energy_g)
+        y = model.outputs(arm, x)
+        tip = model.tip_state(arm, xl)
+        assert tip == (tuple(y["x_tip"].tolist()), tuple(y["v_tip"].tolist()))
+        close(tip, model.tip_state(gen, xl))
+        for method in ("rk4", "dop853"):
+            assert (model.step_list(arm, xl, tau.tolist(), F.tolist(), 1e-3, 2, method)
+                    == model.step(arm, x, tau, F, 1e-3, 2, method).tolist())
+
+
 def _rk(arm, x, tau, F, h, n_sub, method):
     """The explicit Runge-Kutta scheme of step(), written out, on model.forward_dynamics."""
-    A, b = model._tableau(method)
+    A, b = integrators.tableau(method)
     hs = h / n_sub
     for _ in range(n_sub):
         k = np.zeros((len(b), x.size))

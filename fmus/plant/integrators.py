@@ -1,0 +1,139 @@
+"""Fixed-step explicit Runge-Kutta schemes for x = [q; q'] with the inputs held over the
+step: the tableaux (classical RK4; Dormand & Prince's 8th-order DOP853 taken from scipy,
+used on a fixed grid without error control), the stage loop on any right-hand side, and the
+same schemes in scalars on the two-link, two-mode right-hand side of :mod:`.fast`.
+``n_sub`` substeps of exactly ``h / n_sub`` each (no accumulated time). Readme,
+"Integrator".
+"""
+from __future__ import annotations
+
+from types import MappingProxyType
+from typing import NamedTuple
+
+import numpy as np
+from scipy.integrate._ivp import dop853_coefficients as _dop853
+
+from .fast import Constants, forward_dynamics
+
+
+class Tableau(NamedTuple):
+    """Butcher tableau of an explicit scheme: stage matrix A (s x s, strictly lower) and
+    weights b (s,); read-only arrays."""
+    A: np.ndarray
+    b: np.ndarray
+
+
+def _tableau(A, b) -> Tableau:
+    A, b = np.array(A, float), np.array(b, float)
+    A.setflags(write=False)
+    b.setflags(write=False)
+    return Tableau(A, b)
+
+
+#: the schemes by name: "rk4" (4 stages) and "dop853" (12 stages;
+#: ``scipy.integrate._ivp.dop853_coefficients``, present since scipy 1.4)
+TABLEAUX = MappingProxyType({
+    "rk4": _tableau([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1.0, 0]],
+                    np.array([1, 2, 2, 1], float) / 6.0),
+    "dop853": _tableau(_dop853.A[:_dop853.N_STAGES, :_dop853.N_STAGES], _dop853.B),
+})
+#: the RK4 weights as floats, for the scalar scheme
+RK4_WEIGHTS = tuple(TABLEAUX["rk4"].b.tolist())
+
+
+def tableau(method: str) -> Tableau:
+    """The tableau of ``method`` ("dop853" or "rk4"); ValueError for any other name."""
+    if method not in TABLEAUX:
+        raise ValueError(f"unknown integration method {method!r} (dop853 or rk4)")
+    return TABLEAUX[method]
+
+
+def runge_kutta(acceleration, x: np.ndarray, nq: int, hs: float, n_sub: int,
+                tab: Tableau) -> np.ndarray:
+    """``n_sub`` substeps of ``hs`` of the scheme ``tab`` for x = [q; q'] (nq each), with
+    ``acceleration(q, dq)`` giving q''."""
+    A, b = tab
+    s = len(b)
+    k = np.zeros((s, x.size))
+    for _ in range(n_sub):
+        for i in range(s):
+            y = x + hs * (A[i, :i] @ k[:i]) if i else x
+            k[i, :nq] = y[nq:]
+            k[i, nq:] = acceleration(y[:nq], y[nq:])
+        x = x + hs * (b @ k)
+    return x
+
+
+def rk4_scalar(c: Constants, x, tau, F0: float, F1: float, hs: float, n_sub: int,
+               b=RK4_WEIGHTS) -> list | None:
+    """n_sub classical RK4 substeps of hs in scalars on :func:`.fast.forward_dynamics`
+    (x: 12 floats; tau: 2; b: the 4 weights); None where that gives None (M not
+    numerically positive definite at a stage)."""
+    b0, b1, b2, b3 = b
+    hh = 0.5 * hs
+    q0, q1, q2, q3, q4, q5, v0, v1, v2, v3, v4, v5 = x
+    for _ in range(n_sub):
+        q = (q0, q1, q2, q3, q4, q5)
+        v = (v0, v1, v2, v3, v4, v5)
+        k = forward_dynamics(c, q, v, tau, F0, F1)
+        if k is None:
+            return None
+        a0, a1, a2, a3, a4, a5 = k
+        # stage 2 at x + hs/2 k1
+        y = (q0 + hh * v0, q1 + hh * v1, q2 + hh * v2, q3 + hh * v3, q4 + hh * v4, q5 + hh * v5)
+        w = (v0 + hh * a0, v1 + hh * a1, v2 + hh * a2, v3 + hh * a3, v4 + hh * a4, v5 + hh * a5)
+        k = forward_dynamics(c, y, w, tau, F0, F1)
+        if k is None:
+            return None
+        c0, c1, c2, c3, c4, c5 = k
+        u0, u1, u2, u3, u4, u5 = w
+        # stage 3 at x + hs/2 k2
+        y = (q0 + hh * u0, q1 + hh * u1, q2 + hh * u2, q3 + hh * u3, q4 + hh * u4, q5 + hh * u5)
+        w = (v0 + hh * c0, v1 + hh * c1, v2 + hh * c2, v3 + hh * c3, v4 + hh * c4, v5 + hh * c5)
+        k = forward_dynamics(c, y, w, tau, F0, F1)
+        if k is None:
+            return None
+        e0, e1, e2, e3, e4, e5 = k
+        s0, s1, s2, s3, s4, s5 = w
+        # stage 4 at x + hs k3
+        y = (q0 + hs * s0, q1 + hs * s1, q2 + hs * s2, q3 + hs * s3, q4 + hs * s4, q5 + hs * s5)
+        w = (v0 + hs * e0, v1 + hs * e1, v2 + hs * e2, v3 + hs * e3, v4 + hs * e4, v5 + hs * e5)
+        k = forward_dynamics(c, y, w, tau, F0, F1)
+        if k is None:
+            return None
+        f0, f1, f2, f3, f4, f5 = k
+        p0, p1, p2, p3, p4, p5 = w
+        # x + hs (b0 k1 + b1 k2 + b2 k3 + b3 k4)
+        q0 += hs * (b0 * v0 + b1 * u0 + b2 * s0 + b3 * p0)
+        q1 += hs * (b0 * v1 + b1 * u1 + b2 * s1 + b3 * p1)
+        q2 += hs * (b0 * v2 + b1 * u2 + b2 * s2 + b3 * p2)
+        q3 += hs * (b0 * v3 + b1 * u3 + b2 * s3 + b3 * p3)
+        q4 += hs * (b0 * v4 + b1 * u4 + b2 * s4 + b3 * p4)
+        q5 += hs * (b0 * v5 + b1 * u5 + b2 * s5 + b3 * p5)
+        v0 += hs * (b0 * a0 + b1 * c0 + b2 * e0 + b3 * f0)
+        v1 += hs * (b0 * a1 + b1 * c1 + b2 * e1 + b3 * f1)
+        v2 += hs * (b0 * a2 + b1 * c2 + b2 * e2 + b3 * f2)
+        v3 += hs * (b0 * a3 + b1 * c3 + b2 * e3 + b3 * f3)
+        v4 += hs * (b0 * a4 + b1 * c4 + b2 * e4 + b3 * f4)
+        v5 += hs * (b0 * a5 + b1 * c5 + b2 * e5 + b3 * f5)
+    return [q0, q1, q2, q3, q4, q5, v0, v1, v2, v3, v4, v5]
+
+
+def runge_kutta_scalar(c: Constants, x: np.ndarray, tau, F0: float, F1: float, hs: float,
+                       n_sub: int, tab: Tableau) -> np.ndarray | None:
+    """n_sub explicit Runge-Kutta substeps (any tableau): stage sums in numpy, the
+    right-hand side in scalars (:func:`.fast.forward_dynamics`); None where that gives
+    None."""
+    A, b = tab
+    s = len(b)
+    k = np.zeros((s, 12))
+    for _ in range(n_sub):
+        for i in range(s):
+            y = (x + hs * (A[i, :i] @ k[:i])).tolist() if i else x.tolist()
+            v = y[6:]
+            a = forward_dynamics(c, y[:6], v, tau, F0, F1)
+            if a is None:
+                return None
+            k[i] = v + list(a)
+        x = x + hs * (b @ k)
+    return x

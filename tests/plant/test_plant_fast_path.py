@@ -8,7 +8,7 @@ checked against the stacked body form ``Jb^T W Jb`` and ``C q'`` against ``corio
 
 Forward dynamics: M is ill-conditioned on some arms (cond(M) up to 1.1e4 on the reference
 set: joint 2 turns against link 1's tip slope). Both paths compute M entries to about 2 ulp
-(checked against a 40-digit evaluation when this test was written), and each ulp of M
+(checked against a 40-digit evaluation), and each ulp of M
 moves q'' by up to cond(M) eps, about 2e-12 relative. So the raw relative difference of q''
 is bounded by the conditioning, not by the implementation. The acceleration is therefore
 compared in the inertia-force norm |M (q''_fast - q''_generic)| <= 1e-12 |M q''| on every

@@ -20,7 +20,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fmus.plant import dynamics, integrators, model, reference
+from fmus.plant import dynamics, fast, integrators, model, reference
 
 REF = model.REFERENCE_DE_LUCA
 LAB = model.LAB_ARM
@@ -212,3 +212,24 @@ def test_other_argument_shapes_keep_the_generic_semantics():
     assert np.isnan(model.forward_dynamics(gen, q, dq, [0.5, -0.1], [np.nan, 0.0])).all()
     with pytest.raises(ValueError):
         model.step(arm, x, [0.5, -0.1], [0.0, 0.0], 1e-3, 1, method="euler")
+
+
+def test_non_positive_pivot_takes_the_lu_solve():
+    """Where the scalar Cholesky factor meets a pivot <= 0 (M not numerically positive
+    definite) the scalar path gives None and forward_dynamics, step and step_list solve
+    with the reference LU form instead, exactly as the generic path does."""
+    arm = ARMS["lab"]
+    bad = dataclasses.replace(arm, fast=dataclasses.replace(
+        arm.fast, mass=arm.fast.mass._replace(t1_t1=-1.0)))
+    gen = generic(arm)
+    q, dq, tau, F = next(states(arm, 1, 25))
+    assert fast.forward_dynamics(bad.fast, q.tolist(), dq.tolist(), tau.tolist(), *F) is None
+    assert fast.forward_dynamics(arm.fast, q.tolist(), dq.tolist(), tau.tolist(), *F) is not None
+    assert np.array_equal(model.forward_dynamics(bad, q, dq, tau, F),
+                          model.forward_dynamics(gen, q, dq, tau, F))
+    x = np.concatenate([q, dq])
+    for method in ("rk4", "dop853"):
+        xg = model.step(gen, x, tau, F, 1e-3, 2, method)
+        assert np.array_equal(model.step(bad, x, tau, F, 1e-3, 2, method), xg)
+        assert model.step_list(bad, x.tolist(), tau.tolist(), F.tolist(), 1e-3, 2,
+                               method) == xg.tolist()

@@ -138,6 +138,15 @@ class Constants:
     stiffness: StiffnessDamping
     strain: Strain
     factor: Factor
+    #: (kinematics, inertia, gravity, mass, stiffness, factor) as plain tuples, derived here:
+    #: what :func:`dynamics` unpacks into its local names at each call (a plain tuple unpacks
+    #: faster than a NamedTuple, which matters there and nowhere else)
+    plain: tuple = dataclasses.field(init=False, repr=False, compare=False)
+
+    def __post_init__(self):
+        object.__setattr__(self, "plain", tuple(tuple(r) for r in (
+            self.kinematics, self.inertia, self.gravity, self.mass, self.stiffness,
+            self.factor)))
 
 
 #: zero rates (q' = 0): mass_matrix_and_bias(c, q, ZERO6) gives M(q) and G(q)
@@ -206,18 +215,21 @@ def _floats(record, values):
 def mass_matrix_and_bias(c: Constants, q, dq) -> MassAndBias:
     """M(q) (upper triangle, row by row) and h = C(q, q') q' + G(q) (eq. 6-7), as
     :func:`.reference.mass_matrix` and :func:`.reference.bias` (q, q': 6 floats each)."""
-    return _dynamics(c, q, dq, 0.0, 0.0)
+    return dynamics(c, q, dq, 0.0, 0.0)
 
 
 def forward_dynamics(c: Constants, q, dq, tau, F0: float, F1: float):
     """q'' (6 floats) from M q'' = [tau; 0] + J^T F - C q' - G - D q' - K q (eq. 6-7), as
     :func:`.reference.forward_dynamics`, with F_tip = (F0, F1); None where rounding makes
     M not positive definite (a pivot of its factor <= 0), for the caller's LU solve."""
-    return _dynamics(c, q, dq, F0, F1, tau)
+    return dynamics(c, q, dq, F0, F1, tau)
 
 
-def _dynamics(c: Constants, q, dq, F0, F1, tau=None):
-    """Two links, two modes, in scalars (q, q': 6 floats each; F_tip = (F0, F1)).
+def dynamics(c: Constants, q, dq, F0, F1, tau=None):
+    """:func:`mass_matrix_and_bias` (without ``tau``) or :func:`forward_dynamics` (with it)
+    in one body, the two share M and h; called directly by the scalar integrators.
+
+    Two links, two modes, in scalars (q, q': 6 floats each; F_tip = (F0, F1)).
 
     Without ``tau``: M(q) and C(q, q') q' + G(q) - J^T F (:class:`MassAndBias`). With
     ``tau = (tau0, tau1)``: q'' (6 floats) from M q'' = [tau; 0] - (C q' + G - J^T F) - D q'
@@ -225,10 +237,11 @@ def _dynamics(c: Constants, q, dq, F0, F1, tau=None):
     block M[4:6, 4:6] and M[1, 4:6] are constant, so are L's first two columns on those rows
     (``c.factor``); what remains is the factor of the Schur complement of that block. None
     if a pivot of that factor is not positive."""
-    l1, l2, p1, p2, P1, P2, s1, s2 = c.kinematics
+    kinematics, inertia, gravity, mass, stiffness, factor = c.plain
+    l1, l2, p1, p2, P1, P2, s1, s2 = kinematics
     (c02, c03, c23, s11, s12, s22, a22, a23, a33,
-     G00, G01, G02, G03, G22, G23, G33) = c.inertia
-    n1, n2, n3, o0, o1, o2, o3, g = c.gravity
+     G00, G01, G02, G03, G22, G23, G33) = inertia
+    n1, n2, n3, o0, o1, o2, o3, g = gravity
     t1, t2, d11, d12, d21, d22 = q
     w1, w12, v11, v12, v21, v22 = dq
     if math.isinf(t1):                  # as math.cos(t1) on the generic path (t1 may not
@@ -253,7 +266,7 @@ def _dynamics(c: Constants, q, dq, F0, F1, tau=None):
     q22 = d21 * f1 + d22 * f2
     qa = q22 + q02
     (M00, M01, M02, M03, M04, M05, M11, M12, M13, M14, M15, M22, M23, M24, M25,
-     M33, M34, M35, M44, M45, M55) = c.mass
+     M33, M34, M35, M44, M45, M55) = mass
     m00 = M00 + d11 * u1 + d12 * u2 + q00 + qa + q02 + 2.0 * l1 * q12
     m01 = M01 + qa + l1 * q12
     m02 = M02 + qa * s1 + q12 * c02
@@ -322,8 +335,8 @@ def _dynamics(c: Constants, q, dq, F0, F1, tau=None):
         return MassAndBias(m00, m01, m02, m03, m04, m05, m11, m12, m13, M14, M15, m22, m23,
                            m24, m25, m33, m34, m35, M44, M45, M55, h0, z2, h2, h3, z3, z4)
     # --- q'': right-hand side, then the Cholesky solve
-    k22, k23, k32, k33, k44, k45, k54, k55, D2, D3, D4, D5 = c.stiffness
-    i4, L54, i5, L14, L15, S11 = c.factor
+    k22, k23, k32, k33, k44, k45, k54, k55, D2, D3, D4, D5 = stiffness
+    i4, L54, i5, L14, L15, S11 = factor
     h1, h4, h5 = z2, z3, z4
     r0 = tau[0] - h0
     r1 = tau[1] - h1
@@ -467,7 +480,7 @@ def _tip_jacobian(k: Kinematics, q, dq) -> np.ndarray:
 def kinetic_energy(c: Constants, q, dq) -> float:
     """T = 1/2 q'^T M q', as :func:`.reference.kinetic_energy`."""
     (m00, m01, m02, m03, m04, m05, m11, m12, m13, m14, m15, m22, m23, m24, m25,
-     m33, m34, m35, m44, m45, m55) = _dynamics(c, q, ZERO6, 0.0, 0.0)[:21]
+     m33, m34, m35, m44, m45, m55) = dynamics(c, q, ZERO6, 0.0, 0.0)[:21]
     w0, w1, w2, w3, w4, w5 = dq
     return (0.5 * (m00 * w0 * w0 + m11 * w1 * w1 + m22 * w2 * w2 + m33 * w3 * w3
                    + m44 * w4 * w4 + m55 * w5 * w5)

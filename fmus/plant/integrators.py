@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _dop853
 
-from .fast import Constants, forward_dynamics
+from .fast import Constants, dynamics
 
 
 class Tableau(NamedTuple):
@@ -66,7 +66,7 @@ def runge_kutta(acceleration, x: np.ndarray, nq: int, hs: float, n_sub: int,
 
 def rk4_scalar(c: Constants, x, tau, F0: float, F1: float, hs: float, n_sub: int,
                b=RK4_WEIGHTS) -> list | None:
-    """n_sub classical RK4 substeps of hs in scalars on :func:`.fast.forward_dynamics`
+    """n_sub classical RK4 substeps of hs in scalars on :func:`.fast.dynamics`
     (x: 12 floats; tau: 2; b: the 4 weights); None where that gives None (M not
     numerically positive definite at a stage)."""
     b0, b1, b2, b3 = b
@@ -75,14 +75,14 @@ def rk4_scalar(c: Constants, x, tau, F0: float, F1: float, hs: float, n_sub: int
     for _ in range(n_sub):
         q = (q0, q1, q2, q3, q4, q5)
         v = (v0, v1, v2, v3, v4, v5)
-        k = forward_dynamics(c, q, v, tau, F0, F1)
+        k = dynamics(c, q, v, F0, F1, tau)
         if k is None:
             return None
         a0, a1, a2, a3, a4, a5 = k
         # stage 2 at x + hs/2 k1
         y = (q0 + hh * v0, q1 + hh * v1, q2 + hh * v2, q3 + hh * v3, q4 + hh * v4, q5 + hh * v5)
         w = (v0 + hh * a0, v1 + hh * a1, v2 + hh * a2, v3 + hh * a3, v4 + hh * a4, v5 + hh * a5)
-        k = forward_dynamics(c, y, w, tau, F0, F1)
+        k = dynamics(c, y, w, F0, F1, tau)
         if k is None:
             return None
         c0, c1, c2, c3, c4, c5 = k
@@ -90,7 +90,7 @@ def rk4_scalar(c: Constants, x, tau, F0: float, F1: float, hs: float, n_sub: int
         # stage 3 at x + hs/2 k2
         y = (q0 + hh * u0, q1 + hh * u1, q2 + hh * u2, q3 + hh * u3, q4 + hh * u4, q5 + hh * u5)
         w = (v0 + hh * c0, v1 + hh * c1, v2 + hh * c2, v3 + hh * c3, v4 + hh * c4, v5 + hh * c5)
-        k = forward_dynamics(c, y, w, tau, F0, F1)
+        k = dynamics(c, y, w, F0, F1, tau)
         if k is None:
             return None
         e0, e1, e2, e3, e4, e5 = k
@@ -98,7 +98,7 @@ def rk4_scalar(c: Constants, x, tau, F0: float, F1: float, hs: float, n_sub: int
         # stage 4 at x + hs k3
         y = (q0 + hs * s0, q1 + hs * s1, q2 + hs * s2, q3 + hs * s3, q4 + hs * s4, q5 + hs * s5)
         w = (v0 + hs * e0, v1 + hs * e1, v2 + hs * e2, v3 + hs * e3, v4 + hs * e4, v5 + hs * e5)
-        k = forward_dynamics(c, y, w, tau, F0, F1)
+        k = dynamics(c, y, w, F0, F1, tau)
         if k is None:
             return None
         f0, f1, f2, f3, f4, f5 = k
@@ -122,7 +122,7 @@ def rk4_scalar(c: Constants, x, tau, F0: float, F1: float, hs: float, n_sub: int
 def runge_kutta_scalar(c: Constants, x: np.ndarray, tau, F0: float, F1: float, hs: float,
                        n_sub: int, tab: Tableau) -> np.ndarray | None:
     """n_sub explicit Runge-Kutta substeps (any tableau): stage sums in numpy, the
-    right-hand side in scalars (:func:`.fast.forward_dynamics`); None where that gives
+    right-hand side in scalars (:func:`.fast.dynamics`); None where that gives
     None."""
     A, b = tab
     s = len(b)
@@ -131,7 +131,7 @@ def runge_kutta_scalar(c: Constants, x: np.ndarray, tau, F0: float, F1: float, h
         for i in range(s):
             y = (x + hs * (A[i, :i] @ k[:i])).tolist() if i else x.tolist()
             v = y[6:]
-            a = forward_dynamics(c, y[:6], v, tau, F0, F1)
+            a = dynamics(c, y[:6], v, F0, F1, tau)
             if a is None:
                 return None
             k[i] = v + list(a)

@@ -1,8 +1,9 @@
 """The closed-form scalar path (two links, two modes) against the generic N-link path.
 
 ``dataclasses.replace(arm, fast=None)`` is the same arm without the scalar constants: every
-public function then takes the generic path (``reference.mass_matrix_and_bias``, ``body_rows``, LU solve),
-so the two are compared through the public API at 200 random states per arm. M is also
+public function then takes the generic path of ``reference.py`` (``mass_matrix_and_bias``,
+``body_rows``, LU solve), so the two are compared through the public API at 200 random states
+per arm. M is also
 checked against the stacked body form ``Jb^T W Jb`` and ``C q'`` against ``coriolis_matrix``
 (always the stacked form).
 

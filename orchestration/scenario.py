@@ -78,7 +78,7 @@ class Scenario:
 
 def component_records():
     """Parameter records of our own components (for range and unit checks)."""
-    from fmus.plant.slave import PlantFmuParams
+    from fmus.plant.params import PlantFmuParams
     from fmus.process.model import ProcessParams
     from fmus.trajectory.model import TrajectoryParams
     records = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams}
@@ -257,7 +257,7 @@ def apply_start(sc: Scenario) -> None:
     import dataclasses
     from fmus.process import edge as E
     from fmus.process.model import ProcessParams
-    from fmus.plant.slave import PlantFmuParams
+    from fmus.plant.params import PlantFmuParams
     from fmus.controller.model import inverse_kinematics
     elbow = sc.start.get("elbow", 1)
     if elbow not in (1, -1):

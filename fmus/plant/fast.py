@@ -4,23 +4,12 @@ The same quantities as :mod:`.reference` (same names: ``mass_matrix_and_bias``,
 ``forward_dynamics``, ``tip_position``, ``tip_jacobian``, ``kinetic_energy``, ...), written
 out for ``q = [t1, t2, d11, d12, d21, d22]`` in plain Python floats and :mod:`math`; the
 equality with the reference form is tested in ``tests/plant/test_plant_fast_path.py``.
-Readme, "Fast path":
-
-* Point masses are folded into the Gram matrix of the link that carries them: a point at
-  abscissa l of link i is the combination b(l) = [1, l, phi_i1(l), phi_i2(l)] of that
-  link's P_k, so hub 2 adds m_h2 bL1 bL1^T to link 1's Gram matrix and the payload
-  m_p bL2 bL2^T to link 2's; the same for the first moments (gravity).
-* Link 1 (its root r_1 = 0 is fixed): only the terms d1^T G1ff d1 (on M[0, 0]),
-  2 w1 d1^T G1ff d1' (Coriolis, h[0]) and -w1^2 G1ff d1 (centrifugal, h[2:4]) vary.
-* Link 2, in its own frame, rotated by beta = alpha_2 - alpha_1 = t2 + phi1'(l1) . d1
-  against link 1's: every Jacobian row lies in the span of five constant vectors, the rows
-  of B = [e_t1; t_1; a_2; e_d21; e_d22] with t_1 = l1 e_t1 + phi1(l1) . e_d1 (the tip of
-  link 1 in link 1's frame, y row) and a_2 = A[1] (alpha_2 = a_2 q). So M_link2 = B^T Q B
-  and h_link2 = B^T z with a 5 x 5 Q and a 5-vector z of scalars; only 8 entries of Q
-  depend on q. Tip force and gravity enter z the same way.
-* M q'' = r is solved by an unrolled Cholesky factorization (M is SPD), in the order
-  (d21, d22, t1, t2, d11, d12): link 2's modal block M[4:6, 4:6] and M[1, 4:6] are
-  constant, so the first two columns of the factor on those rows are precomputed.
+Readme, "Fast path": point masses folded into the Gram matrix of the link that carries
+them; link 1's few state-dependent terms; link 2 in its own frame, turned by
+beta = t2 + phi1'(l1) . d1 against link 1's, where every Jacobian row lies in the span of
+the five constant rows of B = [e_t1; t_1; a_2; e_d21; e_d22], so that M_link2 = B^T Q B and
+h_link2 = B^T z; M q'' = r solved by an unrolled Cholesky factorization in the order
+(d21, d22, t1, t2, d11, d12), whose first two columns are constant on the rows d21, d22, t2.
 
 Everything constant is in a :class:`Constants` record (``Arm.fast``), made once by
 :func:`constants`.

@@ -1,14 +1,15 @@
 """The closed-form scalar path (two links, two modes) against the generic N-link path.
 
 ``dataclasses.replace(arm, fast=None)`` is the same arm without the scalar constants: every
-public function then takes the generic path (link-frame ``_m_and_h``, ``_bodies``, LU solve),
-so the two are compared through the public API at 200 random states per arm. M is also
+public function then takes the generic path of ``reference.py`` (``mass_matrix_and_bias``,
+``body_rows``, LU solve), so the two are compared through the public API at 200 random states
+per arm. M is also
 checked against the stacked body form ``Jb^T W Jb`` and ``C q'`` against ``coriolis_matrix``
 (always the stacked form).
 
 Forward dynamics: M is ill-conditioned on some arms (cond(M) up to 1.1e4 on the reference
 set: joint 2 turns against link 1's tip slope). Both paths compute M entries to about 2 ulp
-(checked against a 40-digit evaluation when this test was written), and each ulp of M
+(checked against a 40-digit evaluation), and each ulp of M
 moves q'' by up to cond(M) eps, about 2e-12 relative. So the raw relative difference of q''
 is bounded by the conditioning, not by the implementation. The acceleration is therefore
 compared in the inertia-force norm |M (q''_fast - q''_generic)| <= 1e-12 |M q''| on every
@@ -20,7 +21,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fmus.plant import model
+from fmus.plant import dynamics, fast, integrators, model, reference
 
 REF = model.REFERENCE_DE_LUCA
 LAB = model.LAB_ARM
@@ -74,7 +75,7 @@ def test_fast_path_equals_generic_path(name):
         # M: against the generic link-frame form and the stacked body form
         M = model.mass_matrix(arm, q)
         Mg = model.mass_matrix(gen, q)
-        _, Jb, _, _, _, _ = model._bodies(arm, q, dq)
+        _, Jb, _, _, _, _ = reference.body_rows(arm, q, dq)
         close(M, Mg)
         close(M, Jb.T @ arm.W @ Jb)
         assert np.array_equal(M, M.T)
@@ -112,9 +113,42 @@ def test_fast_path_equals_generic_path(name):
         assert worst_cond <= 1e3          # so the raw 1e-12 check ran at every state
 
 
+@pytest.mark.parametrize("name", ARMS)
+def test_fmu_signal_functions_give_the_public_functions_values(name):
+    """What the Plant FMU and the controller call in floats (step_list, tip_state,
+    state_signals, mass_matrix_and_bias22) gives exactly the values of the public functions
+    on the same arm, and those of the generic path to rounding."""
+    arm = ARMS[name]
+    gen = generic(arm)
+    for q, dq, tau, F in states(arm, 40, 24):
+        x = np.concatenate([q, dq])
+        xl = x.tolist()
+        mh = model.mass_matrix_and_bias22(arm, q, dq)
+        assert len(mh) == 27 and mh.t2_t2 == mh[6] and mh.h_d22 == mh[26]
+        assert np.array_equal(np.array(mh[:21])[dynamics.SYM6], model.mass_matrix(arm, q))
+        assert np.array_equal(np.array(mh[21:]), model.bias(arm, q, dq))
+        assert model.mass_matrix_and_bias22(gen, q, dq) is None
+        strain, tip_rigid, energy = model.state_signals(arm, xl)
+        q_rigid = np.concatenate([q[:2], np.zeros(4)])
+        assert strain == tuple(model.root_strain(arm, q).tolist())
+        assert tip_rigid == tuple(model.tip_position(arm, q_rigid).tolist())
+        assert energy == model.total_energy(arm, x)
+        strain_g, tip_rigid_g, energy_g = model.state_signals(gen, xl)
+        close(strain, strain_g)
+        close(tip_rigid, tip_rigid_g)
+        close(energy, energy_g)
+        y = model.outputs(arm, x)
+        tip = model.tip_state(arm, xl)
+        assert tip == (tuple(y["x_tip"].tolist()), tuple(y["v_tip"].tolist()))
+        close(tip, model.tip_state(gen, xl))
+        for method in ("rk4", "dop853"):
+            assert (model.step_list(arm, xl, tau.tolist(), F.tolist(), 1e-3, 2, method)
+                    == model.step(arm, x, tau, F, 1e-3, 2, method).tolist())
+
+
 def _rk(arm, x, tau, F, h, n_sub, method):
     """The explicit Runge-Kutta scheme of step(), written out, on model.forward_dynamics."""
-    A, b = model._tableau(method)
+    A, b = integrators.tableau(method)
     hs = h / n_sub
     for _ in range(n_sub):
         k = np.zeros((len(b), x.size))
@@ -179,3 +213,24 @@ def test_other_argument_shapes_keep_the_generic_semantics():
     assert np.isnan(model.forward_dynamics(gen, q, dq, [0.5, -0.1], [np.nan, 0.0])).all()
     with pytest.raises(ValueError):
         model.step(arm, x, [0.5, -0.1], [0.0, 0.0], 1e-3, 1, method="euler")
+
+
+def test_non_positive_pivot_takes_the_lu_solve():
+    """Where the scalar Cholesky factor meets a pivot <= 0 (M not numerically positive
+    definite) the scalar path gives None and forward_dynamics, step and step_list solve
+    with the reference LU form instead, exactly as the generic path does."""
+    arm = ARMS["lab"]
+    bad = dataclasses.replace(arm, fast=dataclasses.replace(
+        arm.fast, mass=arm.fast.mass._replace(t1_t1=-1.0)))
+    gen = generic(arm)
+    q, dq, tau, F = next(states(arm, 1, 25))
+    assert fast.forward_dynamics(bad.fast, q.tolist(), dq.tolist(), tau.tolist(), *F) is None
+    assert fast.forward_dynamics(arm.fast, q.tolist(), dq.tolist(), tau.tolist(), *F) is not None
+    assert np.array_equal(model.forward_dynamics(bad, q, dq, tau, F),
+                          model.forward_dynamics(gen, q, dq, tau, F))
+    x = np.concatenate([q, dq])
+    for method in ("rk4", "dop853"):
+        xg = model.step(gen, x, tau, F, 1e-3, 2, method)
+        assert np.array_equal(model.step(bad, x, tau, F, 1e-3, 2, method), xg)
+        assert model.step_list(bad, x.tolist(), tau.tolist(), F.tolist(), 1e-3, 2,
+                               method) == xg.tolist()

@@ -34,9 +34,10 @@ or fmi2GetReal of consecutive variables is then one list slice.
 Everything else (FMI bookkeeping, error logging, state save/restore) lives here, so the
 slave files stay a few lines of wiring around the pure model functions.
 
-Units: pythonfmu writes no units; the build (``orchestration/build.py``) reads
-``self.fmi_units`` and adds them, with ``UnitDefinitions`` and ``InitialUnknowns``, to the
-modelDescription.
+The modelDescription is the slave's own (:meth:`DeburrSlave.to_xml`): pythonfmu's
+variables, completed from ``self.fmi_units`` and ``self.fmi_feedthrough`` with units,
+UnitDefinitions, output dependencies, InitialUnknowns and full-precision start values
+(``fmus/modeldescription.py``).
 """
 from __future__ import annotations
 
@@ -48,6 +49,7 @@ from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Re
 from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
+from .modeldescription import describe
 
 #: handles that keep this FMU's own binary loaded (see pin_binary)
 _PINNED: list = []
@@ -210,6 +212,11 @@ class DeburrSlave(Fmi2Slave):
                 var.start = float(start)
             self.register_variable(var, nested=False)
             self._real_vr[var.value_reference] = (_KIND[causality], name, i)
+
+    def to_xml(self, model_options: dict | None = None):
+        """The modelDescription (pythonfmu builds it at build time): pythonfmu's, with the
+        units, structure and start values this slave declares (see the module docstring)."""
+        return describe(super().to_xml(model_options or {}), self)
 
     # ------------------------------------------------------------------ values
     def _set_param(self, name, value):

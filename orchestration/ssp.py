@@ -18,6 +18,8 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .reproducible import write_zip
+
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
@@ -124,14 +126,9 @@ def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
     for c in spec.components:
         ET.SubElement(m, _q("deburr", "Step"), component=c.name, divisor=str(c.step_divisor))
     ET.indent(root)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("SystemStructure.ssd", ET.tostring(root, encoding="UTF-8", xml_declaration=True))
-        for c in spec.components:
-            z.write(fmus[c.name], arcname=c.source)
-    tmp.replace(path)
-    return path
+    entries = {c.source: Path(fmus[c.name]).read_bytes() for c in spec.components}
+    entries["SystemStructure.ssd"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
+    return write_zip(path, entries)
 
 
 def archive_problems(archive: Path) -> list[str]:

@@ -224,11 +224,10 @@ def test_real_plant_that_goes_unstable(tmp_path, cli, dist_system, fmi_calls):
 def faulty_trajectory(tmp_path_factory):
     """The real Trajectory FMU with a fault injected (its step raises from t >= 0.2 s), built
     from the real slave by subclassing it; same interface, so it takes the real one's place."""
-    from pythonfmu.builder import FmuBuilder
     from orchestration import build
     d = tmp_path_factory.mktemp("faulty_trajectory")
     stage = d / "stage"
-    build.stage("trajectory", stage)
+    build.stage("trajectory", stage).unlink()          # the faulty script below instead
     script = stage / "faulty_trajectory_fmu.py"
     script.write_text(
         '"""The Trajectory FMU with an injected fault (deburr fault tests)."""\n'
@@ -240,20 +239,7 @@ def faulty_trajectory(tmp_path_factory):
         "            raise ZeroDivisionError('injected: feed rate division by zero')\n"
         "        super().step(t, h)\n\n\n"
         f"_NAMESPACE_GUARD = [globals()] * {build.NAMESPACE_REFS}\n")
-    fmu = FmuBuilder.build_FMU(script, dest=d / "FaultyTrajectory.fmu",
-                               project_files=[stage / "_deburr_trajectory"],
-                               canGetAndSetFMUstate=True, canSerializeFMUstate=True)
-    sys.path.insert(0, str(stage))
-    try:
-        import importlib
-        mod = importlib.import_module("faulty_trajectory_fmu")
-        inst = mod.FaultyTrajectory(instance_name="build", resources=str(stage))
-    finally:
-        sys.path.remove(str(stage))
-        for m in [m for m in sys.modules if m == "faulty_trajectory_fmu"]:
-            del sys.modules[m]
-    build.complete_model_description(Path(fmu), inst)
-    return Path(fmu)
+    return build.write_fmu(script, d / "FaultyTrajectory.fmu", options=build.STATE_OPTIONS)
 
 
 def test_faulty_component_swapped_into_the_real_system(tmp_path, cli, dist_system,

@@ -20,6 +20,7 @@ tag matches and the source's hash is the one recorded; another Python version ig
 """
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import inspect
@@ -112,10 +113,11 @@ def stage(role: str, where: Path, namespace_refs: int = NAMESPACE_REFS,
     return script
 
 
-def _slave_instance(script: Path):
+@contextlib.contextmanager
+def _staged_slave(script: Path):
     """An instance of the slave class of a staged slave script (pythonfmu's rule: the
     Fmi2Slave subclass of the script with the longest inheritance), imported from the
-    staging folder and removed from ``sys.modules`` again."""
+    staging folder, whose modules leave ``sys.modules`` again on exit."""
     from pythonfmu import Fmi2Slave
     stage_dir = script.parent
     ours = {script.stem} | {p.name for p in stage_dir.iterdir() if p.is_dir()}
@@ -128,7 +130,7 @@ def _slave_instance(script: Path):
         if not classes:
             raise BuildError(f"{script}: no Fmi2Slave class")
         cls = max(classes, key=lambda c: len(inspect.getmro(c)))
-        return cls(instance_name="build", resources=str(stage_dir))
+        yield cls(instance_name="build", resources=str(stage_dir))
     finally:
         sys.path.remove(str(stage_dir))
         for m in [m for m in sys.modules if m.split(".")[0] in ours]:
@@ -158,11 +160,11 @@ def write_fmu(script: Path, dest: Path, documentation: Path | None = None,
     for ``documentation/``; ``options``: the CoSimulation capabilities pythonfmu's
     ``to_xml`` takes (e.g. :data:`STATE_OPTIONS`); ``complete(root, slave)``: completes the
     modelDescription of a slave whose ``to_xml`` is pythonfmu's own (the system FMU's)."""
-    instance = _slave_instance(script)
     try:
-        root = instance.to_xml(options or {})
-        if complete is not None:
-            complete(root, instance)
+        with _staged_slave(script) as instance:
+            root = instance.to_xml(options or {})
+            if complete is not None:
+                complete(root, instance)
     except UnitError as exc:
         raise BuildError(f"{script.name}: {exc}") from None
     epoch = source_epoch()

@@ -30,7 +30,11 @@ import tempfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import pythonfmu
+from pythonfmu import Fmi2Slave
+
 from fmus.modeldescription import describe
+# the units table and the C process FMU's build are importable from here too
 from fmus.units import DIMENSIONLESS, UNITS, UnitError, unit_exponents  # noqa: F401
 from .builderror import BuildError
 from .bundle import stage_package
@@ -118,7 +122,6 @@ def _staged_slave(script: Path):
     """An instance of the slave class of a staged slave script (pythonfmu's rule: the
     Fmi2Slave subclass of the script with the longest inheritance), imported from the
     staging folder, whose modules leave ``sys.modules`` again on exit."""
-    from pythonfmu import Fmi2Slave
     stage_dir = script.parent
     ours = {script.stem} | {p.name for p in stage_dir.iterdir() if p.is_dir()}
     sys.path.insert(0, str(stage_dir))
@@ -137,18 +140,17 @@ def _staged_slave(script: Path):
             del sys.modules[m]
 
 
-def _pythonfmu_runtime() -> dict[str, bytes]:
+def _pythonfmu_runtime(model: str) -> dict[str, bytes]:
     """What pythonfmu's builder adds to every FMU besides the model: its own modules (the
-    FMU imports them from resources/) and its binaries, by archive name relative to the
-    FMU root, the binaries under the placeholder name ``{model}``."""
-    import pythonfmu
+    FMU imports them from resources/) and its binaries named after the model, by archive
+    name."""
     here = Path(pythonfmu.__file__).parent
     out = {f"resources/pythonfmu/{f.name}": f.read_bytes() for f in here.glob("*.py")}
     binaries = here / "resources" / "binaries"
     for f in binaries.rglob("*"):
         if f.suffix in (".so", ".dll", ".dylib"):
             rel = f.relative_to(binaries)
-            out[f"binaries/{rel.parent.as_posix()}/{{model}}{f.suffix}"] = f.read_bytes()
+            out[f"binaries/{rel.parent.as_posix()}/{model}{f.suffix}"] = f.read_bytes()
     return out
 
 
@@ -170,12 +172,10 @@ def write_fmu(script: Path, dest: Path, documentation: Path | None = None,
     epoch = source_epoch()
     root.set("guid", "")
     root.set("generationDateAndTime", iso_time(epoch))
-    model = root.get("modelName")
     entries = {f"resources/{f.relative_to(script.parent).as_posix()}": f.read_bytes()
                for f in script.parent.rglob("*") if f.is_file() and "__pycache__" not in f.parts}
     entries["resources/slavemodule.txt"] = script.stem.encode()
-    for name, data in _pythonfmu_runtime().items():
-        entries[name.replace("{model}", model)] = data
+    entries.update(_pythonfmu_runtime(root.get("modelName")))
     if documentation is not None and documentation.exists():
         entries["documentation/readme.md"] = documentation.read_bytes()
     entries.update(bytecode(entries))

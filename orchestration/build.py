@@ -21,16 +21,16 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
-import os
 import py_compile
-import shlex
 import shutil
-import subprocess
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
 import zipfile
 from pathlib import Path
+
+from . import native as native_fmus
+from .native import NATIVE_CFLAGS, find_c_compiler, fmi2_headers  # noqa: F401
 
 ROOT = Path(__file__).resolve().parent.parent
 FMUS = ROOT / "fmus"
@@ -318,84 +318,25 @@ def build_system_fmu(dist: Path) -> Path:
     return Path(fmu)
 
 
-#: the C implementation of the process role (fmus/process/native): model name, folder,
-#: compiler flags (C99, no fused multiply-add: the same doubles as the Python model)
-NATIVE_NAME = "ProcessNative"
-NATIVE = FMUS / "process" / "native"
-NATIVE_CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off",
-                 "-fvisibility=hidden", "-Wall", "-Wextra", "-pedantic")
-
-
-def find_c_compiler() -> list[str] | None:
-    """The C compiler command: ``$CC`` if set, else the first of cc, gcc, clang on PATH."""
-    cc = os.environ.get("CC")
-    if cc:
-        cmd = shlex.split(cc)
-        return cmd if cmd and shutil.which(cmd[0]) else None
-    for name in ("cc", "gcc", "clang"):
-        if shutil.which(name):
-            return [shutil.which(name)]
-    return None
-
-
-def fmi2_headers() -> Path:
-    """The folder with the FMI 2.0 headers (fmi2Functions.h ...): the copy fmpy ships."""
-    import fmpy
-    return Path(fmpy.__file__).parent / "c-code"
-
-
 def build_native_process(dest: Path, cc: list[str] | None = None) -> Path:
-    """``dest/ProcessNative.fmu``: the C process FMU, a source FMU (``sources/``, listed in
-    the modelDescription's SourceFiles) with a binary compiled here. Needs no Python."""
-    import fmpy
-    cc = cc or find_c_compiler()
-    if cc is None:
-        raise BuildError("no C compiler found (set CC, or install cc, gcc or clang)")
-    md = (NATIVE / "modelDescription.xml").read_bytes()
-    sources = [f.get("name") for f in ET.fromstring(md).iter("File")]
-    headers = sorted(p.name for p in NATIVE.glob("*.h"))
-    lib = f"{NATIVE_NAME}{fmpy.sharedLibraryExtension}"
-    dest.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix="deburr_native_") as tmp:
-        so = Path(tmp) / lib
-        cmd = [*cc, *NATIVE_CFLAGS, "-I", str(fmi2_headers()), "-I", str(NATIVE),
-               *[str(NATIVE / s) for s in sources], "-o", str(so), "-lm"]
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        if p.returncode != 0 or not so.exists():
-            raise BuildError(f"compiling {NATIVE_NAME} failed ({shlex.join(cmd)}):\n"
-                             f"{p.stderr.strip()}")
-        fmu = dest / f"{NATIVE_NAME}.fmu"
-        tmp_fmu = fmu.with_suffix(".tmp")
-        with zipfile.ZipFile(tmp_fmu, "w", zipfile.ZIP_DEFLATED) as z:
-            z.writestr("modelDescription.xml", md)
-            z.write(so, f"binaries/{fmpy.platform}/{lib}")
-            for name in sources + headers:
-                z.write(NATIVE / name, f"sources/{name}")
-            z.write(NATIVE / "readme.md", "documentation/readme.md")
-        tmp_fmu.replace(fmu)
-    return fmu
+    """``dest/ProcessNative.fmu``, the C process FMU (orchestration/native.py)."""
+    return native_fmus.build_role("process", dest, cc)
 
 
-def build_native(dest: Path) -> Path | None:
-    """Build ProcessNative.fmu if a C compiler is found; else say so (stderr) and skip."""
-    cc = find_c_compiler()
-    if cc is None:
-        print(f"deburr build: no C compiler found (set CC, or install cc, gcc or clang): "
-              f"{NATIVE_NAME}.fmu, the C process FMU, is not built", file=sys.stderr)
-        return None
-    return build_native_process(dest, cc)
+def build_native(dest: Path, roles=None) -> list[Path]:
+    """The native FMUs of ``roles`` (default: all) if a C compiler is found
+    (orchestration/native.py)."""
+    return native_fmus.build_native(dest, roles)
 
 
 def build_all(dist: Path = ROOT / "dist", roles=None, native: bool = True) -> list[Path]:
     """Build every FMU (or the given roles) into ``dist/fmus``; with ``native`` (default)
-    also the C process FMU when the process role is built and a C compiler is found."""
+    also the native FMUs of those roles when a C compiler is found."""
     out = []
     for role in roles or ROLES:
         if not (FMUS / role / "slave.py").exists():
             raise BuildError(f"fmus/{role}/slave.py is missing")
         out.append(build_fmu(role, dist / "fmus"))
-    if native and (roles is None or "process" in roles):
-        fmu = build_native(dist / "fmus")
-        if fmu is not None:
-            out.append(fmu)
+    if native:
+        out += build_native(dist / "fmus", roles)
     return out

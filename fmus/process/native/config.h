@@ -23,6 +23,8 @@ enum {
 
 /* the one String parameter: path of the burr CSV table ('' = use the sections) */
 #define VR_BURR_TABLE 22
+#define VR_STRING0 VR_BURR_TABLE
+#define N_STRINGS 1
 
 /* inputs (Real, continuous): x_tip[1], x_tip[2], v_tip[1], v_tip[2] */
 #define VR_INPUT0 23
@@ -37,6 +39,9 @@ enum {
 };
 
 #define N_VR (VR_OUTPUT0 + N_OUTPUTS)          /* = 41 */
+
+/* the outputs are direct functions of the inputs (the contact force) */
+#define MODEL_FEEDTHROUGH 1
 
 /* burr profile */
 #define N_SECTIONS_MAX 4

@@ -4,7 +4,8 @@
  * fmus/process/model.py or fmus/process/edge.py, written in the same floating-point
  * operation order so that both give the same doubles (readme.md: "Equations").
  * Compile without floating-point contraction (-ffp-contract=off): a fused multiply-add
- * rounds once where Python rounds twice.
+ * rounds once where Python rounds twice. The functions the shared FMI layer calls
+ * (fmus/native/role.h) are at the end.
  */
 #if defined(__unix__) || defined(__APPLE__)
 #define _POSIX_C_SOURCE 200809L
@@ -14,7 +15,6 @@
 #include <errno.h>
 #include <float.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,7 +33,7 @@
 
 /* model.py ProcessParams: name, unit, meaning, default, valid range (in declaration order,
  * which is the value-reference order and the order the checks run in). */
-const ParamInfo PROCESS_PARAMS[N_PARAMS] = {
+const ParamInfo MODEL_PARAMS[N_PARAMS] = {
     {"edge_kind", "1", "edge shape: 0 straight edge x1 = L, 1 circular arc",
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
     {"L", "m", "straight edge position x1 = L",
@@ -81,64 +81,6 @@ const ParamInfo PROCESS_PARAMS[N_PARAMS] = {
      0.0008, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
 };
 
-/* ------------------------------------------------------------------ messages */
-
-static void say(char *msg, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    if (msg == NULL || len == 0) return;
-    va_start(ap, fmt);
-    vsnprintf(msg, len, fmt, ap);
-    va_end(ap);
-}
-
-void process_repr(double v, char *buf, size_t len)
-{
-    char tmp[40], digits[20], out[64];
-    int prec, exp10, nd = 0, neg, i;
-    const char *p;
-    size_t k = 0;
-
-    if (isnan(v)) { snprintf(buf, len, "nan"); return; }
-    if (isinf(v)) { snprintf(buf, len, v > 0 ? "inf" : "-inf"); return; }
-    /* shortest %e form that reads back as v */
-    for (prec = 1; prec <= 17; prec++) {
-        snprintf(tmp, sizeof tmp, "%.*e", prec - 1, v);
-        if (strtod(tmp, NULL) == v) break;
-    }
-    p = tmp;
-    neg = (*p == '-');
-    if (neg) p++;
-    for (; *p && *p != 'e'; p++)
-        if (*p >= '0' && *p <= '9' && nd < (int)sizeof digits - 1) digits[nd++] = *p;
-    digits[nd] = '\0';
-    while (nd > 1 && digits[nd - 1] == '0') digits[--nd] = '\0';
-    exp10 = (*p == 'e') ? atoi(p + 1) : 0;
-    if (neg) out[k++] = '-';
-    if (exp10 >= -4 && exp10 < 16) {            /* fixed notation, at least one decimal */
-        if (exp10 >= 0) {
-            for (i = 0; i <= exp10; i++) out[k++] = (i < nd) ? digits[i] : '0';
-            out[k++] = '.';
-            if (nd > exp10 + 1) for (i = exp10 + 1; i < nd; i++) out[k++] = digits[i];
-            else out[k++] = '0';
-        } else {
-            out[k++] = '0';
-            out[k++] = '.';
-            for (i = 0; i < -exp10 - 1; i++) out[k++] = '0';
-            for (i = 0; i < nd; i++) out[k++] = digits[i];
-        }
-        out[k] = '\0';
-    } else {                                    /* d[.ddd]e+XX */
-        out[k++] = digits[0];
-        if (nd > 1) {
-            out[k++] = '.';
-            for (i = 1; i < nd; i++) out[k++] = digits[i];
-        }
-        snprintf(out + k, sizeof out - k, "e%c%02d", exp10 < 0 ? '-' : '+', abs(exp10));
-    }
-    snprintf(buf, len, "%s", out);
-}
-
 /* ------------------------------------------------------------------ validation (model.validate) */
 
 int process_validate(const double p[N_PARAMS], char *msg, size_t len)
@@ -149,32 +91,15 @@ int process_validate(const double p[N_PARAMS], char *msg, size_t len)
     double prev;
 
     /* fmus/params.py check(): finite, within [lo, hi] */
-    for (i = 0; i < N_PARAMS; i++) {
-        const ParamInfo *f = &PROCESS_PARAMS[i];
-        process_repr(p[i], v, sizeof v);
-        if (!isfinite(p[i])) {
-            say(msg, len, "parameter %s = %s is not a finite number", f->name, v);
-            return 1;
-        }
-        if (f->has_lo && (p[i] < f->lo || (f->lo_open && p[i] == f->lo))) {
-            say(msg, len, "parameter %s = %s %s is out of range: it must be %s %s (%s)",
-                f->name, v, f->unit, f->lo_open ? ">" : ">=", f->lo_txt, f->doc);
-            return 1;
-        }
-        if (f->has_hi && (p[i] > f->hi || (f->hi_open && p[i] == f->hi))) {
-            say(msg, len, "parameter %s = %s %s is out of range: it must be %s %s (%s)",
-                f->name, v, f->unit, f->hi_open ? "<" : "<=", f->hi_txt, f->doc);
-            return 1;
-        }
-    }
+    if (fmu_check_params(MODEL_PARAMS, p, N_PARAMS, msg, len)) return 1;
     /* integers */
     {
         static const int ints[2] = {VR_EDGE_KIND, VR_N_SECTIONS};
         for (i = 0; i < 2; i++) {
             double x = p[ints[i]];
             if (x != floor(x)) {
-                process_repr(x, v, sizeof v);
-                say(msg, len, "parameter %s = %s must be an integer", PROCESS_PARAMS[ints[i]].name, v);
+                fmu_repr(x, v, sizeof v);
+                fmu_say(msg, len, "parameter %s = %s must be an integer", MODEL_PARAMS[ints[i]].name, v);
                 return 1;
             }
         }
@@ -185,13 +110,13 @@ int process_validate(const double p[N_PARAMS], char *msg, size_t len)
     for (i = 1; i <= n; i++) {
         double end = p[VR_SECTION_END_1 + i - 1];
         if (!(end > prev)) {
-            process_repr(end, v, sizeof v);
-            process_repr(prev, w, sizeof w);
-            say(msg, len, "parameter section_end_%d = %s m must be > %s = %s m (section "
+            fmu_repr(end, v, sizeof v);
+            fmu_repr(prev, w, sizeof w);
+            fmu_say(msg, len, "parameter section_end_%d = %s m must be > %s = %s m (section "
                 "boundaries must increase)", i, v, prev_name, w);
             return 1;
         }
-        prev_name = PROCESS_PARAMS[VR_SECTION_END_1 + i - 1].name;
+        prev_name = MODEL_PARAMS[VR_SECTION_END_1 + i - 1].name;
         prev = end;
     }
     return 0;
@@ -285,7 +210,7 @@ int process_load_table(const char *path, double **r_out, double **h_out, size_t 
     *r_out = *h_out = NULL;
     *n_out = 0;
     if (!is_regular_file(path) || (f = fopen(path, "rb")) == NULL) {
-        say(msg, len, "parameter burr_table = '%s': no such file", path);
+        fmu_say(msg, len, "parameter burr_table = '%s': no such file", path);
         return 1;
     }
     while ((got = read_line(f, &line, &cap)) == 1) {
@@ -298,7 +223,7 @@ int process_load_table(const char *path, double **r_out, double **h_out, size_t 
         {   /* keep the stripped line for the message */
             size_t sl = strlen(s);
             char *copy = (char *)malloc(sl + 1);
-            if (copy == NULL) { say(msg, len, "out of memory"); goto done; }
+            if (copy == NULL) { fmu_say(msg, len, "out of memory"); goto done; }
             memcpy(copy, s, sl + 1);
             for (cell = copy;; cell = comma + 1) {
                 double x;
@@ -313,12 +238,12 @@ int process_load_table(const char *path, double **r_out, double **h_out, size_t 
         }
         if (!numeric) {
             if (n == 0) continue;               /* a header line */
-            say(msg, len, "parameter burr_table = '%s': line %d is not numeric: '%s'",
+            fmu_say(msg, len, "parameter burr_table = '%s': line %d is not numeric: '%s'",
                 path, lineno, s);
             goto done;
         }
         if (ncols != 2) {
-            say(msg, len, "parameter burr_table = '%s': line %d has %d columns, expected 2 "
+            fmu_say(msg, len, "parameter burr_table = '%s': line %d has %d columns, expected 2 "
                 "(r_t, h)", path, lineno, ncols);
             goto done;
         }
@@ -326,10 +251,10 @@ int process_load_table(const char *path, double **r_out, double **h_out, size_t 
             size_t nc = rcap ? 2 * rcap : 16;
             double *nr = (double *)realloc(r, nc * sizeof *r);
             double *nh;
-            if (nr == NULL) { say(msg, len, "out of memory"); goto done; }
+            if (nr == NULL) { fmu_say(msg, len, "out of memory"); goto done; }
             r = nr;
             nh = (double *)realloc(h, nc * sizeof *h);
-            if (nh == NULL) { say(msg, len, "out of memory"); goto done; }
+            if (nh == NULL) { fmu_say(msg, len, "out of memory"); goto done; }
             h = nh;
             rcap = nc;
         }
@@ -337,24 +262,24 @@ int process_load_table(const char *path, double **r_out, double **h_out, size_t 
         h[n] = vals[1];
         n++;
     }
-    if (got < 0) { say(msg, len, "out of memory"); goto done; }
+    if (got < 0) { fmu_say(msg, len, "out of memory"); goto done; }
     if (n < 2) {
-        say(msg, len, "parameter burr_table = '%s': needs at least 2 rows (r_t, h)", path);
+        fmu_say(msg, len, "parameter burr_table = '%s': needs at least 2 rows (r_t, h)", path);
         goto done;
     }
     for (i = 0; i < n; i++)
         if (!isfinite(r[i]) || !isfinite(h[i])) {
-            say(msg, len, "parameter burr_table = '%s': values must be finite", path);
+            fmu_say(msg, len, "parameter burr_table = '%s': values must be finite", path);
             goto done;
         }
     for (i = 0; i + 1 < n; i++)
         if (!(r[i + 1] - r[i] > 0)) {
-            say(msg, len, "parameter burr_table = '%s': r_t must be strictly increasing", path);
+            fmu_say(msg, len, "parameter burr_table = '%s': r_t must be strictly increasing", path);
             goto done;
         }
     for (i = 0; i < n; i++)
         if (h[i] < 0) {
-            say(msg, len, "parameter burr_table = '%s': burr heights must be >= 0", path);
+            fmu_say(msg, len, "parameter burr_table = '%s': burr heights must be >= 0", path);
             goto done;
         }
     *r_out = r;
@@ -372,7 +297,7 @@ done:
 
 /* ------------------------------------------------------------------ setup (model.setup) */
 
-int process_setup(ProcessSetup *m, const double p[N_PARAMS], const char *burr_table,
+int process_setup(ModelSetup *m, const double p[N_PARAMS], const char *burr_table,
                   char *msg, size_t len)
 {
     int i, n;
@@ -399,7 +324,7 @@ int process_setup(ProcessSetup *m, const double p[N_PARAMS], const char *burr_ta
     return 0;
 }
 
-void process_release(ProcessSetup *m)
+void model_release(ModelSetup *m)
 {
     if (m->table) {
         free(m->bounds);
@@ -408,7 +333,7 @@ void process_release(ProcessSetup *m)
     memset(m, 0, sizeof *m);
 }
 
-int process_copy(ProcessSetup *dst, const ProcessSetup *src)
+int model_copy(ModelSetup *dst, const ModelSetup *src)
 {
     *dst = *src;
     if (src->table) {
@@ -478,7 +403,7 @@ double process_hypot(double x, double y)
 }
 
 /* edge.curved + edge.jacobian: (r_n, r_t) and dr = J(x) v (eq. 8) */
-void process_curved_state(const ProcessSetup *m, const double u[N_INPUTS],
+void process_curved_state(const ModelSetup *m, const double u[N_INPUTS],
                           double *r_n, double *r_t, double *dr_n, double *dr_t)
 {
     const double *p = m->p;
@@ -504,7 +429,7 @@ void process_curved_state(const ProcessSetup *m, const double u[N_INPUTS],
 }
 
 /* edge.frame: unit normal n (into the workpiece) and tangent t (along +r_t) */
-static void frame(const ProcessSetup *m, const double u[N_INPUTS], double n[2], double t[2])
+static void frame(const ModelSetup *m, const double u[N_INPUTS], double n[2], double t[2])
 {
     if (m->edge_kind == 0) {
         n[0] = 1.0; n[1] = 0.0;
@@ -519,7 +444,7 @@ static void frame(const ProcessSetup *m, const double u[N_INPUTS], double n[2], 
 
 /* ------------------------------------------------------------------ burr, forces, MRR (model.py) */
 
-double process_burr_height(const ProcessSetup *m, double r_t)
+double process_burr_height(const ModelSetup *m, double r_t)
 {
     const double *b = m->bounds, *hgt = m->heights;
     size_t nb = m->n_bounds, lo, hi;
@@ -540,12 +465,12 @@ double process_burr_height(const ProcessSetup *m, double r_t)
     }
 }
 
-static double burr_area(const ProcessSetup *m, double r_t)
+static double burr_area(const ModelSetup *m, double r_t)
 {
     return process_burr_height(m, r_t) * m->p[VR_BURR_THICKNESS];
 }
 
-static double b1_of(const ProcessSetup *m, double r_t)
+static double b1_of(const ModelSetup *m, double r_t)
 {
     return m->p[VR_K_B] * burr_area(m, r_t);
 }
@@ -580,7 +505,7 @@ static double sgn_reg(double v, double v_reg)
 }
 
 /* eq. 1: MRR = (A_c + A_b) |dr_t| in contact */
-double process_mrr(const ProcessSetup *m, double r_n, double r_t, double dr_t)
+double process_mrr(const ModelSetup *m, double r_n, double r_t, double dr_t)
 {
     if (r_n <= 0.0) return 0.0;
     return (chamfer_area(r_n) + burr_area(m, r_t)) * fabs(dr_t);
@@ -588,7 +513,7 @@ double process_mrr(const ProcessSetup *m, double r_n, double r_t, double dr_t)
 
 /* ------------------------------------------------------------------ FMU form */
 
-void process_outputs(const ProcessSetup *m, double removed_volume, const double u[N_INPUTS],
+void process_outputs(const ModelSetup *m, double removed_volume, const double u[N_INPUTS],
                      double y[N_OUTPUTS])
 {
     const double *p = m->p;
@@ -618,18 +543,55 @@ void process_outputs(const ProcessSetup *m, double removed_volume, const double 
     y[OUT_IN_CONTACT] = contact ? 1.0 : 0.0;
 }
 
-int process_step(const ProcessSetup *m, double *removed_volume, const double u[N_INPUTS],
+int process_step(const ModelSetup *m, double *removed_volume, const double u[N_INPUTS],
                  double h, double y[N_OUTPUTS], char *msg, size_t len)
 {
     double r_n, r_t, dr_n, dr_t;
     if (!(h >= 0.0)) {
         char v[40];
-        process_repr(h, v, sizeof v);
-        say(msg, len, "ValueError: step size h = %s s must be >= 0", v);
+        fmu_repr(h, v, sizeof v);
+        fmu_say(msg, len, "ValueError: step size h = %s s must be >= 0", v);
         return -1;
     }
     process_curved_state(m, u, &r_n, &r_t, &dr_n, &dr_t);
     *removed_volume = *removed_volume + h * process_mrr(m, r_n, r_t, dr_t);
     process_outputs(m, *removed_volume, u, y);
     return 0;
+}
+
+/* ------------------------------------------------------------------ the role (fmus/native/role.h) */
+
+const char *const MODEL_STRING_NAMES[N_STRINGS] = {"burr_table"};
+
+const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
+    "F_tip", "F_tip", "lambda", "f_t", "r_n", "r_t", "dr_n", "dr_t", "burr_height",
+    "chamfer_depth", "MRR", "removed_volume", "b1", "in_contact"};
+
+int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], char *msg,
+                size_t len)
+{
+    return process_setup(m, p, s[0], msg, len);
+}
+
+void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                     double y[N_OUTPUTS])
+{
+    (void)t;
+    x->removed_volume = 0.0;                 /* model.initial_state */
+    process_outputs(m, x->removed_volume, u, y);
+}
+
+int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                   double y[N_OUTPUTS], char *msg, size_t len)
+{
+    (void)t; (void)msg; (void)len;
+    process_outputs(m, x->removed_volume, u, y);
+    return 0;
+}
+
+int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
+               ModelState *x, double y[N_OUTPUTS], char *msg, size_t len)
+{
+    (void)t;
+    return process_step(m, &x->removed_volume, u, h, y, msg, len);
 }

@@ -4,6 +4,7 @@
     <SourceFiles>
       <File name="model.c" />
       <File name="fmi2.c" />
+      <File name="params.c" />
     </SourceFiles>
   </CoSimulation>
   <UnitDefinitions>

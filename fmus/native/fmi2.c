@@ -1,17 +1,20 @@
-/* ProcessNative: the FMI 2.0 co-simulation interface around model.c.
+/* The FMI 2.0 co-simulation interface shared by every native role.
  *
- * Only moves values in and out, keeps the FMI state machine, logs errors through the
- * host's logger. Semantics follow the Python Process FMU (fmus/slavebase.py):
+ * The FMI state machine, logging, status handling, get/set of the variables and the FMU
+ * state live here once; a role supplies its value references (config.h) and its
+ * equations (model.c, through the functions of role.h). Semantics follow the Python FMUs
+ * (fmus/slavebase.py):
  *
- * - parameters are validated, and the burr table read, lazily: when an output is first
- *   read, at fmi2ExitInitializationMode, or at the first step; an invalid parameter is
- *   logged with its name (status fmi2Error);
- * - outputs are functions of the current inputs and the state (direct feedthrough):
- *   fmi2GetReal computes them from the inputs set last;
- * - fmi2DoStep adds MRR(inputs) * h to the removed volume (inputs held over the step);
- *   a negative step size or a non-finite output gives fmi2Discard with a log message.
+ * - parameters are validated (model_setup) lazily: when an output is first read, at
+ *   fmi2ExitInitializationMode, or at the first step; an invalid parameter is logged with
+ *   its name (status fmi2Error);
+ * - model_evaluate gives the outputs from the inputs set last and the state: on a read
+ *   after an input was set, always for a feedthrough role (MODEL_FEEDTHROUGH), in
+ *   initialization mode for every role;
+ * - fmi2DoStep calls model_step with the inputs held over the step; a failed step or a
+ *   non-finite output gives fmi2Discard with a log message.
  *
- * Unlike the Python FMU, parameters (variability fixed) cannot be set after
+ * Unlike the Python FMUs, parameters (variability fixed) cannot be set after
  * fmi2ExitInitializationMode (fmi2Error), as the standard says.
  */
 #include <math.h>
@@ -21,29 +24,30 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
-#include "config.h"
+#include "role.h"
 #include "model.h"
 
 typedef enum { M_INSTANTIATED, M_INIT, M_STEP, M_TERMINATED, M_ERROR } Mode;
+
+/* one element at least: a role may have no String parameter */
+#define N_STRING_SLOTS (N_STRINGS > 0 ? N_STRINGS : 1)
 
 typedef struct {
     char *name;
     fmi2CallbackFunctions cb;
     int logging_on;
     Mode mode;
-    double p[N_PARAMS];       /* parameter values (vr order) */
-    char *burr_table;         /* String parameter */
-    double u[N_INPUTS];       /* inputs */
-    double volume;            /* the state: removed volume */
+    double p[N_PARAMS];          /* Real parameters (vr order) */
+    char *s[N_STRING_SLOTS];     /* String parameters (from VR_STRING0) */
+    double u[N_INPUTS];          /* inputs */
+    double y[N_OUTPUTS];         /* outputs */
+    ModelState x;                /* the state */
     double time;
-    int configured;           /* setup is valid for p / burr_table */
-    ProcessSetup setup;
-    double y[N_OUTPUTS];
+    int configured;              /* setup is valid for p and s (slavebase: not _dirty) */
+    int stale;                   /* an input was set since the outputs were evaluated */
+    int in_init;                 /* before fmi2ExitInitializationMode */
+    ModelSetup setup;
 } Instance;
-
-static const char *OUTPUT_NAMES[N_OUTPUTS] = {
-    "F_tip", "F_tip", "lambda", "f_t", "r_n", "r_t", "dr_n", "dr_t", "burr_height",
-    "chamfer_depth", "MRR", "removed_volume", "b1", "in_contact"};
 
 /* ------------------------------------------------------------------ logging */
 
@@ -115,34 +119,77 @@ static char *dup_string(const char *s)
     return d;
 }
 
-static void defaults(Instance *c)
+static void unconfigure(Instance *c)
 {
-    int i;
-    for (i = 0; i < N_PARAMS; i++) c->p[i] = PROCESS_PARAMS[i].start;
-    for (i = 0; i < N_INPUTS; i++) c->u[i] = 0.0;
-    c->volume = 0.0;
-    c->time = 0.0;
-    if (c->configured) process_release(&c->setup);
+    if (c->configured) model_release(&c->setup);
     c->configured = 0;
 }
 
-/* validate and set up once the parameters are known (slavebase._configure) */
+/* the defaults of a fresh instance (the Strings are set by the caller) */
+static void defaults(Instance *c)
+{
+    int i;
+    for (i = 0; i < N_PARAMS; i++) c->p[i] = MODEL_PARAMS[i].start;
+    for (i = 0; i < N_INPUTS; i++) c->u[i] = 0.0;
+    for (i = 0; i < N_OUTPUTS; i++) c->y[i] = 0.0;
+    memset(&c->x, 0, sizeof c->x);
+    c->time = 0.0;
+    c->stale = 1;
+    c->in_init = 1;
+    unconfigure(c);
+}
+
+/* empty Strings (their default); 0: ok, -1: out of memory */
+static int empty_strings(char *s[N_STRING_SLOTS])
+{
+    int i;
+    for (i = 0; i < N_STRINGS; i++) {
+        char *e = dup_string("");
+        if (e == NULL) return -1;
+        free(s[i]);
+        s[i] = e;
+    }
+    return 0;
+}
+
+static void free_strings(char *s[N_STRING_SLOTS])
+{
+    int i;
+    for (i = 0; i < N_STRINGS; i++) {
+        free(s[i]);
+        s[i] = NULL;
+    }
+}
+
+/* validate and set up once the parameters are known (slavebase._configure): the initial
+ * state and outputs */
 static int configure(Instance *c)
 {
     char msg[1024];
     if (c->configured) return 0;
-    if (process_setup(&c->setup, c->p, c->burr_table, msg, sizeof msg)) {
+    if (model_setup(&c->setup, c->p, (const char *const *)c->s, msg, sizeof msg)) {
         fail(c, "%s '%s': invalid parameters: %s", MODEL_IDENTIFIER, c->name, msg);
         return 1;
     }
     c->configured = 1;
-    c->volume = 0.0;                         /* model.initial_state */
+    model_configure(&c->setup, c->time, c->u, &c->x, c->y);
     return 0;
 }
 
-static void evaluate(Instance *c)
+/* slavebase._refresh: configure if parameters changed; with evaluate, the outputs from the
+ * inputs if an input was set (a feedthrough role, or initialization mode) */
+static int refresh(Instance *c, int evaluate)
 {
-    process_outputs(&c->setup, c->volume, c->u, c->y);
+    char msg[1024];
+    if (configure(c)) return 1;
+    if (evaluate && c->stale && (MODEL_FEEDTHROUGH || c->in_init)) {
+        if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
+            fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
+            return 1;
+        }
+        c->stale = 0;
+    }
+    return 0;
 }
 
 /* ------------------------------------------------------------------ common functions */
@@ -161,6 +208,14 @@ fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean loggingOn, size_t
     return fmi2OK;
 }
 
+static void early_error(const fmi2CallbackFunctions *functions, fmi2String instanceName,
+                        const char *msg)
+{
+    if (functions && functions->logger)
+        functions->logger(functions->componentEnvironment, instanceName ? instanceName : "",
+                          fmi2Error, "logStatusError", msg);
+}
+
 fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2String fmuGUID,
                               fmi2String fmuResourceLocation,
                               const fmi2CallbackFunctions *functions, fmi2Boolean visible,
@@ -170,26 +225,20 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     (void)fmuResourceLocation;
     (void)visible;
     if (fmuType != fmi2CoSimulation) {
-        if (functions && functions->logger)
-            functions->logger(functions->componentEnvironment, instanceName ? instanceName : "",
-                              fmi2Error, "logStatusError",
-                              "ProcessNative supports co-simulation only");
+        early_error(functions, instanceName, MODEL_IDENTIFIER " supports co-simulation only");
         return NULL;
     }
     if (fmuGUID == NULL || strcmp(fmuGUID, MODEL_GUID) != 0) {
-        if (functions && functions->logger)
-            functions->logger(functions->componentEnvironment, instanceName ? instanceName : "",
-                              fmi2Error, "logStatusError",
-                              "ProcessNative: wrong GUID (expected " MODEL_GUID ")");
+        early_error(functions, instanceName,
+                    MODEL_IDENTIFIER ": wrong GUID (expected " MODEL_GUID ")");
         return NULL;
     }
     c = (Instance *)calloc(1, sizeof *c);
     if (c == NULL) return NULL;
     c->name = dup_string(instanceName);
-    c->burr_table = dup_string("");
-    if (c->name == NULL || c->burr_table == NULL) {
+    if (c->name == NULL || empty_strings(c->s)) {
         free(c->name);
-        free(c->burr_table);
+        free_strings(c->s);
         free(c);
         return NULL;
     }
@@ -204,9 +253,9 @@ void fmi2FreeInstance(fmi2Component comp)
 {
     Instance *c = (Instance *)comp;
     if (c == NULL) return;
-    if (c->configured) process_release(&c->setup);
+    unconfigure(c);
     free(c->name);
-    free(c->burr_table);
+    free_strings(c->s);
     free(c);
 }
 
@@ -236,7 +285,8 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
     Instance *c = (Instance *)comp;
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2ExitInitializationMode", IN_MODES(M_INIT))) return fmi2Error;
-    if (configure(c)) return fmi2Error;
+    if (refresh(c, 1)) return fmi2Error;
+    c->in_init = 0;
     c->mode = M_STEP;
     return fmi2OK;
 }
@@ -253,12 +303,8 @@ fmi2Status fmi2Terminate(fmi2Component comp)
 fmi2Status fmi2Reset(fmi2Component comp)
 {
     Instance *c = (Instance *)comp;
-    char *empty;
     if (c == NULL) return fmi2Error;
-    empty = dup_string("");
-    if (empty == NULL) return fmi2Fatal;
-    free(c->burr_table);
-    c->burr_table = empty;
+    if (empty_strings(c->s)) return fmi2Fatal;
     defaults(c);
     c->mode = M_INSTANTIATED;
     return fmi2OK;
@@ -266,25 +312,48 @@ fmi2Status fmi2Reset(fmi2Component comp)
 
 /* ------------------------------------------------------------------ get / set */
 
+static int is_param(fmi2ValueReference r) { return r < N_PARAMS; }
+static int is_input(fmi2ValueReference r) { return r >= VR_INPUT0 && r < VR_INPUT0 + N_INPUTS; }
+static int is_output(fmi2ValueReference r)
+{
+    return r >= VR_OUTPUT0 && r < VR_OUTPUT0 + N_OUTPUTS;
+}
+static int is_string(fmi2ValueReference r)
+{
+#if N_STRINGS > 0
+    return r >= VR_STRING0 && r < VR_STRING0 + N_STRINGS;
+#else
+    (void)r;
+    return 0;
+#endif
+}
+
+static int settable_param(Instance *c, const char *fn, const char *name)
+{
+    if (c->mode == M_INSTANTIATED || c->mode == M_INIT) return 1;
+    fail(c, "%s: parameter %s has variability fixed: it can only be set before "
+         "fmi2ExitInitializationMode", fn, name);
+    return 0;
+}
+
 fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                        fmi2Real value[])
 {
     Instance *c = (Instance *)comp;
     size_t i;
-    int evaluated = 0;
+    int refreshed = 0;
     if (c == NULL) return fmi2Error;
     if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2GetReal: NULL argument");
     for (i = 0; i < nvr; i++) {
         fmi2ValueReference r = vr[i];
-        if (r < N_PARAMS) {
+        if (is_param(r)) {
             value[i] = c->p[r];
-        } else if (r >= VR_INPUT0 && r < VR_INPUT0 + N_INPUTS) {
+        } else if (is_input(r)) {
             value[i] = c->u[r - VR_INPUT0];
-        } else if (r >= VR_OUTPUT0 && r < VR_OUTPUT0 + N_OUTPUTS) {
-            if (!evaluated) {
-                if (configure(c)) return fmi2Error;
-                evaluate(c);
-                evaluated = 1;
+        } else if (is_output(r)) {
+            if (!refreshed) {
+                if (refresh(c, 1)) return fmi2Error;
+                refreshed = 1;
             }
             value[i] = c->y[r - VR_OUTPUT0];
         } else {
@@ -303,22 +372,20 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
     if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2SetReal: NULL argument");
     for (i = 0; i < nvr; i++) {
         fmi2ValueReference r = vr[i];
-        if (r < N_PARAMS) {
-            if (c->mode != M_INSTANTIATED && c->mode != M_INIT)
-                return fail(c, "fmi2SetReal: parameter %s has variability fixed: it can only be "
-                            "set before fmi2ExitInitializationMode", PROCESS_PARAMS[r].name);
+        if (is_param(r)) {
+            if (!settable_param(c, "fmi2SetReal", MODEL_PARAMS[r].name)) return fmi2Error;
             if (c->p[r] != value[i] || isnan(value[i])) {
                 c->p[r] = value[i];
-                if (c->configured) process_release(&c->setup);
-                c->configured = 0;
+                unconfigure(c);
             }
-        } else if (r >= VR_INPUT0 && r < VR_INPUT0 + N_INPUTS) {
+        } else if (is_input(r)) {
             if (c->mode == M_TERMINATED || c->mode == M_ERROR)
                 return fail(c, "fmi2SetReal: not allowed in the current state of the FMU");
             c->u[r - VR_INPUT0] = value[i];
-        } else if (r >= VR_OUTPUT0 && r < VR_OUTPUT0 + N_OUTPUTS) {
+            c->stale = 1;
+        } else if (is_output(r)) {
             return fail(c, "fmi2SetReal: value reference %u is the output %s: it cannot be set",
-                        r, OUTPUT_NAMES[r - VR_OUTPUT0]);
+                        r, MODEL_OUTPUT_NAMES[r - VR_OUTPUT0]);
         } else {
             return fail(c, "fmi2SetReal: unknown value reference %u", r);
         }
@@ -332,9 +399,10 @@ fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size
     Instance *c = (Instance *)comp;
     size_t i;
     if (c == NULL) return fmi2Error;
+    if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2GetString: NULL argument");
     for (i = 0; i < nvr; i++) {
-        if (vr[i] != VR_BURR_TABLE) return fail(c, "fmi2GetString: unknown value reference %u", vr[i]);
-        value[i] = c->burr_table;
+        if (!is_string(vr[i])) return fail(c, "fmi2GetString: unknown value reference %u", vr[i]);
+        value[i] = c->s[vr[i] - VR_STRING0];
     }
     return fmi2OK;
 }
@@ -345,18 +413,20 @@ fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size
     Instance *c = (Instance *)comp;
     size_t i;
     if (c == NULL) return fmi2Error;
+    if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2SetString: NULL argument");
     for (i = 0; i < nvr; i++) {
         char *s;
-        if (vr[i] != VR_BURR_TABLE) return fail(c, "fmi2SetString: unknown value reference %u", vr[i]);
-        if (c->mode != M_INSTANTIATED && c->mode != M_INIT)
-            return fail(c, "fmi2SetString: parameter burr_table has variability fixed: it can "
-                        "only be set before fmi2ExitInitializationMode");
+        size_t j;
+        if (!is_string(vr[i])) return fail(c, "fmi2SetString: unknown value reference %u", vr[i]);
+        j = vr[i] - VR_STRING0;
+#if N_STRINGS > 0
+        if (!settable_param(c, "fmi2SetString", MODEL_STRING_NAMES[j])) return fmi2Error;
+#endif
         s = dup_string(value[i]);
         if (s == NULL) return fail(c, "fmi2SetString: out of memory");
-        free(c->burr_table);
-        c->burr_table = s;
-        if (c->configured) process_release(&c->setup);
-        c->configured = 0;
+        free(c->s[j]);
+        c->s[j] = s;
+        unconfigure(c);
     }
     return fmi2OK;
 }
@@ -379,23 +449,54 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 
 /* ------------------------------------------------------------------ FMU state */
 
+/* Everything of an instance but its name and callbacks. */
 typedef struct {
     Mode mode;
     double p[N_PARAMS];
-    char *burr_table;
+    char *s[N_STRING_SLOTS];
     double u[N_INPUTS];
-    double volume, time;
-    int configured;
-    ProcessSetup setup;
+    double y[N_OUTPUTS];
+    ModelState x;
+    double time;
+    int configured, stale, in_init;
+    ModelSetup setup;
 } Snapshot;
 
 static void free_snapshot(Snapshot *s)
 {
     if (s == NULL) return;
-    if (s->configured) process_release(&s->setup);
-    free(s->burr_table);
+    if (s->configured) model_release(&s->setup);
+    free_strings(s->s);
     free(s);
 }
+
+/* the Strings of src into dst (duplicated); 0: ok, -1: out of memory (dst unchanged) */
+static int copy_strings(char *dst[N_STRING_SLOTS], char *const src[N_STRING_SLOTS])
+{
+    char *tmp[N_STRING_SLOTS] = {NULL};
+    int i;
+    for (i = 0; i < N_STRINGS; i++) {
+        tmp[i] = dup_string(src[i]);
+        if (tmp[i] == NULL) {
+            free_strings(tmp);
+            return -1;
+        }
+    }
+    free_strings(dst);
+    for (i = 0; i < N_STRINGS; i++) dst[i] = tmp[i];
+    return 0;
+}
+
+#define COPY_NUMBERS(dst, src) do { \
+        (dst)->mode = (src)->mode; \
+        memcpy((dst)->p, (src)->p, sizeof (dst)->p); \
+        memcpy((dst)->u, (src)->u, sizeof (dst)->u); \
+        memcpy((dst)->y, (src)->y, sizeof (dst)->y); \
+        (dst)->x = (src)->x; \
+        (dst)->time = (src)->time; \
+        (dst)->stale = (src)->stale; \
+        (dst)->in_init = (src)->in_init; \
+    } while (0)
 
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state)
 {
@@ -404,15 +505,13 @@ fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state)
     if (c == NULL || state == NULL) return fmi2Error;
     s = (Snapshot *)calloc(1, sizeof *s);
     if (s == NULL) return fail(c, "fmi2GetFMUstate: out of memory");
-    s->mode = c->mode;
-    memcpy(s->p, c->p, sizeof s->p);
-    memcpy(s->u, c->u, sizeof s->u);
-    s->volume = c->volume;
-    s->time = c->time;
-    s->burr_table = dup_string(c->burr_table);
-    if (s->burr_table == NULL) { free(s); return fail(c, "fmi2GetFMUstate: out of memory"); }
+    COPY_NUMBERS(s, c);
+    if (copy_strings(s->s, c->s)) {
+        free(s);
+        return fail(c, "fmi2GetFMUstate: out of memory");
+    }
     if (c->configured) {
-        if (process_copy(&s->setup, &c->setup)) {
+        if (model_copy(&s->setup, &c->setup)) {
             free_snapshot(s);
             return fail(c, "fmi2GetFMUstate: out of memory");
         }
@@ -427,22 +526,13 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state)
 {
     Instance *c = (Instance *)comp;
     Snapshot *s = (Snapshot *)state;
-    char *bt;
     if (c == NULL || s == NULL) return fmi2Error;
-    bt = dup_string(s->burr_table);
-    if (bt == NULL) return fail(c, "fmi2SetFMUstate: out of memory");
-    if (c->configured) process_release(&c->setup);
-    c->configured = 0;
-    free(c->burr_table);
-    c->burr_table = bt;
-    c->mode = s->mode;
-    memcpy(c->p, s->p, sizeof c->p);
-    memcpy(c->u, s->u, sizeof c->u);
-    c->volume = s->volume;
-    c->time = s->time;
-    /* copied in place: the sections' bounds point into the setup itself */
+    if (copy_strings(c->s, s->s)) return fail(c, "fmi2SetFMUstate: out of memory");
+    unconfigure(c);
+    COPY_NUMBERS(c, s);
+    /* copied in place: a setup may point into itself */
     if (s->configured) {
-        if (process_copy(&c->setup, &s->setup)) return fail(c, "fmi2SetFMUstate: out of memory");
+        if (model_copy(&c->setup, &s->setup)) return fail(c, "fmi2SetFMUstate: out of memory");
         c->configured = 1;
     }
     return fmi2OK;
@@ -457,24 +547,33 @@ fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state)
     return fmi2OK;
 }
 
-/* Serialized form: a header, the numbers, the burr table path. The table itself is read
- * again from the path on deserialization (lazily, as at the start). */
-#define STATE_MAGIC "deburr-ProcessNative-state-1"
+/* Serialized form: a header with the numbers, then the Strings, each NUL-terminated. The
+ * setup is built again from the parameters on deserialization (a table read again). */
+#define STATE_MAGIC "deburr-" MODEL_IDENTIFIER "-state-1"
 typedef struct {
-    char magic[32];
-    int mode;
+    char magic[48];
+    int mode, configured, stale, in_init;
     double p[N_PARAMS];
     double u[N_INPUTS];
-    double volume, time;
-    int configured;
-    size_t path_len;
+    double y[N_OUTPUTS];
+    ModelState x;
+    double time;
+    size_t strings_len;          /* bytes of the Strings, NULs included */
 } Header;
+
+static size_t strings_len(char *const s[N_STRING_SLOTS])
+{
+    size_t n = 0;
+    int i;
+    for (i = 0; i < N_STRINGS; i++) n += strlen(s[i]) + 1;
+    return n;
+}
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate state, size_t *size)
 {
     Snapshot *s = (Snapshot *)state;
     if (comp == NULL || s == NULL || size == NULL) return fmi2Error;
-    *size = sizeof(Header) + strlen(s->burr_table) + 1;
+    *size = sizeof(Header) + strings_len(s->s);
     return fmi2OK;
 }
 
@@ -484,21 +583,30 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byt
     Instance *c = (Instance *)comp;
     Snapshot *s = (Snapshot *)state;
     Header hd;
-    size_t n;
+    size_t k;
+    int i;
     if (c == NULL || s == NULL || bytes == NULL) return fmi2Error;
-    n = strlen(s->burr_table);
-    if (size < sizeof hd + n + 1) return fail(c, "fmi2SerializeFMUstate: buffer too small");
+    if (size < sizeof hd + strings_len(s->s))
+        return fail(c, "fmi2SerializeFMUstate: buffer too small");
     memset(&hd, 0, sizeof hd);
     strncpy(hd.magic, STATE_MAGIC, sizeof hd.magic - 1);
     hd.mode = (int)s->mode;
+    hd.configured = s->configured;
+    hd.stale = s->stale;
+    hd.in_init = s->in_init;
     memcpy(hd.p, s->p, sizeof hd.p);
     memcpy(hd.u, s->u, sizeof hd.u);
-    hd.volume = s->volume;
+    memcpy(hd.y, s->y, sizeof hd.y);
+    hd.x = s->x;
     hd.time = s->time;
-    hd.configured = s->configured;
-    hd.path_len = n;
+    hd.strings_len = strings_len(s->s);
     memcpy(bytes, &hd, sizeof hd);
-    memcpy(bytes + sizeof hd, s->burr_table, n + 1);
+    k = sizeof hd;
+    for (i = 0; i < N_STRINGS; i++) {
+        size_t n = strlen(s->s[i]) + 1;
+        memcpy(bytes + k, s->s[i], n);
+        k += n;
+    }
     return fmi2OK;
 }
 
@@ -509,23 +617,39 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], s
     Snapshot *s;
     Header hd;
     char msg[1024];
+    size_t k;
+    int i;
     if (c == NULL || bytes == NULL || state == NULL) return fmi2Error;
-    if (size < sizeof hd) return fail(c, "fmi2DeSerializeFMUstate: not a ProcessNative state");
+    if (size < sizeof hd)
+        return fail(c, "fmi2DeSerializeFMUstate: not a " MODEL_IDENTIFIER " state");
     memcpy(&hd, bytes, sizeof hd);
-    if (strncmp(hd.magic, STATE_MAGIC, sizeof hd.magic) != 0 || hd.path_len >= size - sizeof hd
-        || bytes[sizeof hd + hd.path_len] != '\0')
-        return fail(c, "fmi2DeSerializeFMUstate: not a ProcessNative state");
+    if (strncmp(hd.magic, STATE_MAGIC, sizeof hd.magic) != 0 || hd.strings_len > size - sizeof hd
+        || (N_STRINGS > 0 && bytes[sizeof hd + hd.strings_len - 1] != '\0'))
+        return fail(c, "fmi2DeSerializeFMUstate: not a " MODEL_IDENTIFIER " state");
     s = (Snapshot *)calloc(1, sizeof *s);
     if (s == NULL) return fail(c, "fmi2DeSerializeFMUstate: out of memory");
     s->mode = (Mode)hd.mode;
+    s->stale = hd.stale;
+    s->in_init = hd.in_init;
     memcpy(s->p, hd.p, sizeof s->p);
     memcpy(s->u, hd.u, sizeof s->u);
-    s->volume = hd.volume;
+    memcpy(s->y, hd.y, sizeof s->y);
+    s->x = hd.x;
     s->time = hd.time;
-    s->burr_table = dup_string(bytes + sizeof hd);
-    if (s->burr_table == NULL) { free(s); return fail(c, "fmi2DeSerializeFMUstate: out of memory"); }
+    for (i = 0, k = sizeof hd; i < N_STRINGS; i++) {
+        if (k >= sizeof hd + hd.strings_len) {
+            free_snapshot(s);
+            return fail(c, "fmi2DeSerializeFMUstate: not a " MODEL_IDENTIFIER " state");
+        }
+        s->s[i] = dup_string(bytes + k);
+        if (s->s[i] == NULL) {
+            free_snapshot(s);
+            return fail(c, "fmi2DeSerializeFMUstate: out of memory");
+        }
+        k += strlen(s->s[i]) + 1;
+    }
     if (hd.configured) {
-        if (process_setup(&s->setup, s->p, s->burr_table, msg, sizeof msg)) {
+        if (model_setup(&s->setup, s->p, (const char *const *)s->s, msg, sizeof msg)) {
             free_snapshot(s);
             return fail(c, "fmi2DeSerializeFMUstate: %s", msg);
         }
@@ -570,23 +694,33 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
     Instance *c = (Instance *)comp;
-    char msg[512], t[40];
+    char msg[1024], t[40];
     int i;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2DoStep", IN_MODES(M_STEP))) return fmi2Error;
     if (configure(c)) return fmi2Error;
-    process_repr(currentCommunicationPoint, t, sizeof t);
-    if (process_step(&c->setup, &c->volume, c->u, communicationStepSize, c->y, msg, sizeof msg)) {
+    fmu_repr(currentCommunicationPoint, t, sizeof t);
+    /* a feedthrough role's outputs at the start of the step, as a host reading them sees */
+    if (MODEL_FEEDTHROUGH && c->stale) {
+        if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
+            logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
+                  msg);
+            return fmi2Discard;
+        }
+    }
+    if (model_step(&c->setup, currentCommunicationPoint, communicationStepSize, c->u, &c->x,
+                   c->y, msg, sizeof msg)) {
         logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t, msg);
         return fmi2Discard;
     }
+    c->stale = MODEL_REEVALUATE_AFTER_STEP;
     c->time = currentCommunicationPoint + communicationStepSize;
     for (i = 0; i < N_OUTPUTS; i++)
         if (!isfinite(c->y[i])) {
-            process_repr(c->time, t, sizeof t);
+            fmu_repr(c->time, t, sizeof t);
             logf_(c, fmi2Error, "%s '%s': output %s is not finite at t = %s s", MODEL_IDENTIFIER,
-                  c->name, OUTPUT_NAMES[i], t);
+                  c->name, MODEL_OUTPUT_NAMES[i], t);
             return fmi2Discard;
         }
     return fmi2OK;

@@ -1,0 +1,94 @@
+/* What a native role provides to the shared FMI layer (fmi2.c), and what the layer
+ * offers the role (params.c: parameter checks and messages worded as the Python FMUs').
+ *
+ * A role is a folder fmus/<role>/native/ with
+ *
+ * - config.h: MODEL_IDENTIFIER, MODEL_GUID and the value references: Real parameters at
+ *   0 .. N_PARAMS-1, N_STRINGS String parameters from VR_STRING0, N_INPUTS Real inputs from
+ *   VR_INPUT0, N_OUTPUTS Real outputs from VR_OUTPUT0; MODEL_FEEDTHROUGH (1: the outputs
+ *   are functions of the inputs at the same instant, 0: of the state and the time only);
+ * - model.h: the definitions of struct ModelSetup (a validated parameter set, what the
+ *   equations need; may own heap memory) and struct ModelState (the state that a step
+ *   advances: plain numbers, copied and serialized byte for byte);
+ * - model.c: the tables and functions declared below, the equations only.
+ *
+ * The layer calls them as fmus/slavebase.py calls a Python slave's configure, evaluate and
+ * step: configure once the parameters are known, evaluate when an output is read after an
+ * input was set (always for a feedthrough role, in initialization mode for every role),
+ * step at fmi2DoStep.
+ */
+#ifndef DEBURR_NATIVE_ROLE_H
+#define DEBURR_NATIVE_ROLE_H
+
+#include <stddef.h>
+
+#include "config.h"
+
+#ifndef N_STRINGS
+#define N_STRINGS 0
+#endif
+
+/* the outputs are evaluated again after a step (new state, inputs held) */
+#ifndef MODEL_REEVALUATE_AFTER_STEP
+#define MODEL_REEVALUATE_AFTER_STEP 1
+#endif
+
+/* One Real parameter: name, unit, meaning, default, valid range (as a record field of
+ * fmus/params.py). lo_txt / hi_txt are the bounds as Python prints them in its messages. */
+typedef struct {
+    const char *name;
+    const char *unit;
+    const char *doc;
+    double start;
+    int has_lo, lo_open, has_hi, hi_open;
+    double lo, hi;
+    const char *lo_txt, *hi_txt;
+} ParamInfo;
+
+typedef struct ModelSetup ModelSetup;
+typedef struct ModelState ModelState;
+
+/* ------------------------------------------------------------------ provided by the role */
+
+/* the Real parameters in value-reference order (defaults, names for the messages) */
+extern const ParamInfo MODEL_PARAMS[N_PARAMS];
+#if N_STRINGS > 0
+/* the String parameters (default ''), from VR_STRING0 */
+extern const char *const MODEL_STRING_NAMES[N_STRINGS];
+#endif
+/* the outputs' names as the Python FMU's messages give them, from VR_OUTPUT0 */
+extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
+
+/* Validate the parameters (the checks of the Python model's validate, in its order) and
+ * build the setup. 0: ready; else a message naming the first invalid parameter in msg. */
+int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], char *msg,
+                size_t len);
+/* Free what model_setup allocated. */
+void model_release(ModelSetup *m);
+/* Deep copy of a setup. 0: ok, -1: out of memory. */
+int model_copy(ModelSetup *dst, const ModelSetup *src);
+
+/* The initial state and the outputs at time t with the inputs u (the slave's configure). */
+void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                     double y[N_OUTPUTS]);
+/* The outputs at the current time t from the inputs and the state, without advancing (the
+ * slave's evaluate; in initialization mode it may set the state, e.g. a first sample).
+ * 0: ok; else a message ("ValueError: ...") in msg. */
+int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                   double y[N_OUTPUTS], char *msg, size_t len);
+/* Advance the state from t to t + h with the inputs u held; the outputs at t + h.
+ * 0: ok; else a message ("ValueError: ...") in msg. */
+int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
+               ModelState *x, double y[N_OUTPUTS], char *msg, size_t len);
+
+/* ------------------------------------------------------------------ offered to the role (params.c) */
+
+/* Python's repr() of a float (shortest round trip, '.0' for integers, 'e-05' exponents). */
+void fmu_repr(double v, char *buf, size_t len);
+/* snprintf into msg (if msg is not NULL). */
+void fmu_say(char *msg, size_t len, const char *fmt, ...);
+/* fmus/params.py check(): every value finite and within its range, in table order.
+ * 0: valid; else the Python message naming the first invalid parameter in msg. */
+int fmu_check_params(const ParamInfo info[], const double p[], int n, char *msg, size_t len);
+
+#endif

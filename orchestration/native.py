@@ -1,0 +1,118 @@
+"""Build the native (C) FMUs: ``fmus/<role>/native/`` + the shared FMI layer
+``fmus/native/`` -> ``<Role>Native.fmu``.
+
+A native FMU is a source FMU: its modelDescription.xml (hand-written, beside the role's
+C files) lists the C files in ``SourceFiles``; the FMU carries them, every header of the
+role and of the shared layer, in ``sources/`` (flat, so any FMI tool compiles them with
+``-I sources``), the binary compiled here for this platform, and the role's readme. The
+binary needs no Python.
+"""
+from __future__ import annotations
+
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+import zipfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+FMUS = ROOT / "fmus"
+#: the FMI layer every native role shares (fmi2.c, params.c, role.h)
+SHARED = FMUS / "native"
+
+#: role -> model identifier of its native FMU (the C files in fmus/<role>/native)
+NATIVE_ROLES: dict[str, str] = {"process": "ProcessNative"}
+
+#: C99, no fused multiply-add: the same doubles as the Python model
+NATIVE_CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off",
+                 "-fvisibility=hidden", "-Wall", "-Wextra", "-pedantic")
+
+
+class NativeBuildError(Exception):
+    """A native FMU could not be built; the message names the command and its errors."""
+
+
+def find_c_compiler() -> list[str] | None:
+    """The C compiler command: ``$CC`` if set, else the first of cc, gcc, clang on PATH."""
+    cc = os.environ.get("CC")
+    if cc:
+        cmd = shlex.split(cc)
+        return cmd if cmd and shutil.which(cmd[0]) else None
+    for name in ("cc", "gcc", "clang"):
+        if shutil.which(name):
+            return [shutil.which(name)]
+    return None
+
+
+def fmi2_headers() -> Path:
+    """The folder with the FMI 2.0 headers (fmi2Functions.h ...): the copy fmpy ships."""
+    import fmpy
+    return Path(fmpy.__file__).parent / "c-code"
+
+
+def role_folder(role: str) -> Path:
+    """``fmus/<role>/native``: config.h, model.c, model.h, modelDescription.xml, readme.md."""
+    return FMUS / role / "native"
+
+
+def source_path(role: str, name: str) -> Path:
+    """Where the file ``name`` of a native FMU's sources/ lives: the role's folder, else
+    the shared layer."""
+    own = role_folder(role) / name
+    return own if own.exists() else SHARED / name
+
+
+def build_role(role: str, dest: Path, cc: list[str] | None = None) -> Path:
+    """``dest/<Role>Native.fmu``: compile the role's C files with the shared layer (the
+    SourceFiles of its modelDescription) into the binary and pack the source FMU."""
+    import fmpy
+    if role not in NATIVE_ROLES:
+        raise NativeBuildError(f"no native FMU for the role {role!r}; known: "
+                               f"{', '.join(NATIVE_ROLES)}")
+    name = NATIVE_ROLES[role]
+    folder = role_folder(role)
+    cc = cc or find_c_compiler()
+    if cc is None:
+        raise NativeBuildError("no C compiler found (set CC, or install cc, gcc or clang)")
+    md = (folder / "modelDescription.xml").read_bytes()
+    sources = [f.get("name") for f in ET.fromstring(md).iter("File")]
+    headers = sorted({p.name for d in (folder, SHARED) for p in d.glob("*.h")})
+    lib = f"{name}{fmpy.sharedLibraryExtension}"
+    dest.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"deburr_{role}_native_") as tmp:
+        so = Path(tmp) / lib
+        cmd = [*cc, *NATIVE_CFLAGS, "-I", str(fmi2_headers()), "-I", str(folder),
+               "-I", str(SHARED), *[str(source_path(role, s)) for s in sources],
+               "-o", str(so), "-lm"]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0 or not so.exists():
+            raise NativeBuildError(f"compiling {name} failed ({shlex.join(cmd)}):\n"
+                                   f"{p.stderr.strip()}")
+        fmu = dest / f"{name}.fmu"
+        tmp_fmu = fmu.with_suffix(".tmp")
+        with zipfile.ZipFile(tmp_fmu, "w", zipfile.ZIP_DEFLATED) as z:
+            z.writestr("modelDescription.xml", md)
+            z.write(so, f"binaries/{fmpy.platform}/{lib}")
+            for f in sources + headers:
+                z.write(source_path(role, f), f"sources/{f}")
+            z.write(folder / "readme.md", "documentation/readme.md")
+        tmp_fmu.replace(fmu)
+    return fmu
+
+
+def build_native(dest: Path, roles=None) -> list[Path]:
+    """The native FMUs of ``roles`` (default: every role that has one) if a C compiler is
+    found; else say so (stderr) and build none."""
+    wanted = [r for r in NATIVE_ROLES if roles is None or r in roles]
+    if not wanted:
+        return []
+    cc = find_c_compiler()
+    if cc is None:
+        print(f"deburr build: no C compiler found (set CC, or install cc, gcc or clang): "
+              f"{', '.join(NATIVE_ROLES[r] + '.fmu' for r in wanted)} not built", file=sys.stderr)
+        return []
+    return [build_role(r, dest, cc) for r in wanted]

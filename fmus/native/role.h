@@ -26,6 +26,7 @@
 
 #ifndef N_STRINGS
 #define N_STRINGS 0
+#define VR_STRING0 0         /* unused: no String parameter */
 #endif
 
 /* the outputs are evaluated again after a step (new state, inputs held) */

@@ -1,0 +1,33 @@
+/* TrajectoryNative: declarations only (value references, sizes, identity).
+ *
+ * The value references are those of the Python Trajectory FMU (fmus/trajectory/slave.py as
+ * built by orchestration/build.py), so the two modelDescriptions line up one to one; the
+ * names, units and causalities are in modelDescription.xml beside this file.
+ */
+#ifndef TRAJECTORY_NATIVE_CONFIG_H
+#define TRAJECTORY_NATIVE_CONFIG_H
+
+#define MODEL_IDENTIFIER "TrajectoryNative"
+#define MODEL_GUID "{7deef6db-96f7-450a-b1cf-01677e019709}"
+
+/* parameters (Real, causality parameter, variability fixed): vr 0 .. N_PARAMS-1 */
+enum {
+    VR_F_TD = 0, VR_B3, VR_V0, VR_V_E, VR_T, VR_PE_AMP, VR_PE_FREQ, VR_R_T0, VR_MODIFY,
+    N_PARAMS                                   /* = 9 */
+};
+
+/* inputs (Real, discrete): the process's r_t, dr_t, f_t */
+#define VR_INPUT0 9
+enum { IN_R_T = 0, IN_DR_T, IN_F_T, N_INPUTS };
+
+/* outputs (Real), in this order from VR_OUTPUT0 */
+#define VR_OUTPUT0 12
+enum { OUT_R_TD = 0, OUT_DR_TD, OUT_DDR_TD, OUT_R_TC, OUT_V_C, OUT_ADAPTING, N_OUTPUTS };
+
+/* the outputs depend on the state and the time only: the inputs are sampled by a step */
+#define MODEL_FEEDTHROUGH 0
+
+/* a time within SAMPLE_TOL * T of a grid point k T counts as that grid point */
+#define SAMPLE_TOL 1e-6
+
+#endif

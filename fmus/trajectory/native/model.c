@@ -1,0 +1,245 @@
+/* TrajectoryNative: the sampled trajectory law, the math only (no FMI here).
+ *
+ * Each function is the C form of the Python function of the same name in
+ * fmus/trajectory/model.py, written in the same floating-point operation order so that
+ * both give the same doubles (readme.md). Times are computed as k T from the integer
+ * sample counter k, never accumulated. Compile without floating-point contraction
+ * (-ffp-contract=off): a fused multiply-add rounds once where Python rounds twice. The
+ * functions the shared FMI layer calls (fmus/native/role.h) are at the end.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "model.h"
+
+/* no fused multiply-add, whatever the build flags (fmpy's CMake build of the sources uses
+ * gnu99, where GCC contracts a * b + c on targets with FMA, e.g. aarch64) */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize ("fp-contract=off")
+#endif
+
+/* math.pi (M_PI is not C99) */
+#define PI 3.141592653589793
+
+/* ------------------------------------------------------------------ parameter record */
+
+/* model.py TrajectoryParams: name, unit, meaning, default, valid range (in declaration
+ * order, which is the value-reference order and the order the checks run in). */
+const ParamInfo MODEL_PARAMS[N_PARAMS] = {
+    {"f_td", "N", "desired tangential cutting force",
+     0.5, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"b3", "N", "threshold force b3 of eq. 3 (known to the trajectory law)",
+     0.1, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"v0", "m/s", "default feed rate of eq. 4 (when f_t - b3 <= v_e)",
+     0.005, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"v_e", "N", "offset v_e > 0 of eq. 4: the force-adaptive branch needs f_t - b3 > v_e",
+     0.02, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"T", "s", "sample period",
+     1.0 / 300.0, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"pe_amp", "m", "amplitude alpha of the persistently exciting term (Remark 1); 0 = off",
+     0.0, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"pe_freq", "Hz", "frequency of the persistently exciting term",
+     2.0, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"r_t0", "m", "r_td reported before the first sample (initialization)",
+     -0.08, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+    {"modify", "1", "1 = on-line modification (eq. 4); 0 = constant feed v0 (ablation)",
+     1.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
+};
+
+/* ------------------------------------------------------------------ validation (model.validate) */
+
+int trajectory_validate(const double p[N_PARAMS], char *msg, size_t len)
+{
+    char v[40], w[40];
+    if (fmu_check_params(MODEL_PARAMS, p, N_PARAMS, msg, len)) return 1;
+    if (p[VR_MODIFY] != floor(p[VR_MODIFY])) {
+        fmu_repr(p[VR_MODIFY], v, sizeof v);
+        fmu_say(msg, len, "parameter modify = %s must be 0 or 1", v);
+        return 1;
+    }
+    if (!(p[VR_F_TD] > p[VR_B3])) {
+        fmu_repr(p[VR_F_TD], v, sizeof v);
+        fmu_repr(p[VR_B3], w, sizeof w);
+        fmu_say(msg, len, "parameter f_td = %s N must be > b3 = %s N (eq. 4 would command no "
+                "or a backward feed)", v, w);
+        return 1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ the law */
+
+void trajectory_initial_state(ModelState *x)
+{
+    memset(x, 0, sizeof *x);
+    x->k = -1;
+}
+
+/* model.sample_time: exactly k T */
+static double sample_time(const double p[N_PARAMS], long long k)
+{
+    return (double)k * p[VR_T];
+}
+
+void trajectory_pe_term(const double p[N_PARAMS], double t, double w[3])
+{
+    double om, s, c;
+    if (p[VR_PE_AMP] == 0.0) {
+        w[0] = w[1] = w[2] = 0.0;
+        return;
+    }
+    om = 2.0 * PI * p[VR_PE_FREQ];
+    s = sin(om * t);
+    c = cos(om * t);
+    w[0] = p[VR_PE_AMP] * s;
+    w[1] = p[VR_PE_AMP] * om * c;
+    w[2] = -p[VR_PE_AMP] * om * om * s;
+}
+
+double trajectory_command(const double p[N_PARAMS], double r_t, double dr_t, double f_t,
+                          int *adapting)
+{
+    if (p[VR_MODIFY] != 0.0 && f_t - p[VR_B3] > p[VR_V_E]) {
+        *adapting = 1;
+        return r_t + dr_t * (p[VR_F_TD] - p[VR_B3]) * p[VR_T] / (f_t - p[VR_B3]);
+    }
+    *adapting = 0;
+    return r_t + p[VR_V0] * p[VR_T];
+}
+
+void trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
+                       long long k)
+{
+    double w[3], r_t_base, r_tc;
+    int adapting;
+    /* the excitation the tool follows is removed from the measured r_t before eq. 4 */
+    trajectory_pe_term(p, sample_time(p, k), w);
+    r_t_base = u[IN_R_T] - w[0];
+    r_tc = trajectory_command(p, r_t_base, u[IN_DR_T], u[IN_F_T], &adapting);
+    x->r_td_k = x->k < 0 ? r_tc : x->r_tc;
+    x->k = k;
+    x->r_tc = r_tc;
+    x->v_c = (r_tc - r_t_base) / p[VR_T];
+    x->adapting = adapting;
+}
+
+void trajectory_hold(const double p[N_PARAMS], const ModelState *x, double t, double *r,
+                     double *dr)
+{
+    double s;
+    if (x->k < 0) {
+        *r = p[VR_R_T0];
+        *dr = 0.0;
+        return;
+    }
+    s = (t - sample_time(p, x->k)) / p[VR_T];
+    *r = x->r_td_k + (x->r_tc - x->r_td_k) * s;
+    *dr = (x->r_tc - x->r_td_k) / p[VR_T];
+}
+
+void trajectory_outputs(const double p[N_PARAMS], const ModelState *x, double t,
+                        double y[N_OUTPUTS])
+{
+    double r, dr, w[3];
+    trajectory_hold(p, x, t, &r, &dr);
+    trajectory_pe_term(p, t, w);
+    y[OUT_R_TD] = r + w[0];
+    y[OUT_DR_TD] = dr + w[1];
+    y[OUT_DDR_TD] = 0.0 + w[2];
+    y[OUT_R_TC] = x->k >= 0 ? x->r_tc : p[VR_R_T0];
+    y[OUT_V_C] = x->v_c;
+    y[OUT_ADAPTING] = (double)x->adapting;
+}
+
+int trajectory_init(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
+                    double t0, char *msg, size_t len)
+{
+    /* model._index: round half to even, as Python's round */
+    long long k = (long long)nearbyint(t0 / p[VR_T]);
+    if (fabs(t0 - sample_time(p, k)) > SAMPLE_TOL * p[VR_T]) {
+        char a[40], b[40];
+        fmu_repr(t0, a, sizeof a);
+        fmu_repr(p[VR_T], b, sizeof b);
+        fmu_say(msg, len, "ValueError: start time %s s is not on the sample grid k*T, T = %s s",
+                a, b);
+        return -1;
+    }
+    trajectory_initial_state(x);
+    trajectory_sample(p, x, u, k);
+    return 0;
+}
+
+int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
+                    double t, double h, double y[N_OUTPUTS], char *msg, size_t len)
+{
+    double T = p[VR_T], tol;
+    long long k;
+    if (!(0.0 <= h && h <= T * (1.0 + SAMPLE_TOL))) {
+        char a[40], b[40];
+        fmu_repr(h, a, sizeof a);
+        fmu_repr(T, b, sizeof b);
+        fmu_say(msg, len, "ValueError: communication step h = %s s must be in [0, T = %s s]",
+                a, b);
+        return -1;
+    }
+    tol = SAMPLE_TOL * T;
+    k = x->k >= 0 ? x->k + 1 : (long long)ceil((t - tol) / T);
+    /* every sample k T < t + h - tol; one at t + h is left to the next step */
+    while (sample_time(p, k) < t + h - tol) {
+        trajectory_sample(p, x, u, k);
+        k++;
+    }
+    trajectory_outputs(p, x, t + h, y);
+    return 0;
+}
+
+/* ------------------------------------------------------------------ the role (fmus/native/role.h) */
+
+const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
+    "r_td", "dr_td", "ddr_td", "r_tc", "v_c", "adapting"};
+
+int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], char *msg,
+                size_t len)
+{
+    (void)s;
+    if (trajectory_validate(p, msg, len)) return 1;
+    memcpy(m->p, p, sizeof m->p);
+    return 0;
+}
+
+void model_release(ModelSetup *m)
+{
+    (void)m;
+}
+
+int model_copy(ModelSetup *dst, const ModelSetup *src)
+{
+    *dst = *src;
+    return 0;
+}
+
+/* the slave's configure: no sample yet, r_td = r_t0 */
+void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                     double y[N_OUTPUTS])
+{
+    (void)u;
+    trajectory_initial_state(x);
+    trajectory_outputs(m->p, x, t, y);
+}
+
+/* initialization: the first sample r_td(t0) = r_tc(t0) from the initial inputs */
+int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                   double y[N_OUTPUTS], char *msg, size_t len)
+{
+    if (trajectory_init(m->p, x, u, t, msg, len)) return -1;
+    trajectory_outputs(m->p, x, t, y);
+    return 0;
+}
+
+int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
+               ModelState *x, double y[N_OUTPUTS], char *msg, size_t len)
+{
+    return trajectory_step(m->p, x, u, t, h, y, msg, len);
+}

@@ -1,0 +1,111 @@
+<?xml version='1.0' encoding='UTF-8'?>
+<fmiModelDescription fmiVersion="2.0" modelName="TrajectoryNative" guid="{7deef6db-96f7-450a-b1cf-01677e019709}" generationTool="hand-written C (deburr fmus/trajectory/native)" variableNamingConvention="structured" author="deburr developers" license="MIT" version="0.1.0" description="On-line cutting trajectory modification, C implementation (Lin &amp; Fu eq. 4-5, Remark 1), sampled at T.">
+  <CoSimulation modelIdentifier="TrajectoryNative" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
+    <SourceFiles>
+      <File name="model.c" />
+      <File name="fmi2.c" />
+      <File name="params.c" />
+    </SourceFiles>
+  </CoSimulation>
+  <UnitDefinitions>
+    <Unit name="Hz">
+      <BaseUnit s="-1" />
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2" />
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1" />
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1" />
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2" />
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1" />
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Log messages with fmi2Warning status." />
+    <Category name="logStatusDiscard" description="Log messages with fmi2Discard status." />
+    <Category name="logStatusError" description="Log messages with fmi2Error status." />
+    <Category name="logStatusFatal" description="Log messages with fmi2Fatal status." />
+    <Category name="logAll" description="Log all messages." />
+  </LogCategories>
+  <ModelVariables>
+    <ScalarVariable name="f_td" valueReference="0" description="desired tangential cutting force [source: paper section 4 (simulation): f_td = 0.5 N]" causality="parameter" variability="fixed">
+      <Real start="0.5" unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="b3" valueReference="1" description="threshold force b3 of eq. 3 (known to the trajectory law) [source: same value as the process parameter b3]" causality="parameter" variability="fixed">
+      <Real start="0.1" unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="v0" valueReference="2" description="default feed rate of eq. 4 (when f_t - b3 &lt;= v_e) [source: chosen: the slowest burr-section feed of the process defaults (5 mm/s)]" causality="parameter" variability="fixed">
+      <Real start="0.005" unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="v_e" valueReference="3" description="offset v_e &gt; 0 of eq. 4: the force-adaptive branch needs f_t - b3 &gt; v_e [source: chosen: 5 % of f_td - b3 (detects feeds &gt;= 1 mm/s at b1 = 20)]" causality="parameter" variability="fixed">
+      <Real start="0.02" unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="T" valueReference="4" description="sample period [source: paper section 4: sampling rate 300 Hz]" causality="parameter" variability="fixed">
+      <Real start="0.0033333333333333335" unit="s" />
+    </ScalarVariable>
+    <ScalarVariable name="pe_amp" valueReference="5" description="amplitude alpha of the persistently exciting term (Remark 1); 0 = off [source: default off; e.g. 1e-4 m (its speed 2 pi f a must stay below the feed)]" causality="parameter" variability="fixed">
+      <Real start="0.0" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="pe_freq" valueReference="6" description="frequency of the persistently exciting term [source: chosen: well below the 300 Hz sampling]" causality="parameter" variability="fixed">
+      <Real start="2.0" unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="r_t0" valueReference="7" description="r_td reported before the first sample (initialization) [source: chosen: the tool start of the default scenario]" causality="parameter" variability="fixed">
+      <Real start="-0.08" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="modify" valueReference="8" description="1 = on-line modification (eq. 4); 0 = constant feed v0 (ablation) [source: paper eq. 4]" causality="parameter" variability="fixed">
+      <Real start="1.0" />
+    </ScalarVariable>
+    <ScalarVariable name="r_t" valueReference="9" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">
+      <Real start="0.0" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="dr_t" valueReference="10" description="measured tangential tool velocity (process output dr_t)" causality="input" variability="discrete">
+      <Real start="0.0" unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="f_t" valueReference="11" description="measured tangential cutting force (process output f_t)" causality="input" variability="discrete">
+      <Real start="0.0" unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="r_td" valueReference="12" description="desired tangential position r_td' = r_td + PE term (eq. 5, Remark 1)" causality="output" variability="continuous">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="dr_td" valueReference="13" description="desired tangential velocity: slope of the hold + PE term" causality="output" variability="continuous">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="ddr_td" valueReference="14" description="desired tangential acceleration: 0 inside a hold interval + PE term (the slope jumps at the samples are not output)" causality="output" variability="continuous">
+      <Real unit="m/s2" />
+    </ScalarVariable>
+    <ScalarVariable name="r_tc" valueReference="15" description="position command of the last sample, eq. 4" causality="output" variability="discrete">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="v_c" valueReference="16" description="commanded feed (r_tc(kT) - r_t(kT)) / T of the last sample" causality="output" variability="discrete">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="adapting" valueReference="17" description="1 if the last sample used the force-adaptive branch of eq. 4, else 0" causality="output" variability="discrete">
+      <Real />
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="13" dependencies="" />
+      <Unknown index="14" dependencies="" />
+      <Unknown index="15" dependencies="" />
+      <Unknown index="16" dependencies="" />
+      <Unknown index="17" dependencies="" />
+      <Unknown index="18" dependencies="" />
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="13" />
+      <Unknown index="14" />
+      <Unknown index="15" />
+      <Unknown index="16" />
+      <Unknown index="17" />
+      <Unknown index="18" />
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,218 @@
+"""TrajectoryNative against the Python Trajectory FMU, standalone: bit for bit on the inputs
+the trajectory sees in the paper scenario (recorded from a run, where both also give the
+run's own trajectory outputs), on random inputs, parameters and communication points (finer
+than T, off the grid, zero steps); the same parameter-error and step-error messages; the
+FMU state round trip; the same interface; fmpy's validator finds nothing; it runs in the
+plain C host with no Python."""
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.validation import validate_fmu
+
+from native_drive import slave
+from native_host import run_host
+from orchestration import interface, run, system
+from orchestration.scenario import load
+from trajectory_drive import INPUTS, OUTPUTS, T, drive, random_table, random_times
+
+
+@pytest.fixture(scope="module")
+def py_fmu(dist):
+    return dist / "fmus" / "Trajectory.fmu"
+
+
+@pytest.fixture(scope="module")
+def c_fmu(dist):
+    fmu = dist / "fmus" / "TrajectoryNative.fmu"
+    if not fmu.exists():
+        pytest.skip("TrajectoryNative.fmu was not built (no C compiler)")
+    return fmu
+
+
+@pytest.fixture(scope="module")
+def paper_run(dist_system, tmp_path_factory):
+    """The paper scenario's 12 s (Python cell): the recorded rows."""
+    sc = load(system.PAPER_SCENARIO)
+    csv = tmp_path_factory.mktemp("paper") / "paper.csv"
+    rec, _, _ = run.run_one(sc, dist_system / sc.system, csv)
+    return rec.result()
+
+
+def test_paper_scenario_inputs_bit_for_bit(py_fmu, c_fmu, paper_run):
+    """The trajectory's inputs are the process's r_t, dr_t, f_t; at row k they are what the
+    trajectory got before its step from t_k. Both FMUs, driven by them alone, give the
+    trajectory outputs the run recorded, and each other's, bit for bit."""
+    r = paper_run
+    u = np.c_[[r[f"Process.{n}"] for n in INPUTS]].T
+    times = np.arange(len(u)) * T
+    recorded = np.c_[[r[f"Trajectory.{n}"] for n in OUTPUTS]].T
+    y_py = drive(py_fmu, u, times, h=T)
+    y_c = drive(c_fmu, u, times, h=T)
+    np.testing.assert_array_equal(y_c, y_py)
+    np.testing.assert_array_equal(y_py, recorded)
+    adapting = y_c[:, OUTPUTS.index("adapting")]
+    assert 0.5 < adapting.mean() < 1.0                    # both branches of eq. 4
+    assert len(np.unique(np.round(y_c[:, OUTPUTS.index("v_c")], 4))) > 3   # the feed adapts
+
+
+CASES = {
+    "on the grid": ({}, 0.0, "T"),
+    "T/3: between the samples": ({}, 0.0, "T/3"),
+    "random steps off the grid": ({}, 0.0, "random"),
+    "PE term, later start, random steps": ({"pe_amp": 1e-4, "pe_freq": 3.5}, 7 * T, "random"),
+    "constant feed (modify = 0), other T": ({"modify": 0.0, "T": 1e-3, "v0": 0.01}, 0.0,
+                                            "random"),
+    "other forces, r_t0": ({"f_td": 0.8, "b3": 0.05, "v_e": 0.1, "r_t0": 0.02}, 0.0, "random"),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_random_inputs_bit_for_bit(py_fmu, c_fmu, case):
+    params, t0, steps = CASES[case]
+    rng = np.random.default_rng(sorted(CASES).index(case))
+    period = params.get("T", T)
+    n = 400
+    h = {"T": period, "T/3": period / 3}.get(steps)
+    times = random_times(rng, t0, n, period) if h is None else t0 + np.arange(n + 1) * h
+    u = random_table(rng, n + 1)
+    y_py = drive(py_fmu, u, times, params, h)
+    y_c = drive(c_fmu, u, times, params, h)
+    np.testing.assert_array_equal(y_c, y_py)
+    assert np.all(np.isfinite(y_c))
+    assert 0 < y_c[:, OUTPUTS.index("adapting")].mean() < 1 or params.get("modify") == 0.0
+
+
+def _errors(fmu, name, params=None, t0=0.0, h=T) -> list[str]:
+    """The errors an FMU logs (message texts) when it starts at t0 with the parameters
+    and takes one step of h."""
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = slave(fmu, extract(str(fmu)), name)
+    s.setupExperiment(startTime=t0)
+    if params:
+        s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
+    s.enterInitializationMode()
+    for call in (lambda: s.getReal([vr["r_td"]]), s.exitInitializationMode,
+                 lambda: s.doStep(t0, h)):
+        try:
+            call()
+        except Exception:  # noqa: BLE001 - the native FMU's fmi2Error / fmi2Discard
+            pass
+    s.freeInstance()
+    return [m for inst, status, m in s.log.messages if inst == name and status >= 3]
+
+
+@pytest.mark.parametrize("bad, name", [
+    ({"f_td": -1.0}, "f_td"), ({"v_e": 0.0}, "v_e"), ({"T": 0.0}, "T"),
+    ({"pe_freq": float("nan")}, "pe_freq"), ({"modify": 2.0}, "modify"),
+    ({"modify": 0.5}, "modify"), ({"f_td": 0.05}, "f_td"), ({"b3": 0.5}, "f_td"),
+    ({"r_t0": float("inf")}, "r_t0"),
+])
+def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
+    msgs = {f.stem: _errors(f, "bad", bad)[0] for f in (py_fmu, c_fmu)}
+    for m in msgs.values():
+        assert f"parameter {name} " in m, msgs
+    assert msgs["Trajectory"].split("invalid parameters: ")[1] == \
+        msgs["TrajectoryNative"].split("invalid parameters: ")[1]
+
+
+@pytest.mark.parametrize("t0, h, what", [
+    (0.001, T, "start time 0.001 s is not on the sample grid k*T, T = 0.0033333333333333335 s"),
+    (0.0, 2 * T, "communication step h = 0.006666666666666667 s must be in [0, T = "),
+    (0.0, -T / 2, "communication step h = -0.0016666666666666668 s must be in [0, T = "),
+])
+def test_off_grid_start_and_bad_steps_give_the_same_message(py_fmu, c_fmu, t0, h, what):
+    msgs = {f.stem: _errors(f, "grid", t0=t0, h=h) for f in (py_fmu, c_fmu)}
+    py, c = (next(m for m in msgs[k] if what in m) for k in ("Trajectory", "TrajectoryNative"))
+    assert py.split("ValueError: ")[1] == c.split("ValueError: ")[1]
+    assert py.replace("Trajectory '", "TrajectoryNative '", 1) == c
+
+
+def test_fmu_state_get_set_and_serialize(c_fmu, py_fmu):
+    """Save the state mid-run, run on, restore (and deserialize) it, run on again: the same
+    continuation, which is also the Python FMU's."""
+    md = read_model_description(str(c_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
+    rng = np.random.default_rng(7)
+    u = random_table(rng, 200)
+    times = random_times(rng, 0.0, 199, T)
+    s = slave(c_fmu, extract(str(c_fmu)), "state")
+    s.setupExperiment(startTime=0.0)
+    s.setReal([vr["pe_amp"]], [1e-4])
+    s.enterInitializationMode()
+    s.setReal(ivr, list(u[0]))
+    s.exitInitializationMode()
+
+    def steps(k0, k1):
+        rows = []
+        for k in range(k0, k1):
+            s.setReal(ivr, list(u[k]))
+            s.doStep(times[k], times[k + 1] - times[k])
+            rows.append(s.getReal(ovr))
+        return np.array(rows)
+
+    first = steps(0, 100)
+    state = s.getFMUstate()
+    blob = s.serializeFMUstate(state)
+    ref = steps(100, 199)
+    s.setFMUstate(state)
+    np.testing.assert_array_equal(steps(100, 199), ref)
+    again = s.deSerializeFMUstate(blob)
+    s.setFMUstate(again)
+    np.testing.assert_array_equal(steps(100, 199), ref)
+    s.freeFMUstate(state)
+    s.freeFMUstate(again)
+    s.terminate()
+    s.freeInstance()
+    y_py = drive(py_fmu, u, times, {"pe_amp": 1e-4})
+    np.testing.assert_array_equal(np.r_[first, ref], y_py[1:])
+
+
+def test_same_interface_as_the_python_trajectory_fmu(py_fmu, c_fmu):
+    assert interface.compare(py_fmu, c_fmu, starts=True) == []
+    a, b = (read_model_description(str(f)) for f in (py_fmu, c_fmu))
+    assert [(v.name, v.valueReference, v.description, v.start) for v in a.modelVariables] == \
+        [(v.name, v.valueReference, v.description, v.start) for v in b.modelVariables]
+
+
+def test_c_defaults_are_the_declared_start_values(c_fmu):
+    md = read_model_description(str(c_fmu))
+    s = slave(c_fmu, extract(str(c_fmu)), "defaults")
+    params = [v for v in md.modelVariables if v.causality == "parameter"]
+    assert s.getReal([v.valueReference for v in params]) == [float(v.start) for v in params]
+    s.freeInstance()
+
+
+def test_fmpy_validate_reports_no_problem(c_fmu):
+    assert validate_fmu(str(c_fmu)) == []
+    p = subprocess.run([sys.executable, "-m", "fmpy", "validate", str(c_fmu)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+
+
+#: inputs a + b t for the C host: the tool moving at 12 mm/s, the force rising through
+#: the thresholds b3 and b3 + v_e into the adaptive branch
+RAMP = {"r_t": (-0.08, 0.012), "dr_t": (0.012, 0.0), "f_t": (0.0, 1.0)}
+
+
+def test_runs_in_a_plain_c_host_without_python(c_host, c_fmu, py_fmu, unpacked):
+    md = read_model_description(str(c_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    n = 300
+    p = run_host(c_host, unpacked(c_fmu), md, n, T, env={},
+                 inputs={vr[k]: ab for k, ab in RAMP.items()},
+                 outputs=[vr[o] for o in OUTPUTS], extra=["--no-python"])
+    assert p.returncode == 0, p.stderr
+    assert "library unloaded" in p.stderr
+    y = np.array([[float(x) for x in line.split(",")] for line in p.stdout.splitlines()])
+    np.testing.assert_array_equal(y[:, 0], np.arange(n + 1) * T)
+    times = np.arange(n + 1) * T
+    u = np.c_[[RAMP[k][0] + RAMP[k][1] * times for k in INPUTS]].T
+    np.testing.assert_array_equal(y[:, 1:], drive(py_fmu, u, times, h=T))
+    assert set(y[:, 1 + OUTPUTS.index("adapting")]) == {0.0, 1.0}

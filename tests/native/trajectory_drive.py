@@ -1,0 +1,66 @@
+"""Drive a trajectory FMU (Python or native) with fmpy through an input table on any list of
+communication points, and the input tables of the agreement tests: the inputs the
+trajectory FMU sees in the paper scenario (recorded from a run), and random ones."""
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+from fmpy import extract, read_model_description
+
+from native_drive import slave
+
+INPUTS = ("r_t", "dr_t", "f_t")
+OUTPUTS = ("r_td", "dr_td", "ddr_td", "r_tc", "v_c", "adapting")
+T = 1.0 / 300.0
+
+
+def drive(fmu, u: np.ndarray, times, params: dict | None = None,
+          h: float | None = None) -> np.ndarray:
+    """Start at ``times[0]`` with the inputs ``u[0]``, then step from ``times[k]`` to
+    ``times[k + 1]`` (step size ``times[k + 1] - times[k]``, or ``h`` if given, as a master
+    stepping by a fixed h passes it) with the inputs ``u[k]`` set before the step. Returns
+    the outputs (columns: OUTPUTS) after initialization and after each step: len(times)
+    rows."""
+    md = read_model_description(str(fmu))
+    unzip = extract(str(fmu))
+    try:
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
+        s = slave(fmu, unzip, "drive")
+        s.setupExperiment(startTime=float(times[0]))
+        if params:
+            s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
+        s.enterInitializationMode()
+        s.setReal(ivr, [float(x) for x in u[0]])
+        s.exitInitializationMode()
+        rows = [s.getReal(ovr)]
+        for k in range(len(times) - 1):
+            s.setReal(ivr, [float(x) for x in u[k]])
+            s.doStep(currentCommunicationPoint=float(times[k]),
+                     communicationStepSize=float(times[k + 1] - times[k] if h is None else h))
+            rows.append(s.getReal(ovr))
+        s.terminate()
+        s.freeInstance()
+    finally:
+        shutil.rmtree(unzip, ignore_errors=True)
+    return np.array(rows)
+
+
+def random_table(rng: np.random.Generator, n: int) -> np.ndarray:
+    """Inputs r_t, dr_t, f_t: positions about the edge, feeds of either sign, and forces on
+    both sides of the thresholds b3 and b3 + v_e (both branches of eq. 4)."""
+    r_t = rng.uniform(-0.1, 0.1, n)
+    dr_t = rng.normal(0.0, 0.02, n)
+    low = rng.random(n) < 0.5
+    f_t = np.where(low, rng.uniform(0.0, 0.15, n), rng.uniform(0.1, 2.0, n))
+    return np.c_[r_t, dr_t, f_t]
+
+
+def random_times(rng: np.random.Generator, t0: float, n: int, h_max: float) -> np.ndarray:
+    """n + 1 communication points from t0: steps in (0, h_max], off the grid k T (some of
+    them exactly 0 or h_max)."""
+    h = rng.uniform(0.0, h_max, n)
+    h[rng.integers(0, n, max(1, n // 20))] = h_max
+    h[rng.integers(0, n, max(1, n // 50))] = 0.0
+    return t0 + np.r_[0.0, np.cumsum(h)]

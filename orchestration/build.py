@@ -38,8 +38,8 @@ from fmus.modeldescription import describe
 from fmus.units import DIMENSIONLESS, UNITS, UnitError, unit_exponents  # noqa: F401
 from .builderror import BuildError
 from .bundle import stage_package
-from .native import (NATIVE, NATIVE_CFLAGS, NATIVE_NAME, build_native,  # noqa: F401
-                     build_native_process, find_c_compiler, fmi2_headers)
+from . import native as native_fmus
+from .native import NATIVE_CFLAGS, find_c_compiler, fmi2_headers  # noqa: F401
 from .reproducible import fmu_guid, iso_time, set_guid, source_epoch, write_zip
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -230,12 +230,21 @@ def build_system_fmu(dist: Path) -> Path:
         return write_fmu(script, dist / "DeburringSystem.fmu", complete=describe)
 
 
+def build_native_process(dest: Path, cc: list[str] | None = None) -> Path:
+    """``dest/ProcessNative.fmu``, the C process FMU (orchestration/native.py)."""
+    return native_fmus.build_role("process", dest, cc)
+
+
+def build_native(dest: Path, roles=None) -> list[Path]:
+    """The native FMUs of ``roles`` (default: all) if a C compiler is found
+    (orchestration/native.py)."""
+    return native_fmus.build_native(dest, roles)
+
+
 def build_all(dist: Path = ROOT / "dist", roles=None, native: bool = True) -> list[Path]:
     """Build every FMU (or the given roles) into ``dist/fmus``; with ``native`` (default)
-    also the C process FMU when the process role is built and a C compiler is found."""
+    also the native FMUs of those roles when a C compiler is found."""
     out = [build_fmu(role, dist / "fmus") for role in roles or ROLES]
-    if native and (roles is None or "process" in roles):
-        fmu = build_native(dist / "fmus")
-        if fmu is not None:
-            out.append(fmu)
+    if native:
+        out += build_native(dist / "fmus", roles)
     return out

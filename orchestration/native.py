@@ -1,6 +1,11 @@
-"""Build ``ProcessNative.fmu``: the C implementation of the process role
-(``fmus/process/native``), a source FMU (``sources/``, listed in its hand-written
-modelDescription's SourceFiles) with a binary compiled here. It needs no Python to run.
+"""Build the native (C) FMUs: ``fmus/<role>/native/`` + the shared FMI layer
+``fmus/native/`` -> ``<Role>Native.fmu``.
+
+A native FMU is a source FMU: its modelDescription.xml (hand-written, beside the role's
+C files) lists the C files in ``SourceFiles``; the FMU carries them, every header of the
+role and of the shared layer, in ``sources/`` (flat, so any FMI tool compiles them with
+``-I sources``), the binary compiled here for this platform, and the role's readme. The
+binary needs no Python.
 
 The binary is reproducible: the same compiler, flags and sources give the same bytes. No
 path of this machine ends up in it: there is no debug information, and the source and
@@ -21,11 +26,14 @@ from .builderror import BuildError
 from .reproducible import write_zip
 
 ROOT = Path(__file__).resolve().parent.parent
+FMUS = ROOT / "fmus"
+#: the FMI layer every native role shares (fmi2.c, params.c, role.h)
+SHARED = FMUS / "native"
 
-#: the C implementation of the process role: model name, folder, compiler flags (C99, no
-#: fused multiply-add: the same doubles as the Python model)
-NATIVE_NAME = "ProcessNative"
-NATIVE = ROOT / "fmus" / "process" / "native"
+#: role -> model identifier of its native FMU (the C files in fmus/<role>/native)
+NATIVE_ROLES: dict[str, str] = {"process": "ProcessNative", "trajectory": "TrajectoryNative"}
+
+#: C99, no fused multiply-add: the same doubles as the Python model
 NATIVE_CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off",
                  "-fvisibility=hidden", "-Wall", "-Wextra", "-pedantic")
 
@@ -48,38 +56,63 @@ def fmi2_headers() -> Path:
     return Path(fmpy.__file__).parent / "c-code"
 
 
-def build_native_process(dest: Path, cc: list[str] | None = None) -> Path:
-    """``dest/ProcessNative.fmu``, compiled with ``cc`` (default :func:`find_c_compiler`)."""
+def role_folder(role: str) -> Path:
+    """``fmus/<role>/native``: config.h, model.c, model.h, modelDescription.xml, readme.md."""
+    return FMUS / role / "native"
+
+
+def source_path(role: str, name: str) -> Path:
+    """Where the file ``name`` of a native FMU's sources/ lives: the role's folder, else
+    the shared layer."""
+    own = role_folder(role) / name
+    return own if own.exists() else SHARED / name
+
+
+def build_role(role: str, dest: Path, cc: list[str] | None = None) -> Path:
+    """``dest/<Role>Native.fmu``: compile the role's C files with the shared layer (the
+    SourceFiles of its modelDescription) into the binary and pack the source FMU."""
     import fmpy
+    if role not in NATIVE_ROLES:
+        raise BuildError(f"no native FMU for the role {role!r}; known: "
+                               f"{', '.join(NATIVE_ROLES)}")
+    name = NATIVE_ROLES[role]
+    folder = role_folder(role)
     cc = cc or find_c_compiler()
     if cc is None:
         raise BuildError("no C compiler found (set CC, or install cc, gcc or clang)")
-    md = (NATIVE / "modelDescription.xml").read_bytes()
+    md = (folder / "modelDescription.xml").read_bytes()
     sources = [f.get("name") for f in ET.fromstring(md).iter("File")]
-    headers = sorted(p.name for p in NATIVE.glob("*.h"))
-    lib = f"{NATIVE_NAME}{fmpy.sharedLibraryExtension}"
-    with tempfile.TemporaryDirectory(prefix="deburr_native_") as tmp:
+    headers = sorted({p.name for d in (folder, SHARED) for p in d.glob("*.h")})
+    lib = f"{name}{fmpy.sharedLibraryExtension}"
+    dest.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"deburr_{role}_native_") as tmp:
         so = Path(tmp) / lib
-        cmd = [*cc, *NATIVE_CFLAGS, f"-ffile-prefix-map={NATIVE}=.",
-               f"-ffile-prefix-map={fmi2_headers()}=fmi2", "-I", str(fmi2_headers()),
-               "-I", str(NATIVE), *[str(NATIVE / s) for s in sources], "-o", str(so), "-lm"]
+        cmd = [*cc, *NATIVE_CFLAGS, f"-ffile-prefix-map={folder}=.",
+               f"-ffile-prefix-map={SHARED}=.", f"-ffile-prefix-map={fmi2_headers()}=fmi2",
+               "-I", str(fmi2_headers()), "-I", str(folder),
+               "-I", str(SHARED), *[str(source_path(role, s)) for s in sources],
+               "-o", str(so), "-lm"]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0 or not so.exists():
-            raise BuildError(f"compiling {NATIVE_NAME} failed ({shlex.join(cmd)}):\n"
-                             f"{p.stderr.strip()}")
+            raise BuildError(f"compiling {name} failed ({shlex.join(cmd)}):\n"
+                                   f"{p.stderr.strip()}")
         entries = {"modelDescription.xml": md,
                    f"binaries/{fmpy.platform}/{lib}": so.read_bytes(),
-                   "documentation/readme.md": (NATIVE / "readme.md").read_bytes()}
-    for name in sources + headers:
-        entries[f"sources/{name}"] = (NATIVE / name).read_bytes()
-    return write_zip(dest / f"{NATIVE_NAME}.fmu", entries)
+                   "documentation/readme.md": (folder / "readme.md").read_bytes()}
+    for f in sources + headers:
+        entries[f"sources/{f}"] = source_path(role, f).read_bytes()
+    return write_zip(dest / f"{name}.fmu", entries)
 
 
-def build_native(dest: Path) -> Path | None:
-    """Build ProcessNative.fmu if a C compiler is found; else say so (stderr) and skip."""
+def build_native(dest: Path, roles=None) -> list[Path]:
+    """The native FMUs of ``roles`` (default: every role that has one) if a C compiler is
+    found; else say so (stderr) and build none."""
+    wanted = [r for r in NATIVE_ROLES if roles is None or r in roles]
+    if not wanted:
+        return []
     cc = find_c_compiler()
     if cc is None:
         print(f"deburr build: no C compiler found (set CC, or install cc, gcc or clang): "
-              f"{NATIVE_NAME}.fmu, the C process FMU, is not built", file=sys.stderr)
-        return None
-    return build_native_process(dest, cc)
+              f"{', '.join(NATIVE_ROLES[r] + '.fmu' for r in wanted)} not built", file=sys.stderr)
+        return []
+    return [build_role(r, dest, cc) for r in wanted]

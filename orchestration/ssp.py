@@ -11,7 +11,6 @@ macro step and each component's communication step.
 from __future__ import annotations
 
 import math
-import zipfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path

@@ -20,7 +20,7 @@ from ..process import edge as _edge
 from ..plant import model as arm_model
 from .fast import FastConstants, constants as fast_constants
 from .law import N_F, N_Q, N_R, rigid_parameters
-from .params import NOMINAL_SKIP, SWITCHES, ControllerParams
+from .params import SWITCHES, ControllerParams
 
 
 def nominal_plant_params(p: ControllerParams) -> arm_model.PlantParams:

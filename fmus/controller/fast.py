@@ -30,7 +30,7 @@ import numpy as np
 
 from ..process import edge as _edge
 from ..plant import model as arm_model
-from .law import INPUTS, N_F, N_Q, N_R, N_STATE, N_THETA, OUTPUTS
+from .law import INPUTS, N_F, N_Q, N_STATE, N_THETA, OUTPUTS
 
 if TYPE_CHECKING:
     from .design import Design

@@ -91,48 +91,6 @@ def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = 2.0,
     return out
 
 
-def plot(res, path, lambda_d: float, f_td: float, title: str = "", compare: dict | None = None):
-    """The paper's Fig. 3 panels (a)-(f) plus link deflections and feed rate; with
-    ``compare`` (label -> result) a second figure of the ablations is drawn beside it."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    t = res["time"]
-    fig, ax = plt.subplots(4, 2, figsize=(12, 12), sharex=True)
-    ax = ax.ravel()
-    ax[0].plot(t, res["Process.lambda"], label="lambda")
-    ax[0].axhline(lambda_d, color="k", ls="--", lw=0.8, label="lambda_d")
-    ax[0].set_ylabel("N"); ax[0].set_title("(a) normal contact force")
-    ax[1].plot(t, res["Process.r_t"], label="r_t")
-    ax[1].plot(t, res["Trajectory.r_td"], "--", label="r_td")
-    ax[1].set_ylabel("m"); ax[1].set_title("(b) tangential position tracking")
-    ax[2].plot(t, res["Process.f_t"], label="f_t")
-    ax[2].axhline(f_td, color="k", ls="--", lw=0.8, label="f_td")
-    ax[2].set_ylabel("N"); ax[2].set_title("(c) tangential cutting force")
-    ax[3].plot(t, res["Controller.tau[1]"]); ax[3].set_ylabel("N m"); ax[3].set_title("(d) input torque 1")
-    ax[4].plot(t, res["Controller.tau[2]"]); ax[4].set_ylabel("N m"); ax[4].set_title("(e) input torque 2")
-    ax[5].plot(t, res["Plant.q_r[1]"], label="q_r[1]")
-    ax[5].plot(t, res["Plant.q_r[2]"], label="q_r[2]")
-    ax[5].set_ylabel("rad"); ax[5].set_title("(f) joint angles")
-    for i in range(1, 5):
-        ax[6].plot(t, res[f"Plant.q_f[{i}]"], lw=0.8, label=f"q_f[{i}]")
-    ax[6].set_title("link deflections (modal coordinates)")
-    ax[7].plot(t, 1e3 * res["Process.dr_t"], label="feed dr_t")
-    ax[7].set_ylabel("mm/s"); ax[7].set_title("feed rate and burr size")
-    a2 = ax[7].twinx()
-    a2.plot(t, res["Process.b1"], "r:", lw=0.8)
-    a2.set_ylabel("b1 (N s/m)", color="r")
-    for a in ax:
-        a.grid(True, lw=0.3)
-        if a.get_legend_handles_labels()[0]:
-            a.legend(loc="best", fontsize=7)
-    ax[6].set_xlabel("t (s)"); ax[7].set_xlabel("t (s)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-
-
 def plot_compare(results: dict, path, lambda_d: float, f_td: float, title: str = ""):
     """Ablation comparison: normal force, cutting force, tip deflection, feed."""
     import matplotlib

@@ -22,7 +22,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from . import report
+from . import plots, report
 from .master import Master, MasterError, Interrupted, StateError, interrupt_handlers
 from .recorder import CsvRecorder, OutputError
 from .scenario import Scenario, ScenarioError
@@ -258,8 +258,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             _write_json(json_path, summary)
         if cell:
             full = summary["variants"]["full"]
-            report.plot(results["full"], out / f"{sc.name}.png", full["lambda_d"], full["f_td"],
-                        title=f"{sc.name}: {sc.description}")
+            plots.plot(results["full"], out / f"{sc.name}.png", full["lambda_d"], full["f_td"],
+                       title=f"{sc.name}: {sc.description}")
             if len(results) > 1:
                 report.plot_compare(results, out / f"{sc.name}_ablations.png", full["lambda_d"],
                                     full["f_td"], title=f"{sc.name}: ablations")

@@ -1,0 +1,96 @@
+"""The PNG of a deburring run: the paper's Fig. 3 panels (a)-(f) plus the link deflections
+and the feed rate, drawn from the structured result array (``time`` plus
+``Component.variable`` columns, as fmpy's utilities use).
+
+The figure is drawn on matplotlib's Agg canvas without pyplot (no global figure state, no
+GUI backend) with a fixed layout; a line longer than :data:`MAX_POINTS` samples is thinned
+to the samples that decide its pixels (:func:`envelope`), so a long run costs no more to
+draw than a short one.
+matplotlib is imported by :func:`plot` only: it is needed for the picture alone, and a run
+that draws none (a system other than the deburring cell) does not load it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+#: the figure: 12 x 12 inches at 90 dpi (1080 x 1080 pixels), 4 rows of 2 panels
+FIGSIZE, DPI = (12.0, 12.0), 90
+#: the panels' margins and gaps, fractions of the figure (room for the tick labels, the
+#: y labels of both columns, the right axis of the feed panel and the title)
+LAYOUT = dict(left=0.065, right=0.935, bottom=0.05, top=0.935, wspace=0.24, hspace=0.24)
+#: lines of up to this many samples are drawn whole: Agg draws them at little cost, and
+#: the legends' "best" places are found among all their points
+MAX_POINTS = 5000
+
+
+def envelope(t, y, buckets: int):
+    """``(t, y)`` thinned to at most ``2 * buckets`` samples: of each run of consecutive
+    samples (``buckets`` runs of equal length), its first sample, its least and its
+    greatest, in time order, and the last sample of all. With buckets narrower than a
+    pixel column the line drawn through them covers the same pixels as the full line:
+    every peak and trough stays, only samples inside a column's extremes are dropped."""
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+    n = len(t)
+    k = -(-n // buckets) if buckets > 0 else n
+    if k <= 3:
+        return t, y
+    m = n // k
+    head = y[: m * k].reshape(m, k)
+    base = np.arange(m) * k
+    lo = base + np.argmin(head, axis=1)
+    hi = base + np.argmax(head, axis=1)
+    keep = [base, lo, hi]
+    if m * k < n:
+        tail = np.arange(m * k, n)
+        keep += [tail[:1], tail[np.argmin(y[m * k:])][None], tail[np.argmax(y[m * k:])][None]]
+    keep.append(np.array([n - 1]))
+    idx = np.unique(np.concatenate(keep))
+    return t[idx], y[idx]
+
+
+def plot(res, path, lambda_d: float, f_td: float, title: str = ""):
+    """The paper's Fig. 3 panels (a)-(f) plus link deflections and feed rate, as a PNG."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=FIGSIZE, dpi=DPI)
+    FigureCanvasAgg(fig)
+    fig.subplots_adjust(**LAYOUT)
+    ax = fig.subplots(4, 2, sharex=True).ravel()
+    t = res["time"]
+    # one bucket per pixel column of a panel
+    buckets = int(FIGSIZE[0] * DPI * (LAYOUT["right"] - LAYOUT["left"]) / 2)
+
+    def line(a, column, *fmt, scale=1.0, **kw):
+        y = scale * res[column] if scale != 1.0 else res[column]
+        a.plot(*(envelope(t, y, buckets) if len(t) > MAX_POINTS else (t, y)), *fmt, **kw)
+
+    line(ax[0], "Process.lambda", label="lambda")
+    ax[0].axhline(lambda_d, color="k", ls="--", lw=0.8, label="lambda_d")
+    ax[0].set_ylabel("N"); ax[0].set_title("(a) normal contact force", y=1.0)
+    line(ax[1], "Process.r_t", label="r_t")
+    line(ax[1], "Trajectory.r_td", "--", label="r_td")
+    ax[1].set_ylabel("m"); ax[1].set_title("(b) tangential position tracking", y=1.0)
+    line(ax[2], "Process.f_t", label="f_t")
+    ax[2].axhline(f_td, color="k", ls="--", lw=0.8, label="f_td")
+    ax[2].set_ylabel("N"); ax[2].set_title("(c) tangential cutting force", y=1.0)
+    line(ax[3], "Controller.tau[1]"); ax[3].set_ylabel("N m"); ax[3].set_title("(d) input torque 1", y=1.0)
+    line(ax[4], "Controller.tau[2]"); ax[4].set_ylabel("N m"); ax[4].set_title("(e) input torque 2", y=1.0)
+    line(ax[5], "Plant.q_r[1]", label="q_r[1]")
+    line(ax[5], "Plant.q_r[2]", label="q_r[2]")
+    ax[5].set_ylabel("rad"); ax[5].set_title("(f) joint angles", y=1.0)
+    for i in range(1, 5):
+        line(ax[6], f"Plant.q_f[{i}]", lw=0.8, label=f"q_f[{i}]")
+    ax[6].set_title("link deflections (modal coordinates)", y=1.0)
+    line(ax[7], "Process.dr_t", scale=1e3, label="feed dr_t")
+    ax[7].set_ylabel("mm/s"); ax[7].set_title("feed rate and burr size", y=1.0)
+    a2 = ax[7].twinx()
+    line(a2, "Process.b1", "r:", lw=0.8)
+    a2.set_ylabel("b1 (N s/m)", color="r")
+    for a in ax:
+        a.grid(True, lw=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(loc="best", fontsize=7)
+    ax[6].set_xlabel("t (s)"); ax[7].set_xlabel("t (s)")
+    fig.suptitle(title)
+    fig.savefig(path, dpi=DPI)

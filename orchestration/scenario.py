@@ -37,10 +37,14 @@ a unit that is not the parameter's own (or a scaled form of it) is refused.
 """
 from __future__ import annotations
 
+import dataclasses
+import importlib
 import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from fmus.params import check_value
 
 TOP_KEYS = {"name", "description", "system", "experiment", "master", "summary", "ablations",
             "start"}
@@ -76,18 +80,29 @@ class Scenario:
     ablations: dict[str, dict[str, dict[str, object]]] = field(default_factory=dict)
 
 
-def component_records():
+#: where the parameter record of each of our components lives, ``"module:attribute"``:
+#: checking a scenario needs the records only, and they are imported when it is checked
+#: (:func:`component_records`), so a module that imports this one loads no model
+RECORDS = {"Plant": "fmus.plant.slave:PlantFmuParams",
+           "Process": "fmus.process.model:ProcessParams",
+           "Trajectory": "fmus.trajectory.model:TrajectoryParams",
+           "Controller": "fmus.controller.model:ControllerParams"}
+#: what the ``[start]`` pose is computed with (:func:`apply_start`): the edge's geometry and
+#: the arm's rigid inverse kinematics, both on numpy arrays
+START_POSE = {"edge": "fmus.process.edge",
+              "inverse_kinematics": "fmus.controller.model:inverse_kinematics"}
+
+
+def resolve(ref: str):
+    """``"package.module:attribute"`` -> that attribute; ``"package.module"`` -> the module."""
+    module, _, attr = ref.partition(":")
+    mod = importlib.import_module(module)
+    return getattr(mod, attr) if attr else mod
+
+
+def component_records() -> dict:
     """Parameter records of our own components (for range and unit checks)."""
-    from fmus.plant.slave import PlantFmuParams
-    from fmus.process.model import ProcessParams
-    from fmus.trajectory.model import TrajectoryParams
-    records = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams}
-    try:
-        from fmus.controller.model import ControllerParams
-        records["Controller"] = ControllerParams
-    except ImportError:  # pragma: no cover - during development
-        pass
-    return records
+    return {comp: resolve(ref) for comp, ref in RECORDS.items()}
 
 
 def _typed(where, value, typ):
@@ -127,9 +142,8 @@ def _param_value(where, value, fld):
         raise ScenarioError(f"{where} = {value!r} has the wrong type: expected a number"
                             + (f" in {unit}" if unit else ""))
     if "unit" in fld.metadata:
-        from fmus import params as P
         try:
-            P.check_value(fld, value)
+            check_value(fld, value)
         except ValueError as exc:
             raise ScenarioError(f"{where}: {exc}") from None
     if isinstance(default, int) and not isinstance(default, bool) and value != int(value):
@@ -138,7 +152,6 @@ def _param_value(where, value, fld):
 
 
 def _params_table(where, table, records):
-    import dataclasses
     if not isinstance(table, dict):
         raise ScenarioError(f"{where} must be a table of parameter values")
     comp = where.split(".")[-1]
@@ -206,7 +219,6 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
 
 def parse_overrides(items, components=None, records=None, where="--set"):
     """``[("Controller.fast_enabled", 0), ...]`` -> ``{"Controller": {"fast_enabled": 0}}``."""
-    import dataclasses
     records = component_records() if records is None else records
     components = set(components or ["Plant", "Process", "Trajectory", "Controller"])
     out: dict[str, dict[str, object]] = {}
@@ -254,16 +266,14 @@ def load(path: Path, overrides: list[str] = ()) -> Scenario:
 def apply_start(sc: Scenario) -> None:
     """Put the tool at (r_n, r_t) on the scenario's edge: the plant's initial joint angles
     by rigid inverse kinematics, the trajectory's r_t0. Refuses an edge out of reach."""
-    import dataclasses
-    from fmus.process import edge as E
-    from fmus.process.model import ProcessParams
-    from fmus.plant.slave import PlantFmuParams
-    from fmus.controller.model import inverse_kinematics
+    records = component_records()
+    E = resolve(START_POSE["edge"])
+    inverse_kinematics = resolve(START_POSE["inverse_kinematics"])
     elbow = sc.start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ScenarioError(f"[start] elbow = {elbow!r} must be 1 or -1")
-    pp = dataclasses.replace(ProcessParams(), **{k: v for k, v in sc.parameters.get("Process", {}).items()})
-    plant = dataclasses.replace(PlantFmuParams(), **{k: v for k, v in sc.parameters.get("Plant", {}).items()})
+    pp = dataclasses.replace(records["Process"](), **sc.parameters.get("Process", {}))
+    plant = dataclasses.replace(records["Plant"](), **sc.parameters.get("Plant", {}))
     try:
         edge = E.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
     except ValueError as exc:

@@ -15,6 +15,8 @@ Errors are one line ``deburr: error: ...`` on stderr (no traceback unless --debu
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
 import sys
 from pathlib import Path
 
@@ -92,6 +94,10 @@ def _cmd_check_interface(args) -> int:
 
 
 def main(argv=None) -> int:
+    # the process ends after the command: its heap (numpy, scipy, matplotlib, the FMUs'
+    # modules) frozen out of the collector, the interpreter's teardown does not walk it
+    atexit.unregister(gc.freeze)
+    atexit.register(gc.freeze)
     parser = argparse.ArgumentParser(prog="deburr", description=__doc__.split("\n")[0])
     parser.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = parser.add_subparsers(dest="command", required=True)

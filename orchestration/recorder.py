@@ -113,10 +113,13 @@ class CsvRecorder:
         self.close()
 
     def result(self):
-        """The recorded rows as a structured numpy array (fmpy.util.read_csv)."""
-        from fmpy.util import read_csv
+        """The recorded rows as a structured numpy array, the one ``fmpy.util.read_csv``
+        gives of this file (scalar columns only), parsed by numpy's C reader."""
+        import numpy as np
         self.flush()
-        return read_csv(str(self.path))
+        dtype = np.dtype([("time", np.float64)] + [(c, np.float64) for c in self.columns])
+        rows = np.loadtxt(self.path, delimiter=",", skiprows=1, dtype=np.float64, ndmin=2)
+        return np.ascontiguousarray(rows).view(dtype).reshape(-1)
 
 
 class MemoryRecorder:

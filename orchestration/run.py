@@ -6,7 +6,10 @@ Failures keep what was computed: the CSV holds every row up to the failure, and 
 records, per variant, ``status`` (``ok``, ``failed``, ``interrupted``), ``category``
 (``fmu-status``, ``non-finite``, ``timeout``, ``output``, ``interrupted``), ``message``,
 ``component``, ``time``, ``rows`` (on disk), ``last_time`` and ``instances`` (the life cycle
-of every FMU instance: instantiated, terminated, freed).
+of every FMU instance: instantiated, terminated, freed). A variant that ran to its stop time
+records its figures, ``wall_time_s`` (loading, initializing and stepping the FMUs, writing
+the CSV), ``real_time_factor`` (stop time / ``wall_time_s``) and ``stepping_wall_s`` (the
+stepping loop alone).
 
 A system other than the deburring cell (an SSP of other components) runs too; its JSON then
 has the rows but no deburring figures, and no plot is drawn.
@@ -108,7 +111,8 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
     """One run: returns (recorder, figures dict, algorithm). Raises MasterError (or
     OutputError, Interrupted) on failure after closing the CSV (which keeps the rows so far)
     and freeing every FMU. ``ctx`` receives ``master``, ``recorder`` and ``instances`` (the
-    life cycle of each instance) for the failure record. ``resume``: a saved master state
+    life cycle of each instance) for the failure record, and ``stepping_wall_s`` (the wall
+time of the stepping loop). ``resume``: a saved master state
     (:meth:`Master.get_state`) to continue from, appending to ``csv_path``; ``save_state``:
     write the state at the stop time there."""
     ctx = {} if ctx is None else ctx
@@ -136,6 +140,7 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
             ctx["recorder"] = rec
             if resume is not None:
                 rec.skip = 1          # the row at the resume point is the file's last row
+            t_loop = time.monotonic()
             try:
                 m.run(sc.stop_time, rec, output_every=every, progress=progress)
             except BaseException:
@@ -144,6 +149,7 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
                 except OutputError:
                     pass
                 raise
+            ctx["stepping_wall_s"] = time.monotonic() - t_loop
             rec.close()
             figures = {}
             if all(c in m.instances for c in CELL):
@@ -242,10 +248,9 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                                       f"are kept in {csv_path}") from None
                 raise
             wall = time.monotonic() - t0
-            res = rec.result()
-            results[label] = res
             cell = bool(fig)
             if cell:
+                res = results[label] = rec.result()
                 s = report.summarize(res, fig["Controller.lambda_d"], fig["Trajectory.f_td"],
                                      fig["Trajectory.b3"], **sc.summary)
             else:
@@ -253,6 +258,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             s.update(status="ok", csv=csv_path.name, algorithm=algorithm, rows=rec.rows_flushed,
                      last_time=rec.last_time, overrides=ov, wall_time_s=wall,
                      real_time_factor=sc.stop_time / wall if wall > 0 else None,
+                     stepping_wall_s=ctx["stepping_wall_s"],
                      instances=ctx.get("instances", {}))
             summary["variants"][label] = s
             _write_json(json_path, summary)

@@ -24,6 +24,8 @@ ratios come from the same minutes of this (noisy) machine.
    coupling divisor; the convergence order and ``bench/convergence.png``.
 5. The controller FMU's doStep time (p50, p99) against the 3.33 ms sample period.
 6. Peak resident memory of a 10 s and a long run (``--long-stop-time``).
+7. ``deburr simulate`` end to end (``bench/endtoend.py``): the command's wall time over its
+   run's and over its stepping loop's, and a 0.1 s run's wall time over the full one's.
 """
 from __future__ import annotations
 
@@ -43,6 +45,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
+
+from bench import endtoend  # noqa: E402 - after the path above
 
 BENCH = ROOT / "bench"
 SCENARIO = ROOT / "scenarios" / "paper_simulation.toml"
@@ -227,7 +231,8 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true",
                     help="a smoke run: 2 s simulated, 1 repetition, sweep 1,10, long run 20 s")
     ap.add_argument("--skip", default="",
-                    help="comma-separated sections to skip: peer, accuracy, memory, profile")
+                    help="comma-separated sections to skip: peer, accuracy, memory, profile, "
+                         "endtoend")
     a = ap.parse_args(argv)
     if a.quick:
         a.stop_time, a.reps, a.long_stop_time, a.short_stop_time = 2.0, 1, 20.0, 2.0
@@ -401,10 +406,16 @@ def main(argv=None) -> int:
                                             / mem["short"]["peak_rss_mib"])
             results["memory"] = mem
 
+        def end_to_end():
+            # -- 7. the command line end to end
+            print("deburr simulate end to end ...", file=sys.stderr)
+            results["end_to_end"] = endtoend.measure(
+                Path(ssps["paper"]).parent, a.reps, stop_time=stop, prefix=run.prefix)
+
         section("check", check)
         section("timed", timed)
         for name, fn in (("profile", profile), ("accuracy", accuracy_section),
-                         ("memory", memory)):
+                         ("memory", memory), ("endtoend", end_to_end)):
             if name not in skip:
                 section(name, fn)
     finally:
@@ -514,6 +525,15 @@ def targets(r: dict) -> list[dict]:
                 "p99 <= 200 us (period 3333 us)",
                 f"{c['p50']:.0f} / {c['p99']:.0f} us; {s['p50']:.0f} / {s['p99']:.0f} us",
                 c["p99"] <= 200)
+    e = r.get("end_to_end")
+    if e:
+        x = e["trees"]["this"]
+        add("deburr simulate --no-ablations --quiet: wall / stepping loop (wall / run)", "<= 1.3",
+            f"{x['wall_over_stepping']:.2f} ({x['wall_over_run']:.2f}); {x['long']['wall_s']:.2f} s, "
+            f"stepping {x['long']['stepping_wall_s']:.2f} s", x["wall_over_stepping"] <= 1.3)
+        add(f"deburr simulate, {e['short_stop_time_s']:g} s run / full run: wall", "(measured)",
+            f"{x['short_over_long']:.2f}; {x['short']['wall_s']:.2f} s / {x['long']['wall_s']:.2f} s",
+            None)
     m = r.get("memory")
     if m:
         add(f"peak RSS, {m['long']['stop_time_s']:g} s run / {m['short']['stop_time_s']:g} s run",

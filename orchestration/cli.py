@@ -62,8 +62,9 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
-    from . import scenario as scen, run
+    from . import scenario as scen
     sc = scen.load(Path(args.scenario), overrides=args.set or [])
+    from . import run           # the master and its FMI layer: once the scenario is fit to run
     if args.no_ablations:
         sc.ablations = {}
     if args.stop_time is not None:

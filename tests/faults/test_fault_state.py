@@ -88,7 +88,7 @@ def test_same_scenario_twice_gives_identical_csv(tmp_path, cli, dist_system):
     assert data[0] == data[1] == data[2]
     figs = [json.loads(o.with_suffix(".json").read_text())["variants"]["full"] for o in outs]
     for f in figs:
-        for k in ("wall_time_s", "real_time_factor"):
+        for k in ("wall_time_s", "real_time_factor", "stepping_wall_s"):
             f.pop(k)
     assert figs[0] == figs[1] == figs[2]
 

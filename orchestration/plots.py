@@ -24,27 +24,25 @@ MAX_POINTS = 5000
 
 
 def envelope(t, y, buckets: int):
-    """``(t, y)`` thinned to at most ``2 * buckets`` samples: of each run of consecutive
-    samples (``buckets`` runs of equal length), its first sample, its least and its
-    greatest, in time order, and the last sample of all. With buckets narrower than a
-    pixel column the line drawn through them covers the same pixels as the full line:
-    every peak and trough stays, only samples inside a column's extremes are dropped."""
+    """``(t, y)`` thinned to at most ``4 * buckets`` samples: of each run of consecutive
+    samples (``buckets`` runs of equal length), its first and last, its least and its
+    greatest, in time order (M4 aggregation: Jugel et al., VLDB 2014). With runs narrower
+    than a pixel column the line drawn through them is the full line to within a pixel: in
+    each run it spans the same extremes, and between runs it is the full line's own
+    segment."""
     t = np.asarray(t, float)
     y = np.asarray(y, float)
     n = len(t)
-    k = -(-n // buckets) if buckets > 0 else n
-    if k <= 3:
+    k = -(-n // buckets) if buckets > 0 else n        # samples per run
+    if k <= 4:
         return t, y
-    m = n // k
-    head = y[: m * k].reshape(m, k)
+    m = n // k                                        # whole runs; the rest is one more
+    runs = y[: m * k].reshape(m, k)
     base = np.arange(m) * k
-    lo = base + np.argmin(head, axis=1)
-    hi = base + np.argmax(head, axis=1)
-    keep = [base, lo, hi]
+    keep = [base, base + k - 1, base + np.argmin(runs, axis=1), base + np.argmax(runs, axis=1)]
     if m * k < n:
-        tail = np.arange(m * k, n)
-        keep += [tail[:1], tail[np.argmin(y[m * k:])][None], tail[np.argmax(y[m * k:])][None]]
-    keep.append(np.array([n - 1]))
+        rest = y[m * k:]
+        keep.append(m * k + np.array([0, len(rest) - 1, np.argmin(rest), np.argmax(rest)]))
     idx = np.unique(np.concatenate(keep))
     return t[idx], y[idx]
 
@@ -58,8 +56,8 @@ def plot(res, path, lambda_d: float, f_td: float, title: str = ""):
     fig.subplots_adjust(**LAYOUT)
     ax = fig.subplots(4, 2, sharex=True).ravel()
     t = res["time"]
-    # one bucket per pixel column of a panel
-    buckets = int(FIGSIZE[0] * DPI * (LAYOUT["right"] - LAYOUT["left"]) / 2)
+    # two runs per pixel column of a panel
+    buckets = 2 * int(FIGSIZE[0] * DPI * (LAYOUT["right"] - LAYOUT["left"]) / 2)
 
     def line(a, column, *fmt, scale=1.0, **kw):
         y = scale * res[column] if scale != 1.0 else res[column]

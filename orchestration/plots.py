@@ -15,9 +15,10 @@ import numpy as np
 
 #: the figure: 12 x 12 inches at 90 dpi (1080 x 1080 pixels), 4 rows of 2 panels
 FIGSIZE, DPI = (12.0, 12.0), 90
-#: the panels' margins and gaps, fractions of the figure (room for the tick labels, the
-#: y labels of both columns, the right axis of the feed panel and the title)
-LAYOUT = dict(left=0.065, right=0.935, bottom=0.05, top=0.935, wspace=0.24, hspace=0.24)
+#: the panels' margins and gaps, fractions of the figure: room for the tick labels, the
+#: y labels of both columns, the right axis of the feed panel and the title (the layout
+#: matplotlib's tight_layout finds for the paper scenario, fixed)
+LAYOUT = dict(left=0.071, right=0.948, bottom=0.049, top=0.943, wspace=0.181, hspace=0.174)
 #: lines of up to this many samples are drawn whole: Agg draws them at little cost, and
 #: the legends' "best" places are found among all their points
 MAX_POINTS = 5000

@@ -112,9 +112,9 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
     OutputError, Interrupted) on failure after closing the CSV (which keeps the rows so far)
     and freeing every FMU. ``ctx`` receives ``master``, ``recorder`` and ``instances`` (the
     life cycle of each instance) for the failure record, and ``stepping_wall_s`` (the wall
-time of the stepping loop). ``resume``: a saved master state
-    (:meth:`Master.get_state`) to continue from, appending to ``csv_path``; ``save_state``:
-    write the state at the stop time there."""
+    time of the stepping loop). ``resume``: a saved master state (:meth:`Master.get_state`)
+    to continue from, appending to ``csv_path``; ``save_state``: write the state at the stop
+    time there."""
     ctx = {} if ctx is None else ctx
     params = {c: dict(v) for c, v in sc.parameters.items()}
     for c, v in (overrides or {}).items():

@@ -64,6 +64,8 @@ def plot(res, path, lambda_d: float, f_td: float, title: str = ""):
         y = scale * res[column] if scale != 1.0 else res[column]
         a.plot(*(envelope(t, y, buckets) if len(t) > MAX_POINTS else (t, y)), *fmt, **kw)
 
+    # titles at y = 1 (set_title(..., y=1.0)): placed without measuring the tick labels
+    # above each panel, which these panels have none of
     line(ax[0], "Process.lambda", label="lambda")
     ax[0].axhline(lambda_d, color="k", ls="--", lw=0.8, label="lambda_d")
     ax[0].set_ylabel("N"); ax[0].set_title("(a) normal contact force", y=1.0)

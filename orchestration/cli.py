@@ -1,6 +1,6 @@
 """The ``deburr`` command line: build, simulate, validate, check-interface.
 
-Exit codes (also in the README):
+Exit codes (docs/exit-codes.md):
   0  success
   1  internal error (a bug: rerun with --debug for the traceback)
   2  bad input: usage, scenario file, system file (SSP/FMU), parameter value, state file
@@ -15,11 +15,13 @@ Errors are one line ``deburr: error: ...`` on stderr (no traceback unless --debu
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
 import sys
 from pathlib import Path
 
-from . import build, checks, interface, run, scenario as scen, system
-from .aborts import Interrupted
+# Each command imports the modules it uses when it runs: `deburr --help` and a refused
+# scenario load no FMI layer, no physics and no plotting.
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INVALID, EXIT_SIMULATION, EXIT_OUTPUT, EXIT_INTERRUPT = \
     0, 1, 2, 3, 4, 5, 130
@@ -34,6 +36,7 @@ class CliError(Exception):
 
 
 def _cmd_build(args) -> int:
+    from . import build
     for role in args.only or []:
         if role not in build.ROLES:
             raise CliError(f"unknown FMU role {role!r}; known: {', '.join(build.ROLES)}")
@@ -42,12 +45,14 @@ def _cmd_build(args) -> int:
     for f in built:
         print(f"built {f}")
     if not args.only:
+        from . import system
         for f in system.build_system(dist):
             print(f"built {f}")
     return EXIT_OK
 
 
 def _cmd_validate(args) -> int:
+    from . import checks
     problems = checks.validate_paths([Path(f) for f in args.files] if args.files else None,
                                      dist=Path(args.dist))
     for p in problems:
@@ -60,7 +65,9 @@ def _cmd_validate(args) -> int:
 
 
 def _cmd_simulate(args) -> int:
+    from . import scenario as scen
     sc = scen.load(Path(args.scenario), overrides=args.set or [])
+    from . import run           # the master and its FMI layer: once the scenario is fit to run
     if args.no_ablations:
         sc.ablations = {}
     if args.stop_time is not None:
@@ -79,6 +86,7 @@ def _cmd_simulate(args) -> int:
 
 
 def _cmd_check_interface(args) -> int:
+    from . import interface
     diffs = interface.compare(Path(args.a), Path(args.b), starts=args.starts)
     for d in diffs:
         print(d)
@@ -90,6 +98,10 @@ def _cmd_check_interface(args) -> int:
 
 
 def main(argv=None) -> int:
+    # the process ends after the command: its heap (numpy, scipy, matplotlib, the FMUs'
+    # modules) frozen out of the collector, the interpreter's teardown does not walk it
+    atexit.unregister(gc.freeze)
+    atexit.register(gc.freeze)
     parser = argparse.ArgumentParser(prog="deburr", description=__doc__.split("\n")[0])
     parser.add_argument("--debug", action="store_true", help="show tracebacks")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -129,6 +141,7 @@ def main(argv=None) -> int:
                    help="also compare the start values of parameters and inputs")
     p.set_defaults(func=_cmd_check_interface)
     args = parser.parse_args(argv)
+    from .aborts import Interrupted
     try:
         return args.func(args)
     except (KeyboardInterrupt, Interrupted) as exc:

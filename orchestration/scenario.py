@@ -37,10 +37,19 @@ a unit that is not the parameter's own (or a scaled form of it) is refused.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from fmus.controller.kinematics import inverse_kinematics
+from fmus.controller.params import ControllerParams
+from fmus.params import check_value
+from fmus.plant.params import PlantFmuParams
+from fmus.process import edge as E
+from fmus.process.model import ProcessParams
+from fmus.trajectory.model import TrajectoryParams
 
 TOP_KEYS = {"name", "description", "system", "experiment", "master", "summary", "ablations",
             "start"}
@@ -76,18 +85,10 @@ class Scenario:
     ablations: dict[str, dict[str, dict[str, object]]] = field(default_factory=dict)
 
 
-def component_records():
+def component_records() -> dict:
     """Parameter records of our own components (for range and unit checks)."""
-    from fmus.plant.params import PlantFmuParams
-    from fmus.process.model import ProcessParams
-    from fmus.trajectory.model import TrajectoryParams
-    records = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams}
-    try:
-        from fmus.controller.params import ControllerParams
-        records["Controller"] = ControllerParams
-    except ImportError:  # pragma: no cover - during development
-        pass
-    return records
+    return {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams,
+            "Controller": ControllerParams}
 
 
 def _typed(where, value, typ):
@@ -127,9 +128,8 @@ def _param_value(where, value, fld):
         raise ScenarioError(f"{where} = {value!r} has the wrong type: expected a number"
                             + (f" in {unit}" if unit else ""))
     if "unit" in fld.metadata:
-        from fmus import params as P
         try:
-            P.check_value(fld, value)
+            check_value(fld, value)
         except ValueError as exc:
             raise ScenarioError(f"{where}: {exc}") from None
     if isinstance(default, int) and not isinstance(default, bool) and value != int(value):
@@ -138,7 +138,6 @@ def _param_value(where, value, fld):
 
 
 def _params_table(where, table, records):
-    import dataclasses
     if not isinstance(table, dict):
         raise ScenarioError(f"{where} must be a table of parameter values")
     comp = where.split(".")[-1]
@@ -206,7 +205,6 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
 
 def parse_overrides(items, components=None, records=None, where="--set"):
     """``[("Controller.fast_enabled", 0), ...]`` -> ``{"Controller": {"fast_enabled": 0}}``."""
-    import dataclasses
     records = component_records() if records is None else records
     components = set(components or ["Plant", "Process", "Trajectory", "Controller"])
     out: dict[str, dict[str, object]] = {}
@@ -254,16 +252,11 @@ def load(path: Path, overrides: list[str] = ()) -> Scenario:
 def apply_start(sc: Scenario) -> None:
     """Put the tool at (r_n, r_t) on the scenario's edge: the plant's initial joint angles
     by rigid inverse kinematics, the trajectory's r_t0. Refuses an edge out of reach."""
-    import dataclasses
-    from fmus.process import edge as E
-    from fmus.process.model import ProcessParams
-    from fmus.plant.params import PlantFmuParams
-    from fmus.controller.model import inverse_kinematics
     elbow = sc.start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ScenarioError(f"[start] elbow = {elbow!r} must be 1 or -1")
-    pp = dataclasses.replace(ProcessParams(), **{k: v for k, v in sc.parameters.get("Process", {}).items()})
-    plant = dataclasses.replace(PlantFmuParams(), **{k: v for k, v in sc.parameters.get("Plant", {}).items()})
+    pp = dataclasses.replace(ProcessParams(), **sc.parameters.get("Process", {}))
+    plant = dataclasses.replace(PlantFmuParams(), **sc.parameters.get("Plant", {}))
     try:
         edge = E.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
     except ValueError as exc:

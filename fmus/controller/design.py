@@ -18,6 +18,7 @@ import scipy.linalg as sla
 from ..params import check
 from ..process import edge as _edge
 from ..plant import model as arm_model
+from .kinematics import workspace_configurations
 from .fast import FastConstants, constants as fast_constants
 from .law import N_F, N_Q, N_R, rigid_parameters
 from .params import SWITCHES, ControllerParams
@@ -68,27 +69,6 @@ class Design:
     b2: float
     figures: dict             # calculated figures (Theorem 3.3 margin, etc.)
     fast: FastConstants | None = None   # constants of fast.step (fast.constants)
-
-
-def inverse_kinematics(l1: float, l2: float, x, elbow: int = 1) -> np.ndarray:
-    """Rigid two-link inverse kinematics: q_r with tip (q_f = 0) at x; ``elbow`` = sign q2."""
-    d2 = x[0] ** 2 + x[1] ** 2
-    c2 = (d2 - l1 ** 2 - l2 ** 2) / (2 * l1 * l2)
-    if not -1.0 <= c2 <= 1.0:
-        raise ValueError(f"point {tuple(x)} is out of reach of the arm (l1 = {l1}, l2 = {l2})")
-    q2 = elbow * math.acos(c2)
-    q1 = math.atan2(x[1], x[0]) - math.atan2(l2 * math.sin(q2), l1 + l2 * math.cos(q2))
-    return np.array([q1, q2])
-
-
-def workspace_configurations(p, edge: _edge.Edge | None = None, n: int = 21,
-                             r_t_lo: float | None = None, r_t_hi: float | None = None):
-    """Joint angles (n x 2) of the edge points r_n = 0, r_t in [r_t_lo, r_t_hi] (rigid IK)."""
-    edge = _edge.of(p) if edge is None else edge
-    lo = p.ws_r_t_lo if r_t_lo is None else r_t_lo
-    hi = p.ws_r_t_hi if r_t_hi is None else r_t_hi
-    return np.array([inverse_kinematics(p.nom_l1, p.nom_l2, _edge.point(edge, 0.0, rt),
-                                        int(p.elbow)) for rt in np.linspace(lo, hi, n)])
 
 
 def fast_matrices(arm, Kf, q_r) -> tuple[np.ndarray, np.ndarray]:

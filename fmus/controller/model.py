@@ -11,9 +11,10 @@ public names of the controller, gathered from the files that hold them.
 """
 from __future__ import annotations
 
-from .design import (Design, closed_loop_matrix, design, fast_matrices, inverse_kinematics,
-                     lyapunov_margin, model_variation, nominal_plant_params,
-                     sampled_spectral_radius, theorem33, validate, workspace_configurations)
+from .design import (Design, closed_loop_matrix, design, fast_matrices, lyapunov_margin,
+                     model_variation, nominal_plant_params, sampled_spectral_radius, theorem33,
+                     validate)
+from .kinematics import inverse_kinematics, workspace_configurations
 from .fast import N_INPUTS, step, step_flat
 from .law import (INPUTS, N_F, N_Q, N_R, N_STATE, N_THETA, OUTPUTS, STATE_LAYOUT,
                   THETA_NAMES, THETA_UNITS, curved_kinematics, initial_state, joint_regressor,

@@ -82,8 +82,11 @@ def test_plot_writes_the_figure(tmp_path):
 
 @pytest.mark.parametrize("code, absent", [
     ("import orchestration.run", ["matplotlib"]),
-    ("import orchestration.scenario", ["numpy", "scipy", "fmus.plant.slave",
-                                       "fmus.controller.model", "fmus.process.model"]),
+    # checking a scenario (its records, ranges and start pose) loads no model and no FMI layer
+    ("from pathlib import Path\nfrom orchestration.scenario import load\n"
+     "load(Path('scenarios/paper_simulation.toml'))",
+     ["scipy", "fmus.plant.model", "fmus.controller.design", "pythonfmu", "fmpy",
+      "matplotlib"]),
     ("import sys; sys.argv = ['deburr', '--help']\n"
      "from orchestration.cli import main\ntry:\n    main()\nexcept SystemExit:\n    pass",
      ["numpy", "scipy", "fmpy", "matplotlib"]),
@@ -91,5 +94,5 @@ def test_plot_writes_the_figure(tmp_path):
 def test_what_is_not_imported(code, absent):
     probe = f"{code}\nimport sys\nprint(sorted(m for m in {absent!r} if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                         check=True).stdout.strip().splitlines()[-1]
+                         check=True, cwd=Path(__file__).resolve().parent.parent).stdout.strip().splitlines()[-1]
     assert out == "[]"

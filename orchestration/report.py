@@ -26,9 +26,11 @@ def vibration(res, window: float = 0.25) -> np.ndarray:
     """|tip deflection - its centred moving average over ``window``|: the link vibration
     about the quasi-static deflection (the window spans more than one period of the arm's
     lowest mode, 4.9 Hz for the lab arm, so the average keeps the quasi-static part only).
-    The last and first half windows are NaN."""
+    The window has an odd number of samples, so that it is centred on one (an even count
+    would shift the average by half a sample). The last and first half windows are NaN."""
     t = res["time"]
     n = max(1, int(round(window / (t[1] - t[0])))) if len(t) > 1 else 1
+    n += 1 - n % 2
     if n > len(t):     # shorter than the window: no quasi-static estimate, no figure
         return np.full(len(t), np.nan)
     out = []

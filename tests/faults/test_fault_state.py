@@ -127,12 +127,25 @@ def test_leaving_out_a_hidden_state_changes_the_continuation(cell, one_run, paus
     inner = json.loads(base64.b64decode(c["state"]))
     inner["hidden"] = {k: v for k, v in inner["hidden"].items() if k == "t0"}
     c["state"] = base64.b64encode(json.dumps(inner).encode()).decode()
-    try:
-        second = _resume(cell, json.dumps(st).encode())
-    except M.MasterError:       # the plant, restarted from rest at the deflected pose, diverges
-        return
     rest = one_run[len(first) - 1:]
-    assert not _equal(second, rest)
+    with cell() as m:
+        m.initialize()
+        m.set_state(json.dumps(st).encode())
+        rec = MemoryRecorder([f"{c}.{n}" for c, n, _ in m.columns])
+        try:
+            m.run(T2, rec)
+        except M.MasterError as exc:
+            # the plant, its integrator back at the initial state (the arm at rest in the
+            # start pose) under the contact force and torques of t1, diverges: a step fails
+            assert component == "Plant", exc
+            assert exc.component == "Plant" and T1 < exc.time < T2, exc
+        else:
+            assert component != "Plant", "the plant without its hidden state ran to the end"
+    second = rec.result()
+    assert second["time"][0] == T1
+    assert not _equal(second, rest[:len(second)])
+    if component != "Plant":
+        assert len(second) == len(rest)
 
 
 def test_save_state_and_resume_from_the_command_line(tmp_path, cli, dist_system):

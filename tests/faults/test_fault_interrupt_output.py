@@ -121,13 +121,32 @@ def test_output_folder_inside_a_file(tmp_path, cli, chain, fmi_calls):
     assert not fmi_calls                                   # refused before the run
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root writes into read-only folders")
-def test_output_folder_read_only(tmp_path, cli, chain):
-    ro = tmp_path / "ro"
-    ro.mkdir(mode=0o500)
+def _unwritable_folder(tmp_path: Path, kind: str) -> Path:
+    """An existing folder where creating a file fails: mode 0500 (not for root, who writes
+    there anyway), or sysfs's root, where the kernel refuses to create a file, root too."""
+    if kind == "mode 0500":
+        if os.geteuid() == 0:
+            pytest.skip("root writes into read-only folders")
+        ro = tmp_path / "ro"
+        ro.mkdir(mode=0o500)
+        return ro
+    ro = Path("/sys")
+    if not ro.is_dir():
+        pytest.skip("no sysfs")
+    return ro
+
+
+@pytest.mark.parametrize("kind", ["mode 0500", "sysfs"])
+def test_output_folder_read_only(tmp_path, cli, chain, fmi_calls, kind):
+    ro = _unwritable_folder(tmp_path, kind)
+    with pytest.raises(PermissionError):                    # the folder is unwritable indeed
+        (ro / "o.csv").open("x").close()
     sc = write_scenario(tmp_path / "o.toml", system=chain(), stop_time=0.5)
     code, _, err = cli("simulate", sc, "--out", ro, "--quiet")
-    assert code == 5 and "is not writable: Permission denied" in err
+    assert code == 5
+    assert err == f"deburr: error: output folder {ro} is not writable: Permission denied\n"
+    assert not fmi_calls                                   # refused before the run
+    assert not list(ro.glob("o.*")) and not list(ro.glob(".deburr_write_test_*"))
 
 
 def test_not_enough_free_space_is_refused_before_the_run(tmp_path, cli, chain, monkeypatch,

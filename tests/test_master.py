@@ -110,3 +110,34 @@ def test_jacobi_runs_and_differs_by_the_coupling_delay_only(spec):
     assert np.array_equal(gs["time"], ja["time"])
     assert not np.array_equal(gs["Process.lambda"], ja["Process.lambda"])
     assert np.max(np.abs(gs["Plant.x_tip[2]"] - ja["Plant.x_tip[2]"])) < 1e-3
+
+
+def test_initial_outputs_are_exchanged_before_the_first_step(spec):
+    """The tool starts at r_t = -0.06 m (not the scenario's -0.08 m) and the trajectory's
+    value before any sample, r_t0, is 0.05 m, far from both: its first sample, taken when
+    it leaves initialization, gives r_td(t0) = r_tc(t0) from the process's r_t, dr_t and
+    f_t at t0 only if those were exchanged into it (its unset inputs start at 0)."""
+    from bench.inprocess import cell_from_scenario
+    from fmus.trajectory import model as tm
+    from orchestration.recorder import MemoryRecorder
+    from orchestration.run import _apply_master_settings
+    from orchestration.scenario import apply_start
+    sc = load(system.PAPER_SCENARIO)
+    sc.start["r_t"] = -0.06
+    apply_start(sc)
+    sc.parameters["Trajectory"]["r_t0"] = 0.05
+    s = copy.deepcopy(spec)
+    _apply_master_settings(s, sc)
+    with M.Master(s, overrides=sc.parameters) as m:
+        m.initialize()
+        rec = MemoryRecorder([f"{c}.{n}" for c, n, _ in m.columns])
+        m.run(s.macro_step, rec)
+    first = rec.result()[0]
+    assert first["time"] == 0.0
+    assert first["Process.r_t"] == pytest.approx(-0.06, abs=1e-9)      # the start pose
+    tp = cell_from_scenario(sc).trajectory
+    sampled = tm.init((first["Process.r_t"], first["Process.dr_t"], first["Process.f_t"]), tp)
+    assert first["Trajectory.r_td"] == tm.outputs_flat(sampled, 0.0, tp)[0]
+    assert first["Trajectory.r_td"] == pytest.approx(-0.06, abs=1e-3)
+    unexchanged = tm.outputs_flat(tm.init((0.0, 0.0, 0.0), tp), 0.0, tp)[0]
+    assert abs(unexchanged - first["Trajectory.r_td"]) > 0.05

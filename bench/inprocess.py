@@ -6,7 +6,8 @@ This is what a user would write as "the whole cell as one script". It is the yar
 of the co-simulation's overhead (``bench/run.py``: co-simulation / in-process) and, run
 with the same parameters, it must give the co-simulation's numbers bit for bit (the
 values cross the FMI boundary as doubles): :func:`simulate` returns the signals the
-accuracy study compares.
+accuracy study compares. ``algorithm="jacobi"`` composes the cell as the master's jacobi
+mode steps it, bit for bit too.
 
 Order at each micro point t_m = t0 + m h (h = T / coupling divisor), as the master's
 exchange in dependency levels: plant outputs (state) -> process inputs; the process's
@@ -14,6 +15,15 @@ force (direct feedthrough) -> plant; at a controller sample (m a multiple of the
 divisor) also plant -> controller, trajectory hold value at t_m -> controller, process
 -> trajectory and controller, then the controller's torque (feedthrough) -> plant; then
 every due component steps (plant, process, trajectory, controller).
+
+Jacobi: every input at t_m takes the value its source shows before the exchange. The
+plant's outputs are its state (no feedthrough) and the trajectory's its hold (none either),
+so what changes are the two feedthrough sources: the process's outputs are those of its
+removed volume at t_m with the tool's position and velocity of the previous point
+t_m-1 (the inputs it last got), and the controller's torque is the one it published at its
+last step, tau(k-1) at sample k (it holds tau over a period, whatever is read). After the
+exchange the recorded row shows the process's outputs at the tool's state of t_m and the
+controller's torque of sample k, as the master's recorder reads them.
 """
 from __future__ import annotations
 
@@ -99,7 +109,8 @@ def _columns_index(columns):
             for c in columns]
 
 
-def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, columns=None):
+def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, columns=None,
+             algorithm: str = "gauss-seidel"):
     """Run the cell to ``stop_time`` (a multiple of T); return a dict of arrays sampled at
     every controller instant t_k = t0 + k T, k = 0..n (after the exchange at t_k, as the
     master's recorder sees them): ``time``, ``lambda``, ``r_t``, ``f_t``, ``tau1``,
@@ -112,7 +123,10 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
 
     ``csv`` (a path) with ``columns`` (the co-simulation's recorded columns, "Comp.name[i]"):
     also write every one of those outputs at every sample through the master's recorder
-    (``orchestration.recorder.CsvRecorder``), the same file the co-simulation writes."""
+    (``orchestration.recorder.CsvRecorder``), the same file the co-simulation writes.
+
+    ``algorithm``: ``"gauss-seidel"`` (the master's default) or ``"jacobi"`` (the module's
+    docstring says what each input takes)."""
     from fmus.plant import model as pm
     from fmus.process import model as prm
     from fmus.trajectory import model as tm
@@ -127,6 +141,9 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
         raise ValueError(f"stop time {stop_time!r} s is not a multiple of T = {T!r} s")
     n_sub = max(1, math.ceil(h / cell.plant.h_max - 1e-9))
     method = "dop853" if cell.plant.integrator else "rk4"
+    if algorithm not in ("gauss-seidel", "jacobi"):
+        raise ValueError(f"unknown algorithm {algorithm!r} (gauss-seidel or jacobi)")
+    jacobi = algorithm == "jacobi"
     nq, NR = arm.nq, arm.N
     iF, il, ift, irt, idrt = (prm.OUTPUT_NAMES.index(n) for n in
                               ("F_tip[1]", "lambda", "f_t", "r_t", "dr_t"))
@@ -148,6 +165,10 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
     tout = tm.outputs_flat(tstate, t0, tp)   # the trajectory FMU's outputs after init
     cstate = cm.initial_state(d)
     tau = [0.0] * NR
+    if jacobi:      # the torque the controller publishes when it leaves initialization
+        u = x[:NR] + x[nq:nq + NR] + x[NR:nq] + x[nq + NR:] + [pout[il], pout[ift], *tout[:3]]
+        tau = list(cm.step_flat(cstate, u, d)[1][:NR])
+    pin_prev = pin
     rec = {k: [] for k in ("time", "lambda", "r_t", "f_t", "tau1", "tau2", "x_tip1",
                            "x_tip2")}
     writer = specs = None
@@ -161,12 +182,16 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
         # exchange: plant -> process (and controller), process -> plant (feedthrough)
         pin = [*tip[0], *tip[1]]
         pout = prm.outputs_flat([vol], pin, proc)
-        F = [pout[iF], pout[iF + 1]]
+        seen = pout if not jacobi else prm.outputs_flat([vol], pin_prev, proc)
+        F = [seen[iF], seen[iF + 1]]
+        tau_in = tau                                   # jacobi: the torque published before
         if sample:
             u = (x[:NR] + x[nq:nq + NR] + x[NR:nq] + x[nq + NR:]
-                 + [pout[il], pout[ift], tout[0], tout[1], tout[2]])
+                 + [seen[il], seen[ift], tout[0], tout[1], tout[2]])
             cnext, cout = cm.step_flat(cstate, u, d)   # torque of sample k (feedthrough)
             tau = list(cout[:NR])
+            if not jacobi:
+                tau_in = tau
             if writer is not None:
                 src = {"Plant": plant_outputs(x, tip), "Process": pout, "Trajectory": tout,
                        "Controller": cout}
@@ -183,12 +208,13 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
         if m == n_total:
             break
         # steps: plant, process, trajectory, controller
-        x = pm.step_list(arm, x, tau, F, h, n_sub, method=method)
+        x = pm.step_list(arm, x, tau_in, F, h, n_sub, method=method)
         tip = pm.tip_state(arm, x)
         vol, _ = prm.step_flat(vol, pin, h, proc)
+        pin_prev = pin
         if sample:
             # the hold at t + T, as the trajectory FMU publishes it after this step
-            tstate, tout = tm.step_flat(tstate, (pout[irt], pout[idrt], pout[ift]), t, T, tp)
+            tstate, tout = tm.step_flat(tstate, (seen[irt], seen[idrt], seen[ift]), t, T, tp)
             cstate = cnext
     if writer is not None:
         writer.close()

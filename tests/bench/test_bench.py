@@ -51,21 +51,44 @@ def test_cosimulation_converges_to_the_reference(scenario):
     assert dev[10] < 0.3 * dev[1]
 
 
-def test_inprocess_results_file_equals_the_cosimulations(dist_system, scenario, tmp_path):
-    """Both write every output of the four models at every sample through the same CSV
-    recorder: the files are equal byte for byte (the yardstick of the overhead ratio does
-    the co-simulation's work, FMI aside)."""
+def _files(dist_system, scenario, tmp_path, algorithm="gauss-seidel", divisor=None):
+    """The co-simulation's and the in-process composition's CSV of every output at every
+    sample (``divisor``: plant <-> process communication steps per T)."""
     from orchestration.recorder import CsvRecorder
     spec = read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "ssp")
     run._apply_master_settings(spec, scenario)
-    with M.Master(spec, overrides=scenario.parameters) as m:
+    if divisor is not None:
+        for c in spec.components:
+            if c.name in ("Plant", "Process"):
+                c.step_divisor = divisor
+    with M.Master(spec, overrides=scenario.parameters, algorithm=algorithm) as m:
         m.initialize()
         columns = [f"{c}.{n}" for c, n, _ in m.columns]
         rec = CsvRecorder(tmp_path / "cosim.csv", columns)
         m.run(STOP, rec, output_every=m.N)
         rec.close()
-    ip.simulate(ip.cell_from_scenario(scenario), STOP, record=False,
-                csv=tmp_path / "inprocess.csv", columns=columns)
+        assert m.N == (divisor or 1)
+    ip.simulate(ip.cell_from_scenario(scenario, divisor), STOP, record=False,
+                csv=tmp_path / "inprocess.csv", columns=columns, algorithm=algorithm)
     a, b = (tmp_path / "cosim.csv").read_bytes(), (tmp_path / "inprocess.csv").read_bytes()
     assert a.count(b"\n") == round(STOP / spec.macro_step) + 2      # header + every sample
+    return a, b
+
+
+def test_inprocess_results_file_equals_the_cosimulations(dist_system, scenario, tmp_path):
+    """Both write every output of the four models at every sample through the same CSV
+    recorder: the files are equal byte for byte (the yardstick of the overhead ratio does
+    the co-simulation's work, FMI aside)."""
+    a, b = _files(dist_system, scenario, tmp_path)
     assert a == b
+
+
+@pytest.mark.parametrize("divisor", [1, 3])
+def test_inprocess_jacobi_equals_the_masters_jacobi(dist_system, scenario, tmp_path, divisor):
+    """The master's jacobi mode, every input from the values before the exchange, gives the
+    in-process Jacobi composition's file byte for byte, with plant and process coupled
+    every T and every T/3; and it is another run than Gauss-Seidel's."""
+    a, b = _files(dist_system, scenario, tmp_path / "j", "jacobi", divisor)
+    assert a == b
+    gs, _ = _files(dist_system, scenario, tmp_path / "gs", "gauss-seidel", divisor)
+    assert gs != a and gs.splitlines()[:2] == a.splitlines()[:2]     # the same start

@@ -1,24 +1,43 @@
 """The paper's simulation case (its Fig. 3) through the master with the four FMUs, and
-the ablations; the figures issue 5 asks for, measured over t >= 2 s."""
+the ablations; the figures of the README, measured over t >= 2 s; the feed per burr section
+against the scenario's burr profile; the deviation from the tight-tolerance reference."""
 from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
+from fmpy.util import read_csv
 
+from bench import inprocess as ip, reference as rf
+from fmus.process import model as prm
 from orchestration import run, system
 from orchestration.scenario import load
 
 
 @pytest.fixture(scope="module")
-def summary(dist_system, tmp_path_factory):
+def scenario():
+    return load(system.PAPER_SCENARIO)
+
+
+@pytest.fixture(scope="module")
+def out(dist_system, tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    sc = load(system.PAPER_SCENARIO)
-    assert run.run_scenario(sc, out, dist_system, progress=False) == 0
+    assert run.run_scenario(load(system.PAPER_SCENARIO), out, dist_system, progress=False) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def summary(out):
     for f in ("paper_simulation.csv", "paper_simulation.png", "paper_simulation_ablations.png",
               "paper_simulation__fast_off.csv", "paper_simulation__no_modification.csv"):
         assert (out / f).stat().st_size > 0
     return json.loads((out / "paper_simulation.json").read_text())["variants"]
+
+
+@pytest.fixture(scope="module")
+def result(out):
+    return read_csv(str(out / "paper_simulation.csv"))
 
 
 def test_normal_force_regulated_and_tool_on_the_edge(summary):
@@ -50,3 +69,48 @@ def test_fast_subsystem_controller_damps_the_vibration(summary):
 
 def test_trajectory_modification_holds_the_cutting_force(summary):
     assert summary["no_modification"]["rms_f_t_error"] >= 3.0 * summary["full"]["rms_f_t_error"]
+
+
+def test_feed_rate_per_burr_section_of_the_scenarios_profile(scenario, result, summary):
+    """The feed the trajectory modification settles to where f_t = f_td = b1 |dr_t| + b3
+    (eq. 2): (f_td - b3) / b1 with b1 = k_b A_b of the scenario's burr profile (the process
+    parameters, not the b1 the process reports), measured per section where the tool is
+    in it, from 0.5 s after it entered (and t >= 2 s); the sections as the summary found
+    them, from its b1 column, agree."""
+    proc = ip.cell_from_scenario(scenario).process
+    f_td = scenario.parameters["Trajectory"]["f_td"]
+    t_from, skip = scenario.summary["t_from"], scenario.summary["skip_after_change"]
+    t, r_t, feed = result["time"], result["Process.r_t"], result["Process.dr_t"]
+    measured = []
+    for a, b, b1, expected in prm.feed_rates(proc, f_td):
+        inside = (r_t >= a) & (r_t < b)
+        if not inside.any():
+            continue
+        entered = t[np.argmax(inside)]
+        m = inside & (t >= max(entered + skip if entered > t[0] else entered, t_from))
+        if np.count_nonzero(m) < 10:
+            continue
+        mean = float(np.mean(feed[m]))
+        assert abs(mean - expected) <= 0.10 * expected, (a, b, b1, mean, expected)
+        measured.append((b1, mean, expected))
+    assert [b1 for b1, _, _ in measured] == [20.0, 40.0, 80.0]
+    sections = summary["full"]["sections"]
+    assert [s["b1"] for s in sections] == [b1 for b1, _, _ in measured]
+    for s, (b1, mean, expected) in zip(sections, measured):
+        assert s["mean_feed"] == pytest.approx(mean, rel=1e-12)
+        assert s["expected_feed"] == pytest.approx(expected, rel=1e-12)
+
+
+def test_deviation_from_the_tight_tolerance_reference(scenario, result):
+    """The co-simulation at the scenario's steps against ``bench/reference.py`` (the arm and
+    the contact integrated by DOP853 at rtol 1e-10 between controller samples) over the
+    whole 12 s: RMS(lambda - lambda_ref) = 0.44 % of lambda_d (target <= 1 %) and
+    RMS(r_t - r_t_ref) = 0.054 mm, the README's figures."""
+    ref = rf.simulate(ip.cell_from_scenario(scenario), scenario.stop_time)
+    np.testing.assert_allclose(result["time"], ref["time"], rtol=0, atol=1e-12)
+    lambda_d = scenario.parameters["Controller"]["lambda_d"]
+    dev_lambda = np.sqrt(np.mean((result["Process.lambda"] - ref["lambda"]) ** 2))
+    dev_r_t = np.sqrt(np.mean((result["Process.r_t"] - ref["r_t"]) ** 2))
+    assert dev_lambda <= 0.01 * lambda_d
+    assert round(100 * dev_lambda / lambda_d, 2) == 0.44, dev_lambda
+    assert round(1e3 * dev_r_t, 3) == 0.054, dev_r_t

@@ -71,29 +71,34 @@ def test_trajectory_modification_holds_the_cutting_force(summary):
     assert summary["no_modification"]["rms_f_t_error"] >= 3.0 * summary["full"]["rms_f_t_error"]
 
 
-def test_feed_rate_per_burr_section_of_the_scenarios_profile(scenario, result, summary):
-    """The feed the trajectory modification settles to where f_t = f_td = b1 |dr_t| + b3
-    (eq. 2): (f_td - b3) / b1 with b1 = k_b A_b of the scenario's burr profile (the process
-    parameters, not the b1 the process reports), measured per section where the tool is
-    in it, from 0.5 s after it entered (and t >= 2 s); the sections as the summary found
-    them, from its b1 column, agree."""
+def profile_feeds(scenario, result) -> list[tuple[float, float, float]]:
+    """(b1, mean feed, (f_td - b3) / b1) per burr section of the scenario's profile (its
+    process parameters, not the b1 the process reports) that the tool is in for at least
+    10 samples: from 0.5 s (``skip_after_change``) after it entered, and t >= t_from."""
     proc = ip.cell_from_scenario(scenario).process
     f_td = scenario.parameters["Trajectory"]["f_td"]
     t_from, skip = scenario.summary["t_from"], scenario.summary["skip_after_change"]
     t, r_t, feed = result["time"], result["Process.r_t"], result["Process.dr_t"]
-    measured = []
+    out = []
     for a, b, b1, expected in prm.feed_rates(proc, f_td):
         inside = (r_t >= a) & (r_t < b)
         if not inside.any():
             continue
         entered = t[np.argmax(inside)]
         m = inside & (t >= max(entered + skip if entered > t[0] else entered, t_from))
-        if np.count_nonzero(m) < 10:
-            continue
-        mean = float(np.mean(feed[m]))
-        assert abs(mean - expected) <= 0.10 * expected, (a, b, b1, mean, expected)
-        measured.append((b1, mean, expected))
+        if np.count_nonzero(m) >= 10:
+            out.append((b1, float(np.mean(feed[m])), expected))
+    return out
+
+
+def test_feed_rate_per_burr_section_of_the_scenarios_profile(scenario, result, summary):
+    """The feed the trajectory modification settles to where f_t = f_td = b1 |dr_t| + b3
+    (eq. 2): (f_td - b3) / b1 with b1 = k_b A_b of the scenario's burr profile, within
+    10 %; the sections as the summary found them, from the b1 the process reports, agree."""
+    measured = profile_feeds(scenario, result)
     assert [b1 for b1, _, _ in measured] == [20.0, 40.0, 80.0]
+    for b1, mean, expected in measured:
+        assert abs(mean - expected) <= 0.10 * expected, (b1, mean, expected)
     sections = summary["full"]["sections"]
     assert [s["b1"] for s in sections] == [b1 for b1, _, _ in measured]
     for s, (b1, mean, expected) in zip(sections, measured):

@@ -34,7 +34,15 @@ def _single(dist, name, inputs, tmp):
 @pytest.mark.parametrize("name,inputs,outputs", [
     ("Plant", {"tau[1]": 0.3, "tau[2]": -0.1, "F_tip[1]": -0.5}, ["x_tip[1]", "q_f[1]", "dq_r[2]"]),
     ("Process", {"x_tip[1]": 0.8501, "x_tip[2]": -0.02, "v_tip[2]": 0.01}, ["lambda", "f_t", "removed_volume"]),
-    ("Trajectory", {"r_t": -0.08, "dr_t": 0.01, "f_t": 0.4, "T": T}, ["r_td", "dr_td"]),
+    ("Trajectory", {"r_t": -0.08, "dr_t": 0.01, "f_t": 0.4, "T": T, "pe_amp": 1e-3},
+     ["r_td", "dr_td", "ddr_td"]),                 # with constant inputs only Remark 1's
+                                                   # exciting term r_td' moves
+    # the controller's default inputs (q_r = 0, the stretched arm) are a singular pose, and
+    # its default T = 1/300 s is no whole number of nanoseconds: libcosim goes on after the
+    # refused steps with the outputs held. So a pose on the edge and T = 4 ms, the period
+    ("Controller", {"q_r[1]": -0.87, "q_r[2]": 1.9, "dq_r[1]": 0.01, "q_f[1]": 1e-4,
+                    "lambda": 1.8, "f_t": 0.4, "r_td": -0.079, "dr_td": 0.01, "T": T},
+     ["tau[1]", "tau[2]", "tau_f[1]", "theta_hat1[1]", "theta_hat2[1]"]),
 ])
 def test_each_fmu_alone_agrees_with_fmpy(dist, tmp_path, name, inputs, outputs):
     ssp = _single(dist, name, inputs, tmp_path)
@@ -42,6 +50,7 @@ def test_each_fmu_alone_agrees_with_fmpy(dist, tmp_path, name, inputs, outputs):
     lc = interop.run_libcosim(ssp, 0.2, T, cols)
     ref = simulate_fmu(str(dist / "fmus" / f"{name}.fmu"), stop_time=0.2, step_size=T,
                        output_interval=T, start_values=inputs)
+    assert any(np.ptp(ref[o]) > 0 for o in outputs)        # it steps: its outputs move
     for o in outputs:
         np.testing.assert_allclose(lc[f"{name}.{o}"], ref[o][1:], rtol=1e-12, atol=1e-15,
                                    err_msg=o)

@@ -1,6 +1,7 @@
 """The run's PNG: the thinned lines draw the full ones, and what a command imports."""
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest

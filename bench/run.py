@@ -1,5 +1,5 @@
 """The deburr benchmark: speed, overhead, a peer master, accuracy, controller latency and
-memory, measured side by side in one run (issue 6).
+memory, measured side by side in one run.
 
     python -m bench.run [--stop-time 12] [--reps 5] [--long-stop-time 600] [--quick]
 
@@ -12,7 +12,7 @@ ratios come from the same minutes of this (noisy) machine.
 1. Real-time factor of ``scenarios/paper_simulation.toml`` through our master with the
    four FMUs (``orchestration.run.run_one``, results streamed to CSV), as the scenario is
    (coupling step T, Plant.h_max = T/2) and at an alternative setting (``--alt-divisor``,
-   ``--alt-h-max``; default T/10 and the Plant's own h_max, the scenario's former steps).
+   ``--alt-h-max``; default T/10 and the Plant's own h_max: ten times finer coupling).
 2. The same cell composed in-process without FMI (``bench/inprocess.py``), the ratio
    co-simulation / in-process, both writing the same results (every output of the four
    models at every sample, through the same CSV recorder; the two files are compared byte
@@ -212,14 +212,14 @@ def main(argv=None) -> int:
                     help="simulated seconds of the timed runs and the accuracy study (>= 10)")
     ap.add_argument("--reps", type=int, default=5, help="repetitions of each timed run")
     ap.add_argument("--long-stop-time", type=float, default=600.0,
-                    help="simulated seconds of the long memory run (600 in the issue)")
+                    help="simulated seconds of the long memory run")
     ap.add_argument("--short-stop-time", type=float, default=10.0,
                     help="simulated seconds of the short memory run")
     ap.add_argument("--sweep", default="1,2,5,10,20,40",
                     help="coupling divisors of the accuracy sweep")
     ap.add_argument("--alt-divisor", type=int, default=10,
-                    help="coupling divisor of the alternative setting (default 10: the finer "
-                         "coupling the scenario had before)")
+                    help="coupling divisor of the alternative setting (default 10: ten "
+                         "times finer coupling than the scenario's)")
     ap.add_argument("--alt-h-max", type=float, default=1e-3,
                     help="Plant.h_max of the alternative setting, s (default: the Plant's own)")
     ap.add_argument("--cpu", type=int, default=None,
@@ -436,7 +436,7 @@ def save(results: dict, path: Path) -> None:
 
 
 def targets(r: dict) -> list[dict]:
-    """Each figure beside its target (issue 6)."""
+    """Each figure beside its target."""
     out = []
 
     def add(figure, target, measured, met, note=""):

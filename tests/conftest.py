@@ -1,4 +1,4 @@
-"""Shared fixtures: the FMUs and system files built once per test session."""
+"""Shared fixtures: the FMUs and system files built once per test run."""
 from __future__ import annotations
 
 import sys

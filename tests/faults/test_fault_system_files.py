@@ -287,7 +287,7 @@ def test_two_fmus_whose_modules_collide_are_refused(tmp_path, cli, fault_fmus, f
 
 
 def test_a_module_colliding_with_one_loaded_earlier_is_refused(tmp_path, cli, fault_fmus, chain):
-    """In one process (a test session, the system FMU, a notebook), an FMU whose module
+    """In one process (a test run, the system FMU, a notebook), an FMU whose module
     name is taken by a different module an earlier FMU loaded is refused too."""
     a = write_system(tmp_path / "a.ssp", fault_fmus, {"ClashA": {"u": 1.0}, "Sink": {}},
                      [("ClashA", "y", "Sink", "u")])

@@ -270,7 +270,9 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
     """The real plant made to hang in its integrator (its model module, loaded into this
     process by the FMU, patched to sleep from t = 0.2 s on): the timeout fires inside the
     FMU's Python code, the slave turns it into a refused step (never fmi2Fatal), the master
-    reports the timeout, and every instance is terminated and freed."""
+    reports the timeout, and every instance is terminated and freed. The limit (5 s) is far
+    above an initialization call (the controller's design) on a slow machine and far below
+    the hang (30 s)."""
     from orchestration.system import PAPER_SCENARIO
     from orchestration.scenario import load
     N = load(PAPER_SCENARIO).coupling_divisor
@@ -290,9 +292,9 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
     monkeypatch.setattr(M.Master, "run", run)
     out = tmp_path / "out"
     code, _, err = cli("simulate", PAPER_SCENARIO, "--dist", dist_system, "--out", out, "--quiet",
-                       "--no-ablations", "--stop-time", "0.5", "--step-timeout", "1")
+                       "--no-ablations", "--stop-time", "0.5", "--step-timeout", "5")
     assert code == 4, err
-    assert err == ("deburr: error: Plant did not finish doStep within the step timeout of 1 s "
+    assert err == ("deburr: error: Plant did not finish doStep within the step timeout of 5 s "
                    "at t = 0.2 s: stopped\n")
     js = json.loads((out / "paper_simulation.json").read_text())["variants"]["full"]
     assert js["category"] == "timeout" and js["component"] == "Plant" and js["rows"] == 61

@@ -1,10 +1,9 @@
 """ProcessNative.fmu as a file: fmpy's validator finds nothing, it is a source FMU too (its
-sources compile with fmpy's own CMake build into a binary that gives the same outputs),
-it needs no Python, its FMU state round-trips, and it claims the process role's
+sources compile with fmpy's own CMake build into a binary that gives the same outputs, bit
+for bit: test_native_sources.py), it needs no Python, its FMU state round-trips, and it claims the process role's
 interface exactly (deburr check-interface against Process.fmu, start values included)."""
 from __future__ import annotations
 
-import shutil
 import subprocess
 import xml.etree.ElementTree as ET
 import zipfile
@@ -14,7 +13,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from native_drive import rel_diff, run, slave, straight_table
+from native_drive import slave, straight_table
 from orchestration import interface
 
 
@@ -47,30 +46,6 @@ def test_binary_needs_no_python(native_fmu, unpacked):
         pytest.skip("no readelf")
     needed = [line for line in p.stdout.splitlines() if "NEEDED" in line]
     assert needed and not any("python" in line for line in needed), needed
-
-
-def test_the_sources_compile_with_fmpy_into_the_same_model(native_fmu, python_fmu, tmp_path):
-    """A source FMU: drop the binary, let fmpy build one from sources/ (CMake, as on another
-    platform), and it gives what the Python FMU gives."""
-    if shutil.which("cmake") is None:
-        pytest.skip("no cmake")
-    from fmpy.build import build_platform_binary
-    d = tmp_path / "src_fmu"
-    with zipfile.ZipFile(native_fmu) as z:
-        z.extractall(d)
-    shutil.rmtree(d / "binaries")
-    (tmp_path / "build").mkdir()
-    build_platform_binary(d, build_dir=tmp_path / "build")
-    assert (d / "binaries" / "linux64" / "ProcessNative.so").exists()
-    rebuilt = tmp_path / "ProcessNativeRebuilt.fmu"
-    with zipfile.ZipFile(rebuilt, "w") as z:
-        for f in d.rglob("*"):
-            if f.is_file():
-                z.write(f, f.relative_to(d).as_posix())
-    u = straight_table(n=200)
-    _, y_py = run(python_fmu, u, 1e-3)
-    _, y_src = run(rebuilt, u, 1e-3)
-    assert rel_diff(y_py, y_src) <= 1e-12
 
 
 def test_fmu_state_get_set_and_serialize(native_fmu):

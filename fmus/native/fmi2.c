@@ -318,6 +318,10 @@ static int is_output(fmi2ValueReference r)
 {
     return r >= VR_OUTPUT0 && r < VR_OUTPUT0 + N_OUTPUTS;
 }
+static int is_calculated(fmi2ValueReference r)
+{
+    return N_CALCULATED > 0 && r >= VR_CALCULATED0 && r < VR_CALCULATED0 + N_CALCULATED;
+}
 static int is_string(fmi2ValueReference r)
 {
 #if N_STRINGS > 0
@@ -356,6 +360,13 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
                 refreshed = 1;
             }
             value[i] = c->y[r - VR_OUTPUT0];
+#if N_CALCULATED > 0
+        } else if (is_calculated(r)) {
+            double calc[N_CALCULATED];
+            if (configure(c)) return fmi2Error;
+            model_calculated(&c->setup, calc);
+            value[i] = calc[r - VR_CALCULATED0];
+#endif
         } else {
             return fail(c, "fmi2GetReal: unknown value reference %u", r);
         }
@@ -386,6 +397,11 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         } else if (is_output(r)) {
             return fail(c, "fmi2SetReal: value reference %u is the output %s: it cannot be set",
                         r, MODEL_OUTPUT_NAMES[r - VR_OUTPUT0]);
+#if N_CALCULATED > 0
+        } else if (is_calculated(r)) {
+            return fail(c, "fmi2SetReal: value reference %u is the calculated parameter %s: "
+                        "it cannot be set", r, MODEL_CALCULATED_NAMES[r - VR_CALCULATED0]);
+#endif
         } else {
             return fail(c, "fmi2SetReal: unknown value reference %u", r);
         }

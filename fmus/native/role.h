@@ -29,6 +29,11 @@
 #define VR_STRING0 0         /* unused: no String parameter */
 #endif
 
+#ifndef N_CALCULATED
+#define N_CALCULATED 0
+#define VR_CALCULATED0 0     /* unused: no calculated parameter */
+#endif
+
 /* the outputs are evaluated again after a step (new state, inputs held) */
 #ifndef MODEL_REEVALUATE_AFTER_STEP
 #define MODEL_REEVALUATE_AFTER_STEP 1
@@ -56,6 +61,11 @@ extern const ParamInfo MODEL_PARAMS[N_PARAMS];
 #if N_STRINGS > 0
 /* the String parameters (default ''), from VR_STRING0 */
 extern const char *const MODEL_STRING_NAMES[N_STRINGS];
+#endif
+#if N_CALCULATED > 0
+/* the calculated parameters' names (from VR_CALCULATED0), and their values from a setup */
+extern const char *const MODEL_CALCULATED_NAMES[N_CALCULATED];
+void model_calculated(const ModelSetup *m, double c[N_CALCULATED]);
 #endif
 /* the outputs' names as the Python FMU's messages give them, from VR_OUTPUT0 */
 extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];

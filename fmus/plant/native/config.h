@@ -1,0 +1,41 @@
+/* PlantNative: declarations only (value references, sizes, identity).
+ *
+ * The value references are those of the Python Plant FMU (fmus/plant/slave.py as built by
+ * orchestration/build.py), so the two modelDescriptions line up one to one; the names,
+ * units and causalities are in modelDescription.xml beside this file.
+ */
+#ifndef PLANT_NATIVE_CONFIG_H
+#define PLANT_NATIVE_CONFIG_H
+
+#define MODEL_IDENTIFIER "PlantNative"
+#define MODEL_GUID "{ca861d26-8387-5cbe-b1c3-4aac72465deb}"
+
+/* parameters (Real, causality parameter, variability fixed): vr 0 .. N_PARAMS-1, the
+ * fields of fmus/plant/params.py PlantFmuParams in declaration order */
+enum {
+    VR_L1 = 0, VR_L2, VR_RHO1, VR_RHO2, VR_EI1, VR_EI2, VR_M_H2, VR_J_H1, VR_J_H2, VR_M_P,
+    VR_J_P, VR_ZETA, VR_Q_R0_1, VR_Q_R0_2, VR_THICK1, VR_THICK2, VR_J_M1, VR_J_M2,
+    VR_GRAVITY, VR_H_MAX, VR_INTEGRATOR,
+    N_PARAMS                                   /* = 21 */
+};
+
+/* calculated parameters (Real, fixed, from the parameters): mode_freq[1..4] */
+#define VR_CALCULATED0 21
+#define N_CALCULATED 4
+
+/* inputs (Real, continuous): tau[1..2], F_tip[1..2] */
+#define VR_INPUT0 25
+enum { IN_TAU1 = 0, IN_TAU2, IN_F_TIP1, IN_F_TIP2, N_INPUTS };
+
+/* outputs (Real), in this order from VR_OUTPUT0 (fmus/plant/model.py OUTPUTS) */
+#define VR_OUTPUT0 29
+enum {
+    OUT_Q_R = 0, OUT_DQ_R = 2, OUT_Q_F = 4, OUT_DQ_F = 8, OUT_X_TIP = 12, OUT_V_TIP = 14,
+    OUT_STRAIN = 16, OUT_TIP_DEFLECTION = 18, OUT_ENERGY = 20,
+    N_OUTPUTS = 21
+};
+
+/* the outputs depend on the state only: the inputs are held over a step */
+#define MODEL_FEEDTHROUGH 0
+
+#endif

@@ -1,0 +1,302 @@
+/* PlantNative: the parameter record, the integrators and the functions the shared FMI
+ * layer calls (fmus/native/role.h).
+ *
+ * The integrators are fmus/plant/integrators.py's on the scalar right-hand side
+ * (dynamics.c): rk4_scalar in its floating-point operation order (so the same doubles),
+ * and DOP853 on the fixed grid (runge_kutta_scalar) with its stage sums in plain loops,
+ * where Python sums them with numpy's BLAS in another order (readme.md, "Agreement").
+ * The step is plant/slave.py's: ceil(h / h_max) equal substeps of exactly h / n_sub.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "model.h"
+#include "dop853.h"
+
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize ("fp-contract=off")
+#endif
+
+/* ------------------------------------------------------------------ parameter record */
+
+/* fmus/plant/params.py PlantFmuParams: name, unit, meaning, default, valid range (in
+ * declaration order, which is the value-reference order and the order the checks run in) */
+const ParamInfo MODEL_PARAMS[N_PARAMS] = {
+    {"l1", "m",
+     "length of link 1",
+     0.6, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"l2", "m",
+     "length of link 2",
+     0.6, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"rho1", "kg/m",
+     "linear mass density of link 1",
+     1.35, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"rho2", "kg/m",
+     "linear mass density of link 2",
+     0.864, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"EI1", "N.m2",
+     "flexural rigidity of link 1",
+     287.08333333333337, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"EI2", "N.m2",
+     "flexural rigidity of link 2",
+     117.58933333333334, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"m_h2", "kg",
+     "mass of hub 2 (elbow drive), at the tip of link 1",
+     1.3, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"J_h1", "kg.m2",
+     "inertia of hub 1, rotating with link 1's root frame",
+     0.00025, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"J_h2", "kg.m2",
+     "inertia of hub 2, rotating with link 2's root frame",
+     0.001, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"m_p", "kg",
+     "payload (tool) mass at the tip of link 2",
+     0.5, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"J_p", "kg.m2",
+     "payload (tool) inertia about the tip of link 2",
+     0.0002, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"zeta", "1",
+     "modal viscous damping ratio of every flexible mode",
+     0.01, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"q_r0_1", "rad",
+     "initial angle of joint 1",
+     -0.8411, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+    {"q_r0_2", "rad",
+     "initial angle of joint 2 (relative to link 1's tip)",
+     1.6821, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+    {"thick1", "m",
+     "thickness of link 1 in the bending plane (for strain)",
+     0.01, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"thick2", "m",
+     "thickness of link 2 in the bending plane (for strain)",
+     0.008, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"J_m1", "kg.m2",
+     "reflected rotor inertia of drive 1, n^2 J_rotor, on theta_1",
+     0.7356416, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"J_m2", "kg.m2",
+     "reflected rotor inertia of drive 2, n^2 J_rotor, on theta_2",
+     0.449, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"gravity", "1",
+     "1: gravity 9.81 m/s2 along -x2; 0: none",
+     0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
+    {"h_max", "s",
+     "largest internal integrator substep; a communication step h is split into ceil(h / h_max) equal substeps",
+     0.001, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"integrator", "1",
+     "internal integrator: 0 classical RK4 (4 evaluations per substep), 1 Dormand-Prince 8th order on the fixed grid (12)",
+     0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
+};
+
+const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
+    "q_r", "q_r", "dq_r", "dq_r", "q_f", "q_f", "q_f", "q_f", "dq_f", "dq_f", "dq_f", "dq_f",
+    "x_tip", "x_tip", "v_tip", "v_tip", "strain", "strain", "tip_deflection",
+    "tip_deflection", "energy",
+};
+
+const char *const MODEL_CALCULATED_NAMES[N_CALCULATED] = {
+    "mode_freq[1]", "mode_freq[2]", "mode_freq[3]", "mode_freq[4]",
+};
+
+/* params.validate: the range checks, gravity 0 or 1, slender links */
+static int validate(const double p[N_PARAMS], char *msg, size_t len)
+{
+    char v[40];
+    int i;
+    if (fmu_check_params(MODEL_PARAMS, p, N_PARAMS, msg, len)) return 1;
+    if (p[VR_GRAVITY] != 0.0 && p[VR_GRAVITY] != 1.0) {
+        fmu_repr(p[VR_GRAVITY], v, sizeof v);
+        fmu_say(msg, len, "parameter gravity = %s must be 0 or 1", v);
+        return 1;
+    }
+    for (i = 0; i < 2; i++) {
+        const int thick = i ? VR_THICK2 : VR_THICK1, l = i ? VR_L2 : VR_L1;
+        if (p[thick] >= p[l]) {
+            fmu_repr(p[thick], v, sizeof v);
+            fmu_say(msg, len, "parameter thick%d = %s m must be smaller than l%d (slender "
+                    "beam)", i + 1, v, i + 1);
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ integrators */
+
+int plant_rk4(const PlantConstants *c, double x[12], const double tau[2], double F0,
+              double F1, double hs, long long n_sub)
+{
+    /* integrators.RK4_WEIGHTS: [1, 2, 2, 1] / 6 as numpy divides them */
+    const double b0 = 1.0 / 6.0, b1 = 2.0 / 6.0, b2 = 2.0 / 6.0, b3 = 1.0 / 6.0;
+    const double hh = 0.5 * hs;
+    double q[6], v[6], y[6], w[6], k1[6], k2[6], k3[6], k4[6], u[6], s[6], pp[6];
+    long long n;
+    int i, rc;
+    memcpy(q, x, sizeof q);
+    memcpy(v, x + 6, sizeof v);
+    for (n = 0; n < n_sub; n++) {
+        if ((rc = plant_forward_dynamics(c, q, v, F0, F1, tau, k1))) return rc;
+        /* stage 2 at x + hs/2 k1 */
+        for (i = 0; i < 6; i++) {
+            y[i] = q[i] + hh * v[i];
+            w[i] = v[i] + hh * k1[i];
+        }
+        if ((rc = plant_forward_dynamics(c, y, w, F0, F1, tau, k2))) return rc;
+        memcpy(u, w, sizeof u);
+        /* stage 3 at x + hs/2 k2 */
+        for (i = 0; i < 6; i++) {
+            y[i] = q[i] + hh * u[i];
+            w[i] = v[i] + hh * k2[i];
+        }
+        if ((rc = plant_forward_dynamics(c, y, w, F0, F1, tau, k3))) return rc;
+        memcpy(s, w, sizeof s);
+        /* stage 4 at x + hs k3 */
+        for (i = 0; i < 6; i++) {
+            y[i] = q[i] + hs * s[i];
+            w[i] = v[i] + hs * k3[i];
+        }
+        if ((rc = plant_forward_dynamics(c, y, w, F0, F1, tau, k4))) return rc;
+        memcpy(pp, w, sizeof pp);
+        /* x + hs (b0 k1 + b1 k2 + b2 k3 + b3 k4) */
+        for (i = 0; i < 6; i++) {
+            q[i] += hs * (b0 * v[i] + b1 * u[i] + b2 * s[i] + b3 * pp[i]);
+            v[i] += hs * (b0 * k1[i] + b1 * k2[i] + b2 * k3[i] + b3 * k4[i]);
+        }
+    }
+    memcpy(x, q, sizeof q);
+    memcpy(x + 6, v, sizeof v);
+    return 0;
+}
+
+int plant_dop853(const PlantConstants *c, double x[12], const double tau[2], double F0,
+                 double F1, double hs, long long n_sub)
+{
+    double k[DOP853_STAGES][12], y[12];
+    long long n;
+    int i, j, m, rc;
+    for (n = 0; n < n_sub; n++) {
+        for (i = 0; i < DOP853_STAGES; i++) {
+            for (m = 0; m < 12; m++) {
+                double acc = 0.0;
+                for (j = 0; j < i; j++) acc += DOP853_A[i][j] * k[j][m];
+                y[m] = i ? x[m] + hs * acc : x[m];
+            }
+            memcpy(k[i], y + 6, 6 * sizeof(double));
+            if ((rc = plant_forward_dynamics(c, y, y + 6, F0, F1, tau, k[i] + 6))) return rc;
+        }
+        for (m = 0; m < 12; m++) {
+            double acc = 0.0;
+            for (i = 0; i < DOP853_STAGES; i++) acc += DOP853_B[i] * k[i][m];
+            x[m] = x[m] + hs * acc;
+        }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ outputs */
+
+int plant_outputs(const PlantConstants *c, const double x[12], double y[N_OUTPUTS])
+{
+    const double rigid[6] = {x[0], x[1], 0.0, 0.0, 0.0, 0.0};
+    double tip[4], tip_rigid[4];
+    memcpy(y + OUT_Q_R, x, 2 * sizeof(double));
+    memcpy(y + OUT_Q_F, x + 2, 4 * sizeof(double));
+    memcpy(y + OUT_DQ_R, x + 6, 2 * sizeof(double));
+    memcpy(y + OUT_DQ_F, x + 8, 4 * sizeof(double));
+    plant_tip(c, x, x + 6, tip);
+    memcpy(y + OUT_X_TIP, tip, 4 * sizeof(double));
+    plant_root_strain(c, x, y + OUT_STRAIN);
+    plant_tip(c, rigid, NULL, tip_rigid);
+    y[OUT_TIP_DEFLECTION] = tip[0] - tip_rigid[0];
+    y[OUT_TIP_DEFLECTION + 1] = tip[1] - tip_rigid[1];
+    return plant_energy(c, x, x + 6, &y[OUT_ENERGY]);
+}
+
+/* ------------------------------------------------------------------ the role (role.h) */
+
+int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], char *msg,
+                size_t len)
+{
+    (void)s;
+    if (validate(p, msg, len)) return 1;
+    plant_build(p, m);
+    return 0;
+}
+
+void model_release(ModelSetup *m) { (void)m; }
+
+int model_copy(ModelSetup *dst, const ModelSetup *src)
+{
+    *dst = *src;
+    return 0;
+}
+
+void model_calculated(const ModelSetup *m, double c[N_CALCULATED])
+{
+    memcpy(c, m->mode_freq, sizeof m->mode_freq);
+}
+
+/* model.initial_state: at rest, undeflected, at the initial joint angles */
+void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                     double y[N_OUTPUTS])
+{
+    (void)t;
+    (void)u;
+    memset(x, 0, sizeof *x);
+    x->x[0] = m->p[VR_Q_R0_1];
+    x->x[1] = m->p[VR_Q_R0_2];
+    if (plant_outputs(&m->c, x->x, y))
+        for (int i = 0; i < N_OUTPUTS; i++) y[i] = NAN;
+}
+
+int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
+                   double y[N_OUTPUTS], char *msg, size_t len)
+{
+    (void)t;
+    (void)u;
+    if (plant_outputs(&m->c, x->x, y)) {
+        fmu_say(msg, len, "ValueError: math domain error");
+        return 1;
+    }
+    return 0;
+}
+
+/* slave.Plant.step: ceil(h / h_max) substeps (at least one) of the chosen scheme, the
+ * inputs held; a state that is not finite is an error */
+int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
+               ModelState *x, double y[N_OUTPUTS], char *msg, size_t len)
+{
+    char when[40];
+    double n = ceil(h / m->p[VR_H_MAX] - 1e-9), xs[12];
+    long long n_sub = n > 1.0 ? (long long)n : 1;
+    int i, rc;
+    memcpy(xs, x->x, sizeof xs);
+    if (m->p[VR_INTEGRATOR] != 0.0)
+        rc = plant_dop853(&m->c, xs, u + IN_TAU1, u[IN_F_TIP1], u[IN_F_TIP2], h / n_sub, n_sub);
+    else
+        rc = plant_rk4(&m->c, xs, u + IN_TAU1, u[IN_F_TIP1], u[IN_F_TIP2], h / n_sub, n_sub);
+    if (rc == 1) {
+        fmu_say(msg, len, "ValueError: math domain error");
+        return 1;
+    }
+    if (rc == 2) {
+        fmu_say(msg, len, "the mass matrix is not numerically positive definite (a pivot of "
+                "its Cholesky factor <= 0): outside what PlantNative computes (the Python "
+                "plant solves by LU there)");
+        return 1;
+    }
+    memcpy(x->x, xs, sizeof xs);
+    for (i = 0; i < 12; i++)
+        if (!isfinite(xs[i])) {
+            fmu_repr(t + h, when, sizeof when);
+            fmu_say(msg, len, "ModelError: the plant's state is not finite at t = %s s: the "
+                    "integration diverged", when);
+            return 1;
+        }
+    if (plant_outputs(&m->c, x->x, y)) {
+        fmu_say(msg, len, "ValueError: math domain error");
+        return 1;
+    }
+    return 0;
+}

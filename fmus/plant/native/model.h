@@ -1,0 +1,87 @@
+/* PlantNative: the two-link flexible arm with two clamped-mass modes per link (Lin & Fu
+ * eq. 6-12 in De Luca & Siciliano's closed form) as plain C functions.
+ *
+ * setup.c builds the arm once from the parameters (modes, Gram matrices, the constants of
+ * the scalar path: fmus/plant/{modes,arm}.py and fast.constants); dynamics.c is
+ * fmus/plant/fast.py (M, C q' + G - J^T F, the Cholesky solve, the tip, the energies) in
+ * the same floating-point operation order; model.c the parameter record, the integrators
+ * of fmus/plant/integrators.py and the functions the shared FMI layer calls
+ * (fmus/native/role.h). readme.md maps them.
+ */
+#ifndef PLANT_NATIVE_MODEL_H
+#define PLANT_NATIVE_MODEL_H
+
+#include "role.h"
+
+/* fast.py Constants, field for field and in its order (77 doubles, no padding): what the
+ * scalar path needs of one arm. */
+typedef struct {
+    /* Kinematics: lengths; phi_ij(l_i); phi_1j'(l_1) */
+    double l1, l2, p1, p2, P1, P2, s1, s2;
+    /* Inertia: products of B's rows t_1 and a_2; Gram entries (point masses folded in) */
+    double c02, c03, c23, s11, s12, s22, a22, a23, a33;
+    double G00, G01, G02, G03, G22, G23, G33;
+    /* Gravity: first moments, and g along -x2 (0: off) */
+    double n1, n2, n3, o0, o1, o2, o3, g;
+    /* MassMatrix: the constant part of M, upper triangle row by row (t1_t1, t1_t2, ...) */
+    double mass[21];
+    /* StiffnessDamping: the modal blocks of K, the diagonal of D on q_f */
+    double k22, k23, k32, k33, k44, k45, k54, k55, D2, D3, D4, D5;
+    /* Strain: half thickness and root curvatures phi_ij''(0) per link */
+    double half_thick1, dd11, dd12, half_thick2, dd21, dd22;
+    /* Factor: the constant entries of the Cholesky factor (order d21, d22, t1, t2, d11, d12) */
+    double i4, L54, i5, L14, L15, S11;
+} PlantConstants;
+
+/* A validated parameter set and the arm built from it. */
+struct ModelSetup {
+    double p[N_PARAMS];
+    PlantConstants c;
+    double root[2][2];        /* b_ij l_i, the roots of the frequency equations */
+    double mode_freq[4];      /* clamped-mass frequencies (Hz), ordered as q_f */
+};
+
+/* x = [q; q'], q = [t1, t2, d11, d12, d21, d22] */
+struct ModelState {
+    double x[12];
+};
+
+/* ------------------------------------------------------------------ setup.c */
+
+/* fmus/plant/modes.py frequency_function: the frequency equation of a clamped beam with a
+ * tip body, divided by cosh(lam). */
+double plant_frequency_function(double lam, double mbar, double jbar);
+/* The first two roots b l of it (bracketed on a grid of step 0.002, refined by bisection
+ * to adjacent doubles). */
+void plant_roots(double mbar, double jbar, double root[2]);
+/* The arm of the parameters p (validated): the modes, the constants, mode_freq. */
+void plant_build(const double p[N_PARAMS], ModelSetup *m);
+
+/* ------------------------------------------------------------------ dynamics.c */
+
+/* fast.dynamics without tau: M (upper triangle, 21) and h = C q' + G - J^T F (6).
+ * 0: ok; 1: an angle is infinite (Python's math.cos raises "math domain error"). */
+int plant_mass_and_bias(const PlantConstants *c, const double q[6], const double dq[6],
+                        double F0, double F1, double m[21], double h[6]);
+/* fast.dynamics with tau: q'' (6). 0: ok; 1: an angle is infinite; 2: a pivot of the
+ * Cholesky factor is not positive (M not numerically positive definite). */
+int plant_forward_dynamics(const PlantConstants *c, const double q[6], const double dq[6],
+                           double F0, double F1, const double tau[2], double ddq[6]);
+/* fast.tip_position_and_velocity: (x, y) and, if dq is not NULL, (vx, vy) in xv[0..3]. */
+void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], double xv[4]);
+/* fast.root_strain, fast.kinetic_energy + fast.potential_energy */
+void plant_root_strain(const PlantConstants *c, const double q[6], double strain[2]);
+int plant_energy(const PlantConstants *c, const double q[6], const double dq[6], double *E);
+
+/* ------------------------------------------------------------------ model.c */
+
+/* integrators.rk4_scalar / runge_kutta_scalar(dop853): n_sub substeps of hs on x.
+ * 0: ok; else the code of plant_forward_dynamics. */
+int plant_rk4(const PlantConstants *c, double x[12], const double tau[2], double F0,
+              double F1, double hs, long long n_sub);
+int plant_dop853(const PlantConstants *c, double x[12], const double tau[2], double F0,
+                 double F1, double hs, long long n_sub);
+/* the outputs (OUT_* order) at state x (Plant's _publish_state, _tip, _signals) */
+int plant_outputs(const PlantConstants *c, const double x[12], double y[N_OUTPUTS]);
+
+#endif

@@ -1,0 +1,261 @@
+<?xml version='1.0' encoding='UTF-8'?>
+<fmiModelDescription fmiVersion="2.0" modelName="PlantNative" guid="{ca861d26-8387-5cbe-b1c3-4aac72465deb}" generationTool="hand-written C (deburr fmus/plant/native)" variableNamingConvention="structured" author="deburr developers" license="MIT" version="0.1.0" description="Two-link planar flexible manipulator, assumed modes, Lagrangian closed form, C implementation (Lin &amp; Fu eq. 6-12; De Luca &amp; Siciliano 1991).">
+  <CoSimulation modelIdentifier="PlantNative" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
+    <SourceFiles>
+      <File name="model.c" />
+      <File name="dynamics.c" />
+      <File name="setup.c" />
+      <File name="fmi2.c" />
+      <File name="params.c" />
+    </SourceFiles>
+  </CoSimulation>
+  <UnitDefinitions>
+    <Unit name="Hz">
+      <BaseUnit s="-1" />
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2" />
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2" />
+    </Unit>
+    <Unit name="N.m2">
+      <BaseUnit kg="1" m="3" s="-2" />
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1" />
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2" />
+    </Unit>
+    <Unit name="kg/m">
+      <BaseUnit kg="1" m="-1" />
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1" />
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1" />
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1" />
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit rad="1" s="-1" />
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1" />
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Log messages with fmi2Warning status." />
+    <Category name="logStatusDiscard" description="Log messages with fmi2Discard status." />
+    <Category name="logStatusError" description="Log messages with fmi2Error status." />
+    <Category name="logStatusFatal" description="Log messages with fmi2Fatal status." />
+    <Category name="logAll" description="Log all messages." />
+  </LogCategories>
+  <ModelVariables>
+    <ScalarVariable name="l1" valueReference="0" description="length of link 1 [source: chosen: l1 = l2 = 0.6 m, reach 1.2 m (edges x1 = 0.85 and 0.96 m reachable bent)]" causality="parameter" variability="fixed">
+      <Real start="0.6" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="l2" valueReference="1" description="length of link 2 [source: chosen: l1 = l2 = 0.6 m, reach 1.2 m (edges x1 = 0.85 and 0.96 m reachable bent)]" causality="parameter" variability="fixed">
+      <Real start="0.6" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="rho1" valueReference="2" description="linear mass density of link 1 [source: aluminium 6061-T6 handbook data (ASM Handbook vol. 2): E = 68.9 GPa, 2700 kg/m3; 50 x 10 mm strip (chosen)]" causality="parameter" variability="fixed">
+      <Real start="1.35" unit="kg/m" />
+    </ScalarVariable>
+    <ScalarVariable name="rho2" valueReference="3" description="linear mass density of link 2 [source: aluminium 6061-T6 handbook data (ASM Handbook vol. 2): E = 68.9 GPa, 2700 kg/m3; 40 x 8 mm strip (chosen)]" causality="parameter" variability="fixed">
+      <Real start="0.864" unit="kg/m" />
+    </ScalarVariable>
+    <ScalarVariable name="EI1" valueReference="4" description="flexural rigidity of link 1 [source: aluminium 6061-T6 handbook data (ASM Handbook vol. 2): E = 68.9 GPa, 2700 kg/m3; 50 x 10 mm strip, in-plane I = b h^3/12]" causality="parameter" variability="fixed">
+      <Real start="287.08333333333337" unit="N.m2" />
+    </ScalarVariable>
+    <ScalarVariable name="EI2" valueReference="5" description="flexural rigidity of link 2 [source: aluminium 6061-T6 handbook data (ASM Handbook vol. 2): E = 68.9 GPa, 2700 kg/m3; 40 x 8 mm strip, in-plane I = b h^3/12]" causality="parameter" variability="fixed">
+      <Real start="117.58933333333334" unit="N.m2" />
+    </ScalarVariable>
+    <ScalarVariable name="m_h2" valueReference="6" description="mass of hub 2 (elbow drive), at the tip of link 1 [source: 0.95 kg motor (Njeri, Sasaki &amp; Matsushita, ROBOMECH J. 5:28 (2018), Table 2: servo T511-012EL8 rotor 3.7e-5 kg m2, mass 0.95 kg; harmonic drive CSF-17-100 7.9e-6 kg m2) + 0.35 kg gear and clamps (chosen)]" causality="parameter" variability="fixed">
+      <Real start="1.3" unit="kg" />
+    </ScalarVariable>
+    <ScalarVariable name="J_h1" valueReference="7" description="inertia of hub 1, rotating with link 1's root frame [source: chosen: 0.3 kg clamp at 40 mm radius]" causality="parameter" variability="fixed">
+      <Real start="0.00025" unit="kg.m2" />
+    </ScalarVariable>
+    <ScalarVariable name="J_h2" valueReference="8" description="inertia of hub 2, rotating with link 2's root frame [source: chosen: 1.3 kg drive and clamp, radius 40 mm, m r^2/2]" causality="parameter" variability="fixed">
+      <Real start="0.001" unit="kg.m2" />
+    </ScalarVariable>
+    <ScalarVariable name="m_p" valueReference="9" description="payload (tool) mass at the tip of link 2 [source: chosen: small spindle with grinding wheel]" causality="parameter" variability="fixed">
+      <Real start="0.5" unit="kg" />
+    </ScalarVariable>
+    <ScalarVariable name="J_p" valueReference="10" description="payload (tool) inertia about the tip of link 2 [source: chosen: 0.5 kg cylinder of radius 28 mm]" causality="parameter" variability="fixed">
+      <Real start="0.0002" unit="kg.m2" />
+    </ScalarVariable>
+    <ScalarVariable name="zeta" valueReference="11" description="modal viscous damping ratio of every flexible mode [source: chosen: typical of bolted aluminium strips (0.5-2 %)]" causality="parameter" variability="fixed">
+      <Real start="0.01" />
+    </ScalarVariable>
+    <ScalarVariable name="q_r0_1" valueReference="12" description="initial angle of joint 1 [source: chosen: tip at (0.80, 0.00) m, 5 cm before the 0.85 m edge]" causality="parameter" variability="fixed">
+      <Real start="-0.8411" unit="rad" />
+    </ScalarVariable>
+    <ScalarVariable name="q_r0_2" valueReference="13" description="initial angle of joint 2 (relative to link 1's tip) [source: chosen: tip at (0.80, 0.00) m, elbow up]" causality="parameter" variability="fixed">
+      <Real start="1.6821" unit="rad" />
+    </ScalarVariable>
+    <ScalarVariable name="thick1" valueReference="14" description="thickness of link 1 in the bending plane (for strain) [source: chosen geometry (10 mm)]" causality="parameter" variability="fixed">
+      <Real start="0.01" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="thick2" valueReference="15" description="thickness of link 2 in the bending plane (for strain) [source: chosen geometry (8 mm)]" causality="parameter" variability="fixed">
+      <Real start="0.008" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="J_m1" valueReference="16" description="reflected rotor inertia of drive 1, n^2 J_rotor, on theta_1 [source: 128^2 x (rotor + gear) of Njeri, Sasaki &amp; Matsushita, ROBOMECH J. 5:28 (2018), Table 2: servo T511-012EL8 rotor 3.7e-5 kg m2, mass 0.95 kg; harmonic drive CSF-17-100 7.9e-6 kg m2; 128:1 as the paper's arm]" causality="parameter" variability="fixed">
+      <Real start="0.7356416" unit="kg.m2" />
+    </ScalarVariable>
+    <ScalarVariable name="J_m2" valueReference="17" description="reflected rotor inertia of drive 2, n^2 J_rotor, on theta_2 [source: 100^2 x (rotor + gear) of Njeri, Sasaki &amp; Matsushita, ROBOMECH J. 5:28 (2018), Table 2: servo T511-012EL8 rotor 3.7e-5 kg m2, mass 0.95 kg; harmonic drive CSF-17-100 7.9e-6 kg m2; 100:1 as the paper's arm]" causality="parameter" variability="fixed">
+      <Real start="0.449" unit="kg.m2" />
+    </ScalarVariable>
+    <ScalarVariable name="gravity" valueReference="18" description="1: gravity 9.81 m/s2 along -x2; 0: none [source: paper: gravity neglected (arm in a horizontal plane)]" causality="parameter" variability="fixed">
+      <Real start="0.0" />
+    </ScalarVariable>
+    <ScalarVariable name="h_max" valueReference="19" description="largest internal integrator substep; a communication step h is split into ceil(h / h_max) equal substeps [source: integrator error study in fmus/plant/readme.md]" causality="parameter" variability="fixed">
+      <Real start="0.001" unit="s" />
+    </ScalarVariable>
+    <ScalarVariable name="integrator" valueReference="20" description="internal integrator: 0 classical RK4 (4 evaluations per substep), 1 Dormand-Prince 8th order on the fixed grid (12) [source: fmus/plant/readme.md (integrator)]" causality="parameter" variability="fixed">
+      <Real start="0.0" />
+    </ScalarVariable>
+    <ScalarVariable name="mode_freq[1]" valueReference="21" description="clamped-mass mode frequencies: link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="mode_freq[2]" valueReference="22" description="clamped-mass mode frequencies: link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="mode_freq[3]" valueReference="23" description="clamped-mass mode frequencies: link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="mode_freq[4]" valueReference="24" description="clamped-mass mode frequencies: link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2" causality="calculatedParameter" variability="fixed" initial="calculated">
+      <Real unit="Hz" />
+    </ScalarVariable>
+    <ScalarVariable name="tau[1]" valueReference="25" description="joint torques" causality="input" variability="continuous">
+      <Real start="0.0" unit="N.m" />
+    </ScalarVariable>
+    <ScalarVariable name="tau[2]" valueReference="26" description="joint torques" causality="input" variability="continuous">
+      <Real start="0.0" unit="N.m" />
+    </ScalarVariable>
+    <ScalarVariable name="F_tip[1]" valueReference="27" description="force on the tool tip, world frame" causality="input" variability="continuous">
+      <Real start="0.0" unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="F_tip[2]" valueReference="28" description="force on the tool tip, world frame" causality="input" variability="continuous">
+      <Real start="0.0" unit="N" />
+    </ScalarVariable>
+    <ScalarVariable name="q_r[1]" valueReference="29" description="joint angles theta_1, theta_2 (theta_2 relative to link 1's tip frame)" causality="output" variability="continuous">
+      <Real unit="rad" />
+    </ScalarVariable>
+    <ScalarVariable name="q_r[2]" valueReference="30" description="joint angles theta_1, theta_2 (theta_2 relative to link 1's tip frame)" causality="output" variability="continuous">
+      <Real unit="rad" />
+    </ScalarVariable>
+    <ScalarVariable name="dq_r[1]" valueReference="31" description="joint rates" causality="output" variability="continuous">
+      <Real unit="rad/s" />
+    </ScalarVariable>
+    <ScalarVariable name="dq_r[2]" valueReference="32" description="joint rates" causality="output" variability="continuous">
+      <Real unit="rad/s" />
+    </ScalarVariable>
+    <ScalarVariable name="q_f[1]" valueReference="33" description="modal coordinates (link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2), in m.kg^(1/2): the modes have unit generalized mass (FMI units cannot express the half power)" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="q_f[2]" valueReference="34" description="modal coordinates (link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2), in m.kg^(1/2): the modes have unit generalized mass (FMI units cannot express the half power)" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="q_f[3]" valueReference="35" description="modal coordinates (link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2), in m.kg^(1/2): the modes have unit generalized mass (FMI units cannot express the half power)" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="q_f[4]" valueReference="36" description="modal coordinates (link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2), in m.kg^(1/2): the modes have unit generalized mass (FMI units cannot express the half power)" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="dq_f[1]" valueReference="37" description="modal coordinate rates, in m.kg^(1/2)/s" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="dq_f[2]" valueReference="38" description="modal coordinate rates, in m.kg^(1/2)/s" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="dq_f[3]" valueReference="39" description="modal coordinate rates, in m.kg^(1/2)/s" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="dq_f[4]" valueReference="40" description="modal coordinate rates, in m.kg^(1/2)/s" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="x_tip[1]" valueReference="41" description="tool tip position, world frame" causality="output" variability="continuous">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="x_tip[2]" valueReference="42" description="tool tip position, world frame" causality="output" variability="continuous">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="v_tip[1]" valueReference="43" description="tool tip velocity, world frame" causality="output" variability="continuous">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="v_tip[2]" valueReference="44" description="tool tip velocity, world frame" causality="output" variability="continuous">
+      <Real unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="strain[1]" valueReference="45" description="bending strain at the root surface of each link (strain gauges)" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="strain[2]" valueReference="46" description="bending strain at the root surface of each link (strain gauges)" causality="output" variability="continuous">
+      <Real />
+    </ScalarVariable>
+    <ScalarVariable name="tip_deflection[1]" valueReference="47" description="tip position minus the rigid-arm tip position at the same joint angles" causality="output" variability="continuous">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="tip_deflection[2]" valueReference="48" description="tip position minus the rigid-arm tip position at the same joint angles" causality="output" variability="continuous">
+      <Real unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="energy" valueReference="49" description="kinetic + elastic (+ gravity) energy" causality="output" variability="continuous">
+      <Real unit="N.m" />
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="30" dependencies="" />
+      <Unknown index="31" dependencies="" />
+      <Unknown index="32" dependencies="" />
+      <Unknown index="33" dependencies="" />
+      <Unknown index="34" dependencies="" />
+      <Unknown index="35" dependencies="" />
+      <Unknown index="36" dependencies="" />
+      <Unknown index="37" dependencies="" />
+      <Unknown index="38" dependencies="" />
+      <Unknown index="39" dependencies="" />
+      <Unknown index="40" dependencies="" />
+      <Unknown index="41" dependencies="" />
+      <Unknown index="42" dependencies="" />
+      <Unknown index="43" dependencies="" />
+      <Unknown index="44" dependencies="" />
+      <Unknown index="45" dependencies="" />
+      <Unknown index="46" dependencies="" />
+      <Unknown index="47" dependencies="" />
+      <Unknown index="48" dependencies="" />
+      <Unknown index="49" dependencies="" />
+      <Unknown index="50" dependencies="" />
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="22" />
+      <Unknown index="23" />
+      <Unknown index="24" />
+      <Unknown index="25" />
+      <Unknown index="30" />
+      <Unknown index="31" />
+      <Unknown index="32" />
+      <Unknown index="33" />
+      <Unknown index="34" />
+      <Unknown index="35" />
+      <Unknown index="36" />
+      <Unknown index="37" />
+      <Unknown index="38" />
+      <Unknown index="39" />
+      <Unknown index="40" />
+      <Unknown index="41" />
+      <Unknown index="42" />
+      <Unknown index="43" />
+      <Unknown index="44" />
+      <Unknown index="45" />
+      <Unknown index="46" />
+      <Unknown index="47" />
+      <Unknown index="48" />
+      <Unknown index="49" />
+      <Unknown index="50" />
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,68 @@
+"""Drive a plant FMU (Python or native) with fmpy through an input table on any list of
+communication points, and the random input tables of the agreement tests."""
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+from fmpy import extract, read_model_description
+
+from native_drive import slave
+
+INPUTS = ("tau[1]", "tau[2]", "F_tip[1]", "F_tip[2]")
+OUTPUTS = ("q_r[1]", "q_r[2]", "dq_r[1]", "dq_r[2]", "q_f[1]", "q_f[2]", "q_f[3]", "q_f[4]",
+           "dq_f[1]", "dq_f[2]", "dq_f[3]", "dq_f[4]", "x_tip[1]", "x_tip[2]", "v_tip[1]",
+           "v_tip[2]", "strain[1]", "strain[2]", "tip_deflection[1]", "tip_deflection[2]",
+           "energy")
+MODE_FREQ = tuple(f"mode_freq[{i}]" for i in range(1, 5))
+T = 1.0 / 300.0
+
+
+def drive(fmu, u: np.ndarray, times, params: dict | None = None,
+          h: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Start at ``times[0]``, then step from ``times[k]`` to ``times[k + 1]`` (step size
+    ``times[k + 1] - times[k]``, or ``h`` if given) with the inputs ``u[k]`` (columns:
+    INPUTS) set before the step. Returns mode_freq and the outputs (columns: OUTPUTS) after
+    initialization and after each step: len(times) rows."""
+    md = read_model_description(str(fmu))
+    unzip = extract(str(fmu))
+    try:
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
+        s = slave(fmu, unzip, "drive")
+        s.setupExperiment(startTime=float(times[0]))
+        if params:
+            s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
+        s.enterInitializationMode()
+        s.setReal(ivr, [float(x) for x in u[0]])
+        s.exitInitializationMode()
+        freq = np.array(s.getReal([vr[n] for n in MODE_FREQ]))
+        rows = [s.getReal(ovr)]
+        for k in range(len(times) - 1):
+            s.setReal(ivr, [float(x) for x in u[k]])
+            s.doStep(currentCommunicationPoint=float(times[k]),
+                     communicationStepSize=float(times[k + 1] - times[k] if h is None else h))
+            rows.append(s.getReal(ovr))
+        s.terminate()
+        s.freeInstance()
+    finally:
+        shutil.rmtree(unzip, ignore_errors=True)
+    return freq, np.array(rows)
+
+
+def random_table(rng: np.random.Generator, n: int, tau=(3.0, 1.5), F=1.0) -> np.ndarray:
+    """Joint torques (N m) and tip forces (N), normal with the given spreads, held for a
+    random number of rows (1 to 10) each, as a sampled controller holds them."""
+    rows, k = [], 0
+    while k < n:
+        m = int(rng.integers(1, 11))
+        rows += [np.r_[rng.normal(0.0, tau), rng.normal(0.0, F, 2)]] * m
+        k += m
+    return np.array(rows[:n])
+
+
+def column_rel_diff(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Per column: max |a - b| over max |a| (0 where a column is 0 throughout)."""
+    scale = np.max(np.abs(a), axis=0)
+    d = np.max(np.abs(a - b), axis=0)
+    return np.where(scale == 0, d, d / np.where(scale == 0, 1.0, scale))

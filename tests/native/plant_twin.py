@@ -1,0 +1,84 @@
+"""The Python plant with another arm's constants, and the reference the C DOP853 is held to:
+what the agreement tests of PlantNative compare it with.
+
+* :func:`constants_from_flat` turns the 77 doubles of the C setup back into a
+  ``fast.Constants``: the Python plant run on the C arm's constants.
+* :func:`dop853_sequential`: ``integrators.runge_kutta_scalar`` with the DOP853 tableau,
+  its stage sums written out left to right (numpy's BLAS sums them in another order).
+* :func:`run_model`: the Plant FMU's step (``slave.Plant.step``) and outputs in-process.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from fmus.plant import fast, integrators, model
+
+DOP853 = integrators.TABLEAUX["dop853"]
+
+
+def constants_from_flat(k) -> fast.Constants:
+    k = [float(v) for v in k]
+    return fast.Constants(kinematics=fast.Kinematics(*k[0:8]), inertia=fast.Inertia(*k[8:24]),
+                          gravity=fast.Gravity(*k[24:32]), mass=fast.MassMatrix(*k[32:53]),
+                          stiffness=fast.StiffnessDamping(*k[53:65]),
+                          strain=fast.Strain(*k[65:71]), factor=fast.Factor(*k[71:77]))
+
+
+def dop853_sequential(c: fast.Constants, x, tau, F0, F1, hs, n_sub) -> list | None:
+    """n_sub DOP853 substeps of hs on fast.dynamics, every stage sum from left to right."""
+    A, b = DOP853.A.tolist(), DOP853.b.tolist()
+    s = len(b)
+    x = list(x)
+    for _ in range(n_sub):
+        k = []
+        for i in range(s):
+            if i:
+                y = []
+                for m in range(12):
+                    acc = 0.0
+                    for j in range(i):
+                        acc += A[i][j] * k[j][m]
+                    y.append(x[m] + hs * acc)
+            else:
+                y = list(x)
+            a = fast.dynamics(c, y[:6], y[6:], F0, F1, tau)
+            if a is None:
+                return None
+            k.append(y[6:] + list(a))
+        for m in range(12):
+            acc = 0.0
+            for i in range(s):
+                acc += b[i] * k[i][m]
+            x[m] = x[m] + hs * acc
+    return x
+
+
+def outputs(arm, x) -> list:
+    """The Plant FMU's outputs (plant_drive.OUTPUTS order) at state x, as the slave
+    publishes them."""
+    (px, py), (vx, vy) = model.tip_state(arm, x)
+    strain, rigid, energy = model.state_signals(arm, x)
+    return [*x[:2], *x[6:8], *x[2:6], *x[8:], px, py, vx, vy, *strain, px - rigid[0],
+            py - rigid[1], energy]
+
+
+def run_model(arm, x0, u, h, h_max, integrator=0, constants=None) -> np.ndarray:
+    """slave.Plant's steps of h from x0 with the inputs u[k] (tau, F_tip), in-process, on
+    ``constants`` (default: the arm's own); DOP853 with sequential stage sums. The outputs
+    after each step and at the start: len(u) + 1 rows."""
+    if constants is not None:
+        arm = dataclasses.replace(arm, fast=constants)
+    n_sub = max(1, math.ceil(h / h_max - 1e-9))
+    x = list(x0)
+    rows = [outputs(arm, x)]
+    for row in u:
+        tau, F = [float(row[0]), float(row[1])], [float(row[2]), float(row[3])]
+        if integrator:
+            x = dop853_sequential(arm.fast, x, tau, F[0], F[1], h / n_sub, n_sub)
+        else:
+            x = model.step_list(arm, x, tau, F, h, n_sub, "rk4")
+        rows.append(outputs(arm, x))
+    return np.array(rows)

@@ -1,0 +1,253 @@
+"""PlantNative against the Python Plant FMU, standalone.
+
+Where the arithmetic is the same it is the same bit for bit: given the Python arm's
+constants, the C mass matrix, bias, forward dynamics, RK4 step and outputs are Python's
+(fast.py, integrators.rk4_scalar), and the C DOP853 step is the DOP853 scheme with its
+stage sums taken left to right. Two things differ, and are measured here: the setup (the
+roots of the frequency equation by bisection instead of brentq, the Gauss-Legendre rules
+by Newton's iteration instead of numpy's leggauss, sums in loops instead of BLAS, the C
+library's tanh instead of numpy's), which gives constants equal to rounding; and numpy's
+BLAS, which sums the DOP853 stages in another order. End to end, on the torques and tip
+forces the plant sees in the paper scenario (recorded from a run, where the Python FMU
+gives the run's own plant outputs again), the two FMUs agree to 1e-12 of each output's
+range. Also: parameter-error messages, the FMU state round trip, the same interface,
+fmpy's validator, the plain C host with no Python."""
+from __future__ import annotations
+
+import dataclasses
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.validation import validate_fmu
+
+from native_drive import slave
+from native_host import run_host
+from orchestration import interface, run, system
+from orchestration.scenario import load
+from fmus import params as record
+from fmus.plant import fast, integrators, model
+from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
+from plant_drive import INPUTS, MODE_FREQ, OUTPUTS, T, column_rel_diff, drive, random_table
+from plant_native_probe import Probe, compile_probe, flat_constants
+from plant_twin import constants_from_flat, dop853_sequential, run_model
+
+#: arms of the agreement tests: the default lab arm, De Luca & Siciliano's reference set,
+#: the lab arm with gravity and more damping, and without rotor inertias
+ARMS = {
+    "lab": PlantFmuParams(),
+    "reference": PlantFmuParams(**dataclasses.asdict(REFERENCE_DE_LUCA)),
+    "gravity": PlantFmuParams(gravity=1, zeta=0.02, m_p=0.8),
+    "no rotors": PlantFmuParams(J_m1=0.0, J_m2=0.0),
+}
+
+
+def _vector(rec) -> np.ndarray:
+    return np.array([float(getattr(rec, f.name)) for f in record.fields(PlantFmuParams)])
+
+
+def _changes(rec) -> dict:
+    """The fields of a record that differ from the FMU's defaults."""
+    d = PlantFmuParams()
+    return {f.name: getattr(rec, f.name) for f in record.fields(PlantFmuParams)
+            if getattr(rec, f.name) != getattr(d, f.name)}
+
+
+@pytest.fixture(scope="module")
+def py_fmu(dist):
+    return dist / "fmus" / "Plant.fmu"
+
+
+@pytest.fixture(scope="module")
+def c_fmu(dist):
+    fmu = dist / "fmus" / "PlantNative.fmu"
+    if not fmu.exists():
+        pytest.skip("PlantNative.fmu was not built (no C compiler)")
+    return fmu
+
+
+@pytest.fixture(scope="module")
+def probe(c_fmu, tmp_path_factory):
+    return Probe(compile_probe(tmp_path_factory.mktemp("plant_probe")))
+
+
+@pytest.fixture(scope="module")
+def paper_inputs(dist_system, tmp_path_factory):
+    """The paper scenario's 12 s (Python cell): the plant's parameters there, its inputs
+    at each row (Controller.tau, Process.F_tip: what the plant got before its step from
+    t_k) and its recorded outputs."""
+    sc = load(system.PAPER_SCENARIO)
+    csv = tmp_path_factory.mktemp("paper") / "paper.csv"
+    rec, _, _ = run.run_one(sc, dist_system / sc.system, csv)
+    r = rec.result()
+    u = np.c_[r["Controller.tau[1]"], r["Controller.tau[2]"], r["Process.F_tip[1]"],
+              r["Process.F_tip[2]"]]
+    recorded = np.c_[[r[f"Plant.{n}"] for n in OUTPUTS]].T
+    return dict(sc.parameters["Plant"]), u, recorded
+
+
+# ------------------------------------------------------------------ the arithmetic, bit for bit
+
+def _states(rng, n, scale=1.0):
+    """n random states q, q' (angles any, deflections up to a few cm) and inputs."""
+    for _ in range(n):
+        q = rng.normal(0.0, [2.0, 2.0, 0.02 * scale, 0.02 * scale, 0.01 * scale, 0.01 * scale])
+        dq = rng.normal(0.0, [2.0, 2.0, 0.2, 0.2, 0.2, 0.2])
+        yield q, dq, rng.normal(0.0, 3.0, 2), rng.normal(0.0, 2.0, 2)
+
+
+@pytest.mark.parametrize("arm_name", list(ARMS))
+def test_c_arithmetic_on_the_python_constants_is_bit_for_bit(probe, arm_name):
+    """M, C q' + G - J^T F, q'', an RK4 step of 3 substeps and the outputs at 200 random
+    states (with and without a tip force): the doubles of fast.py and rk4_scalar."""
+    arm = model.build(ARMS[arm_name])
+    k = flat_constants(arm.fast)
+    rng = np.random.default_rng(sorted(ARMS).index(arm_name))
+    for n, (q, dq, tau, F) in enumerate(_states(rng, 200)):
+        F = F if n % 2 else np.zeros(2)
+        ql, dql = q.tolist(), dq.tolist()
+        np.testing.assert_array_equal(probe.mass_and_bias(k, q, dq, F),
+                                      fast.dynamics(arm.fast, ql, dql, F[0], F[1]))
+        np.testing.assert_array_equal(probe.forward_dynamics(k, q, dq, tau, F),
+                                      fast.dynamics(arm.fast, ql, dql, F[0], F[1], tau.tolist()))
+        x = np.r_[q, dq]
+        py = integrators.rk4_scalar(arm.fast, x.tolist(), tau.tolist(), F[0], F[1], 1e-4, 3)
+        np.testing.assert_array_equal(probe.step(k, x, tau, F, 1e-4, 3), py)
+        (px, py_), (vx, vy) = model.tip_state(arm, x)
+        strain, rigid, energy = model.state_signals(arm, x)
+        want = [*x[:2], *x[6:8], *x[2:6], *x[8:], px, py_, vx, vy, *strain, px - rigid[0],
+                py_ - rigid[1], energy]
+        np.testing.assert_array_equal(probe.outputs(k, x), want)
+
+
+@pytest.mark.parametrize("arm_name", ["lab", "reference"])
+def test_c_dop853_is_the_scheme_with_sequential_stage_sums(probe, arm_name):
+    """Bit for bit with DOP853 summed left to right on the Python constants; and within
+    1e-11 of the increment of Python's own step, whose stage sums numpy's BLAS takes in
+    another order (the largest seen here: 7e-12, at deflections beyond the scenarios')."""
+    arm = model.build(ARMS[arm_name])
+    k = flat_constants(arm.fast)
+    rng = np.random.default_rng(11)
+    worst = 0.0
+    for q, dq, tau, F in _states(rng, 40):
+        x = np.r_[q, dq]
+        c = probe.step(k, x, tau, F, 5e-4, 2, dop853=True)
+        np.testing.assert_array_equal(
+            c, dop853_sequential(arm.fast, x.tolist(), tau.tolist(), F[0], F[1], 5e-4, 2))
+        py = integrators.runge_kutta_scalar(arm.fast, x, tau.tolist(), F[0], F[1], 5e-4, 2,
+                                            integrators.TABLEAUX["dop853"])
+        worst = max(worst, float(np.max(np.abs(c - py)) / np.max(np.abs(py - x))))
+    assert 0 < worst < 1e-11
+
+
+# ------------------------------------------------------------------ the setup, to rounding
+
+@pytest.mark.parametrize("arm_name", list(ARMS))
+def test_c_setup_agrees_with_the_python_arm_to_rounding(probe, arm_name):
+    """The roots b l within 4 ulp of brentq's (xtol 1e-15), mode_freq to 2e-15, and every
+    constant within 1e-13 of the largest of its group (a modal block of K, M, a Gram
+    matrix: K and the Gram matrices have off-diagonal entries that are rounding noise)."""
+    rec = ARMS[arm_name]
+    arm = model.build(rec)
+    kc, roots, freq = probe.build(_vector(rec))
+    lam = np.array([md.lam for md in arm.modes])
+    assert np.all(np.abs(roots - lam) <= 4 * np.spacing(lam))
+    np.testing.assert_allclose(freq, model.mode_frequencies(arm), rtol=2e-15, atol=0)
+    kp = flat_constants(arm.fast)
+    groups = (slice(0, 8), slice(8, 14), slice(14, 17), slice(17, 24), slice(24, 31),
+              slice(31, 32), slice(32, 53), slice(53, 57), slice(57, 61), slice(61, 65),
+              slice(65, 71), slice(71, 77))
+    for g in groups:
+        scale = np.max(np.abs(kp[g]))
+        assert np.max(np.abs(kc[g] - kp[g])) <= 1e-13 * scale, (g, kc[g], kp[g])
+
+
+def test_frequency_function_agrees_with_numpy(probe):
+    """The frequency equation in C (the C library's tanh) against modes.frequency_function
+    (numpy's tanh): to a few ulp of its terms' size."""
+    rng = np.random.default_rng(5)
+    for mbar, jbar in rng.uniform(0.0, 5.0, (20, 2)):
+        lam = rng.uniform(1e-3, 12.0, 50)
+        py = model.frequency_function(lam, mbar, jbar)
+        c = np.array([probe.frequency_function(v, mbar, jbar) for v in lam])
+        size = 2.0 + mbar * lam + jbar * lam ** 3 + mbar * jbar * lam ** 4
+        assert np.all(np.abs(c - py) <= 8 * np.finfo(float).eps * size)
+        np.testing.assert_allclose(probe.roots(mbar, jbar),
+                                   model.clamped_mass_roots(2, mbar, jbar), rtol=4e-16 * 4)
+
+
+# ------------------------------------------------------------------ the FMUs, end to end
+
+def test_paper_scenario_inputs(py_fmu, c_fmu, probe, paper_inputs):
+    """The plant's recorded inputs of the paper run (RK4, two substeps per T): the Python
+    FMU gives the run's plant outputs again, bit for bit; PlantNative gives what the Python
+    plant gives on the C arm's constants, bit for bit, and the Python FMU's outputs to
+    1e-12 of each output's range (seen: 3e-13, in tip_deflection and q_f[4])."""
+    params, u, recorded = paper_inputs
+    times = np.arange(len(u)) * T
+    freq_py, y_py = drive(py_fmu, u, times, params, h=T)
+    freq_c, y_c = drive(c_fmu, u, times, params, h=T)
+    np.testing.assert_array_equal(y_py, recorded)
+    rec = dataclasses.replace(PlantFmuParams(), **params)
+    kc, _, freq = probe.build(_vector(rec))
+    np.testing.assert_array_equal(freq_c, freq)
+    arm = model.build(rec)
+    x0 = model.initial_state(arm).tolist()
+    twin = run_model(arm, x0, u[:-1], T, rec.h_max, constants=constants_from_flat(kc))
+    np.testing.assert_array_equal(y_c, twin)
+    assert np.max(column_rel_diff(y_py, y_c)) < 1e-12
+    np.testing.assert_allclose(freq_c, freq_py, rtol=2e-15)
+    assert np.ptp(y_c[:, OUTPUTS.index("x_tip[2]")]) > 0.1       # the tool moved along the edge
+
+
+CASES = {
+    "lab, rk4, T": ("lab", {}, "T", 0),
+    "lab, rk4, random steps": ("lab", {"h_max": 1e-3}, "random", 0),
+    "lab, dop853, 1 ms substeps": ("lab", {"integrator": 1}, "T", 1),
+    "reference, rk4, T/4 substeps": ("reference", {"h_max": T / 4}, "T", 0),
+    "reference, dop853, random steps": ("reference", {"integrator": 1}, "random", 1),
+    "gravity, rk4, random steps": ("gravity", {}, "random", 0),
+    "no rotors, dop853, T/4 substeps": ("no rotors", {"integrator": 1, "h_max": T / 4}, "T", 1),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_random_inputs(py_fmu, c_fmu, probe, case):
+    """Random held torques and tip forces, 300 steps: PlantNative is the Python plant on
+    the C arm's constants bit for bit (DOP853: with sequential stage sums), and the Python
+    FMU to 1e-12 of each output's range where M is well conditioned."""
+    arm_name, extra, steps, integrator = CASES[case]
+    rec = dataclasses.replace(ARMS[arm_name], **extra)
+    params = _changes(rec)
+    rng = np.random.default_rng(sorted(CASES).index(case))
+    n = 300
+    # the reference arm is light (0.1 kg m2 hubs, no rotors; 0.1 N bends it by 2 cm)
+    u = random_table(rng, n + 1, *((0.3, 0.15), 0.1) if arm_name == "reference" else ())
+    if steps == "T":
+        times = np.arange(n + 1) * T
+    else:
+        h = rng.uniform(0.0, 2 * T, n)
+        h[rng.integers(0, n, 10)] = 0.0
+        times = np.r_[0.0, np.cumsum(h)]
+    _, y_py = drive(py_fmu, u, times, params)
+    _, y_c = drive(c_fmu, u, times, params)
+    kc, _, _ = probe.build(_vector(rec))
+    arm = dataclasses.replace(model.build(rec), fast=constants_from_flat(kc))
+    x = model.initial_state(arm).tolist()
+    n_sub = [max(1, math.ceil(h / rec.h_max - 1e-9)) for h in np.diff(times)]
+    rows = [run_model(arm, x, [], 0.0, rec.h_max)[0]]
+    for k, h in enumerate(np.diff(times)):
+        x_next = run_model(arm, x, [u[k]], h, rec.h_max, integrator)
+        rows.append(x_next[1])
+        x = [*x_next[1][0:2], *x_next[1][4:8], *x_next[1][2:4], *x_next[1][8:12]]
+    np.testing.assert_array_equal(y_c, np.array(rows))
+    assert max(n_sub) >= 2 or steps == "T"
+    # q'' moves by up to eps cond(M) per ulp of M (fmus/plant/readme.md, "Fast path"): the
+    # setups' rounding shows as about 5e-13 where cond(M) <= 1e3 (the scenarios' arms), 2e-12
+    # on the reference set and 1e-11 on the stiff arm without rotors (cond 1e4 and 6e3)
+    cond = np.linalg.cond(model.mass_matrix(arm, arm.q0))
+    assert np.max(column_rel_diff(y_py, y_c)) < (1e-12 if cond <= 1e3 else 5e-11)
+    assert np.all(np.isfinite(y_c))

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import shutil
 import subprocess
 import sys
 
@@ -34,6 +35,7 @@ from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
 from plant_drive import INPUTS, MODE_FREQ, OUTPUTS, T, column_rel_diff, drive, random_table
 from plant_native_probe import Probe, compile_probe, flat_constants
 from plant_twin import constants_from_flat, dop853_sequential, run_model
+from test_native_sources import _rebuilt
 
 #: arms of the agreement tests: the default lab arm, De Luca & Siciliano's reference set,
 #: the lab arm with gravity and more damping, and without rotor inertias
@@ -251,3 +253,172 @@ def test_random_inputs(py_fmu, c_fmu, probe, case):
     cond = np.linalg.cond(model.mass_matrix(arm, arm.q0))
     assert np.max(column_rel_diff(y_py, y_c)) < (1e-12 if cond <= 1e3 else 5e-11)
     assert np.all(np.isfinite(y_c))
+
+
+# ------------------------------------------------------------------ messages, state, interface
+
+def _errors(fmu, name, params=None, h=T) -> list[str]:
+    """The errors an FMU logs (message texts) when it starts with the parameters, reads an
+    output and takes one step of h."""
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = slave(fmu, extract(str(fmu)), name)
+    s.setupExperiment(startTime=0.0)
+    if params:
+        s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
+    s.enterInitializationMode()
+    for call in (lambda: s.getReal([vr["x_tip[1]"]]), s.exitInitializationMode,
+                 lambda: s.doStep(0.0, h)):
+        try:
+            call()
+        except Exception:  # noqa: BLE001 - the native FMU's fmi2Error / fmi2Discard
+            pass
+    s.freeInstance()
+    return [m for inst, status, m in s.log.messages if inst == name and status >= 3]
+
+
+@pytest.mark.parametrize("bad, name", [
+    ({"l1": 0.0}, "l1"), ({"rho2": -1.0}, "rho2"), ({"EI1": float("nan")}, "EI1"),
+    ({"m_h2": -0.1}, "m_h2"), ({"zeta": float("inf")}, "zeta"), ({"q_r0_2": float("-inf")}, "q_r0_2"),
+    ({"gravity": 0.5}, "gravity"), ({"gravity": 2.0}, "gravity"), ({"thick1": 0.6}, "thick1"),
+    ({"thick2": 0.7, "l2": 0.5}, "thick2"), ({"h_max": 0.0}, "h_max"),
+    ({"integrator": -1.0}, "integrator"), ({"J_m2": -1e-9}, "J_m2"),
+])
+def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
+    msgs = {f.stem: _errors(f, "bad", bad)[0] for f in (py_fmu, c_fmu)}
+    for m in msgs.values():
+        assert f"parameter {name} " in m, msgs
+    assert msgs["Plant"].split("invalid parameters: ")[1] == \
+        msgs["PlantNative"].split("invalid parameters: ")[1]
+
+
+def test_diverging_state_gives_the_same_message(py_fmu, c_fmu):
+    """A torque the explicit step cannot follow: both refuse the step with the same words."""
+    msgs = {}
+    for f in (py_fmu, c_fmu):
+        md = read_model_description(str(f))
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        s = slave(f, extract(str(f)), "diverge")
+        s.setupExperiment(startTime=0.0)
+        s.setReal([vr["J_m1"], vr["J_m2"], vr["h_max"]], [0.0, 0.0, 1.0])
+        s.enterInitializationMode()
+        s.exitInitializationMode()
+        s.setReal([vr["tau[1]"], vr["tau[2]"]], [1e300, -1e300])
+        with pytest.raises(Exception):
+            s.doStep(0.0, 1.0)
+        s.freeInstance()
+        msgs[f.stem] = [m for _, st, m in s.log.messages if st >= 3][0]
+    assert msgs["Plant"].split("failed at t = 0.0 s: ")[1] == \
+        msgs["PlantNative"].split("failed at t = 0.0 s: ")[1], msgs
+
+
+def test_calculated_parameters_cannot_be_set(c_fmu):
+    md = read_model_description(str(c_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = slave(c_fmu, extract(str(c_fmu)), "calc")
+    with pytest.raises(Exception):
+        s.setReal([vr["mode_freq[2]"]], [1.0])
+    assert "calculated parameter mode_freq[2]: it cannot be set" in s.log.messages[-1][2]
+    s.freeInstance()
+
+
+@pytest.mark.parametrize("integrator", [0, 1])
+def test_fmu_state_get_set_and_serialize(c_fmu, integrator):
+    """Save the state mid-run, run on, restore (and deserialize) it, run on again: the same
+    continuation, bit for bit."""
+    md = read_model_description(str(c_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
+    u = random_table(np.random.default_rng(7), 200)
+    s = slave(c_fmu, extract(str(c_fmu)), "state")
+    s.setupExperiment(startTime=0.0)
+    s.setReal([vr["integrator"], vr["zeta"]], [float(integrator), 0.03])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+
+    def steps(k0, k1):
+        rows = []
+        for k in range(k0, k1):
+            s.setReal(ivr, list(u[k]))
+            s.doStep(k * T, T)
+            rows.append(s.getReal(ovr))
+        return np.array(rows)
+
+    steps(0, 100)
+    state = s.getFMUstate()
+    blob = s.serializeFMUstate(state)
+    ref = steps(100, 200)
+    s.setFMUstate(state)
+    np.testing.assert_array_equal(steps(100, 200), ref)
+    again = s.deSerializeFMUstate(blob)
+    s.setFMUstate(again)
+    np.testing.assert_array_equal(steps(100, 200), ref)
+    assert s.getReal([vr["zeta"], vr["integrator"]]) == [0.03, float(integrator)]
+    s.freeFMUstate(state)
+    s.freeFMUstate(again)
+    s.terminate()
+    s.freeInstance()
+
+
+def test_same_interface_as_the_python_plant_fmu(py_fmu, c_fmu):
+    assert interface.compare(py_fmu, c_fmu, starts=True) == []
+    a, b = (read_model_description(str(f)) for f in (py_fmu, c_fmu))
+    assert [(v.name, v.valueReference, v.causality, v.variability, v.description, v.start)
+            for v in a.modelVariables] == \
+        [(v.name, v.valueReference, v.causality, v.variability, v.description, v.start)
+         for v in b.modelVariables]
+
+
+def test_c_defaults_are_the_declared_start_values(c_fmu):
+    md = read_model_description(str(c_fmu))
+    s = slave(c_fmu, extract(str(c_fmu)), "defaults")
+    params = [v for v in md.modelVariables if v.causality == "parameter"]
+    assert s.getReal([v.valueReference for v in params]) == [float(v.start) for v in params]
+    s.freeInstance()
+
+
+def test_fmpy_validate_reports_no_problem(c_fmu):
+    assert validate_fmu(str(c_fmu)) == []
+    p = subprocess.run([sys.executable, "-m", "fmpy", "validate", str(c_fmu)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+
+
+#: inputs a + b t for the C host: torques ramping up against each other, a tip force
+RAMP = {"tau[1]": (0.5, 2.0), "tau[2]": (-0.3, 1.0), "F_tip[1]": (-1.0, 0.0),
+        "F_tip[2]": (0.2, 0.5)}
+
+
+def test_runs_in_a_plain_c_host_without_python(c_host, c_fmu, unpacked):
+    """No Python in the environment nor in the process; the outputs are the FMU's in fmpy,
+    bit for bit (the same binary), and those of the Python plant on the C arm's constants."""
+    md = read_model_description(str(c_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    n = 300
+    p = run_host(c_host, unpacked(c_fmu), md, n, T, env={},
+                 inputs={vr[k]: ab for k, ab in RAMP.items()},
+                 outputs=[vr[o] for o in OUTPUTS], extra=["--no-python"])
+    assert p.returncode == 0, p.stderr
+    assert "library unloaded" in p.stderr
+    y = np.array([[float(x) for x in line.split(",")] for line in p.stdout.splitlines()])
+    times = np.arange(n + 1) * T
+    np.testing.assert_array_equal(y[:, 0], times)
+    u = np.c_[[RAMP[k][0] + RAMP[k][1] * times for k in INPUTS]].T
+    np.testing.assert_array_equal(y[:, 1:], drive(c_fmu, u, times, h=T)[1])
+    assert np.ptp(y[:, 1 + OUTPUTS.index("q_r[1]")]) > 1e-3
+
+
+def test_sources_compile_into_the_same_model(c_fmu, py_fmu, tmp_path):
+    """fmpy's build from sources/ (CMake, gnu99: contraction off by the sources' pragma):
+    the shipped binary's outputs bit for bit, with DOP853 and gravity."""
+    if shutil.which("cmake") is None:
+        pytest.skip("no cmake")
+    rebuilt = _rebuilt(c_fmu, tmp_path)
+    u = random_table(np.random.default_rng(9), 201)
+    times = np.arange(201) * T
+    params = {"integrator": 1, "gravity": 1}
+    f_src, y_src = drive(rebuilt, u, times, params)
+    f_c, y_c = drive(c_fmu, u, times, params)
+    np.testing.assert_array_equal(y_src, y_c)
+    np.testing.assert_array_equal(f_src, f_c)
+    assert np.max(column_rel_diff(drive(py_fmu, u, times, params)[1], y_src)) < 1e-12

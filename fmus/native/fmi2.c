@@ -318,10 +318,12 @@ static int is_output(fmi2ValueReference r)
 {
     return r >= VR_OUTPUT0 && r < VR_OUTPUT0 + N_OUTPUTS;
 }
+#if N_CALCULATED > 0
 static int is_calculated(fmi2ValueReference r)
 {
-    return N_CALCULATED > 0 && r >= VR_CALCULATED0 && r < VR_CALCULATED0 + N_CALCULATED;
+    return r >= VR_CALCULATED0 && r < VR_CALCULATED0 + N_CALCULATED;
 }
+#endif
 static int is_string(fmi2ValueReference r)
 {
 #if N_STRINGS > 0

@@ -422,3 +422,10 @@ def test_sources_compile_into_the_same_model(c_fmu, py_fmu, tmp_path):
     np.testing.assert_array_equal(y_src, y_c)
     np.testing.assert_array_equal(f_src, f_c)
     assert np.max(column_rel_diff(drive(py_fmu, u, times, params)[1], y_src)) < 1e-12
+
+
+def test_a_step_of_too_many_substeps_is_refused(c_fmu):
+    """h / h_max above 1e9: fmi2Discard with a message, not hours of substeps."""
+    msgs = _errors(c_fmu, "many", {"h_max": 1e-12})
+    assert any("communication step h = 0.0033333333333333335 s would take more than 1e9 "
+               "substeps of h_max = 1e-12 s" in m for m in msgs), msgs

@@ -19,6 +19,10 @@
 #pragma GCC optimize ("fp-contract=off")
 #endif
 
+/* more substeps in one communication step than this are refused (the Python plant would
+ * take them, for hours) */
+#define MAX_SUBSTEPS 1e9
+
 /* ------------------------------------------------------------------ parameter record */
 
 /* fmus/plant/params.py PlantFmuParams: name, unit, meaning, default, valid range (in
@@ -271,6 +275,14 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
     double n = ceil(h / m->p[VR_H_MAX] - 1e-9), xs[12];
     long long n_sub = n > 1.0 ? (long long)n : 1;
     int i, rc;
+    if (n > MAX_SUBSTEPS) {
+        char hv[40], hm[40];
+        fmu_repr(h, hv, sizeof hv);
+        fmu_repr(m->p[VR_H_MAX], hm, sizeof hm);
+        fmu_say(msg, len, "ValueError: communication step h = %s s would take more than 1e9 "
+                "substeps of h_max = %s s", hv, hm);
+        return 1;
+    }
     memcpy(xs, x->x, sizeof xs);
     if (m->p[VR_INTEGRATOR] != 0.0)
         rc = plant_dop853(&m->c, xs, u + IN_TAU1, u[IN_F_TIP1], u[IN_F_TIP2], h / n_sub, n_sub);

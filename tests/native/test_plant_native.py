@@ -32,7 +32,7 @@ from orchestration.scenario import load
 from fmus import params as record
 from fmus.plant import fast, integrators, model
 from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
-from plant_drive import INPUTS, MODE_FREQ, OUTPUTS, T, column_rel_diff, drive, random_table
+from plant_drive import INPUTS, OUTPUTS, T, column_rel_diff, drive, random_table
 from plant_native_probe import Probe, compile_probe, flat_constants
 from plant_twin import constants_from_flat, dop853_sequential, run_model
 from test_native_sources import _rebuilt
@@ -279,7 +279,8 @@ def _errors(fmu, name, params=None, h=T) -> list[str]:
 
 @pytest.mark.parametrize("bad, name", [
     ({"l1": 0.0}, "l1"), ({"rho2": -1.0}, "rho2"), ({"EI1": float("nan")}, "EI1"),
-    ({"m_h2": -0.1}, "m_h2"), ({"zeta": float("inf")}, "zeta"), ({"q_r0_2": float("-inf")}, "q_r0_2"),
+    ({"m_h2": -0.1}, "m_h2"), ({"zeta": float("inf")}, "zeta"),
+    ({"q_r0_2": float("-inf")}, "q_r0_2"),
     ({"gravity": 0.5}, "gravity"), ({"gravity": 2.0}, "gravity"), ({"thick1": 0.6}, "thick1"),
     ({"thick2": 0.7, "l2": 0.5}, "thick2"), ({"h_max": 0.0}, "h_max"),
     ({"integrator": -1.0}, "integrator"), ({"J_m2": -1e-9}, "J_m2"),

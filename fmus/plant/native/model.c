@@ -86,10 +86,12 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      "1: gravity 9.81 m/s2 along -x2; 0: none",
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
     {"h_max", "s",
-     "largest internal integrator substep; a communication step h is split into ceil(h / h_max) equal substeps",
+     "largest internal integrator substep; a communication step h is split into "
+     "ceil(h / h_max) equal substeps",
      0.001, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
     {"integrator", "1",
-     "internal integrator: 0 classical RK4 (4 evaluations per substep), 1 Dormand-Prince 8th order on the fixed grid (12)",
+     "internal integrator: 0 classical RK4 (4 evaluations per substep), 1 Dormand-Prince "
+     "8th order on the fixed grid (12)",
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
 };
 

@@ -66,7 +66,9 @@ def _cmd_validate(args) -> int:
 
 def _cmd_simulate(args) -> int:
     from . import scenario as scen
-    sc = scen.load(Path(args.scenario), overrides=args.set or [])
+    from .components import parse_use
+    sc = scen.load(Path(args.scenario), overrides=args.set or [], use=parse_use(args.use))
+    sc.strict = args.strict
     from . import run           # the master and its FMI layer: once the scenario is fit to run
     if args.no_ablations:
         sc.ablations = {}
@@ -85,6 +87,16 @@ def _cmd_simulate(args) -> int:
                             resume=Path(args.resume) if args.resume else None)
 
 
+def _cmd_system(args) -> int:
+    from . import system
+    from .components import parse_use
+    out = system.build_ssp(Path(args.dist), Path(args.scenario) if args.scenario else
+                           system.PAPER_SCENARIO, name=Path(args.output).stem,
+                           use=parse_use(args.use), out=Path(args.output), strict=args.strict)
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
 def _cmd_check_interface(args) -> int:
     from . import interface
     diffs = interface.compare(Path(args.a), Path(args.b), starts=args.starts)
@@ -95,6 +107,13 @@ def _cmd_check_interface(args) -> int:
         return EXIT_INVALID
     print("0 differences found: the same interface")
     return EXIT_OK
+
+
+def _use_options(p) -> None:
+    p.add_argument("--use", action="append", metavar="ROLE=FILE.fmu",
+                   help="another FMU in a role (Plant, Process, Trajectory, Controller)")
+    p.add_argument("--strict", action="store_true",
+                   help="parameter values the swapped FMU lacks are errors, not warnings")
 
 
 def main(argv=None) -> int:
@@ -132,7 +151,14 @@ def main(argv=None) -> int:
     p.add_argument("--resume", metavar="FILE",
                    help="continue a run from a state saved with --save-state, appending to "
                         "OUT/<scenario>.csv (the scenario only, no ablations)")
+    _use_options(p)
     p.set_defaults(func=_cmd_simulate)
+    p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP")
+    p.add_argument("-o", "--output", required=True, metavar="FILE.ssp")
+    p.add_argument("--scenario", help="the parameter values to bind (default: the paper's)")
+    p.add_argument("--dist", default="dist")
+    _use_options(p)
+    p.set_defaults(func=_cmd_system)
     p = sub.add_parser("check-interface", help="compare the interfaces of two FMUs of the same "
                        "role (inputs, outputs, parameters: causality, variability, units)")
     p.add_argument("a", metavar="A.fmu")

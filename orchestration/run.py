@@ -26,6 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from . import components as _components
 from . import plots, report
 from .aborts import Interrupted, interrupt_handlers
 from .archive import SystemFileError, Unpacked
@@ -111,7 +112,7 @@ def _apply_master_settings(spec, sc: Scenario):
 def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progress=None,
             algorithm=None, ctx: dict | None = None, step_timeout: float | None = None,
             resume: bytes | None = None, save_state: Path | None = None,
-            unpacked: Unpacked | None = None):
+            unpacked: Unpacked | None = None, components: dict[str, Path] | None = None):
     """One run: returns (recorder, figures dict, algorithm). Raises MasterError (or
     OutputError, Interrupted) on failure after closing the CSV (which keeps the rows so far)
     and freeing every FMU. ``ctx`` receives ``master``, ``recorder`` and ``instances`` (the
@@ -119,7 +120,8 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
     time of the stepping loop). ``resume``: a saved master state (:meth:`Master.get_state`)
     to continue from, appending to ``csv_path``; ``save_state``: write the state at the stop
     time there. ``unpacked``: where the SSP and its FMUs are extracted, shared by the runs of
-    one scenario (None: a temporary folder of this run)."""
+    one scenario (None: a temporary folder of this run). ``components``: role -> another FMU
+    file in it (:mod:`.components`; default the scenario's)."""
     ctx = {} if ctx is None else ctx
     params = {c: dict(v) for c, v in sc.parameters.items()}
     for c, v in (overrides or {}).items():
@@ -131,6 +133,10 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
         spec = read_extracted(ssp_path, unpacked.folder(ssp_path, "SSP", "ssp"))
         sc2 = Scenario(**{**sc.__dict__, "parameters": params})
         _apply_master_settings(spec, sc2)
+        asked = {c: dict(v) for c, v in sc2.parameters.items()}
+        fitted = _components.fit(spec, sc2.parameters, sc.components if components is None
+                                 else components, strict=sc.strict)
+        _components.warn_once(fitted.warnings, ctx.setdefault("warned", set()), sys.stderr)
         m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
                    step_timeout=step_timeout)
         ctx["master"] = m
@@ -161,8 +167,7 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
             rec.close()
             figures = {}
             if all(c in m.instances for c in CELL):
-                figures = {k: m.get_parameter(*k.split(".")) for k in
-                           ("Controller.lambda_d", "Trajectory.f_td", "Trajectory.b3")}
+                figures = _components.cell_figures(m, asked)
             if save_state is not None:
                 blob = m.get_state()
                 try:
@@ -230,7 +235,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             summary["resumed_from"] = json.loads(json_path.read_text()).get("variants", {})
         except (OSError, ValueError):
             pass
-    cell = True
+    cell, warned = True, set()
     with interrupt_handlers(), tempfile.TemporaryDirectory(prefix="deburr_run_") as tmp:
         unpacked = Unpacked(Path(tmp))    # every variant runs the same extracted FMUs
         for label, ov in variants:
@@ -238,11 +243,13 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             csv_path = out / f"{stem}.csv"
             bar = _progress_bar(f"{stem}") if progress else None
             t0 = time.monotonic()
-            ctx: dict = {}
+            ctx: dict = {"warned": warned}
+            used = {**sc.components, **sc.ablation_components.get(label, {})}
             try:
                 rec, fig, algorithm = run_one(sc, ssp_path, csv_path, ov, progress=bar, ctx=ctx,
                                               step_timeout=step_timeout, resume=blob,
-                                              save_state=save_state, unpacked=unpacked)
+                                              save_state=save_state, unpacked=unpacked,
+                                              components=used)
             except (MasterError, OutputError, Interrupted, KeyboardInterrupt) as exc:
                 if bar:
                     sys.stderr.write("\n")
@@ -268,7 +275,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                      last_time=rec.last_time, overrides=ov, wall_time_s=wall,
                      real_time_factor=sc.stop_time / wall if wall > 0 else None,
                      stepping_wall_s=ctx["stepping_wall_s"],
-                     instances=ctx.get("instances", {}))
+                     instances=ctx.get("instances", {}),
+                     components={r: str(p) for r, p in used.items()})
             summary["variants"][label] = s
             _write_json(json_path, summary)
         if cell:

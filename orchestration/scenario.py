@@ -30,6 +30,9 @@
     [ablations.fast_off]                 # variants run beside the scenario
     "Controller.fast_enabled" = 0
 
+    [components]                         # another FMU in a role (orchestration/components.py)
+    Controller = "MyController.fmu"      # relative to the scenario file
+
 Every key is checked before anything runs: unknown keys, wrong types, unknown
 components or parameters and values outside a parameter's valid range are refused
 with a message naming the key. A value may carry its unit, ``L = {value = 850, unit = "mm"}``;
@@ -51,16 +54,21 @@ from fmus.process import edge as E
 from fmus.process.model import ProcessParams
 from fmus.trajectory.model import TrajectoryParams
 
+from .components import SCALE as _SCALE
+from .components import parse_table
+
 TOP_KEYS = {"name", "description", "system", "experiment", "master", "summary", "ablations",
-            "start"}
+            "start", "components"}
 START_KEYS = {"r_t": float, "r_n": float, "elbow": int}
 EXPERIMENT_KEYS = {"stop_time": float, "start_time": float}
 MASTER_KEYS = {"algorithm": str, "coupling_divisor": int, "output_divisor": int,
                "step_timeout": float}
 SUMMARY_KEYS = {"t_from": float, "skip_after_change": float}
-_SCALE = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "ms": ("s", 1e-3),
-          "deg": ("rad", math.pi / 180.0), "g": ("kg", 1e-3), "mN": ("N", 1e-3),
-          "kN": ("N", 1e3), "mm/s": ("m/s", 1e-3), "kHz": ("Hz", 1e3)}
+
+
+#: the record of a swapped role: its values are kept as written, and checked against that
+#: FMU's own modelDescription when the run is set up (orchestration/components.py)
+SWAPPED = type("Swapped", (), {})
 
 
 class ScenarioError(Exception):
@@ -83,6 +91,11 @@ class Scenario:
     summary: dict[str, float] = field(default_factory=dict)
     start: dict[str, float] = field(default_factory=dict)
     ablations: dict[str, dict[str, dict[str, object]]] = field(default_factory=dict)
+    #: role -> another FMU file in it (``[components]``, ``--use``); per ablation variant too
+    components: dict[str, Path] = field(default_factory=dict)
+    ablation_components: dict[str, dict[str, Path]] = field(default_factory=dict)
+    #: parameter values the swapped FMU lacks are errors, not warnings
+    strict: bool = False
 
 
 def component_records() -> dict:
@@ -142,6 +155,8 @@ def _params_table(where, table, records):
         raise ScenarioError(f"{where} must be a table of parameter values")
     comp = where.split(".")[-1]
     rec = records.get(comp)
+    if rec is SWAPPED:
+        return dict(table)
     fields = {f.name: f for f in dataclasses.fields(rec)} if rec else {}
     out = {}
     for k, v in table.items():
@@ -151,14 +166,18 @@ def _params_table(where, table, records):
     return out
 
 
-def parse(data: dict, name: str, path: Path | None = None, components=None) -> Scenario:
+def parse(data: dict, name: str, path: Path | None = None, components=None,
+          use: dict[str, Path] | None = None) -> Scenario:
     records = component_records()
+    base = path.parent if path is not None else Path(".")
+    swaps = {**parse_table(data.get("components"), base), **(use or {})}
     components = set(components or ["Plant", "Process", "Trajectory", "Controller"])
     unknown = set(data) - TOP_KEYS - components
     if unknown:
         raise ScenarioError(f"unknown key(s) {sorted(unknown)}: expected {sorted(TOP_KEYS)} or a "
                             f"component name {sorted(components)}")
-    sc = Scenario(name=_typed("name", data.get("name", name), str), path=path)
+    sc = Scenario(name=_typed("name", data.get("name", name), str), path=path,
+                  components=swaps)
     sc.description = _typed("description", data.get("description", ""), str)
     sc.system = _typed("system", data.get("system", sc.system), str)
     for section, keys in (("experiment", EXPERIMENT_KEYS), ("master", MASTER_KEYS),
@@ -189,7 +208,9 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
     if sc.step_timeout is not None and not sc.step_timeout > 0:
         raise ScenarioError(f"[master] step_timeout = {sc.step_timeout!r} s must be > 0")
     for comp in sorted(components & set(data)):
-        sc.parameters[comp] = _params_table(comp, data[comp], records)
+        # a swapped role's values are checked against that FMU when the run is set up
+        sc.parameters[comp] = _params_table(comp, data[comp], records if comp not in swaps
+                                            else {comp: SWAPPED})
     if sc.start:
         apply_start(sc)
     abl = data.get("ablations", {})
@@ -198,8 +219,13 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
     for variant, table in abl.items():
         if not isinstance(table, dict):
             raise ScenarioError(f"[ablations.{variant}] must be a table of 'Component.parameter' = value")
+        own = parse_table(table.get("components"), base, f"[ablations.{variant}.components]")
+        if own:
+            sc.ablation_components[variant] = own
         sc.ablations[variant] = parse_overrides(
-            [(k, v) for k, v in table.items()], components, records, where=f"[ablations.{variant}]")
+            [(k, v) for k, v in table.items() if k != "components"], components,
+            {**records, **{r: SWAPPED for r in {**swaps, **own}}},
+            where=f"[ablations.{variant}]")
     return sc
 
 
@@ -215,6 +241,9 @@ def parse_overrides(items, components=None, records=None, where="--set"):
         if comp not in components:
             raise ScenarioError(f"{where} {key!r}: unknown component {comp!r}; known: {sorted(components)}")
         rec = records.get(comp)
+        if rec is SWAPPED:
+            out.setdefault(comp, {})[par] = value
+            continue
         fields = {f.name: f for f in dataclasses.fields(rec)} if rec else {}
         if rec is not None and par not in fields:
             raise ScenarioError(f"{where} {key!r}: {comp} has no parameter {par!r}")
@@ -222,8 +251,9 @@ def parse_overrides(items, components=None, records=None, where="--set"):
     return out
 
 
-def load(path: Path, overrides: list[str] = ()) -> Scenario:
-    """Read and check a scenario file; ``overrides`` are ``Component.parameter=value``."""
+def load(path: Path, overrides: list[str] = (), use: dict[str, Path] | None = None) -> Scenario:
+    """Read and check a scenario file; ``overrides`` are ``Component.parameter=value``,
+    ``use`` role -> another FMU file (``--use``)."""
     path = Path(path)
     if not path.exists():
         raise ScenarioError(f"scenario file {path} does not exist")
@@ -233,7 +263,7 @@ def load(path: Path, overrides: list[str] = ()) -> Scenario:
         raise ScenarioError(f"scenario file {path} is not valid TOML: {exc}") from None
     except UnicodeDecodeError:
         raise ScenarioError(f"scenario file {path} is not a text file") from None
-    sc = parse(data, path.stem, path)
+    sc = parse(data, path.stem, path, use=use)
     items = []
     for o in overrides:
         if "=" not in o:
@@ -244,9 +274,17 @@ def load(path: Path, overrides: list[str] = ()) -> Scenario:
         except tomllib.TOMLDecodeError:
             v = v
         items.append((k.strip(), v))
-    for comp, vals in parse_overrides(items).items():
+    records = {**component_records(), **{r: SWAPPED for r in sc.components}}
+    for comp, vals in parse_overrides(items, records=records).items():
         sc.parameters.setdefault(comp, {}).update(vals)
     return sc
+
+
+def _ours(sc: Scenario, comp: str, record) -> dict:
+    """The values set for fields of our ``record`` (a swapped role may set others)."""
+    names = {f.name for f in dataclasses.fields(record)}
+    return {k: v for k, v in sc.parameters.get(comp, {}).items()
+            if k in names and not isinstance(v, dict)}
 
 
 def apply_start(sc: Scenario) -> None:
@@ -255,8 +293,8 @@ def apply_start(sc: Scenario) -> None:
     elbow = sc.start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ScenarioError(f"[start] elbow = {elbow!r} must be 1 or -1")
-    pp = dataclasses.replace(ProcessParams(), **sc.parameters.get("Process", {}))
-    plant = dataclasses.replace(PlantFmuParams(), **sc.parameters.get("Plant", {}))
+    pp = dataclasses.replace(ProcessParams(), **_ours(sc, "Process", ProcessParams))
+    plant = dataclasses.replace(PlantFmuParams(), **_ours(sc, "Plant", PlantFmuParams))
     try:
         edge = E.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
     except ValueError as exc:

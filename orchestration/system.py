@@ -6,12 +6,15 @@ about it. Signal names are the same in every FMU (docs/interfaces.md).
 """
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from . import ssp as _ssp
+from .components import ComponentError, fit, warn_once
 from .build import UNITS, build_system_fmu
 from .scenario import load
-from .wiring import read_model
+from .archive import SystemFileError
+from .wiring import check_system, read_model
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
@@ -80,17 +83,34 @@ def _connectors(fmus: dict[str, Path]):
 
 def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
               components: dict[str, str] | None = None,
-              name: str = "DeburringSystem") -> Path:
+              name: str = "DeburringSystem", use: dict[str, Path] | None = None,
+              out: Path | None = None, strict: bool = False) -> Path:
     """``dist/<name>.ssp``: the four FMUs, their connections and the parameter values of
     the paper scenario. ``components`` (component -> FMU file in ``dist/fmus``, default
     :data:`COMPONENTS`) chooses the implementation of each role, e.g.
-    :data:`NATIVE_COMPONENTS` for ``DeburringSystemNative.ssp``."""
-    sc = load(scenario_path)
+    :data:`NATIVE_COMPONENTS` for ``DeburringSystemNative.ssp``. ``use``: role -> another
+    FMU file in it (:mod:`.components`; bindings it lacks are left out, with a warning),
+    the system checked before it is written to ``out`` (default ``dist/<name>.ssp``)."""
+    sc = load(scenario_path, use=use)
     components = components or COMPONENTS
     spec = spec_from_scenario(sc, name=name, components=components)
     fmus = {c: dist / "fmus" / f for c, f in components.items()}
+    if use:
+        missing = [str(f) for c, f in fmus.items() if c not in use and not f.exists()]
+        if missing:
+            raise ComponentError(f"{', '.join(missing)} not found: run `deburr build` first")
+        spec.path = Path("/")
+        for c in spec.components:
+            c.source = str(fmus[c.name].resolve())
+        warn_once(fit(spec, {}, use, strict=strict).warnings, set(), sys.stderr)
+        problems = check_system(spec)
+        if problems:
+            raise SystemFileError("the system is not fit to run:\n  " + "\n  ".join(problems))
+        fmus = {c.name: Path(c.source) for c in spec.components}
+        for c in spec.components:
+            c.source = f"resources/{c.name}.fmu"
     spec.connectors, spec.units = _connectors(fmus)
-    return _ssp.write_ssp(spec, fmus, dist / f"{name}.ssp")
+    return _ssp.write_ssp(spec, fmus, out or dist / f"{name}.ssp")
 
 
 def build_system(dist: Path) -> list[Path]:

@@ -12,6 +12,7 @@ from pathlib import Path
 from fmpy import read_model_description
 
 from .archive import SystemFileError, check_zip
+from .components import SCALE
 from .ssp import ComponentSpec, SystemSpec
 
 
@@ -25,6 +26,8 @@ class Var:
     unit: str | None
     start: object
     depends: list[str] | None = None     # inputs an output depends on (None: all)
+    min: float | None = None             # declared range (None: none declared)
+    max: float | None = None
 
 
 @dataclass
@@ -56,11 +59,53 @@ def read_model(path: Path) -> ModelInfo:
     for v in md.modelVariables:
         info.vars[v.name] = Var(v.name, v.valueReference, v.type, v.causality, v.variability,
                                 getattr(v, "unit", None) or (v.declaredType.unit if v.declaredType else None),
-                                v.start)
+                                v.start, min=_number(v, "min"), max=_number(v, "max"))
     for u in md.outputs or []:
         if u.dependencies is not None:          # absent attribute: depends on every input
             info.vars[u.variable.name].depends = [d.name for d in u.dependencies]
     return info
+
+
+def _number(v, what):
+    """A variable's declared min or max (its own, else its type's) as a float, or None."""
+    raw = getattr(v, what, None)
+    if raw is None and v.declaredType is not None:
+        raw = getattr(v.declaredType, what, None)
+    try:
+        return None if raw is None else float(raw)
+    except ValueError:
+        return None
+
+
+def unit_problem(s: Var, e: Var) -> str | None:
+    """Why a connection from ``s`` to ``e`` cannot carry its value for their units (None: it
+    can). A variable that declares no unit has an unknown unit, which conflicts with none
+    (see :func:`unit_warnings`); two declared units must be the same: the master converts
+    no units, so a scaled form (mm -> m) is refused too, naming its factor."""
+    if s.unit is None or e.unit is None or s.unit == e.unit:
+        return None
+    (bs, fs), (be, fe) = SCALE.get(s.unit, (s.unit, 1.0)), SCALE.get(e.unit, (e.unit, 1.0))
+    hint = f"; 1 {s.unit} = {fs / fe:g} {e.unit}, and the master converts no units" \
+        if bs == be else ""
+    return f"units differ ({s.unit} -> {e.unit}{hint})"
+
+
+def unit_warnings(spec: SystemSpec, models: dict[str, ModelInfo]) -> list[str]:
+    """One line per variable whose unit is unknown (declared by neither the FMU nor its
+    type) while the other end of its connection declares one: connected, but unchecked."""
+    out = []
+    for sc, sv, ec, ev in spec.connections:
+        s, e = models.get(sc, ModelInfo(None, None)).vars.get(sv), \
+            models.get(ec, ModelInfo(None, None)).vars.get(ev)
+        if s is None or e is None or s.type != "Real":
+            continue
+        for comp, v, other in ((sc, s, e), (ec, e, s)):
+            if v.unit is None and other.unit not in (None, "", "1"):
+                line = f"{comp}.{v.name} declares no unit (connected to a variable in " \
+                       f"{other.unit}): its unit is unknown, not checked"
+                if line not in out:
+                    out.append(line)
+    return out
 
 
 def recorded_columns(spec: SystemSpec, models: dict[str, ModelInfo]) -> list[tuple]:
@@ -168,8 +213,9 @@ def check_system(spec: SystemSpec, models: dict[str, ModelInfo] | None = None) -
             problems.append(f"{where}: end {ec}.{ev} is an {e.causality}, not an input")
         if s.type != e.type:
             problems.append(f"{where}: types differ ({s.type} -> {e.type})")
-        if (s.unit or "") != (e.unit or ""):
-            problems.append(f"{where}: units differ ({s.unit or '1'} -> {e.unit or '1'})")
+        unit = unit_problem(s, e) if s.type == "Real" else None
+        if unit:
+            problems.append(f"{where}: {unit}")
         if (ec, ev) in connected:
             problems.append(f"{where}: input {ec}.{ev} is connected twice")
         connected.add((ec, ev))

@@ -99,14 +99,39 @@ def _cmd_system(args) -> int:
 
 def _cmd_check_interface(args) -> int:
     from . import interface
-    diffs = interface.compare(Path(args.a), Path(args.b), starts=args.starts)
-    for d in diffs:
-        print(d)
-    if diffs:
-        print(f"{len(diffs)} difference(s) found")
-        return EXIT_INVALID
-    print("0 differences found: the same interface")
-    return EXIT_OK
+    if args.role:
+        if args.b is not None:
+            raise CliError("check-interface --role ROLE takes one FMU")
+        ours = _our_fmu(args.role, args.dist)
+        found = interface.check_role(args.role, Path(args.a), ours)
+    else:
+        if args.b is None:
+            raise CliError("check-interface takes two FMUs, or one with --role ROLE")
+        found = interface.compare_findings(Path(args.a), Path(args.b), starts=args.starts)
+    for title, lines in (("error", found.errors), ("warning", found.warnings),
+                         ("info", found.info)):
+        for line in lines:
+            print(f"{title}: {line}")
+    n = len(found.all())
+    if not n:
+        print("0 differences found: the same interface" if not args.role else
+              f"0 findings: {args.a} fits the role {args.role}")
+        return EXIT_OK
+    print(f"{n} difference(s) found: {len(found.errors)} error(s), {len(found.warnings)} "
+          f"warning(s), {len(found.info)} for information")
+    return EXIT_INVALID if found.errors else EXIT_OK
+
+
+def _our_fmu(role: str, dist: str) -> Path:
+    """Our FMU of ``role`` in ``dist`` (the role's contract is made from it)."""
+    from .components import ROLES
+    if role not in ROLES:
+        raise CliError(f"--role {role!r}: unknown role; known: {', '.join(ROLES)}")
+    ours = Path(dist) / "fmus" / f"{role}.fmu"
+    if not ours.exists():
+        raise CliError(f"{ours} not found (the role's contract is made from it): run "
+                       "`deburr build` first")
+    return ours
 
 
 def _use_options(p) -> None:
@@ -162,7 +187,10 @@ def main(argv=None) -> int:
     p = sub.add_parser("check-interface", help="compare the interfaces of two FMUs of the same "
                        "role (inputs, outputs, parameters: causality, variability, units)")
     p.add_argument("a", metavar="A.fmu")
-    p.add_argument("b", metavar="B.fmu")
+    p.add_argument("b", metavar="B.fmu", nargs="?")
+    p.add_argument("--role", help="check A.fmu against the contract of this role "
+                   "(docs/interfaces.md) instead of comparing two FMUs")
+    p.add_argument("--dist", default="dist")
     p.add_argument("--starts", action="store_true",
                    help="also compare the start values of parameters and inputs")
     p.set_defaults(func=_cmd_check_interface)

@@ -122,6 +122,14 @@ def _cmd_check_interface(args) -> int:
     return EXIT_INVALID if found.errors else EXIT_OK
 
 
+def _cmd_fmu_metadata(args) -> int:
+    from .fmu_metadata import complete
+    out = complete(Path(args.fmu), args.role, _our_fmu(args.role, args.dist),
+                   Path(args.output) if args.output else None)
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
 def _our_fmu(role: str, dist: str) -> Path:
     """Our FMU of ``role`` in ``dist`` (the role's contract is made from it)."""
     from .components import ROLES
@@ -194,6 +202,13 @@ def main(argv=None) -> int:
     p.add_argument("--starts", action="store_true",
                    help="also compare the start values of parameters and inputs")
     p.set_defaults(func=_cmd_check_interface)
+    p = sub.add_parser("fmu-metadata", help="add a role's units, descriptions and "
+                       "ModelStructure to a plain pythonfmu FMU")
+    p.add_argument("fmu", metavar="FILE.fmu")
+    p.add_argument("--role", required=True, help="Plant, Process, Trajectory or Controller")
+    p.add_argument("-o", "--output", metavar="OUT.fmu", help="default: FILE.fmu, replaced")
+    p.add_argument("--dist", default="dist")
+    p.set_defaults(func=_cmd_fmu_metadata)
     args = parser.parse_args(argv)
     from .aborts import Interrupted
     try:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from .interface import contract
 from .wiring import read_model
 
 ROLES = {"Plant": "plant: the flexible arm", "Process": "process: edge, contact, burr, cutting force",
@@ -61,10 +62,31 @@ IMPLEMENTATIONS = {
 }
 
 
+def _names(ports) -> str:
+    return ", ".join(f"`{n}` [{p.unit or 'no unit'}]" for n, p in ports) or "none"
+
+
+def contract_text(role: str, fmu: Path) -> str:
+    """The contract of ``role`` in words: what ``deburr check-interface --role`` checks."""
+    c = contract(role, fmu)
+    ins = [(n, p) for n, p in c.connected.items() if p.causality == "input"]
+    outs = [(n, p) for n, p in c.connected.items() if p.causality == "output"]
+    return (f"Contract of the role (`deburr check-interface --role {role} My.fmu`; "
+            f"[swap.md](swap.md)):\n\n"
+            f"- connected inputs, required with these names, types and units: {_names(ins)}\n"
+            f"- connected outputs, required likewise: {_names(outs)}\n"
+            f"- diagnostic outputs, optional (recorded when present): "
+            f"{_names(c.diagnostic.items())}\n"
+            f"- parameters: optional; a value a scenario sets for one the FMU lacks is not "
+            f"applied (a warning; an error with `--strict`)\n")
+
+
 def render(dist: Path) -> str:
     parts = [HEADER]
     for name, title in ROLES.items():
-        parts.append(f"## {title} (`{name}.fmu`)\n\n" + table(dist / "fmus" / f"{name}.fmu") + "\n")
+        fmu = dist / "fmus" / f"{name}.fmu"
+        parts.append(f"## {title} (`{name}.fmu`)\n\n" + table(fmu) + "\n")
+        parts.append(contract_text(name, fmu))
         if name in IMPLEMENTATIONS:
             parts.append(IMPLEMENTATIONS[name] + "\n")
     return "\n".join(parts)

@@ -3,8 +3,6 @@ values it lacks not applied (errors with --strict), its own min/max checked; uni
 means them; role contracts (our FMUs fit their roles with no error and no warning)."""
 from __future__ import annotations
 
-import re
-import zipfile
 from pathlib import Path
 
 import pytest
@@ -13,24 +11,10 @@ from orchestration import interface
 from orchestration.cli import main
 from orchestration.ssp import read_ssp
 from orchestration.wiring import Var, check_system, unit_problem
+from tests.native.test_interface_check import altered
 
 ROLES = ("Plant", "Process", "Trajectory", "Controller")
 PAPER = Path(__file__).resolve().parents[2] / "scenarios" / "paper_simulation.toml"
-
-
-def altered(src: Path, dest: Path, edits) -> Path:
-    """A copy of the FMU ``src`` with (regex, replacement) edits of its modelDescription."""
-    with zipfile.ZipFile(src) as z:
-        entries = {i.filename: z.read(i.filename) for i in z.infolist()}
-    md = entries["modelDescription.xml"].decode()
-    for pattern, repl in edits:
-        md, n = re.subn(pattern, repl, md, count=1)
-        assert n == 1, pattern
-    entries["modelDescription.xml"] = md.encode()
-    with zipfile.ZipFile(dest, "w") as z:
-        for name, data in entries.items():
-            z.writestr(name, data)
-    return dest
 
 
 def simulate(dist, out, *extra):

@@ -1,6 +1,6 @@
 """docs/swap.md runs as written: its controller (a plain pythonfmu slave) is built with
 `pythonfmu build`, checked against the Controller's contract, completed by fmu-metadata
-(then `fmpy validate` finds no problem) and run beside the paper's controller through its
+(then `fmpy validate` finds no problem) and, plain, run beside the paper's controller through its
 own scenario's one `[ablations]` entry (4 s of the cut instead of 12 s)."""
 from __future__ import annotations
 
@@ -41,13 +41,15 @@ def test_the_tutorial_runs_as_written(dist_system, tmp_path, capsys):
     out = capsys.readouterr().out
     assert "0 error(s)" in out and "tau[1]: no unit declared (the role's is N.m)" in out
     # fmu-metadata declares what pythonfmu does not: fmpy validate then finds no problem
-    plain = tmp_path / "plain.fmu"
-    plain.write_bytes(fmu.read_bytes())
-    assert validate_fmu(str(plain)) != []
-    assert main(["fmu-metadata", "--role", "Controller", str(fmu),
+    # (on a copy: the run below takes the plain FMU, as a user who skips this step would)
+    completed = tmp_path / "completed" / "PDController.fmu"
+    completed.parent.mkdir()
+    completed.write_bytes(fmu.read_bytes())
+    assert validate_fmu(str(completed)) != []
+    assert main(["fmu-metadata", "--role", "Controller", str(completed),
                  "--dist", str(dist_system)]) == 0
-    assert validate_fmu(str(fmu)) == []
-    assert main(["check-interface", "--role", "Controller", str(fmu),
+    assert validate_fmu(str(completed)) == []
+    assert main(["check-interface", "--role", "Controller", str(completed),
                  "--dist", str(dist_system)]) == 0
     assert "no unit declared" not in capsys.readouterr().out
     # the page's scenario: the paper's controller and the PD controller in one run
@@ -58,6 +60,7 @@ def test_the_tutorial_runs_as_written(dist_system, tmp_path, capsys):
                  "--dist", str(dist_system), "--quiet", "--stop-time", "4"]) == 0
     err = capsys.readouterr().err
     assert err.count("has no parameter K_p, K_r, T") == 1      # listed once, not applied
+    assert err.count("Controller.tau[1] declares no unit") == 1   # connected, warned once
     summary = json.loads((tmp_path / "res" / "pd_vs_paper.json").read_text())["variants"]
     full, pd = summary["full"], summary["pd"]
     assert pd["components"] == {"Controller": str(fmu.resolve())} and full["components"] == {}

@@ -3,6 +3,7 @@ values it lacks not applied (errors with --strict), its own min/max checked; uni
 means them; role contracts (our FMUs fit their roles with no error and no warning)."""
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
@@ -119,3 +120,17 @@ def test_bad_use_is_one_line(dist_system, tmp_path, capsys, use, message):
     assert simulate(dist_system, tmp_path, "--use", use) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
+
+
+def test_figures_of_a_controller_without_lambda_d(dist_system, tmp_path, capsys):
+    # the summary's desired force is then the scenario's value (the task, not the FMU's)
+    other = altered(dist_system / "fmus" / "Controller.fmu", tmp_path / "NoLd.fmu",
+                    [(r'name="lambda_d"', 'name="f_desired"')])
+    text = PAPER.read_text().split("[ablations")[0].replace("lambda_d = 2.0", "lambda_d = 1.5")
+    (tmp_path / "s.toml").write_text(text)
+    assert main(["simulate", str(tmp_path / "s.toml"), "--out", str(tmp_path / "r"), "--dist",
+                 str(dist_system), "--quiet", "--stop-time", "0.1", "--use",
+                 f"Controller={other}"]) == 0
+    assert "lambda_d" in capsys.readouterr().err.split("has no parameter")[1].split("\n")[0]
+    full = json.loads((tmp_path / "r" / "paper_simulation.json").read_text())["variants"]["full"]
+    assert full["lambda_d"] == 1.5

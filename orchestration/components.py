@@ -14,12 +14,15 @@ layer; :func:`fit` reads the swapped FMUs when a run is set up.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from fmus.controller.params import ControllerParams
 from fmus.trajectory.model import TrajectoryParams
+from fmus.units import UNITS, UnitError
 
+from .archive import SystemFileError
 from .ssp import SystemSpec
 
 #: the roles of the standard system a file may take
@@ -82,7 +85,10 @@ def _value(where: str, value, var):
         if set(value) != {"value", "unit"}:
             raise ComponentError(f"{where}: a value with a unit is {{value = ..., unit = \"...\"}}")
         v, u = value["value"], value["unit"]
-        if u != (var.unit or u):
+        if var.unit is None and u in SCALE:
+            raise ComponentError(f"{where}: unit {u!r} cannot be converted: the FMU declares "
+                                 "no unit for it (give the value in its own unit)")
+        if var.unit is not None and u != var.unit:
             base, scale = SCALE.get(u, (None, None))
             if base != var.unit:
                 raise ComponentError(f"{where}: unit {u!r} is not the unit {var.unit!r} the "
@@ -158,6 +164,36 @@ def fit(spec: SystemSpec, params: dict[str, dict[str, object]], swaps: dict[str,
 #: the task's figures the summary needs, with our records' defaults
 _TASK = {"Controller.lambda_d": ControllerParams.lambda_d, "Trajectory.f_td": TrajectoryParams.f_td,
          "Trajectory.b3": TrajectoryParams.b3}
+
+
+def place(spec: SystemSpec, fmus: dict[str, Path], swaps: dict[str, Path],
+          strict: bool = False) -> dict[str, Path]:
+    """The files of a system to write with the FMUs ``swaps`` in their roles: ``fmus``
+    (component -> our FMU) with the swaps, the spec's sources ``resources/<component>.fmu``
+    and its bindings fitted (:func:`fit`, warnings on stderr); the system checked first."""
+    # lazy: parsing a scenario's swaps loads no FMI layer
+    from .wiring import check_system, read_model
+    missing = [str(f) for c, f in fmus.items() if c not in swaps and not f.exists()]
+    if missing:
+        raise ComponentError(f"{', '.join(missing)} not found: run `deburr build` first")
+    spec.path = Path("/")
+    for c in spec.components:
+        c.source = str(Path(fmus[c.name]).resolve())
+    warn_once(fit(spec, {}, swaps, strict=strict).warnings, set(), sys.stderr)
+    problems = check_system(spec)
+    if problems:
+        raise SystemFileError("the system is not fit to run:\n  " + "\n  ".join(problems))
+    for role, path in swaps.items():
+        for v in read_model(path).vars.values():
+            try:
+                UNITS[v.unit or "1"]
+            except UnitError as exc:
+                raise ComponentError(f"{role} ({path.name}), variable {v.name}: {exc}: the "
+                                     "SSP's unit definitions cannot state it") from None
+    out = {c.name: Path(c.source) for c in spec.components}
+    for c in spec.components:
+        c.source = f"resources/{c.name}.fmu"
+    return out
 
 
 def cell_figures(master, settings: dict[str, dict[str, object]]) -> dict[str, float]:

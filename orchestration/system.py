@@ -6,15 +6,13 @@ about it. Signal names are the same in every FMU (docs/interfaces.md).
 """
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from . import ssp as _ssp
-from .components import ComponentError, fit, warn_once
 from .build import UNITS, build_system_fmu
+from .components import place
 from .scenario import load
-from .archive import SystemFileError
-from .wiring import check_system, read_model
+from .wiring import read_model
 
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
@@ -96,19 +94,7 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
     spec = spec_from_scenario(sc, name=name, components=components)
     fmus = {c: dist / "fmus" / f for c, f in components.items()}
     if use:
-        missing = [str(f) for c, f in fmus.items() if c not in use and not f.exists()]
-        if missing:
-            raise ComponentError(f"{', '.join(missing)} not found: run `deburr build` first")
-        spec.path = Path("/")
-        for c in spec.components:
-            c.source = str(fmus[c.name].resolve())
-        warn_once(fit(spec, {}, use, strict=strict).warnings, set(), sys.stderr)
-        problems = check_system(spec)
-        if problems:
-            raise SystemFileError("the system is not fit to run:\n  " + "\n  ".join(problems))
-        fmus = {c.name: Path(c.source) for c in spec.components}
-        for c in spec.components:
-            c.source = f"resources/{c.name}.fmu"
+        fmus = place(spec, fmus, use, strict=strict)
     spec.connectors, spec.units = _connectors(fmus)
     return _ssp.write_ssp(spec, fmus, out or dist / f"{name}.ssp")
 

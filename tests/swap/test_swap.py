@@ -70,7 +70,9 @@ def test_use_our_own_controller_again_changes_nothing(dist_system, tmp_path):
     copy = tmp_path / "Copy.fmu"
     copy.write_bytes((dist_system / "fmus" / "Controller.fmu").read_bytes())
     assert simulate(dist_system, tmp_path / "a") == 0
-    assert simulate(dist_system, tmp_path / "b", "--use", f"Controller={copy}") == 0
+    # a value with a unit for a swapped role: converted to the unit its FMU declares
+    assert simulate(dist_system, tmp_path / "b", "--use", f"Controller={copy}",
+                    "--set", 'Controller.L={value = 850, unit = "mm"}') == 0
     assert (tmp_path / "a" / "paper_simulation.csv").read_bytes() == \
         (tmp_path / "b" / "paper_simulation.csv").read_bytes()
 

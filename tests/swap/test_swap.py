@@ -23,10 +23,12 @@ def simulate(dist, out, *extra):
                  "--no-ablations", "--stop-time", "0.1", *extra])
 
 
-@pytest.mark.parametrize("role", ROLES)
-def test_our_fmus_fit_their_roles(dist, role):
-    ours = dist / "fmus" / f"{role}.fmu"
-    found = interface.check_role(role, ours, ours)
+@pytest.mark.parametrize("role, fmu", [(r, f"{r}.fmu") for r in ROLES]
+                         + [("Process", "ProcessNative.fmu"), ("Trajectory", "TrajectoryNative.fmu")])
+def test_our_fmus_fit_their_roles(dist, role, fmu):
+    if not (dist / "fmus" / fmu).exists():
+        pytest.skip(f"{fmu} not built (no C compiler)")
+    found = interface.check_role(role, dist / "fmus" / fmu, dist / "fmus" / f"{role}.fmu")
     assert (found.errors, found.warnings, found.info) == ([], [], [])
 
 

@@ -1,70 +1,82 @@
-"""docs/swap.md runs as written: its controller (a plain pythonfmu slave) is built with
-`pythonfmu build`, checked against the Controller's contract, completed by fmu-metadata
-(then `fmpy validate` finds no problem) and, plain, run beside the paper's controller through its
-own scenario's one `[ablations]` entry (4 s of the cut instead of 12 s)."""
+"""docs/swap.md runs as written: its Python and TOML blocks are written to files and its
+shell blocks run line by line with the `deburr` and `pythonfmu` of this environment (the
+cut shortened to 4 s): the plain pythonfmu controller fits the Controller role (no error),
+fmu-metadata completes it (`fmpy validate` then finds no problem), and one `[ablations]`
+entry runs it beside the paper's controller. The figures it reaches are printed."""
 from __future__ import annotations
 
 import json
+import os
 import re
+import shlex
 import subprocess
 import sys
 from pathlib import Path
 
 from fmpy.validation import validate_fmu
 
-from orchestration.cli import main
-
 ROOT = Path(__file__).resolve().parents[2]
 DOC = ROOT / "docs" / "swap.md"
+BIN = Path(sys.executable).parent
 
 
 def blocks(lang: str) -> list[str]:
     return [b for lg, b in re.findall(r"```(\w+)\n(.*?)```", DOC.read_text(), re.S) if lg == lang]
 
 
+def write_files(where: Path) -> None:
+    """The page's Python and TOML blocks, each into the file its first line names."""
+    for lang in ("python", "toml"):
+        for body in blocks(lang):
+            (where / body.splitlines()[0].lstrip("# ").strip()).write_text(body)
+
+
 def build_tutorial_controller(where: Path) -> Path:
     """The page's pythonfmu slave built with `pythonfmu build`, as the page says."""
-    (src,) = blocks("python")
-    name = src.splitlines()[0].lstrip("# ").strip()
-    (where / name).write_text(src)
-    pythonfmu = Path(sys.executable).with_name("pythonfmu")
-    subprocess.run([str(pythonfmu), "build", "-f", name, "-d", str(where)], cwd=where,
-                   check=True, capture_output=True)
+    write_files(where)
+    subprocess.run([str(BIN / "pythonfmu"), "build", "-f", "pd_controller.py", "-d", str(where)],
+                   cwd=where, check=True, capture_output=True)
     return where / "PDController.fmu"
 
 
-def test_the_tutorial_runs_as_written(dist_system, tmp_path, capsys):
-    fmu = build_tutorial_controller(tmp_path)
-    # the plain FMU fits the role: no error, warnings for its undeclared units
-    assert main(["check-interface", "--role", "Controller", str(fmu),
-                 "--dist", str(dist_system)]) == 0
-    out = capsys.readouterr().out
-    assert "0 error(s)" in out and "tau[1]: no unit declared (the role's is N.m)" in out
-    # fmu-metadata declares what pythonfmu does not: fmpy validate then finds no problem
-    # (on a copy: the run below takes the plain FMU, as a user who skips this step would)
-    completed = tmp_path / "completed" / "PDController.fmu"
-    completed.parent.mkdir()
-    completed.write_bytes(fmu.read_bytes())
-    assert validate_fmu(str(completed)) != []
-    assert main(["fmu-metadata", "--role", "Controller", str(completed),
-                 "--dist", str(dist_system)]) == 0
-    assert validate_fmu(str(completed)) == []
-    assert main(["check-interface", "--role", "Controller", str(completed),
-                 "--dist", str(dist_system)]) == 0
-    assert "no unit declared" not in capsys.readouterr().out
-    # the page's scenario: the paper's controller and the PD controller in one run
-    (scenario,) = blocks("toml")
-    (tmp_path / "pd_vs_paper.toml").write_text(scenario)
-    capsys.readouterr()
-    assert main(["simulate", str(tmp_path / "pd_vs_paper.toml"), "--out", str(tmp_path / "res"),
-                 "--dist", str(dist_system), "--quiet", "--stop-time", "4"]) == 0
-    err = capsys.readouterr().err
-    assert err.count("has no parameter K_p, K_r, T") == 1      # listed once, not applied
-    assert err.count("Controller.tau[1] declares no unit") == 1   # connected, warned once
-    summary = json.loads((tmp_path / "res" / "pd_vs_paper.json").read_text())["variants"]
+def sh(line: str, where: Path) -> subprocess.CompletedProcess:
+    """One command of the page, run in ``where`` with this environment's tools."""
+    args = shlex.split(line)
+    if args[:2] == ["deburr", "simulate"]:
+        args += ["--stop-time", "4" if "pd_vs_paper" in line else "0.2", "--quiet"]
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+    return subprocess.run(args, cwd=where, env=env, capture_output=True, text=True)
+
+
+def test_the_tutorial_runs_as_written(dist_system, tmp_path):
+    write_files(tmp_path)
+    (tmp_path / "dist").symlink_to(dist_system)           # what `deburr build` made
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    build, check, complete, run, run_paper = [
+        line for b in blocks("sh") for line in b.strip().splitlines()]
+    assert sh(build, tmp_path).returncode == 0
+    fmu = tmp_path / "PDController.fmu"
+    assert validate_fmu(str(fmu)) != []                   # pythonfmu writes no InitialUnknowns
+    r = sh(check, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "0 error(s)" in r.stdout and "tau[1]: no unit declared (the role's is N.m)" in r.stdout
+    # the plain FMU runs too, its unknown units connected with one warning each
+    r = sh(run_paper, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.count("Controller.tau[1] declares no unit") == 1
+    assert sh(complete, tmp_path).returncode == 0
+    assert validate_fmu(str(fmu)) == []
+    r = sh(check, tmp_path)
+    assert r.returncode == 0 and "no unit declared" not in r.stdout
+    r = sh(run, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stderr.count("has no parameter K_p, K_r, T") == 1     # listed once, not applied
+    assert "declares no unit" not in r.stderr
+    res = tmp_path / "results"
+    summary = json.loads((res / "pd_vs_paper.json").read_text())["variants"]
     full, pd = summary["full"], summary["pd"]
     assert pd["components"] == {"Controller": str(fmu.resolve())} and full["components"] == {}
-    assert (tmp_path / "res" / "pd_vs_paper_ablations.png").stat().st_size > 0
+    assert (res / "pd_vs_paper_ablations.png").stat().st_size > 0
     figures = {k: {f: v[f] for f in ("rms_lambda_error", "rms_f_t_error", "rms_r_t_error",
                                       "rms_tip_vibration", "tool_left_edge")}
                for k, v in summary.items()}

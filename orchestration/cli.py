@@ -66,7 +66,9 @@ def _cmd_validate(args) -> int:
 
 def _cmd_simulate(args) -> int:
     from . import scenario as scen
-    sc = scen.load(Path(args.scenario), overrides=args.set or [])
+    from .components import parse_use
+    sc = scen.load(Path(args.scenario), overrides=args.set or [], use=parse_use(args.use))
+    sc.strict = args.strict
     from . import run           # the master and its FMI layer: once the scenario is fit to run
     if args.no_ablations:
         sc.ablations = {}
@@ -85,16 +87,66 @@ def _cmd_simulate(args) -> int:
                             resume=Path(args.resume) if args.resume else None)
 
 
+def _cmd_system(args) -> int:
+    from . import system
+    from .components import parse_use
+    out = system.build_ssp(Path(args.dist), Path(args.scenario) if args.scenario else
+                           system.PAPER_SCENARIO, name=Path(args.output).stem,
+                           use=parse_use(args.use), out=Path(args.output), strict=args.strict)
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
 def _cmd_check_interface(args) -> int:
     from . import interface
-    diffs = interface.compare(Path(args.a), Path(args.b), starts=args.starts)
-    for d in diffs:
-        print(d)
-    if diffs:
-        print(f"{len(diffs)} difference(s) found")
-        return EXIT_INVALID
-    print("0 differences found: the same interface")
+    if args.role:
+        if args.b is not None:
+            raise CliError("check-interface --role ROLE takes one FMU")
+        ours = _our_fmu(args.role, args.dist)
+        found = interface.check_role(args.role, Path(args.a), ours)
+    else:
+        if args.b is None:
+            raise CliError("check-interface takes two FMUs, or one with --role ROLE")
+        found = interface.compare_findings(Path(args.a), Path(args.b), starts=args.starts)
+    for title, lines in (("error", found.errors), ("warning", found.warnings),
+                         ("info", found.info)):
+        for line in lines:
+            print(f"{title}: {line}")
+    n = len(found.all())
+    if not n:
+        print("0 differences found: the same interface" if not args.role else
+              f"0 findings: {args.a} fits the role {args.role}")
+        return EXIT_OK
+    print(f"{n} difference(s) found: {len(found.errors)} error(s), {len(found.warnings)} "
+          f"warning(s), {len(found.info)} for information")
+    return EXIT_INVALID if found.errors else EXIT_OK
+
+
+def _cmd_fmu_metadata(args) -> int:
+    from .fmu_metadata import complete
+    out = complete(Path(args.fmu), args.role, _our_fmu(args.role, args.dist),
+                   Path(args.output) if args.output else None)
+    print(f"wrote {out}")
     return EXIT_OK
+
+
+def _our_fmu(role: str, dist: str) -> Path:
+    """Our FMU of ``role`` in ``dist`` (the role's contract is made from it)."""
+    from .components import ROLES
+    if role not in ROLES:
+        raise CliError(f"--role {role!r}: unknown role; known: {', '.join(ROLES)}")
+    ours = Path(dist) / "fmus" / f"{role}.fmu"
+    if not ours.exists():
+        raise CliError(f"{ours} not found (the role's contract is made from it): run "
+                       "`deburr build` first")
+    return ours
+
+
+def _use_options(p) -> None:
+    p.add_argument("--use", action="append", metavar="ROLE=FILE.fmu",
+                   help="another FMU in a role (Plant, Process, Trajectory, Controller)")
+    p.add_argument("--strict", action="store_true",
+                   help="parameter values the swapped FMU lacks are errors, not warnings")
 
 
 def main(argv=None) -> int:
@@ -132,14 +184,31 @@ def main(argv=None) -> int:
     p.add_argument("--resume", metavar="FILE",
                    help="continue a run from a state saved with --save-state, appending to "
                         "OUT/<scenario>.csv (the scenario only, no ablations)")
+    _use_options(p)
     p.set_defaults(func=_cmd_simulate)
+    p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP")
+    p.add_argument("-o", "--output", required=True, metavar="FILE.ssp")
+    p.add_argument("--scenario", help="the parameter values to bind (default: the paper's)")
+    p.add_argument("--dist", default="dist")
+    _use_options(p)
+    p.set_defaults(func=_cmd_system)
     p = sub.add_parser("check-interface", help="compare the interfaces of two FMUs of the same "
                        "role (inputs, outputs, parameters: causality, variability, units)")
     p.add_argument("a", metavar="A.fmu")
-    p.add_argument("b", metavar="B.fmu")
+    p.add_argument("b", metavar="B.fmu", nargs="?")
+    p.add_argument("--role", help="check A.fmu against the contract of this role "
+                   "(docs/interfaces.md) instead of comparing two FMUs")
+    p.add_argument("--dist", default="dist")
     p.add_argument("--starts", action="store_true",
                    help="also compare the start values of parameters and inputs")
     p.set_defaults(func=_cmd_check_interface)
+    p = sub.add_parser("fmu-metadata", help="add a role's units, descriptions and "
+                       "ModelStructure to a plain pythonfmu FMU")
+    p.add_argument("fmu", metavar="FILE.fmu")
+    p.add_argument("--role", required=True, help="Plant, Process, Trajectory or Controller")
+    p.add_argument("-o", "--output", metavar="OUT.fmu", help="default: FILE.fmu, replaced")
+    p.add_argument("--dist", default="dist")
+    p.set_defaults(func=_cmd_fmu_metadata)
     args = parser.parse_args(argv)
     from .aborts import Interrupted
     try:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from . import ssp as _ssp
 from .build import UNITS, build_system_fmu
+from .components import place
 from .scenario import load
 from .wiring import read_model
 
@@ -80,17 +81,22 @@ def _connectors(fmus: dict[str, Path]):
 
 def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
               components: dict[str, str] | None = None,
-              name: str = "DeburringSystem") -> Path:
+              name: str = "DeburringSystem", use: dict[str, Path] | None = None,
+              out: Path | None = None, strict: bool = False) -> Path:
     """``dist/<name>.ssp``: the four FMUs, their connections and the parameter values of
     the paper scenario. ``components`` (component -> FMU file in ``dist/fmus``, default
     :data:`COMPONENTS`) chooses the implementation of each role, e.g.
-    :data:`NATIVE_COMPONENTS` for ``DeburringSystemNative.ssp``."""
-    sc = load(scenario_path)
+    :data:`NATIVE_COMPONENTS` for ``DeburringSystemNative.ssp``. ``use``: role -> another
+    FMU file in it (:mod:`.components`; bindings it lacks are left out, with a warning),
+    the system checked before it is written to ``out`` (default ``dist/<name>.ssp``)."""
+    sc = load(scenario_path, use=use)
     components = components or COMPONENTS
     spec = spec_from_scenario(sc, name=name, components=components)
     fmus = {c: dist / "fmus" / f for c, f in components.items()}
+    if use:
+        fmus = place(spec, fmus, use, strict=strict)
     spec.connectors, spec.units = _connectors(fmus)
-    return _ssp.write_ssp(spec, fmus, dist / f"{name}.ssp")
+    return _ssp.write_ssp(spec, fmus, out or dist / f"{name}.ssp")
 
 
 def build_system(dist: Path) -> list[Path]:

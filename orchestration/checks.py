@@ -1,10 +1,15 @@
-"""``deburr validate``: every problem of the built FMUs (fmpy's validator) and SSPs."""
+"""``deburr validate``: every problem of the built FMUs (fmpy's validator) and SSPs (the
+SSP 1.0 schemas, our reader, the FMUs inside, the system's wiring)."""
 from __future__ import annotations
 
+import functools
 import tempfile
+import zipfile
 from pathlib import Path
 
+import fmpy
 from fmpy.validation import validate_fmu as fmpy_validate
+from lxml import etree
 
 from .archive import SystemFileError, zip_problems
 from .ssp import read_ssp
@@ -23,14 +28,48 @@ def validate_fmu(path: Path) -> list[str]:
     return [f"{path}: {p}" for p in problems]
 
 
+#: the official SSP 1.0 schemas, as fmpy ships them (its SSP reader validates against them)
+SSP_SCHEMA_DIR = Path(fmpy.__file__).parent / "ssp" / "schema"
+
+
+@functools.cache
+def _ssd_schema() -> etree.XMLSchema:
+    return etree.XMLSchema(file=str(SSP_SCHEMA_DIR / "SystemStructureDescription.xsd"))
+
+
+def ssd_schema_problems(text: bytes, where: str = "SystemStructure.ssd") -> list[str]:
+    """Where the SystemStructure.ssd ``text`` breaks the SSP 1.0 schema, one problem per
+    line: ``<where> line N: <the schema's message>``."""
+    try:
+        root = etree.fromstring(text)
+    except etree.XMLSyntaxError as exc:
+        return [f"{where}: not valid XML: {exc}"]
+    schema = _ssd_schema()
+    if schema.validate(root):
+        return []
+    return [f"{where} line {e.line}: {e.message}" for e in schema.error_log]
+
+
+def ssp_schema_problems(path: Path) -> list[str]:
+    """:func:`ssd_schema_problems` of the SystemStructure.ssd inside the SSP ``path``."""
+    try:
+        with zipfile.ZipFile(path) as zf:
+            text = zf.read("SystemStructure.ssd")
+    except (OSError, KeyError, zipfile.BadZipFile):
+        return []          # read_ssp names what is wrong with the archive
+    return ssd_schema_problems(text)
+
+
 def validate_ssp(path: Path) -> list[str]:
-    """Every problem of an SSP file: readable, FMUs valid, the system fit to run."""
+    """Every problem of an SSP file: valid against the SSP 1.0 schema, readable, FMUs
+    valid, the system fit to run."""
     with tempfile.TemporaryDirectory(prefix="deburr_ssp_") as tmp:
+        schema = ssp_schema_problems(path)
         try:
             spec = read_ssp(path, Path(tmp))
         except SystemFileError as exc:
-            return [str(exc)]
-        problems = []
+            return schema + [str(exc)]
+        problems = list(schema)
         for c in spec.components:
             problems += [p.replace(str(Path(tmp) / c.source), c.source)
                          for p in validate_fmu(Path(tmp) / c.source)]

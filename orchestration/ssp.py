@@ -5,8 +5,10 @@
 inline parameter bindings, connections, DefaultExperiment, our master annotation).
 
 Master settings are stored as an annotation of type ``org.deburr.master`` on the
-DefaultExperiment: the co-simulation algorithm (``gauss-seidel`` or ``jacobi``), the
-macro step and each component's communication step.
+DefaultExperiment (elements of the namespace :data:`MASTER_NS`): the co-simulation
+algorithm (``gauss-seidel`` or ``jacobi``), the macro step and each component's
+communication step. What :func:`write_ssp` writes validates against the SSP 1.0 schemas
+(``orchestration/checks.py``).
 """
 from __future__ import annotations
 
@@ -22,12 +24,14 @@ NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-    "deburr": "https://deburr.example/ssp/master",
+    "deburr": "urn:deburr:ssp:master:1",
     "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
 }
 for _p, _u in NS.items():
     ET.register_namespace(_p, _u)
 MASTER_ANNOTATION = "org.deburr.master"
+#: the namespace of the master annotation's elements (version 1 of its content)
+MASTER_NS = NS["deburr"]
 
 
 def _q(prefix, tag):
@@ -110,7 +114,7 @@ def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
             ET.SubElement(e, _q("ssc", "BaseUnit"), {k: str(v) for k, v in exps.items()})
     de = ET.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=_fmt(spec.start_time),
                        stopTime=_fmt(spec.stop_time))
-    anns = ET.SubElement(de, _q("ssc", "Annotations"))
+    anns = ET.SubElement(de, _q("ssd", "Annotations"))
     ann = ET.SubElement(anns, _q("ssc", "Annotation"), type=MASTER_ANNOTATION)
     m = ET.SubElement(ann, _q("deburr", "Master"), algorithm=spec.algorithm,
                       macroStep=_fmt(spec.macro_step), outputDivisor=str(spec.output_divisor))
@@ -177,7 +181,7 @@ def _read_ssd(text: bytes, where: str) -> SystemSpec:
     if de is not None:
         spec.start_time = float(de.get("startTime", 0.0))
         spec.stop_time = float(de.get("stopTime", spec.start_time + 1.0))
-        for ann in de.findall("ssc:Annotations/ssc:Annotation", NS):
+        for ann in de.findall("ssd:Annotations/ssc:Annotation", NS):
             if ann.get("type") != MASTER_ANNOTATION:
                 continue
             m = ann.find("deburr:Master", NS)

@@ -10,6 +10,8 @@ from pathlib import Path
 
 from . import ssp as _ssp
 from .build import UNITS, build_system_fmu
+from .builderror import BuildError
+from .checks import ssp_schema_problems
 from .scenario import load
 from .wiring import read_model
 
@@ -90,7 +92,11 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
     spec = spec_from_scenario(sc, name=name, components=components)
     fmus = {c: dist / "fmus" / f for c, f in components.items()}
     spec.connectors, spec.units = _connectors(fmus)
-    return _ssp.write_ssp(spec, fmus, dist / f"{name}.ssp")
+    path = _ssp.write_ssp(spec, fmus, dist / f"{name}.ssp")
+    problems = ssp_schema_problems(path)
+    if problems:
+        raise BuildError(f"{path} breaks the SSP 1.0 schema:\n  " + "\n  ".join(problems))
+    return path
 
 
 def build_system(dist: Path) -> list[Path]:

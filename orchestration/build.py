@@ -41,6 +41,7 @@ from .bundle import stage_package
 from . import native as native_fmus
 from .native import NATIVE_CFLAGS, find_c_compiler, fmi2_headers  # noqa: F401
 from .reproducible import fmu_guid, iso_time, set_guid, source_epoch, write_zip
+from .system_slave import FMUS_MODULES
 
 ROOT = Path(__file__).resolve().parent.parent
 FMUS = ROOT / "fmus"
@@ -214,8 +215,21 @@ def build_fmu(role: str, dest: Path, namespace_refs: int = NAMESPACE_REFS,
                          STATE_OPTIONS)
 
 
+def _bounds(root: ET.Element, slave) -> None:
+    """The ``min`` / ``max`` of each Real the slave bounds (``fmi_bounds``: name -> (min,
+    max), None for no bound)."""
+    for sv in root.find("ModelVariables").findall("ScalarVariable"):
+        lo, hi = slave.fmi_bounds.get(sv.get("name"), (None, None))
+        real = sv.find("Real")
+        for attr, v in (("min", lo), ("max", hi)):
+            if real is not None and v is not None:
+                real.set(attr, repr(float(v)))
+
+
 def build_system_fmu(dist: Path) -> Path:
-    """``dist/DeburringSystem.fmu``: the SSP and our master inside one pythonfmu FMU."""
+    """``dist/DeburringSystem.fmu``: the SSP and our master inside one pythonfmu FMU, with
+    the modules of fmus it uses (the parameter records, the start pose's kinematics) as its
+    package ``_deburr_system_fmus`` (orchestration/system_slave.py)."""
     ssp = dist / "DeburringSystem.ssp"
     if not ssp.exists():
         raise BuildError(f"{ssp} is missing: build the SSP first")
@@ -223,11 +237,15 @@ def build_system_fmu(dist: Path) -> Path:
     with tempfile.TemporaryDirectory(prefix="deburr_system_") as tmp:
         stage_dir = Path(tmp) / "stage"
         stage_package(here, here / "system_slave.py", "orchestration", stage_dir / "_deburr_system")
+        for module in FMUS_MODULES:
+            stage_package(FMUS, FMUS.joinpath(*module.split(".")).with_suffix(".py"), "fmus",
+                          stage_dir / "_deburr_system_fmus")
         (stage_dir / "DeburringSystem.ssp").write_bytes(ssp.read_bytes())
         script = stage_dir / "deburr_system_fmu.py"
         script.write_text(entry_script("the deburr system FMU", "_deburr_system.system_slave",
                                        "DeburringSystem"))
-        return write_fmu(script, dist / "DeburringSystem.fmu", complete=describe)
+        return write_fmu(script, dist / "DeburringSystem.fmu",
+                         complete=lambda root, slave: _bounds(describe(root, slave), slave))
 
 
 def build_native_process(dest: Path, cc: list[str] | None = None) -> Path:

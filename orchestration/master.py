@@ -62,7 +62,7 @@ class Master:
 
     def __init__(self, spec: SystemSpec, overrides: dict[str, dict[str, object]] | None = None,
                  algorithm: str | None = None, unpacked: Unpacked | None = None,
-                 step_timeout: float | None = None):
+                 step_timeout: float | None = None, logger: Logger | None = None):
         self.spec = spec
         if step_timeout is not None and not (math.isfinite(step_timeout) and step_timeout >= 0):
             raise SystemFileError(f"step timeout {step_timeout!r} s must be >= 0 (0: none)")
@@ -86,7 +86,7 @@ class Master:
         if problems:
             raise SystemFileError("the system is not fit to run:\n  " + "\n  ".join(problems))
         self.instances: dict[str, Instance] = {}
-        self.logger = Logger()
+        self.logger = logger or Logger()
         self._own_unpacked = unpacked is None
         self.unpacked = unpacked or Unpacked(Path(tempfile.mkdtemp(prefix="deburr_run_")))
         self.N = 1

@@ -6,8 +6,9 @@ inline parameter bindings, connections, DefaultExperiment, our master annotation
 
 Master settings are stored as an annotation of type ``org.deburr.master`` on the
 DefaultExperiment (elements of the namespace :data:`MASTER_NS`): the co-simulation
-algorithm (``gauss-seidel`` or ``jacobi``), the macro step and each component's
-communication step. What :func:`write_ssp` writes validates against the SSP 1.0 schemas
+algorithm (``gauss-seidel`` or ``jacobi``), the macro step, each component's
+communication step and the scenario's start pose on the edge (``[start]``: what the
+plant's initial angles and the trajectory's r_t0 were computed from). What :func:`write_ssp` writes validates against the SSP 1.0 schemas
 (``orchestration/checks.py``).
 """
 from __future__ import annotations
@@ -58,6 +59,7 @@ class SystemSpec:
     output_divisor: int = 1            # record every macro_step / output_divisor... (>=1)
     units: dict[str, dict[str, int]] = field(default_factory=dict)
     connectors: dict[str, list[tuple[str, str, str]]] = field(default_factory=dict)  # comp -> (name, kind, unit)
+    start: dict[str, float] = field(default_factory=dict)   # the scenario's [start] (r_t, r_n, elbow)
     path: Path | None = None           # where it was read from
 
     def component(self, name: str) -> ComponentSpec:
@@ -120,6 +122,8 @@ def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
                       macroStep=_fmt(spec.macro_step), outputDivisor=str(spec.output_divisor))
     for c in spec.components:
         ET.SubElement(m, _q("deburr", "Step"), component=c.name, divisor=str(c.step_divisor))
+    if spec.start:
+        ET.SubElement(m, _q("deburr", "Start"), {k: _fmt(v) for k, v in spec.start.items()})
     ET.indent(root)
     entries = {c.source: Path(fmus[c.name]).read_bytes() for c in spec.components}
     entries["SystemStructure.ssd"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
@@ -194,6 +198,9 @@ def _read_ssd(text: bytes, where: str) -> SystemSpec:
                 except KeyError:
                     raise SystemFileError(f"{where}: master annotation names unknown component "
                                           f"{s.get('component')!r}") from None
+            start = m.find("deburr:Start", NS)
+            if start is not None:
+                spec.start = {k: float(v) for k, v in start.attrib.items()}
     for u in root.findall("ssd:Units/ssc:Unit", NS):
         b = u.find("ssc:BaseUnit", NS)
         spec.units[u.get("name")] = {k: int(v) for k, v in (b.attrib.items() if b is not None else [])}

@@ -65,7 +65,7 @@ def spec_from_scenario(sc, name: str = "DeburringSystem",
     return _ssp.SystemSpec(name=name, components=comps, connections=list(CONNECTIONS),
                            stop_time=sc.stop_time, macro_step=T,
                            algorithm=sc.algorithm or "gauss-seidel",
-                           output_divisor=sc.output_divisor)
+                           output_divisor=sc.output_divisor, start=dict(sc.start))
 
 
 def _connectors(fmus: dict[str, Path]):

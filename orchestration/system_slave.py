@@ -52,10 +52,13 @@ FMUS_PACKAGE = "fmus" if __package__ == "orchestration" else f"{__package__}_fmu
 #: the modules of fmus this slave imports (build_system_fmu bundles their import closure)
 FMUS_MODULES = ("params", "slavebase", "plant.params", "process.model", "process.edge",
                 "trajectory.model", "controller.params", "controller.kinematics")
+# all imported now: a host may delete the folder this FMU was extracted to after its first
+# run, and a later instantiation would not find a module imported only then
+_MODULES = {m: importlib.import_module(f"{FMUS_PACKAGE}.{m}") for m in FMUS_MODULES}
 
 
 def _fmus(module: str):
-    return importlib.import_module(f"{FMUS_PACKAGE}.{module}")
+    return _MODULES[module]
 
 
 #: component -> (module of fmus, record class): the record of each component's parameters
@@ -263,7 +266,8 @@ class DeburringSystem(Fmi2Slave):
                 self._units[(c, v.name)] = v.unit or ""
                 if v.causality == "parameter":
                     has.add(f"{c}.{v.name}")
-                    defaults[f"{c}.{v.name}"] = bound.get(v.name, v.start)
+                    value = bound.get(v.name, v.start)
+                    defaults[f"{c}.{v.name}"] = value if v.type == "String" else float(value)
         start = {"r_t": defaults.get("Trajectory.r_t0", 0.0), "r_n": 0.0, "elbow": 1.0}
         start.update(spec.start)
         for k in START:

@@ -1,5 +1,6 @@
 """The whole cell as one FMU: ``fmpy simulate dist/DeburringSystem.fmu`` equals the
-master on the same scenario (to 1e-9), and the SSP passes the checks."""
+master on the same scenario bit for bit, its parameters are the parameter records' (set on
+the FMU as ``deburr simulate --set`` sets them), and its failures reach the FMI logger."""
 from __future__ import annotations
 
 import subprocess
@@ -34,11 +35,10 @@ def test_system_fmu_equals_the_master(dist_system, tmp_path):
     res = simulate_fmu(str(dist_system / "DeburringSystem.fmu"), stop_time=STOP, step_size=T,
                        output_interval=T)
     assert len(res) == len(ref)
-    np.testing.assert_allclose(res["time"], ref["time"], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(res["time"], ref["time"])
     from orchestration.system_slave import OUTPUTS
     for name, (comp, var) in OUTPUTS.items():
-        np.testing.assert_allclose(res[name], ref[f"{comp}.{var}"], rtol=1e-9, atol=1e-12,
-                                   err_msg=name)
+        np.testing.assert_array_equal(res[name], ref[f"{comp}.{var}"], err_msg=name)
     assert res["lambda"].max() > 1.0
 
 
@@ -51,3 +51,143 @@ def test_fmpy_simulate_command_runs_the_system_fmu(dist_system, tmp_path):
     from fmpy.util import read_csv
     r = read_csv(out)
     assert r["time"][-1] == pytest.approx(0.1) and "lambda" in r.dtype.names
+
+
+# ---------------------------------------------------------------- parameters
+def _variables(dist_system):
+    from fmpy import read_model_description
+    md = read_model_description(str(dist_system / "DeburringSystem.fmu"))
+    return {v.name: v for v in md.modelVariables if v.causality == "parameter"}
+
+
+def test_every_scenario_parameter_is_exposed_from_its_record(dist_system):
+    from fmus.params import fields
+    from orchestration.scenario import START_KEYS, component_records
+    from orchestration.system_slave import RECORDS, _fmus
+    records = component_records()
+    assert {c: getattr(_fmus(m), cls) for c, (m, cls) in RECORDS.items()} == records
+    params = _variables(dist_system)
+    expected = {f"{c}.{f.name}": f for c, rec in records.items() for f in fields(rec)
+                if f.metadata["causality"] == "parameter"}
+    assert set(params) == set(expected) | {"Process.burr_table"} | {f"start.{k}" for k in START_KEYS}
+    for name, f in expected.items():
+        v, m = params[name], f.metadata
+        assert (v.unit or "1") == m["unit"] or m["unit"] == "1", name
+        assert v.description.startswith(m["doc"]), name
+        assert (None if v.min is None else float(v.min)) == m["lo"], name
+        assert (None if v.max is None else float(v.max)) == m["hi"], name
+    assert params["Controller.K_p"].unit == "N.s/m" and params["Plant.l1"].unit == "m"
+    assert params["start.r_t"].unit == "m" and params["Process.burr_table"].type == "String"
+
+
+def test_defaults_are_the_ssp_values(dist_system, tmp_path):
+    from orchestration.ssp import read_ssp
+    spec = read_ssp(dist_system / "DeburringSystem.ssp", tmp_path)
+    params = _variables(dist_system)
+    for c in spec.components:
+        for p, value in c.parameters.items():
+            assert float(params[f"{c.name}.{p}"].start) == value, (c.name, p)
+    assert spec.start == {"r_t": -0.08, "r_n": 0.0, "elbow": 1.0}
+    assert [float(params[f"start.{k}"].start) for k in ("r_t", "r_n", "elbow")] == [-0.08, 0.0, 1.0]
+
+
+def _cli_run(dist_system, tmp_path, scenario, *sets, stop=0.2):
+    from fmpy.util import read_csv
+    from orchestration import cli
+    out = tmp_path / "cli"
+    args = ["simulate", str(scenario), "--dist", str(dist_system), "--out", str(out),
+            "--no-ablations", "--quiet", "--stop-time", str(stop)]
+    for s in sets:
+        args += ["--set", s]
+    assert cli.main(args) == 0
+    return read_csv(next(out.glob("*.csv")))
+
+
+def _fmu_run(dist_system, start_values, stop=0.2, T=1.0 / 300.0):
+    return simulate_fmu(str(dist_system / "DeburringSystem.fmu"), stop_time=stop, step_size=T,
+                        output_interval=T, start_values=start_values)
+
+
+def _assert_same(res, ref):
+    from orchestration.system_slave import OUTPUTS
+    np.testing.assert_array_equal(res["time"], ref["time"])
+    for name, (comp, var) in OUTPUTS.items():
+        np.testing.assert_array_equal(res[name], ref[f"{comp}.{var}"], err_msg=name)
+
+
+def test_a_gain_set_on_the_fmu_acts_as_deburr_simulate_set(dist_system, tmp_path):
+    ref = _cli_run(dist_system, tmp_path, system.PAPER_SCENARIO, "Controller.K_p=100")
+    res = _fmu_run(dist_system, {"Controller.K_p": 100.0})
+    _assert_same(res, ref)
+    plain = _fmu_run(dist_system, {})
+    assert not np.array_equal(plain["tau[1]"], res["tau[1]"])     # the gain reached the law
+
+
+def test_a_sample_period_set_on_the_fmu_acts_as_deburr_simulate_set(dist_system, tmp_path):
+    ref = _cli_run(dist_system, tmp_path, system.PAPER_SCENARIO, "Controller.T=0.005",
+                   "Trajectory.T=0.005", stop=0.1)
+    res = _fmu_run(dist_system, {"Controller.T": 0.005, "Trajectory.T": 0.005}, stop=0.1, T=0.005)
+    assert len(res) == 21
+    _assert_same(res, ref)
+
+
+def test_a_start_pose_set_on_the_fmu_acts_as_a_scenario_start(dist_system, tmp_path):
+    text = system.PAPER_SCENARIO.read_text()
+    assert "r_t = -0.08" in text
+    scenario = tmp_path / "start.toml"
+    scenario.write_text(text.replace("r_t = -0.08", "r_t = -0.05"))
+    ref = _cli_run(dist_system, tmp_path, scenario, stop=0.1)
+    res = _fmu_run(dist_system, {"start.r_t": -0.05}, stop=0.1)
+    _assert_same(res, ref)
+    assert res["r_t"][0] == pytest.approx(-0.05, abs=1e-3)
+
+
+def test_the_start_pose_is_the_scenario_loaders():
+    from orchestration.scenario import apply_start, load
+    from orchestration.system_slave import start_pose
+    sc = load(system.PAPER_SCENARIO)
+    for start in ({"r_t": 0.03, "r_n": 0.002, "elbow": -1}, {"r_t": -0.08, "r_n": 0.0, "elbow": 1}):
+        sc.start = dict(start)
+        apply_start(sc)
+        got = start_pose(sc.parameters["Process"], sc.parameters["Plant"], start)
+        assert got["Plant"] == {k: sc.parameters["Plant"][k] for k in ("q_r0_1", "q_r0_2")}
+        assert got["Trajectory"] == {"r_t0": sc.parameters["Trajectory"]["r_t0"]}
+
+
+# ---------------------------------------------------------------- failures
+def _logged(dist_system, start_values):
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append((status, message.decode()))
+    res = simulate_fmu(str(dist_system / "DeburringSystem.fmu"), stop_time=0.05,
+                       start_values=start_values, logger=logger, debug_logging=True)
+    return res, [(st, m) for st, m in messages if st >= 2]     # not the copies warning
+
+
+def test_an_invalid_parameter_is_logged_with_the_records_words(dist_system):
+    res, messages = _logged(dist_system, {"Controller.lambda_d": -1.0})
+    assert messages[0] == (3, "deburr: error: Controller.lambda_d: parameter lambda_d = -1.0 N "
+                              "is out of range: it must be >= 0.0 (desired contact normal force "
+                              "lambda_d of eq. 33)")
+    assert messages[1][1] == "cannot step at t = 0.0 s: " + messages[0][1]
+    assert np.isnan(res["lambda"][-1])
+
+
+def test_a_run_failure_is_logged_as_deburr_simulate_prints_it(dist_system, tmp_path):
+    p = subprocess.run([sys.executable, "-m", "orchestration.cli", "simulate",
+                        str(system.PAPER_SCENARIO), "--dist", str(dist_system), "--out",
+                        str(tmp_path / "o"), "--no-ablations", "--quiet", "--stop-time", "0.05",
+                        "--set", "Plant.thick1=0.7"], capture_output=True, text=True, timeout=600)
+    assert p.returncode == 4
+    cli_line = p.stderr.strip().splitlines()[-1]
+    assert cli_line.startswith("deburr: error: Plant ")
+    _, messages = _logged(dist_system, {"Plant.thick1": 0.7})
+    assert (3, cli_line) in messages
+
+
+def test_a_start_out_of_reach_is_logged(dist_system):
+    _, messages = _logged(dist_system, {"start.r_t": 0.9})
+    assert messages[0][0] == 3 and "out of reach of the arm" in messages[0][1]
+    _, messages = _logged(dist_system, {"start.elbow": 0.0})
+    assert messages[0] == (3, "deburr: error: start.elbow = 0.0 must be 1 or -1")

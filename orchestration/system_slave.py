@@ -190,19 +190,21 @@ def start_pose(process: dict, plant: dict, start: dict) -> dict[str, dict[str, f
             "Trajectory": {"r_t0": float(r_t)}}
 
 
-#: SSP content digest -> its folder, extracted once per process (see the module docstring)
-_UNPACKED: dict[str, Unpacked] = {}
+#: SSP content digest -> where it and its FMUs are extracted, once per process (see the
+#: module docstring), and its folder
+_UNPACKED: dict[str, tuple[Unpacked, Path]] = {}
 
 
 def _unpacked(ssp: Path) -> tuple[Unpacked, Path]:
-    """The process-wide extraction of the SSP ``ssp`` (by content) and its folder."""
+    """The process-wide extraction of the SSP ``ssp`` (by content: a fresh extraction of
+    this FMU finds the same folders) and the SSP's folder."""
     key = hashlib.sha256(ssp.read_bytes()).hexdigest()
-    u = _UNPACKED.get(key)
-    if u is None:
+    if key not in _UNPACKED:
         root = Path(tempfile.mkdtemp(prefix="deburr_sysfmu_"))
         atexit.register(shutil.rmtree, root, True)
-        u = _UNPACKED[key] = Unpacked(root)
-    return u, u.folder(ssp, "SSP", "ssp")
+        u = Unpacked(root)
+        _UNPACKED[key] = (u, u.folder(ssp, "SSP", "ssp"))
+    return _UNPACKED[key]
 
 
 class DeburringSystem(Fmi2Slave):

@@ -14,8 +14,11 @@ import json
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 from fmus.slavebase import MANY_COPIES
+
+ROOT = Path(__file__).resolve().parent.parent
 
 LOOP = textwrap.dedent("""
     import json, sys, warnings
@@ -75,3 +78,23 @@ def test_one_extraction_reused_keeps_the_process_flat(dist):
     assert rss_60 <= rss_10 * 1.10, (rss_10, rss_60)
     assert not [m for _, status, m in out["messages"] if status >= 1]
     assert out["warnings"] == []
+
+
+SYSTEM_LOOP = textwrap.dedent("""
+    import json, sys
+    from fmpy import simulate_fmu
+    from fmus.slavebase import loaded_copies
+
+    copies = []
+    for i in range(int(sys.argv[2])):
+        simulate_fmu(sys.argv[1], stop_time=0.01)
+        copies.append([loaded_copies(m) for m in ("Plant", "Process", "Trajectory", "Controller")])
+    print(json.dumps(copies))
+""")
+
+
+def test_the_system_fmu_loads_its_inner_fmus_once(dist_system):
+    p = subprocess.run([sys.executable, "-c", SYSTEM_LOOP, str(dist_system / "DeburringSystem.fmu"),
+                        "4"], capture_output=True, text=True, timeout=900, cwd=ROOT)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert json.loads(p.stdout.strip().splitlines()[-1]) == [[1, 1, 1, 1]] * 4

@@ -43,13 +43,13 @@ from __future__ import annotations
 
 import json
 import math
-import warnings
 
 import numpy as np
 from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Real
 from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
+from .copies import report_many_copies
 from .modeldescription import describe
 
 #: handles that keep this FMU's own binary loaded (see pin_binary)
@@ -74,57 +74,6 @@ def pin_binary(resources: str | None, model_name: str) -> None:
         _PINNED.append(ctypes.CDLL(str(lib), mode=os.RTLD_NOW | flags[0] | flags[1]))
     except OSError:   # not loaded from there (e.g. the build instantiating the class)
         pass
-
-#: this many copies of one FMU's binary in a process: a host extracts the FMU afresh per run
-MANY_COPIES = 20
-#: the models whose many copies were reported already (once per process: this module stays in
-#: sys.modules across instantiations)
-_COPIES_REPORTED: set = set()
-
-
-def loaded_copies(model_name: str) -> int:
-    """How many copies of ``binaries/linux64/<model_name>.so`` this process has mapped, one
-    per folder an FMU of that name was extracted to (``/proc/self/maps``; 0 elsewhere)."""
-    suffix = f"/binaries/linux64/{model_name}.so"
-    paths = set()
-    try:
-        with open("/proc/self/maps") as f:
-            for line in f:       # address perms offset device inode path [(deleted)]
-                line = line.rstrip("\n").removesuffix(" (deleted)")
-                if line.endswith(suffix):
-                    paths.add(line.split(None, 5)[5])
-    except OSError:
-        return 0
-    return len(paths)
-
-
-def copies_warning(model_name: str) -> str | None:
-    """Once per process and model, when it holds :data:`MANY_COPIES` or more copies of the
-    model's binary: the warning that says so and the way around (docs/pythonfmu.md)."""
-    if model_name in _COPIES_REPORTED:
-        return None
-    n = loaded_copies(model_name)
-    if n < MANY_COPIES:
-        return None
-    _COPIES_REPORTED.add(model_name)
-    return (f"{n} copies of {model_name}.so are loaded in this process, one per folder "
-            f"{model_name}.fmu was extracted to; pythonfmu's binary is never unloaded, so "
-            "each fresh extraction keeps its memory maps until the process exits (the kernel "
-            "allows about 65,000). To run the FMU many times in one process, extract it once "
-            f"and simulate the folder: fmpy.simulate_fmu(fmpy.extract('{model_name}.fmu'), ...) "
-            "(docs/pythonfmu.md: many runs in one process)")
-
-
-def report_many_copies(slave: Fmi2Slave) -> None:
-    """Say :func:`copies_warning` (once) through the FMI logger, which pythonfmu passes on
-    only with debug logging on, and as a Python ``RuntimeWarning``, which a Python host
-    (the FMU runs in its interpreter) shows without it."""
-    name = type(slave).__name__
-    warning = copies_warning(name)
-    if warning:
-        slave.log(f"{name} '{slave.instance_name}': {warning}", Fmi2Status.warning)
-        warnings.warn(warning, RuntimeWarning, stacklevel=2)
-
 
 #: kinds of the Real variables in DeburrSlave._real_vr (index into the stores p, u, y, c)
 _KIND = {"input": 1, "output": 2, "calculatedParameter": 3}

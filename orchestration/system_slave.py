@@ -50,7 +50,7 @@ SSP_NAME = "DeburringSystem.ssp"
 #: under a private name (pythonfmu FMUs share sys.modules, orchestration/bundle.py).
 FMUS_PACKAGE = "fmus" if __package__ == "orchestration" else f"{__package__}_fmus"
 #: the modules of fmus this slave imports (build_system_fmu bundles their import closure)
-FMUS_MODULES = ("params", "slavebase", "plant.params", "process.model", "process.edge",
+FMUS_MODULES = ("params", "copies", "plant.params", "process.model", "process.edge",
                 "trajectory.model", "controller.params", "controller.kinematics")
 # all imported now: a host may delete the folder this FMU was extracted to after its first
 # run, and a later instantiation would not find a module imported only then
@@ -214,7 +214,7 @@ class DeburringSystem(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        _fmus("slavebase").report_many_copies(self)
+        _fmus("copies").report_many_copies(self)
         self.fmi_units, self.fmi_feedthrough, self.fmi_bounds = {}, {}, {}
         self.master = None
         self._failure: str | None = None

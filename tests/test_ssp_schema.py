@@ -45,6 +45,7 @@ def test_what_we_write_we_read_back(dist_system, tmp_path):
     assert [c.step_divisor for c in back.components] == [c.step_divisor for c in spec.components]
     assert [c.parameters for c in back.components] == [c.parameters for c in spec.components]
     assert back.units == spec.units and back.connections == spec.connections
+    assert back.start == spec.start == {"r_t": -0.08, "r_n": 0.0, "elbow": 1.0}
 
 
 def test_the_master_annotation_has_a_namespace_of_ours(dist_system):

@@ -16,7 +16,7 @@ import sys
 import textwrap
 from pathlib import Path
 
-from fmus.slavebase import MANY_COPIES
+from fmus.copies import MANY_COPIES
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -83,7 +83,7 @@ def test_one_extraction_reused_keeps_the_process_flat(dist):
 SYSTEM_LOOP = textwrap.dedent("""
     import json, sys
     from fmpy import simulate_fmu
-    from fmus.slavebase import loaded_copies
+    from fmus.copies import loaded_copies
 
     copies = []
     for i in range(int(sys.argv[2])):

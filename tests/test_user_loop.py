@@ -43,7 +43,8 @@ LOOP = textwrap.dedent("""
     with warnings.catch_warnings(record=True) as w:
         warnings.simplefilter("always")
         for i in range(calls):
-            simulate_fmu(target, stop_time=0.01, logger=logger, debug_logging=True)
+            simulate_fmu(target, stop_time=0.01, output_interval=0.005, logger=logger,
+                         debug_logging=True)
             rows.append([maps(), rss_kib()])
         caught = [str(x.message) for x in w if issubclass(x.category, RuntimeWarning)]
     print(json.dumps({"rows": rows, "messages": messages, "warnings": caught}))
@@ -87,7 +88,7 @@ SYSTEM_LOOP = textwrap.dedent("""
 
     copies = []
     for i in range(int(sys.argv[2])):
-        simulate_fmu(sys.argv[1], stop_time=0.01)
+        simulate_fmu(sys.argv[1], stop_time=0.01, output_interval=0.005)
         copies.append([loaded_copies(m) for m in ("Plant", "Process", "Trajectory", "Controller")])
     print(json.dumps(copies))
 """)

@@ -49,6 +49,7 @@ from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Re
 from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
+from .copies import report_many_copies
 from .modeldescription import describe
 
 #: handles that keep this FMU's own binary loaded (see pin_binary)
@@ -113,6 +114,7 @@ class DeburrSlave(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         pin_binary(self.resources, type(self).__name__)
+        report_many_copies(self)
         self.fmi_units: dict[str, str] = {}
         self._record_cls = None
         self.p: dict[str, float] = {}

@@ -5,8 +5,11 @@
 inline parameter bindings, connections, DefaultExperiment, our master annotation).
 
 Master settings are stored as an annotation of type ``org.deburr.master`` on the
-DefaultExperiment: the co-simulation algorithm (``gauss-seidel`` or ``jacobi``), the
-macro step and each component's communication step.
+DefaultExperiment (elements of the namespace :data:`MASTER_NS`): the co-simulation
+algorithm (``gauss-seidel`` or ``jacobi``), the macro step, each component's
+communication step and the scenario's start pose on the edge (``[start]``: what the
+plant's initial angles and the trajectory's r_t0 were computed from). What :func:`write_ssp` writes validates against the SSP 1.0 schemas
+(``orchestration/checks.py``).
 """
 from __future__ import annotations
 
@@ -22,12 +25,14 @@ NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
     "ssc": "http://ssp-standard.org/SSP1/SystemStructureCommon",
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
-    "deburr": "https://deburr.example/ssp/master",
+    "deburr": "urn:deburr:ssp:master:1",
     "osp": "http://opensimulationplatform.com/SSP/OSPAnnotations",
 }
 for _p, _u in NS.items():
     ET.register_namespace(_p, _u)
 MASTER_ANNOTATION = "org.deburr.master"
+#: the namespace of the master annotation's elements (version 1 of its content)
+MASTER_NS = NS["deburr"]
 
 
 def _q(prefix, tag):
@@ -54,6 +59,7 @@ class SystemSpec:
     output_divisor: int = 1            # record every macro_step / output_divisor... (>=1)
     units: dict[str, dict[str, int]] = field(default_factory=dict)
     connectors: dict[str, list[tuple[str, str, str]]] = field(default_factory=dict)  # comp -> (name, kind, unit)
+    start: dict[str, float] = field(default_factory=dict)   # the scenario's [start] (r_t, r_n, elbow)
     path: Path | None = None           # where it was read from
 
     def component(self, name: str) -> ComponentSpec:
@@ -110,12 +116,14 @@ def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
             ET.SubElement(e, _q("ssc", "BaseUnit"), {k: str(v) for k, v in exps.items()})
     de = ET.SubElement(root, _q("ssd", "DefaultExperiment"), startTime=_fmt(spec.start_time),
                        stopTime=_fmt(spec.stop_time))
-    anns = ET.SubElement(de, _q("ssc", "Annotations"))
+    anns = ET.SubElement(de, _q("ssd", "Annotations"))
     ann = ET.SubElement(anns, _q("ssc", "Annotation"), type=MASTER_ANNOTATION)
     m = ET.SubElement(ann, _q("deburr", "Master"), algorithm=spec.algorithm,
                       macroStep=_fmt(spec.macro_step), outputDivisor=str(spec.output_divisor))
     for c in spec.components:
         ET.SubElement(m, _q("deburr", "Step"), component=c.name, divisor=str(c.step_divisor))
+    if spec.start:
+        ET.SubElement(m, _q("deburr", "Start"), {k: _fmt(v) for k, v in spec.start.items()})
     ET.indent(root)
     entries = {c.source: Path(fmus[c.name]).read_bytes() for c in spec.components}
     entries["SystemStructure.ssd"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)
@@ -177,7 +185,7 @@ def _read_ssd(text: bytes, where: str) -> SystemSpec:
     if de is not None:
         spec.start_time = float(de.get("startTime", 0.0))
         spec.stop_time = float(de.get("stopTime", spec.start_time + 1.0))
-        for ann in de.findall("ssc:Annotations/ssc:Annotation", NS):
+        for ann in de.findall("ssd:Annotations/ssc:Annotation", NS):
             if ann.get("type") != MASTER_ANNOTATION:
                 continue
             m = ann.find("deburr:Master", NS)
@@ -190,6 +198,9 @@ def _read_ssd(text: bytes, where: str) -> SystemSpec:
                 except KeyError:
                     raise SystemFileError(f"{where}: master annotation names unknown component "
                                           f"{s.get('component')!r}") from None
+            start = m.find("deburr:Start", NS)
+            if start is not None:
+                spec.start = {k: float(v) for k, v in start.attrib.items()}
     for u in root.findall("ssd:Units/ssc:Unit", NS):
         b = u.find("ssc:BaseUnit", NS)
         spec.units[u.get("name")] = {k: int(v) for k, v in (b.attrib.items() if b is not None else [])}

@@ -10,6 +10,8 @@ from pathlib import Path
 
 from . import ssp as _ssp
 from .build import UNITS, build_system_fmu
+from .builderror import BuildError
+from .checks import ssp_schema_problems
 from .components import place
 from .scenario import load
 from .wiring import read_model
@@ -64,7 +66,7 @@ def spec_from_scenario(sc, name: str = "DeburringSystem",
     return _ssp.SystemSpec(name=name, components=comps, connections=list(CONNECTIONS),
                            stop_time=sc.stop_time, macro_step=T,
                            algorithm=sc.algorithm or "gauss-seidel",
-                           output_divisor=sc.output_divisor)
+                           output_divisor=sc.output_divisor, start=dict(sc.start))
 
 
 def _connectors(fmus: dict[str, Path]):
@@ -96,7 +98,11 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
     if use:
         fmus = place(spec, fmus, use, strict=strict)
     spec.connectors, spec.units = _connectors(fmus)
-    return _ssp.write_ssp(spec, fmus, out or dist / f"{name}.ssp")
+    path = _ssp.write_ssp(spec, fmus, out or dist / f"{name}.ssp")
+    problems = ssp_schema_problems(path)
+    if problems:
+        raise BuildError(f"{path} breaks the SSP 1.0 schema:\n  " + "\n  ".join(problems))
+    return path
 
 
 def build_system(dist: Path) -> list[Path]:

@@ -1,8 +1,13 @@
 """SSP and FMU files as zip archives: the one check that an archive is safe to open, its
-safe extraction, and :class:`Unpacked`, which extracts each archive of a run once."""
+safe extraction, :class:`Unpacked`, which extracts each archive of a run once, and
+:class:`CachedUnpacked`, which extracts each archive once per content for many runs."""
 from __future__ import annotations
 
+import hashlib
+import os
 import posixpath
+import shutil
+import tempfile
 import zipfile
 from pathlib import Path
 
@@ -98,5 +103,41 @@ class Unpacked:
             while dest in taken:
                 dest, k = self.root / f"{name}_{k}", k + 1
             safe_extract(archive, dest, what)
+            self._folders[key] = dest
+        return dest
+
+
+def content_hash(path: Path) -> str:
+    """SHA-256 of a file's bytes (hex)."""
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+class CachedUnpacked(Unpacked):
+    """Archives extracted into ``root/<name>-<content hash>``, each content once for every
+    run and every process sharing ``root``: the runs of a study load each FMU from one path,
+    so each pythonfmu binary is mapped once per process however many runs it makes. An
+    archive is extracted into a temporary sibling and renamed, so that a process never sees
+    another's half-extracted folder."""
+
+    def folder(self, archive: Path, what: str, name: str) -> Path:
+        key = Path(archive).resolve()
+        dest = self._folders.get(key)
+        if dest is None:
+            dest = self.root / f"{name}-{content_hash(archive)[:20]}"
+            if not dest.is_dir():
+                self.root.mkdir(parents=True, exist_ok=True)
+                tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=self.root))
+                try:
+                    safe_extract(archive, tmp, what)
+                    os.rename(tmp, dest)
+                except OSError:
+                    if not dest.is_dir():   # not another process's extraction first
+                        raise
+                finally:
+                    shutil.rmtree(tmp, ignore_errors=True)
             self._folders[key] = dest
         return dest

@@ -1,4 +1,4 @@
-"""The ``deburr`` command line: build, simulate, validate, check-interface.
+"""The ``deburr`` command line: build, simulate, validate, check-interface, sweep.
 
 Exit codes (docs/exit-codes.md):
   0  success
@@ -85,6 +85,14 @@ def _cmd_simulate(args) -> int:
                             resume=Path(args.resume) if args.resume else None)
 
 
+def _cmd_sweep(args) -> int:
+    from .sweep import command
+    return command.run_study(Path(args.study), Path(args.out), dist=Path(args.dist),
+                             workers=args.workers, scheduler=args.scheduler,
+                             resume=args.resume, quiet=args.quiet,
+                             security=command.security(args))
+
+
 def _cmd_check_interface(args) -> int:
     from . import interface
     diffs = interface.compare(Path(args.a), Path(args.b), starts=args.starts)
@@ -133,6 +141,20 @@ def main(argv=None) -> int:
                    help="continue a run from a state saved with --save-state, appending to "
                         "OUT/<scenario>.csv (the scenario only, no ablations)")
     p.set_defaults(func=_cmd_simulate)
+    p = sub.add_parser("sweep", help="run a parameter study (STUDY.toml) on Dask")
+    p.add_argument("study", metavar="STUDY.toml")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--dist", default="dist")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes of the embedded cluster (default: one per core)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="use a running Dask cluster")
+    p.add_argument("--resume", action="store_true",
+                   help="run only the cases not done in DIR, also if DIR holds another study")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.add_argument("--tls-ca-file", metavar="FILE")
+    p.add_argument("--tls-cert", metavar="FILE")
+    p.add_argument("--tls-key", metavar="FILE")
+    p.set_defaults(func=_cmd_sweep)
     p = sub.add_parser("check-interface", help="compare the interfaces of two FMUs of the same "
                        "role (inputs, outputs, parameters: causality, variability, units)")
     p.add_argument("a", metavar="A.fmu")

@@ -1,0 +1,1 @@
+"""``deburr sweep``: parameter studies of a scenario on Dask (docs/studies.md)."""

@@ -1,0 +1,118 @@
+"""A study's cases: the expansion of its grid, zip and random tables, each case checked as
+``deburr simulate --set`` checks its values, and each case's id: a hash of its full
+settings (the scenario as loaded with the case's values) and of the system file's
+contents, so that a case already computed is recognised whatever its place in the study."""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import itertools
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .. import scenario as scen
+from ..scenario import Scenario, ScenarioError
+from .study import Study, StudyError
+
+
+@dataclass
+class Case:
+    id: str                         # 12 hex digits of :func:`settings_hash`
+    index: int                      # place in the study (0-based)
+    values: dict                    # varied key -> value
+    scenario: Scenario              # the base scenario with the case's values
+
+
+def set_items(values: dict) -> list[str]:
+    """The case's values as ``--set`` arguments (``Component.parameter=value``), written
+    so that they read back as the same number (``repr`` of a float round-trips)."""
+    out = []
+    for k, v in values.items():
+        text = json.dumps(v) if isinstance(v, str) else repr(v)
+        out.append(f"{k}={text}")
+    return out
+
+
+def _draws(st: Study) -> list[dict]:
+    if not st.random:
+        return [{}]
+    rng = np.random.default_rng(st.seed)
+    cols = {}
+    for k, d in st.random.items():
+        if d.kind == "uniform":
+            cols[k] = [float(x) for x in rng.uniform(d.low, d.high, st.n_random)]
+        elif d.kind == "normal":
+            cols[k] = [float(x) for x in rng.normal(d.mean, d.std, st.n_random)]
+        else:
+            idx = rng.integers(0, len(d.values), st.n_random)
+            cols[k] = [d.values[int(i)] for i in idx]
+    return [{k: cols[k][i] for k in cols} for i in range(st.n_random)]
+
+
+def combinations(st: Study) -> list[dict]:
+    """Every case's varied values: grid product x zip rows x random draws."""
+    grid = [dict(zip(st.grid, vals)) for vals in itertools.product(*st.grid.values())]
+    n_zip = len(next(iter(st.zip.values()))) if st.zip else 1
+    zips = [{k: v[i] for k, v in st.zip.items()} for i in range(n_zip)]
+    return [{**g, **z, **r} for g in grid for z in zips for r in _draws(st)]
+
+
+def settings(sc: Scenario) -> dict:
+    """What a case computes from: every setting of the loaded scenario but its name, file,
+    description and ablations (a case runs the scenario alone)."""
+    d = dataclasses.asdict(sc)
+    for k in ("name", "path", "description", "ablations"):
+        d.pop(k)
+    return d
+
+
+def settings_hash(sc: Scenario, system_hash: str) -> str:
+    blob = json.dumps({"settings": settings(sc), "system": system_hash}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def expand(st: Study, system_hash: str) -> list[Case]:
+    """The study's cases, each loaded and checked like ``deburr simulate --set``; the first
+    bad value is refused with a message naming the study file, the key and the value."""
+    if not st.scenario.is_file():
+        raise StudyError(f"{st.path}: scenario = {st.scenario}: no such file")
+    try:
+        scen.load(st.scenario)
+    except ScenarioError as exc:
+        raise StudyError(f"{st.path}: base scenario: {exc}") from None
+    section = {k: s for s in ("grid", "zip", "random") for k in getattr(st, s)}
+    checked: set = set()
+    cases, ids = [], {}
+    for i, values in enumerate(combinations(st)):
+        for k, v in values.items():      # each key and value once, with a message naming it
+            if (k, repr(v)) in checked:
+                continue
+            try:
+                scen.parse_overrides([(k, v)], where=f"[{section[k]}]")
+            except ScenarioError as exc:
+                raise StudyError(f"{st.path}: {exc}") from None
+            checked.add((k, repr(v)))
+        try:
+            sc = scen.load(st.scenario, overrides=set_items(values))
+        except ScenarioError as exc:
+            raise StudyError(f"{st.path}: case {i} ({', '.join(set_items(values))}): {exc}") from None
+        sc.ablations = {}
+        if st.stop_time is not None:
+            sc.stop_time = st.stop_time
+        if st.step_timeout is not None:
+            sc.step_timeout = st.step_timeout
+        h = settings_hash(sc, system_hash)[:12]
+        if h in ids:
+            raise StudyError(f"{st.path}: cases {ids[h]} and {i} have the same settings "
+                             f"({', '.join(set_items(values))})")
+        ids[h] = i
+        cases.append(Case(id=h, index=i, values=values, scenario=sc))
+    return cases
+
+
+def system_path(sc: Scenario, dist: Path) -> Path:
+    """The system file a scenario runs (``system`` relative to ``dist`` unless absolute)."""
+    return Path(sc.system) if Path(sc.system).is_absolute() else Path(dist) / sc.system

@@ -60,6 +60,7 @@ def prepare(study_path: Path, dist: Path):
         raise S.StudyError(f"{st.path}: scenario = {st.scenario}: no such file")
     ssp = C.system_path(base, dist)
     if not ssp.is_file():
+        C.expand(st, "")             # the study's own errors first
         raise SystemFileError(f"system file {ssp} not found: run `deburr build` first")
     data = ssp.read_bytes()
     ssp_hash = hashlib.sha256(data).hexdigest()

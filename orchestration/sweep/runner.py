@@ -32,6 +32,10 @@ from pathlib import Path
 
 #: a runner process is replaced after this many cases
 CASES_PER_PROCESS = 500
+#: wall-clock seconds a runner process may take to start (imports), apart from the cases
+START_TIMEOUT = 300.0
+#: what a runner process sends once it is ready for cases
+READY = "ready"
 _LEN = struct.Struct("<Q")
 
 
@@ -112,13 +116,16 @@ def _watch_parent(parent: int) -> None:
 
 def main(argv=None) -> int:
     """``python -m orchestration.sweep.runner CACHE``: serve cases until end of input."""
-    from ..archive import CachedUnpacked      # with the FMI layer, in the runner only
     argv = sys.argv[1:] if argv is None else argv
     replies = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     signal.signal(signal.SIGINT, signal.SIG_IGN)     # the client stops the study
     threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
+    # the master, the FMI layer and the figures, before the first case's clock starts
+    from .. import report, run  # noqa: F401
+    from ..archive import CachedUnpacked
     unpacked = CachedUnpacked(Path(argv[0]))
+    _send(replies, READY)
     requests = sys.stdin.buffer
     while True:
         req = _recv(requests)
@@ -148,6 +155,17 @@ class Runner:
             start_new_session=True)
         self.cases = 0
         self.started += 1
+        try:
+            head = self._read(_LEN.size, time.monotonic() + START_TIMEOUT)
+            ready = head is not None and pickle.loads(
+                self._read(_LEN.unpack(head)[0], time.monotonic() + START_TIMEOUT) or b"N.")
+        except TimeoutError:
+            ready = None
+        if ready != READY:
+            tail = self._stderr_tail()
+            self.stop()
+            raise RuntimeError("the case runner process did not start"
+                               + (f": {tail}" if tail else ""))
 
     def stop(self) -> None:
         if self.proc is not None:
@@ -191,7 +209,10 @@ class Runner:
 
     def run(self, req: Request, case_timeout: float) -> Reply:
         if self.proc is None or self.proc.poll() is not None or self.cases >= CASES_PER_PROCESS:
-            self._start()
+            try:
+                self._start()
+            except RuntimeError:
+                self._start()        # once more: a process killed while it started
         self.cases += 1
         t0 = time.monotonic()
         deadline = t0 + case_timeout

@@ -1,0 +1,144 @@
+"""Studies run on a real LocalCluster of two worker processes: the figures equal those of
+``deburr simulate``; a failing case, a case overrunning its timeout, a crashed case process
+and a killed worker are rows (or retries), not the end of the study."""
+from __future__ import annotations
+
+import json
+import os
+import threading
+import time
+
+import psutil
+import pytest
+
+from orchestration import cli
+from orchestration.sweep import command
+from orchestration.sweep import results as R
+
+from .conftest import write_study
+
+T = 0.0033333333333333335
+
+
+def _records(out):
+    return {p.stem: json.loads(p.read_text()) for p in (out / "cases").glob("*.json")}
+
+
+def test_figures_equal_deburr_simulate(tmp_path, base, dist_system, cluster, capsys):
+    p = write_study(tmp_path, 'stop_time = 0.3\nkeep_csv = true\n[grid]\n'
+                              '"Controller.K_p" = [100, 400]\n"Controller.K_r" = [10.0, 20]\n')
+    out = tmp_path / "out"
+    rc = command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address, quiet=True)
+    assert rc == 0
+    rows = R.read_table(out / "study.csv")
+    assert [(r["Controller.K_p"], r["Controller.K_r"]) for r in rows] == \
+        [("100", "10.0"), ("100", "20"), ("400", "10.0"), ("400", "20")]
+    assert all(r["status"] == "ok" for r in rows)
+    assert len({r["worker"] for r in rows}) >= 1
+    recs = _records(out)
+    for r in (rows[1], rows[2]):
+        sim = tmp_path / f"sim_{r['case']}"
+        assert cli.main(["simulate", str(base), "--out", str(sim), "--dist", str(dist_system),
+                         "--no-ablations", "--quiet", "--stop-time", "0.3",
+                         "--set", f"Controller.K_p={r['Controller.K_p']}",
+                         "--set", f"Controller.K_r={r['Controller.K_r']}"]) == 0
+        full = json.loads((sim / "paper_simulation.json").read_text())["variants"]["full"]
+        summary = recs[r["case"]]["summary"]
+        assert summary and set(summary) <= set(full)
+        for k, v in summary.items():
+            assert full[k] == v, k                          # bit for bit (JSON floats are exact)
+        assert float(r["rms_lambda_error"]) == full["rms_lambda_error"]
+        assert (out / "cases" / f"{r['case']}.csv").read_bytes() == (sim / "paper_simulation.csv").read_bytes()
+    assert sorted(f.name for f in (out / "plots").glob("*.png")) == sorted(
+        f"{f}.png" for f in ("rms_lambda_error", "rms_f_t_error", "feed_error_rel_max",
+                             "tool_left_edge"))
+    capsys.readouterr()
+
+
+def test_failing_and_overrunning_cases_are_rows(tmp_path, base, dist_system, cluster):
+    # Plant.h_max = T: one RK4 step per coupling step T diverges (the plant reports it)
+    p = write_study(tmp_path, f'stop_time = 0.25\n[grid]\n"Plant.h_max" = [{T / 2!r}, {T!r}]\n'
+                              '"Controller.K_p" = [100, 200]\n')
+    out = tmp_path / "out"
+    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                             quiet=True) == 0
+    rows = R.read_table(out / "study.csv")
+    assert [r["status"] for r in rows] == ["ok", "ok", "failed", "failed"]
+    assert all("diverged" in r["message"] or "non-finite" in r["message"] for r in rows[2:])
+    assert all(r["rms_lambda_error"] == "" for r in rows[2:])
+    assert all(float(r["rms_lambda_error"]) > 0 for r in rows[:2])
+    # a case overrunning the case timeout: its process is stopped, the row says so
+    p = write_study(tmp_path, 'stop_time = 5.0\ncase_timeout = 0.5\n[grid]\n'
+                              '"Controller.K_p" = [100]\n', name="slow.toml")
+    t0 = time.monotonic()
+    assert command.run_study(p, tmp_path / "slow", dist_system,
+                             scheduler=cluster.scheduler_address, quiet=True) == 0
+    assert time.monotonic() - t0 < 20
+    (r,) = R.read_table(tmp_path / "slow" / "study.csv")
+    assert (r["status"], r["category"]) == ("failed", "timeout"), r
+    assert "case timeout of 0.5 s" in r["message"]
+
+
+def _busy_runners():
+    """Runner processes running a case (an FMU's binary mapped)."""
+    found = []
+    for pr in psutil.Process().children(recursive=True):
+        try:
+            if "orchestration.sweep.runner" in " ".join(pr.cmdline()):
+                with open(f"/proc/{pr.pid}/maps") as f:
+                    if "/binaries/linux64/" in f.read():
+                        found.append(pr)
+        except (psutil.Error, OSError):
+            pass
+    return found
+
+
+def _kill_when_running(pick, stop_after, result):
+    """Kill -9 the process ``pick()`` returns as soon as it exists (a case is running)."""
+    deadline = time.monotonic() + stop_after
+    while time.monotonic() < deadline:
+        victim = pick()
+        if victim is not None:
+            os.kill(victim, 9)
+            result.append(victim)
+            return
+        time.sleep(0.05)
+
+
+def test_crashed_case_process_and_killed_worker(tmp_path, base, dist_system, cluster):
+    """A case process killed mid-case is a row ``crashed`` (its worker lives on); a worker
+    killed mid-case costs a retry of its case, not the study."""
+    p = write_study(tmp_path, 'stop_time = 1.5\n[grid]\n"Controller.K_p" = [100, 200, 300, 400]\n')
+    def runner_pid():
+        rs = _busy_runners()
+        return rs[0].pid if rs else None
+
+    killed: list = []
+    th = threading.Thread(target=_kill_when_running, args=(runner_pid, 60, killed))
+    th.start()
+    out = tmp_path / "crash"
+    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                             quiet=True) == 0
+    th.join()
+    rows = R.read_table(out / "study.csv")
+    assert killed
+    statuses = sorted(r["status"] for r in rows)
+    assert statuses.count("crashed") == 1 and statuses.count("ok") == 3, rows
+    (crash,) = [r for r in rows if r["status"] == "crashed"]
+    assert "signal SIGKILL" in crash["message"]
+
+    # now kill the worker process running a case: the scheduler retries the case elsewhere
+    def worker_pid():
+        rs = _busy_runners()
+        return rs[0].ppid() if rs else None
+
+    killed.clear()
+    th = threading.Thread(target=_kill_when_running, args=(worker_pid, 60, killed))
+    th.start()
+    out = tmp_path / "kill"
+    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                             quiet=True) == 0
+    th.join()
+    assert killed
+    rows = R.read_table(out / "study.csv")
+    assert [r["status"] for r in rows] == ["ok"] * 4, rows

@@ -80,15 +80,14 @@ def test_failing_and_overrunning_cases_are_rows(tmp_path, base, dist_system, clu
 
 
 def _busy_runners():
-    """Runner processes running a case (an FMU's binary mapped)."""
+    """Runner processes running a case (writing a case's CSV)."""
     found = []
     for pr in psutil.Process().children(recursive=True):
         try:
-            if "orchestration.sweep.runner" in " ".join(pr.cmdline()):
-                with open(f"/proc/{pr.pid}/maps") as f:
-                    if "/binaries/linux64/" in f.read():
-                        found.append(pr)
-        except (psutil.Error, OSError):
+            if "orchestration.sweep.runner" in " ".join(pr.cmdline()) and \
+                    any("deburr_case_" in f.path for f in pr.open_files()):
+                found.append(pr)
+        except psutil.Error:
             pass
     return found
 

@@ -63,8 +63,9 @@ def _study(workers: int, scs: list, ssp: bytes, batch: int | None = None, stats=
         replies, done = [], 0
         for chunk in chunks:
             jobs = [(done + i, sc) for i, sc in enumerate(chunk)]
-            replies += [d.reply for d in engine.run_cases(c, jobs, ssp, hashlib.sha256(ssp).hexdigest(),
-                                                                  False, 600.0)]
+            got = sorted(engine.run_cases(c, jobs, ssp, hashlib.sha256(ssp).hexdigest(), False,
+                                          600.0), key=lambda d: d.index)
+            replies += [d.reply for d in got]
             done += len(chunk)
             if stats is not None:
                 w = list(c.run(engine.worker_stats).values())[0]

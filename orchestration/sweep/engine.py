@@ -25,6 +25,11 @@ import distributed
 
 from .runner import Reply, Request, Runner
 
+class EngineError(Exception):
+    """The cluster cannot be used (address, certificates); the message says why."""
+    exit_code = 2
+
+
 #: the runner of this worker process (tasks run one at a time: one thread per worker)
 _RUNNER: list[Runner] = []
 
@@ -83,7 +88,14 @@ def client(workers: int | None = None, scheduler: str | None = None, security=No
     """A Dask client: of ``scheduler`` (a running cluster) or of an embedded LocalCluster of
     ``workers`` processes (default: one per core), listening on 127.0.0.1 only."""
     if scheduler:
-        with distributed.Client(scheduler, security=security, timeout="20s") as c:
+        try:
+            c = distributed.Client(scheduler, security=security, timeout="20s")
+        except (OSError, TimeoutError, TypeError, ValueError) as exc:
+            tls = " (a TLS scheduler needs --tls-ca-file, --tls-cert, --tls-key)" \
+                if scheduler.startswith("tls://") and security is None else ""
+            raise EngineError(f"cannot use the Dask scheduler at {scheduler}{tls}: "
+                              f"{type(exc).__name__}: {exc}") from None
+        with c:
             yield c
         return
     n = workers or os.cpu_count() or 1

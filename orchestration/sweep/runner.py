@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 #: a runner process is replaced after this many cases
-CASES_PER_PROCESS = 500
+CASES_PER_PROCESS = 100
 #: wall-clock seconds a runner process may take to start (imports), apart from the cases
 START_TIMEOUT = 300.0
 #: what a runner process sends once it is ready for cases

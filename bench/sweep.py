@@ -8,7 +8,7 @@
    minute, and the ratio 2 workers / 1.
 2. Per-case overhead: the same cases one after another in this process
    (``orchestration.run.run_one`` and the summary, as a case computes them) against the
-   1-worker study: the ratio of their wall times.
+   1-worker study: the ratio of their wall times; the start of a runner process.
 3. Memory over many short cases (``--short-cases`` of 0.1 s on 1 worker): resident memory
    and memory maps of the client, the worker and its case runner after every 50 cases; the
    figure is the peak at the end over the value after 100 cases.
@@ -36,6 +36,7 @@ if str(ROOT) not in sys.path:
 from orchestration import report, run, scenario  # noqa: E402
 from orchestration.archive import Unpacked  # noqa: E402
 from orchestration.sweep import engine  # noqa: E402
+from orchestration.sweep.runner import CASES_PER_PROCESS, Runner  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "paper_simulation.toml"
 
@@ -43,6 +44,24 @@ SCENARIO = ROOT / "scenarios" / "paper_simulation.toml"
 def _load() -> str:
     with open("/proc/loadavg") as f:
         return " ".join(f.read().split()[:3]) + f" on {os.cpu_count()} cores"
+
+
+_SPIN = "import time; t = time.monotonic(); x = 0\nfor i in range(20_000_000): x += i\nprint(time.monotonic() - t)"
+
+
+def _ceiling() -> float:
+    """What two processes get from this machine now: the throughput of two CPU-bound loops
+    run at once over that of one (2.0 on two idle cores)."""
+    import subprocess
+    t0 = time.monotonic()
+    subprocess.run([sys.executable, "-c", _SPIN], check=True, capture_output=True)
+    one = time.monotonic() - t0
+    t0 = time.monotonic()
+    ps = [subprocess.Popen([sys.executable, "-c", _SPIN], stdout=subprocess.DEVNULL)
+          for _ in range(2)]
+    for p in ps:
+        p.wait()
+    return 2 * one / (time.monotonic() - t0)
 
 
 def _cases(n: int, stop_time: float) -> list:
@@ -112,12 +131,14 @@ def main(argv=None) -> int:
     if "throughput" not in skip:
         scs = _cases(a.cases, a.stop_time)
         res["load_before"] = _load()
+        res["ceiling_before"] = _ceiling()
         w1, r1 = _study(1, scs, ssp)
         res["load_after_1"] = _load()
         w2, r2 = _study(2, scs, ssp)
         res["load_after_2"] = _load()
         wp, figs = _plain(scs, ssp_path)
         res["load_after_plain"] = _load()
+        res["ceiling_after"] = _ceiling()
         same = all(r.summary == f for r, f in zip(r1 + r2, figs + figs))
         res.update(wall_1_worker_s=w1, wall_2_workers_s=w2, wall_plain_s=wp,
                    cases_per_min_1=60 * a.cases / w1, cases_per_min_2=60 * a.cases / w2,
@@ -125,9 +146,21 @@ def main(argv=None) -> int:
                    figures_equal_plain=same)
         print(f"throughput: 1 worker {res['cases_per_min_1']:.1f} cases/min, 2 workers "
               f"{res['cases_per_min_2']:.1f} cases/min: x{res['speedup_2_over_1']:.2f} "
-              f"(target >= 1.7); load {res['load_before']} -> {res['load_after_2']}")
+              f"(target >= 1.7); load {res['load_before']} -> {res['load_after_2']}; two CPU-bound "
+              f"processes got x{res['ceiling_before']:.2f} before, x{res['ceiling_after']:.2f} after")
         print(f"overhead: 1-worker study {w1:.1f} s / plain loop {wp:.1f} s = "
               f"{res['overhead_1_worker_over_plain']:.3f} (target <= 1.25); figures equal: {same}")
+    if "throughput" not in skip:
+        starts = []
+        for _ in range(3):
+            r = Runner(engine.cache_dir())
+            t0 = time.monotonic()
+            r._start()
+            starts.append(time.monotonic() - t0)
+            r.stop()
+        res["runner_start_s"] = sorted(starts)[1]
+        print(f"runner process start (imports, before its first case): median of 3 "
+              f"{res['runner_start_s']:.2f} s, once per {CASES_PER_PROCESS} cases")
     if "memory" not in skip and a.short_cases:
         scs = _cases(a.short_cases, 0.1)
         stats: list = []

@@ -19,22 +19,9 @@ from pathlib import Path
 from .. import scenario as scen
 from ..aborts import Interrupted
 from ..archive import SystemFileError
-from ..recorder import OutputError
 from . import cases as C
 from . import results as R
 from . import study as S
-
-
-def _check_out(out: Path) -> None:
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"output folder {out} is not a folder")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        probe = out / f".deburr_write_test_{os.getpid()}"
-        probe.write_text("x")
-        probe.unlink()
-    except OSError as exc:
-        raise OutputError(f"output folder {out} is not writable: {exc.strerror or exc}") from None
 
 
 def _check_same_study(out: Path, st: S.Study, text_hash: str, resume: bool) -> None:
@@ -74,7 +61,9 @@ def run_study(study_path: Path, out: Path, dist: Path, workers: int | None = Non
     if workers is not None and workers < 1:
         raise S.StudyError(f"--workers {workers}: must be >= 1")
     text_hash = hashlib.sha256(Path(study_path).read_bytes()).hexdigest()
-    _check_out(out)
+    # orchestration.run (the master, fmpy): once the study and its cases are checked
+    from ..run import check_output_dir
+    check_output_dir(out)
     _check_same_study(out, st, text_hash, resume)
     records = R.read_done(out, cases)
     R.write_json(out / "study.json", {

@@ -55,8 +55,13 @@ def plot(out: Path, st: Study, cases: list[Case], records: dict[str, dict]) -> l
     ax_keys = axes(st)
     if st.random:
         for f in figs:
-            fig, ax = plt.subplots(1, 1 + len(st.random), figsize=(3.2 * (1 + len(st.random)), 3))
-            ax = np.atleast_1d(ax)
+            n = 1 + len(st.random)
+            ncol = min(n, 3)
+            nrow = -(-n // ncol)
+            fig, ax = plt.subplots(nrow, ncol, figsize=(3.2 * ncol, 2.7 * nrow), squeeze=False)
+            ax = ax.ravel()
+            for a in ax[n:]:
+                a.set_visible(False)
             groups = _groups(rows, ax_keys)
             ok = np.isfinite(val[f])
             ax[0].hist([val[f][ok & g] for g in groups.values()], bins=20, stacked=True,

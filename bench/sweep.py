@@ -2,7 +2,8 @@
 
     python -m bench.sweep [--cases 8] [--stop-time 12] [--short-cases 300] [--dist dist]
 
-1. Throughput: ``--cases`` cases of the paper scenario (``--stop-time`` s, K_p varied about
+1. Throughput (``--reps`` repetitions of parts 1 and 2, interleaved; medians):
+   ``--cases`` cases of the paper scenario (``--stop-time`` s, K_p varied about
    the paper's 200 N s/m) on an embedded LocalCluster of 1 and of 2 worker processes, timed
    from the first submission to the last result (the cluster's start apart): cases per
    minute, and the ratio 2 workers / 1.
@@ -24,6 +25,7 @@ import hashlib
 import json
 import os
 import resource
+import statistics
 import sys
 import tempfile
 import time
@@ -121,6 +123,7 @@ def main(argv=None) -> int:
     ap.add_argument("--cases", type=int, default=8)
     ap.add_argument("--stop-time", type=float, default=12.0)
     ap.add_argument("--short-cases", type=int, default=300)
+    ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--dist", default=str(ROOT / "dist"))
     ap.add_argument("--skip", default="", help="comma-separated: throughput,memory")
     a = ap.parse_args(argv)
@@ -131,14 +134,20 @@ def main(argv=None) -> int:
     if "throughput" not in skip:
         scs = _cases(a.cases, a.stop_time)
         res["load_before"] = _load()
-        res["ceiling_before"] = _ceiling()
-        w1, r1 = _study(1, scs, ssp)
-        res["load_after_1"] = _load()
-        w2, r2 = _study(2, scs, ssp)
-        res["load_after_2"] = _load()
-        wp, figs = _plain(scs, ssp_path)
-        res["load_after_plain"] = _load()
-        res["ceiling_after"] = _ceiling()
+        res["ceiling"] = []
+        w1s, w2s, wps = [], [], []
+        for _ in range(a.reps):          # interleaved: the ratios come from the same minutes
+            res["ceiling"].append(_ceiling())
+            w1, r1 = _study(1, scs, ssp)
+            w2, r2 = _study(2, scs, ssp)
+            wp, figs = _plain(scs, ssp_path)
+            w1s.append(w1), w2s.append(w2), wps.append(wp)
+        res["load_after"] = _load()
+        res["ceiling"].append(_ceiling())
+        res.update(walls_1_worker_s=w1s, walls_2_workers_s=w2s, walls_plain_s=wps,
+                   speedups=[x / y for x, y in zip(w1s, w2s)],
+                   overheads=[x / y for x, y in zip(w1s, wps)])
+        w1, w2, wp = (statistics.median(v) for v in (w1s, w2s, wps))
         same = all(r.summary == f for r, f in zip(r1 + r2, figs + figs))
         res.update(wall_1_worker_s=w1, wall_2_workers_s=w2, wall_plain_s=wp,
                    cases_per_min_1=60 * a.cases / w1, cases_per_min_2=60 * a.cases / w2,
@@ -146,10 +155,13 @@ def main(argv=None) -> int:
                    figures_equal_plain=same)
         print(f"throughput: 1 worker {res['cases_per_min_1']:.1f} cases/min, 2 workers "
               f"{res['cases_per_min_2']:.1f} cases/min: x{res['speedup_2_over_1']:.2f} "
-              f"(target >= 1.7); load {res['load_before']} -> {res['load_after_2']}; two CPU-bound "
-              f"processes got x{res['ceiling_before']:.2f} before, x{res['ceiling_after']:.2f} after")
+              f"(target >= 1.7), medians of {a.reps}; per repetition "
+              + ", ".join(f"x{v:.2f}" for v in res["speedups"]) + f"; load {res['load_before']} -> "
+              f"{res['load_after']}; two CPU-bound processes got "
+              + ", ".join(f"x{v:.2f}" for v in res["ceiling"]) + " of one")
         print(f"overhead: 1-worker study {w1:.1f} s / plain loop {wp:.1f} s = "
-              f"{res['overhead_1_worker_over_plain']:.3f} (target <= 1.25); figures equal: {same}")
+              f"{res['overhead_1_worker_over_plain']:.3f} (target <= 1.25), per repetition "
+              + ", ".join(f"{v:.2f}" for v in res["overheads"]) + f"; figures equal: {same}")
     if "throughput" not in skip:
         starts = []
         for _ in range(3):

@@ -104,9 +104,14 @@ def plot(out: Path, st: Study, cases: list[Case], records: dict[str, dict]) -> l
             save(fig, f)
         return written
     k = ax_keys[0]
-    x = np.array([_num(c.values[k]) for c, _ in rows])
+    levels = _levels(c.values[k] for c, _ in rows)
+    numeric = not any(isinstance(v, str) for v in levels)
+    x = np.array([_num(c.values[k]) if numeric else float(levels.index(c.values[k]))
+                  for c, _ in rows])
     for f in figs:
         fig, ax = plt.subplots(figsize=(4.8, 3.4))
+        if not numeric:
+            ax.set_xticks(range(len(levels)), [_label(v) for v in levels])
         groups = _groups(rows, ax_keys[1:])
         for lab, g in groups.items():
             o = np.argsort(x[g])

@@ -1,4 +1,4 @@
-"""The ``deburr`` command line: build, simulate, validate, check-interface.
+"""The ``deburr`` command line: build, simulate, validate, check-interface, sweep.
 
 Exit codes (docs/exit-codes.md):
   0  success
@@ -97,6 +97,14 @@ def _cmd_system(args) -> int:
     return EXIT_OK
 
 
+def _cmd_sweep(args) -> int:
+    from .sweep import command
+    return command.run_study(Path(args.study), Path(args.out), dist=Path(args.dist),
+                             workers=args.workers, scheduler=args.scheduler,
+                             resume=args.resume, quiet=args.quiet,
+                             security=command.security(args))
+
+
 def _cmd_check_interface(args) -> int:
     from . import interface
     if args.role:
@@ -192,6 +200,20 @@ def main(argv=None) -> int:
     p.add_argument("--dist", default="dist")
     _use_options(p)
     p.set_defaults(func=_cmd_system)
+    p = sub.add_parser("sweep", help="run a parameter study (STUDY.toml) on Dask")
+    p.add_argument("study", metavar="STUDY.toml")
+    p.add_argument("--out", required=True, metavar="DIR")
+    p.add_argument("--dist", default="dist")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="worker processes of the embedded cluster (default: one per core)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="use a running Dask cluster")
+    p.add_argument("--resume", action="store_true",
+                   help="run only the cases not done in DIR, also if DIR holds another study")
+    p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.add_argument("--tls-ca-file", metavar="FILE")
+    p.add_argument("--tls-cert", metavar="FILE")
+    p.add_argument("--tls-key", metavar="FILE")
+    p.set_defaults(func=_cmd_sweep)
     p = sub.add_parser("check-interface", help="compare the interfaces of two FMUs of the same "
                        "role (inputs, outputs, parameters: causality, variability, units)")
     p.add_argument("a", metavar="A.fmu")

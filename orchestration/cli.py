@@ -8,9 +8,12 @@ Exit codes (docs/exit-codes.md):
   4  the simulation failed: an FMU returned an error status, a non-finite output, or
      overran the per-step timeout (results up to the failure are kept)
   5  output folder not writable / disk full (refused before the run, or reported)
+  6  an acceptance criterion of the scenario ([expect]) is not met
   130 interrupted (Ctrl-C / SIGTERM; results so far are kept)
 
-Errors are one line ``deburr: error: ...`` on stderr (no traceback unless --debug).
+Errors are one line ``deburr: error: ...`` on stderr (no traceback unless --debug); a list
+of problems (a system not fit to run, several failed variants) is a header line and an
+indented line per problem.
 """
 from __future__ import annotations
 
@@ -25,6 +28,7 @@ from pathlib import Path
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INVALID, EXIT_SIMULATION, EXIT_OUTPUT, EXIT_INTERRUPT = \
     0, 1, 2, 3, 4, 5, 130
+EXIT_EXPECT = 6
 
 
 class CliError(Exception):
@@ -80,7 +84,7 @@ def _cmd_simulate(args) -> int:
     if not (timeout >= 0 and timeout != float("inf")):
         raise CliError(f"--step-timeout {timeout!r}: must be >= 0 s (0: no timeout)")
     return run.run_scenario(sc, Path(args.out), dist=Path(args.dist), progress=not args.quiet,
-                            step_timeout=timeout,
+                            step_timeout=timeout, junit=Path(args.junit) if args.junit else None,
                             save_state=Path(args.save_state) if args.save_state else None,
                             resume=Path(args.resume) if args.resume else None)
 
@@ -114,13 +118,27 @@ def main(argv=None) -> int:
     p.add_argument("files", nargs="*", help="FMU or SSP files (default: everything in DIST)")
     p.add_argument("--dist", default="dist")
     p.set_defaults(func=_cmd_validate)
-    p = sub.add_parser("simulate", help="simulate a scenario TOML file")
-    p.add_argument("scenario")
-    p.add_argument("--out", default="results")
-    p.add_argument("--dist", default="dist")
+    p = sub.add_parser("simulate", help="simulate a scenario TOML file",
+                       description="Run a scenario and its ablations; write the CSV, JSON and "
+                       "PNG results into OUT and check its [expect] criteria (exit code 6 "
+                       "when one fails). Format: docs/scenarios.md; exit codes: "
+                       "docs/exit-codes.md.")
+    p.add_argument("scenario",
+                   help="the scenario file, TOML (e.g. scenarios/paper_simulation.toml)")
+    p.add_argument("--out", default="results", metavar="DIR",
+                   help="folder of the results: <name>.csv, <name>__<variant>.csv, "
+                        "<name>.json, <name>.png, <name>_ablations.png (default: results)")
+    p.add_argument("--dist", default="dist", metavar="DIR",
+                   help="folder of the built system files, where a scenario's `system` is "
+                        "looked up when it is not beside the scenario (default: dist)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a scenario value, e.g. Controller.fast_enabled=0")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+                   help="override a scenario value: Component.parameter=value "
+                        "(Controller.fast_enabled=0) or section.key=value (start.r_n=-0.002, "
+                        "master.algorithm=\"jacobi\"); the value is read as TOML")
+    p.add_argument("--junit", metavar="FILE",
+                   help="write the acceptance checks as a JUnit XML report (for CI)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress (a bar on a terminal, a line every 10 %% otherwise)")
     p.add_argument("--no-ablations", action="store_true", help="run the scenario only")
     p.add_argument("--stop-time", type=float, help="override [experiment] stop_time (s)")
     p.add_argument("--step-timeout", type=float, metavar="SECONDS",

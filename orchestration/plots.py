@@ -48,7 +48,8 @@ def envelope(t, y, buckets: int):
     return t[idx], y[idx]
 
 
-def plot(res, path, lambda_d: float, f_td: float, title: str = ""):
+def plot(res, path, lambda_d: float, f_td: float, title: str = "", t_from: float | None = None,
+         b3: float | None = None):
     """The paper's Fig. 3 panels (a)-(f) plus link deflections and feed rate, as a PNG."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -94,4 +95,29 @@ def plot(res, path, lambda_d: float, f_td: float, title: str = ""):
             a.legend(loc="best", fontsize=7)
     ax[6].set_xlabel("t (s)"); ax[7].set_xlabel("t (s)")
     fig.suptitle(title)
+    fig.savefig(path, dpi=DPI)
+
+
+def plot_compare(results: dict, path, lambda_d: float, f_td: float, title: str = "",
+                 t_from: float | None = None):
+    """The variants compared: normal force, cutting force, tip deflection, feed."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    fig = Figure(figsize=(10, 11), dpi=DPI)
+    FigureCanvasAgg(fig)
+    ax = fig.subplots(4, 1, sharex=True)
+    for label, r in results.items():
+        t = r["time"]
+        ax[0].plot(t, r["Process.lambda"], lw=0.8, label=label)
+        ax[1].plot(t, r["Process.f_t"], lw=0.8, label=label)
+        ax[2].plot(t, 1e3 * np.hypot(r["Plant.tip_deflection[1]"], r["Plant.tip_deflection[2]"]),
+                   lw=0.8, label=label)
+        ax[3].plot(t, 1e3 * r["Process.dr_t"], lw=0.8, label=label)
+    ax[0].axhline(lambda_d, color="k", ls="--", lw=0.8)
+    ax[1].axhline(f_td, color="k", ls="--", lw=0.8)
+    for a, lab in zip(ax, ["lambda (N)", "f_t (N)", "|tip deflection| (mm)", "feed (mm/s)"]):
+        a.set_ylabel(lab); a.grid(True, lw=0.3); a.legend(fontsize=7)
+    ax[-1].set_xlabel("t (s)")
+    fig.suptitle(title)
+    fig.tight_layout()
     fig.savefig(path, dpi=DPI)

@@ -1,4 +1,4 @@
-"""Summary figures and plots of a deburring run (issue: the paper's Fig. 3 reproduced).
+"""Summary figures of a deburring run (the PNGs: orchestration/plots.py).
 
 All functions take the structured result array (``time`` plus ``Component.variable``
 columns, as fmpy's utilities use) and plain numbers; nothing here runs a simulation.
@@ -8,6 +8,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+#: the default start of the figures' window, s ([summary] t_from)
+DEFAULT_T_FROM = 2.0
 
 
 def _rms(x) -> float:
@@ -44,7 +47,7 @@ def vibration(res, window: float = 0.25) -> np.ndarray:
     return np.hypot(*out)
 
 
-def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = 2.0,
+def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFAULT_T_FROM,
               skip_after_change: float = 0.5) -> dict:
     """The figures of the paper scenario, measured over t >= t_from."""
     t = res["time"]
@@ -90,28 +93,7 @@ def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = 2.0,
             "feed_error_rel": (feed - expected) / expected if math.isfinite(expected) else float("nan"),
             "mean_f_t": float(np.mean(f_t[m])),
         })
+    errs = [abs(s["feed_error_rel"]) for s in out["sections"]]
+    out["n_sections"] = len(out["sections"])
+    out["max_feed_error_rel"] = max(errs) if errs else float("nan")
     return out
-
-
-def plot_compare(results: dict, path, lambda_d: float, f_td: float, title: str = ""):
-    """Ablation comparison: normal force, cutting force, tip deflection, feed."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
-    for label, r in results.items():
-        t = r["time"]
-        ax[0].plot(t, r["Process.lambda"], lw=0.8, label=label)
-        ax[1].plot(t, r["Process.f_t"], lw=0.8, label=label)
-        ax[2].plot(t, 1e3 * np.hypot(r["Plant.tip_deflection[1]"], r["Plant.tip_deflection[2]"]),
-                   lw=0.8, label=label)
-        ax[3].plot(t, 1e3 * r["Process.dr_t"], lw=0.8, label=label)
-    ax[0].axhline(lambda_d, color="k", ls="--", lw=0.8)
-    ax[1].axhline(f_td, color="k", ls="--", lw=0.8)
-    for a, lab in zip(ax, ["lambda (N)", "f_t (N)", "|tip deflection| (mm)", "feed (mm/s)"]):
-        a.set_ylabel(lab); a.grid(True, lw=0.3); a.legend(fontsize=7)
-    ax[-1].set_xlabel("t (s)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)

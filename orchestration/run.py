@@ -26,12 +26,14 @@ import tempfile
 import time
 from pathlib import Path
 
-from . import plots, report
+from . import expect, plots, report
+from . import junit as junit_report
+from .progress import progress as progress_line
 from .aborts import Interrupted, interrupt_handlers
 from .archive import SystemFileError, Unpacked
 from .master import Master, MasterError, StateError
 from .recorder import CsvRecorder, OutputError
-from .scenario import Scenario, ScenarioError
+from .scenario import Scenario, ScenarioError, system_path
 from .ssp import read_extracted
 
 __all__ = ["run_scenario", "run_one", "OutputError", "Interrupted", "DEFAULT_STEP_TIMEOUT"]
@@ -42,24 +44,6 @@ DEFAULT_STEP_TIMEOUT = 60.0
 CELL = ("Plant", "Process", "Trajectory", "Controller")
 #: bytes per CSV value, generously (repr of a double and a comma)
 _BYTES_PER_VALUE = 25
-
-
-def _progress_bar(label: str):
-    start = time.monotonic()
-    last = [-1]
-
-    def show(frac: float):
-        pct = int(frac * 100)
-        if pct == last[0]:
-            return
-        last[0] = pct
-        n = pct // 4
-        el = time.monotonic() - start
-        sys.stderr.write(f"\r{label} [{'#' * n}{'.' * (25 - n)}] {pct:3d}% {el:6.1f} s")
-        if pct >= 100:
-            sys.stderr.write("\n")
-        sys.stderr.flush()
-    return show
 
 
 def check_output_dir(out: Path) -> None:
@@ -108,6 +92,24 @@ def _apply_master_settings(spec, sc: Scenario):
     spec.output_divisor = sc.output_divisor
 
 
+def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorithm=None,
+            step_timeout: float | None = None):
+    """The master of one variant, checked but not started: ``(master, spec)``. Reads the
+    system file, applies the scenario's master settings and parameter values (the variant's
+    ``overrides`` on top) and lets the master check them against its FMUs; loads no FMU
+    binary. ``unpacked``: where the SSP and its FMUs are extracted. Raises ScenarioError or
+    SystemFileError (bad input)."""
+    params = {c: dict(v) for c, v in sc.parameters.items()}
+    for c, v in (overrides or {}).items():
+        params.setdefault(c, {}).update(v)
+    spec = read_extracted(ssp_path, unpacked.folder(ssp_path, "SSP", "ssp"))
+    sc2 = Scenario(**{**sc.__dict__, "parameters": params})
+    _apply_master_settings(spec, sc2)
+    m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
+               step_timeout=step_timeout)
+    return m, spec
+
+
 def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progress=None,
             algorithm=None, ctx: dict | None = None, step_timeout: float | None = None,
             resume: bytes | None = None, save_state: Path | None = None,
@@ -121,18 +123,12 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
     time there. ``unpacked``: where the SSP and its FMUs are extracted, shared by the runs of
     one scenario (None: a temporary folder of this run)."""
     ctx = {} if ctx is None else ctx
-    params = {c: dict(v) for c, v in sc.parameters.items()}
-    for c, v in (overrides or {}).items():
-        params.setdefault(c, {}).update(v)
     with contextlib.ExitStack() as stack:
         if unpacked is None:
             unpacked = Unpacked(Path(stack.enter_context(
                 tempfile.TemporaryDirectory(prefix="deburr_ssp_"))))
-        spec = read_extracted(ssp_path, unpacked.folder(ssp_path, "SSP", "ssp"))
-        sc2 = Scenario(**{**sc.__dict__, "parameters": params})
-        _apply_master_settings(spec, sc2)
-        m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
-                   step_timeout=step_timeout)
+        m, spec = prepare(sc, ssp_path, overrides, algorithm=algorithm, unpacked=unpacked,
+                          step_timeout=step_timeout)
         ctx["master"] = m
         try:
             if resume is not None or save_state is not None:
@@ -204,14 +200,52 @@ def _failure(exc: BaseException, csv_path: Path, ctx: dict) -> dict:
     }
 
 
+def check_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
+                   step_timeout: float | None = None) -> None:
+    """Check every variant as its run would (its master settings, its parameter values
+    against the FMUs) before the first one starts: bad input is refused before anything
+    runs. The message of an ablation's problem names it, ``[ablations.<variant>] ...``."""
+    for label, ov in variants:
+        try:
+            m, _ = prepare(sc, ssp_path, ov, unpacked=unpacked, step_timeout=step_timeout)
+        except (ScenarioError, SystemFileError) as exc:
+            if label == "full":
+                raise
+            raise type(exc)(f"[ablations.{label}] {exc}") from None
+        m.close()
+
+
+def summary_window(sc: Scenario) -> tuple[dict, str]:
+    """The keyword arguments of :func:`report.summarize`: the scenario's ``[summary]``
+    with ``t_from`` at most half the stop time (a run shorter than twice ``t_from`` is
+    measured over its second half), and the note saying so ("" if not shortened)."""
+    kw = dict(sc.summary)
+    t_from = kw.get("t_from", report.DEFAULT_T_FROM)
+    if t_from <= sc.stop_time / 2:
+        return kw, ""
+    kw["t_from"] = sc.stop_time / 2
+    return kw, (f"deburr: note: the figures are measured over t >= {kw['t_from']:g} s (half "
+                f"the stop time {sc.stop_time:g} s), not t >= {t_from:g} s ([summary] t_from)")
+
+
+class VariantsFailed(MasterError):
+    """One or more variants of a scenario failed (the others ran): exit code 4."""
+
+
 def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                  step_timeout: float | None = DEFAULT_STEP_TIMEOUT,
-                 save_state: Path | None = None, resume: Path | None = None) -> int:
+                 save_state: Path | None = None, resume: Path | None = None,
+                 junit: Path | None = None) -> int:
     """Run the scenario and its ablations; write CSV, JSON and PNG files into ``out``.
-    ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations)."""
-    ssp_path = Path(sc.system) if Path(sc.system).is_absolute() else dist / sc.system
-    if not ssp_path.exists():
-        raise SystemFileError(f"system file {ssp_path} not found: run `deburr build` first")
+    ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations).
+
+    Every variant is checked before the first runs (:func:`check_variants`). A variant
+    that fails does not stop the others: its record (message, overrides) goes into the
+    JSON, the plots show the variants that ran, and a :class:`VariantsFailed` (exit code
+    4) naming it is raised at the end. An interruption or an output error stops the run.
+    The scenario's ``[expect]`` criteria are then checked (:mod:`.expect`): a line each,
+    and exit code 6 when one fails; ``junit``: write them as a JUnit XML report."""
+    ssp_path = resolve_system(sc, dist)
     check_output_dir(out)
     blob = None
     if resume is not None:
@@ -224,6 +258,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     variants = [("full", {})] + ([] if (save_state or resume) else list(sc.ablations.items()))
     summary = {"scenario": sc.name, "description": sc.description, "variants": {}}
     results = {}
+    failed: dict[str, BaseException] = {}
     json_path = out / f"{sc.name}.json"
     if resume is not None and json_path.exists():
         try:
@@ -233,10 +268,12 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     cell = True
     with interrupt_handlers(), tempfile.TemporaryDirectory(prefix="deburr_run_") as tmp:
         unpacked = Unpacked(Path(tmp))    # every variant runs the same extracted FMUs
+        check_variants(sc, ssp_path, variants, unpacked, step_timeout)
+        window, note = summary_window(sc)
         for label, ov in variants:
             stem = sc.name if label == "full" else f"{sc.name}__{label}"
             csv_path = out / f"{stem}.csv"
-            bar = _progress_bar(f"{stem}") if progress else None
+            bar = progress_line(stem) if progress else None
             t0 = time.monotonic()
             ctx: dict = {}
             try:
@@ -244,9 +281,9 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                                               step_timeout=step_timeout, resume=blob,
                                               save_state=save_state, unpacked=unpacked)
             except (MasterError, OutputError, Interrupted, KeyboardInterrupt) as exc:
-                if bar:
+                if bar and bar.tty:
                     sys.stderr.write("\n")
-                summary["variants"][label] = _failure(exc, csv_path, ctx)
+                summary["variants"][label] = {**_failure(exc, csv_path, ctx), "overrides": ov}
                 try:
                     _write_json(json_path, summary)
                 except OutputError:
@@ -255,13 +292,19 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                 if isinstance(exc, (Interrupted, KeyboardInterrupt)):
                     raise Interrupted(f"{summary['variants'][label]['message']}; results so far "
                                       f"are kept in {csv_path}") from None
-                raise
+                if not isinstance(exc, MasterError):
+                    raise
+                failed[label] = exc
+                continue
             wall = time.monotonic() - t0
             cell = bool(fig)
             if cell:
+                if note:
+                    print(note, file=sys.stderr)
+                    note = ""
                 res = results[label] = rec.result()
                 s = report.summarize(res, fig["Controller.lambda_d"], fig["Trajectory.f_td"],
-                                     fig["Trajectory.b3"], **sc.summary)
+                                     fig["Trajectory.b3"], **window)
             else:
                 s = {}
             s.update(status="ok", csv=csv_path.name, algorithm=algorithm, rows=rec.rows_flushed,
@@ -271,26 +314,83 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                      instances=ctx.get("instances", {}))
             summary["variants"][label] = s
             _write_json(json_path, summary)
-        if cell:
-            full = summary["variants"]["full"]
-            plots.plot(results["full"], out / f"{sc.name}.png", full["lambda_d"], full["f_td"],
-                       title=f"{sc.name}: {sc.description}")
-            if len(results) > 1:
-                report.plot_compare(results, out / f"{sc.name}_ablations.png", full["lambda_d"],
-                                    full["f_td"], title=f"{sc.name}: ablations")
+        pngs = _plot(sc, out, summary["variants"], results) if cell and results else []
+    outcomes = expect.check(sc, summary["variants"])
+    if outcomes:
+        summary["expect"] = [o.record() for o in outcomes]
     _write_json(json_path, summary)
     for label, s in summary["variants"].items():
-        if cell:
-            print(f"{label:>16}: RMS(lambda-lambda_d) = {s['rms_lambda_error']:.4g} N, "
-                  f"RMS(f_t-f_td) = {s['rms_f_t_error']:.4g} N, RMS(r_t-r_td) = "
-                  f"{1e3 * s['rms_r_t_error']:.4g} mm, RMS tip vibration = "
-                  f"{1e3 * s['rms_tip_vibration']:.4g} mm, RTF = {s['real_time_factor']:.2f}")
-        else:
-            print(f"{label:>16}: {s['rows']} rows to t = {s['last_time']!r} s")
-    written = [f"{sc.name}.csv", json_path.name] + ([f"{sc.name}.png"] if cell else [])
+        print(_console_line(label, s, cell))
+    for o in outcomes:
+        print(o.line())
+    csvs = [s["csv"] for s in summary["variants"].values() if s.get("csv")]
+    written = csvs + [json_path.name] + pngs
+    if junit is not None:
+        junit_report.write(junit, sc.name, summary["variants"], outcomes)
+        written.append(str(junit))
     print(f"wrote {out / written[0]}, " + ", ".join(written[1:])
           + (f", state {save_state}" if save_state else ""))
+    if failed:
+        raise _variants_failed(failed, summary["variants"])
+    if any(not o.ok for o in outcomes):
+        raise expect.ExpectationFailed(outcomes)
     return 0
+
+
+def _plot(sc: Scenario, out: Path, variants: dict, results: dict) -> list[str]:
+    """The PNGs of the variants that ran: ``<name>.png`` of the scenario itself (if it
+    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one)."""
+    written = []
+    first = variants["full"] if "full" in results else variants[next(iter(results))]
+    if "full" in results:
+        plots.plot(results["full"], out / f"{sc.name}.png", first["lambda_d"], first["f_td"],
+                   title=f"{sc.name}: {sc.description}", t_from=first["t_from"],
+                   b3=first["b3"])
+        written.append(f"{sc.name}.png")
+    if len(results) > 1:
+        plots.plot_compare(results, out / f"{sc.name}_ablations.png", first["lambda_d"],
+                           first["f_td"], title=f"{sc.name}: ablations", t_from=first["t_from"])
+        written.append(f"{sc.name}_ablations.png")
+    return written
+
+
+def _fmt(x, scale=1.0) -> str:
+    return "n/a" if x is None or not math.isfinite(x) else f"{scale * x:.4g}"
+
+
+def _console_line(label: str, s: dict, cell: bool) -> str:
+    if s.get("status") != "ok":
+        return f"{label:>16}: {s['status']}: {s['message']}"
+    if cell and "rms_lambda_error" in s:
+        return (f"{label:>16}: RMS(lambda-lambda_d) = {_fmt(s['rms_lambda_error'])} N, "
+                f"RMS(f_t-f_td) = {_fmt(s['rms_f_t_error'])} N, RMS(r_t-r_td) = "
+                f"{_fmt(s['rms_r_t_error'], 1e3)} mm, RMS tip vibration = "
+                f"{_fmt(s['rms_tip_vibration'], 1e3)} mm, RTF = {_fmt(s['real_time_factor'])}")
+    return f"{label:>16}: {s['rows']} rows to t = {s['last_time']!r} s"
+
+
+def _variants_failed(failed: dict, variants: dict) -> MasterError:
+    """The error of the failed variants: the failure itself when the scenario has no
+    ablations; else one line naming the variant, or a header and a line per variant."""
+    def named(label):
+        return str(failed[label]) if label == "full" else f"[ablations.{label}] {failed[label]}"
+    if len(variants) == 1:
+        return next(iter(failed.values()))
+    if len(failed) == 1:
+        label = next(iter(failed))
+        return VariantsFailed(f"{named(label)} (the other variants ran)")
+    return VariantsFailed(f"{len(failed)} of {len(variants)} variants failed:\n  "
+                          + "\n  ".join(named(k) for k in failed))
+
+
+def resolve_system(sc: Scenario, dist: Path) -> Path:
+    """The scenario's system file (see :func:`.scenario.system_path`); refuses a missing
+    one, saying to run ``deburr build`` only for a file that the build writes."""
+    ssp_path, from_dist = system_path(sc, dist)
+    if not ssp_path.exists():
+        hint = ": run `deburr build` first" if from_dist else ""
+        raise SystemFileError(f"system file {ssp_path} not found{hint}")
+    return ssp_path
 
 
 def _write_json(path: Path, data) -> None:

@@ -42,6 +42,7 @@ import math
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 from fmus.controller.kinematics import inverse_kinematics
 from fmus.controller.params import ControllerParams
@@ -51,13 +52,58 @@ from fmus.process import edge as E
 from fmus.process.model import ProcessParams
 from fmus.trajectory.model import TrajectoryParams
 
-TOP_KEYS = {"name", "description", "system", "experiment", "master", "summary", "ablations",
-            "start"}
-START_KEYS = {"r_t": float, "r_n": float, "elbow": int}
-EXPERIMENT_KEYS = {"stop_time": float, "start_time": float}
-MASTER_KEYS = {"algorithm": str, "coupling_divisor": int, "output_divisor": int,
-               "step_timeout": float}
-SUMMARY_KEYS = {"t_from": float, "skip_after_change": float}
+from .expect import Criterion, check_relative, parse_criteria
+from .suggest import did_you_mean
+
+class Key(NamedTuple):
+    """One key of a scenario file: its TOML type, unit, default and meaning (the
+    reference, docs/scenarios.md, lists each; a test holds the two equal)."""
+    type: type
+    unit: str
+    default: object
+    meaning: str
+
+
+#: every fixed key of a scenario file, by section ("" the top level); the component tables
+#: ([Plant], ...) take the parameters of their records, [ablations.<variant>] keys
+#: "Component.parameter", [expect] the figures of the summary (orchestration/expect.py)
+KEYS: dict[str, dict[str, Key]] = {
+    "": {
+        "name": Key(str, "", "the file's stem", "names the results"),
+        "description": Key(str, "", "", "written into the JSON and the plot's title"),
+        "system": Key(str, "", "DeburringSystem.ssp", "the system file (SSP)"),
+    },
+    "experiment": {
+        "stop_time": Key(float, "s", 12.0, "end of the run"),
+        "start_time": Key(float, "s", None, "accepted, not supported by deburr simulate"),
+    },
+    "master": {
+        "algorithm": Key(str, "", None, "gauss-seidel or jacobi"),
+        "coupling_divisor": Key(int, "", None, "plant and process exchange every T/N"),
+        "output_divisor": Key(int, "", 1, "rows per controller period"),
+        "step_timeout": Key(float, "s", None, "wall-clock limit of a macro step"),
+    },
+    "summary": {
+        "t_from": Key(float, "s", 2.0, "figures measured over t >= t_from"),
+        "skip_after_change": Key(float, "s", 0.5, "left out after each burr change"),
+    },
+    "start": {
+        "r_t": Key(float, "m", 0.0, "arc length along the edge"),
+        "r_n": Key(float, "m", 0.0, "normal coordinate"),
+        "elbow": Key(int, "", 1, "elbow configuration, 1 or -1"),
+    },
+}
+#: tables of the top level besides KEYS' sections and the components
+TABLES = ("ablations", "expect")
+TOP_KEYS = set(KEYS[""]) | {k for k in KEYS if k} | set(TABLES)
+START_KEYS = {k: v.type for k, v in KEYS["start"].items()}
+EXPERIMENT_KEYS = {k: v.type for k, v in KEYS["experiment"].items()}
+MASTER_KEYS = {k: v.type for k, v in KEYS["master"].items()}
+SUMMARY_KEYS = {k: v.type for k, v in KEYS["summary"].items()}
+#: the system files `deburr build` writes into dist/
+BUILT_SYSTEMS = ("DeburringSystem.ssp", "DeburringSystemNative.ssp", "DeburringSystem.fmu")
+#: the prefix of a `system` taken in --dist only
+DIST_PREFIX = "dist:"
 _SCALE = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "ms": ("s", 1e-3),
           "deg": ("rad", math.pi / 180.0), "g": ("kg", 1e-3), "mN": ("N", 1e-3),
           "kN": ("N", 1e3), "mm/s": ("m/s", 1e-3), "kHz": ("Hz", 1e3)}
@@ -83,6 +129,8 @@ class Scenario:
     summary: dict[str, float] = field(default_factory=dict)
     start: dict[str, float] = field(default_factory=dict)
     ablations: dict[str, dict[str, dict[str, object]]] = field(default_factory=dict)
+    #: acceptance criteria by variant ("full": the scenario's [expect])
+    expect: dict[str, list[Criterion]] = field(default_factory=dict)
 
 
 def component_records() -> dict:
@@ -146,7 +194,8 @@ def _params_table(where, table, records):
     out = {}
     for k, v in table.items():
         if rec is not None and k not in fields:
-            raise ScenarioError(f"[{where}] {k}: {comp} has no parameter {k!r}")
+            raise ScenarioError(f"[{where}] {k}: {comp} has no parameter {k!r}"
+                                + did_you_mean(k, fields))
         out[k] = _param_value(f"[{where}] {k}", v, fields.get(k))
     return out
 
@@ -156,8 +205,10 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
     components = set(components or ["Plant", "Process", "Trajectory", "Controller"])
     unknown = set(data) - TOP_KEYS - components
     if unknown:
+        first = sorted(unknown)[0]
         raise ScenarioError(f"unknown key(s) {sorted(unknown)}: expected {sorted(TOP_KEYS)} or a "
-                            f"component name {sorted(components)}")
+                            f"component name {sorted(components)}"
+                            + did_you_mean(first, TOP_KEYS | components))
     sc = Scenario(name=_typed("name", data.get("name", name), str), path=path)
     sc.description = _typed("description", data.get("description", ""), str)
     sc.system = _typed("system", data.get("system", sc.system), str)
@@ -168,7 +219,8 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
             raise ScenarioError(f"[{section}] must be a table")
         for k, v in table.items():
             if k not in keys:
-                raise ScenarioError(f"[{section}] {k}: unknown key; known: {sorted(keys)}")
+                raise ScenarioError(f"[{section}] {k}: unknown key; known: {sorted(keys)}"
+                                    + did_you_mean(k, keys))
             v = _typed(f"[{section}] {k}", v, keys[k])
             if section == "experiment":
                 setattr(sc, k, v)
@@ -198,9 +250,29 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
     for variant, table in abl.items():
         if not isinstance(table, dict):
             raise ScenarioError(f"[ablations.{variant}] must be a table of 'Component.parameter' = value")
+        if variant == "full":
+            raise ScenarioError("[ablations.full]: 'full' names the scenario itself; choose "
+                                "another variant name")
+        crit = table.get("expect", {})
         sc.ablations[variant] = parse_overrides(
-            [(k, v) for k, v in table.items()], components, records, where=f"[ablations.{variant}]")
+            [(k, v) for k, v in table.items() if k != "expect"], components, records,
+            where=f"[ablations.{variant}]")
+        if crit:
+            sc.expect[variant] = _criteria(f"[ablations.{variant}.expect]", crit)
+    if data.get("expect"):
+        sc.expect["full"] = _criteria("[expect]", data["expect"])
+    try:
+        check_relative(sc.expect, ["full", *sc.ablations])
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
     return sc
+
+
+def _criteria(where, table) -> list[Criterion]:
+    try:
+        return parse_criteria(where, table)
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
 
 
 def parse_overrides(items, components=None, records=None, where="--set"):
@@ -213,17 +285,22 @@ def parse_overrides(items, components=None, records=None, where="--set"):
             raise ScenarioError(f"{where} {key!r}: expected Component.parameter")
         comp, par = key.split(".", 1)
         if comp not in components:
-            raise ScenarioError(f"{where} {key!r}: unknown component {comp!r}; known: {sorted(components)}")
+            raise ScenarioError(f"{where} {key!r}: unknown component {comp!r}; known: "
+                                f"{sorted(components)}" + did_you_mean(comp, components))
         rec = records.get(comp)
         fields = {f.name: f for f in dataclasses.fields(rec)} if rec else {}
         if rec is not None and par not in fields:
-            raise ScenarioError(f"{where} {key!r}: {comp} has no parameter {par!r}")
+            raise ScenarioError(f"{where} {key!r}: {comp} has no parameter {par!r}"
+                                + did_you_mean(par, fields))
         out.setdefault(comp, {})[par] = _param_value(f"{where} {key}", value, fields.get(par))
     return out
 
 
 def load(path: Path, overrides: list[str] = ()) -> Scenario:
-    """Read and check a scenario file; ``overrides`` are ``Component.parameter=value``."""
+    """Read and check a scenario file; ``overrides`` are ``Component.parameter=value`` (on
+    top of the component tables), ``section.key=value`` (``start.r_n=-0.002``,
+    ``master.algorithm="jacobi"``, ``experiment.stop_time=3``: as if the file had it) or
+    a top-level ``key=value`` (``system="Mine.ssp"``)."""
     path = Path(path)
     if not path.exists():
         raise ScenarioError(f"scenario file {path} does not exist")
@@ -233,20 +310,48 @@ def load(path: Path, overrides: list[str] = ()) -> Scenario:
         raise ScenarioError(f"scenario file {path} is not valid TOML: {exc}") from None
     except UnicodeDecodeError:
         raise ScenarioError(f"scenario file {path} is not a text file") from None
-    sc = parse(data, path.stem, path)
     items = []
     for o in overrides:
         if "=" not in o:
-            raise ScenarioError(f"--set {o!r}: expected Component.parameter=value")
+            raise ScenarioError(f"--set {o!r}: expected Component.parameter=value or "
+                                "section.key=value")
         k, v = o.split("=", 1)
+        k = k.strip()
         try:
             v = tomllib.loads(f"v = {v}")["v"]
         except tomllib.TOMLDecodeError:
             v = v
-        items.append((k.strip(), v))
+        section, _, key = k.rpartition(".")
+        if k in KEYS[""]:
+            data[k] = v             # a top-level key: checked by parse as if in the file
+        elif section in KEYS and section:
+            if not isinstance(data.setdefault(section, {}), dict):
+                raise ScenarioError(f"--set {k!r}: [{section}] of the file is not a table")
+            data[section][key] = v
+        else:
+            items.append((k, v))
+    sc = parse(data, path.stem, path)
     for comp, vals in parse_overrides(items).items():
         sc.parameters.setdefault(comp, {}).update(vals)
     return sc
+
+
+def system_path(sc: Scenario, dist: Path) -> tuple[Path, bool]:
+    """Where the scenario's ``system`` is: ``(path, from_dist)``. An absolute path is
+    itself; ``dist:NAME`` is NAME in ``dist``; a relative path is taken in the scenario
+    file's folder if it is there, else in ``dist`` (the system files of the build:
+    ``system = "DeburringSystemNative.ssp"`` of the shipped scenarios)."""
+    system = sc.system
+    if system.startswith(DIST_PREFIX):
+        name = system[len(DIST_PREFIX):]
+        return Path(dist) / name, name in BUILT_SYSTEMS
+    if Path(system).is_absolute():
+        return Path(system), False
+    if sc.path is not None:
+        local = Path(sc.path).parent / system
+        if local.exists():
+            return local, False
+    return Path(dist) / system, system in BUILT_SYSTEMS
 
 
 def apply_start(sc: Scenario) -> None:

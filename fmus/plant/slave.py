@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..slavebase import DeburrSlave, ModelError
 from . import model
 from .params import PlantFmuParams
@@ -44,6 +46,9 @@ class Plant(DeburrSlave):
         self.arm = model.build(self.params)
         self.x = model.initial_state(self.arm).tolist()     # [q; q'] as a list of floats
         self.c["mode_freq"][:] = model.mode_frequencies(self.arm)
+        # the model's range (_beyond_reach): phi_ij(l_i) per link, the link lengths, the reach
+        self._range = ([[float(v) for v in row] for row in self.arm.phiL],
+                       [float(v) for v in self.arm.l], float(np.sum(self.arm.l)))
 
     def evaluate_lazy(self, group):
         if group == "tip":
@@ -84,8 +89,58 @@ class Plant(DeburrSlave):
     def step(self, t, h):
         n_sub = max(1, math.ceil(h / self.params.h_max - 1e-9))
         uv = self.uv
-        self.x = x = model.step_list(self.arm, self.x, uv[self._sl_tau], uv[self._sl_F], h,
-                                     n_sub, method="dop853" if self.params.integrator else "rk4")
+        x0 = self.x
+        try:
+            # a diverging state overflows: said below in words, not as numpy's warnings
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                x = model.step_list(self.arm, x0, uv[self._sl_tau], uv[self._sl_F], h, n_sub,
+                                    method="dop853" if self.params.integrator else "rk4")
+        except (ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+            # the arithmetic's own words for the log (deburr --log-level info), the physics
+            # for the user
+            self.log(f"Plant '{self.instance_name}': the step from t = {t!r} s raised "
+                     f"{type(exc).__name__}: {exc}")
+            raise ModelError(self._diverged(t, h, x0, "the mass matrix became singular at a "
+                                            "stage of the step")) from exc
         if not (math.isfinite(sum(x)) or all(map(math.isfinite, x))):
-            raise ModelError(f"the plant's state is not finite at t = {t + h!r} s: the "
-                             "integration diverged")
+            raise ModelError(self._diverged(t, h, x0, f"the state is not finite at "
+                                            f"t = {t + h!r} s"))
+        self.x = x
+        beyond = self._beyond_reach(x)
+        if beyond:
+            raise ModelError(self._diverged(t, h, x0, f"{beyond} at t = {t + h!r} s"))
+
+    def _beyond_reach(self, x) -> str:
+        """What puts the state x out of the model's range, or "": a link deflection
+        (phi_i(l_i) q_f,i, the tip of link i off its rigid line) longer than the link, or the
+        tool farther from the base than the arm reaches (sum of the link lengths)."""
+        arm = self.arm
+        N, n_e = arm.N, arm.n_e
+        phiL, lengths, reach = self._range
+        for i in range(N):
+            w = sum(phiL[i][j] * x[N + i * n_e + j] for j in range(n_e))
+            if abs(w) > lengths[i]:
+                return (f"the deflection of link {i + 1} ({w:.3g} m) exceeds its length "
+                        f"({lengths[i]:.3g} m)")
+        (px, py), _ = model.tip_state(arm, x)
+        if math.hypot(px, py) > reach:
+            return (f"the tool left the arm's reach (|x_tip| = {math.hypot(px, py):.3g} m > "
+                    f"{reach:.3g} m)")
+        return ""
+
+    def _diverged(self, t, h, x0, what: str) -> str:
+        """The message of a step whose integration failed, by what happened physically:
+        the mass matrix at the step's start not positive definite (the link deflections
+        beyond the assumed-modes model's range), else the state growing without bound."""
+        arm = self.arm
+        q0 = np.asarray(x0[:arm.nq], float)
+        lowest = float(np.linalg.eigvalsh(model.mass_matrix(arm, q0))[0])
+        if not lowest > 0.0:
+            return (f"the mass matrix is not positive definite at t = {t!r} s (its lowest "
+                    f"eigenvalue {lowest:.3g}; link deflections q_f = "
+                    f"{[round(v, 6) for v in x0[arm.N:arm.nq]]} beyond the model's range): {what}")
+        rates = max(abs(v) for v in x0[arm.nq:])
+        return (f"the integration diverged in the step from t = {t!r} s ({what}; the largest "
+                f"joint or modal rate at its start {rates:.3g}): the closed loop is unstable "
+                f"(e.g. the controller's gains) or Plant.h_max = {self.params.h_max:g} s is "
+                "too long for the arm's fastest mode")

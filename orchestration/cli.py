@@ -77,6 +77,12 @@ def _cmd_simulate(args) -> int:
     if args.stop_time is not None:
         if not (args.stop_time > 0 and args.stop_time != float("inf")):
             raise CliError(f"--stop-time {args.stop_time!r}: must be a finite time > 0")
+        if args.stop_time < sc.stop_time and sc.expect:
+            # the criteria are claims about the run the scenario describes: a shortened one
+            # is a quick look, not that run
+            print(f"deburr: note: [expect] not checked: the run stops at {args.stop_time:g} s, "
+                  f"before the scenario's stop time {sc.stop_time:g} s", file=sys.stderr)
+            sc.expect = {}
         sc.stop_time = args.stop_time
     timeout = args.step_timeout
     if timeout is None:

@@ -244,6 +244,8 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
         sc.parameters[comp] = _params_table(comp, data[comp], records)
     if sc.start:
         apply_start(sc)
+    if data.get("expect"):
+        sc.expect["full"] = _criteria("[expect]", data["expect"])
     abl = data.get("ablations", {})
     if not isinstance(abl, dict):
         raise ScenarioError("[ablations] must be a table of variants")
@@ -259,8 +261,6 @@ def parse(data: dict, name: str, path: Path | None = None, components=None) -> S
             where=f"[ablations.{variant}]")
         if crit:
             sc.expect[variant] = _criteria(f"[ablations.{variant}.expect]", crit)
-    if data.get("expect"):
-        sc.expect["full"] = _criteria("[expect]", data["expect"])
     try:
         check_relative(sc.expect, ["full", *sc.ablations])
     except ValueError as exc:

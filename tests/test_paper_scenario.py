@@ -4,6 +4,7 @@ against the scenario's burr profile; the deviation from the tight-tolerance refe
 from __future__ import annotations
 
 import json
+import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -23,7 +24,8 @@ def scenario():
 @pytest.fixture(scope="module")
 def out(dist_system, tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    assert run.run_scenario(load(system.PAPER_SCENARIO), out, dist_system, progress=False) == 0
+    assert run.run_scenario(load(system.PAPER_SCENARIO), out, dist_system, progress=False,
+                            junit=out / "junit.xml") == 0
     return out
 
 
@@ -69,6 +71,22 @@ def test_fast_subsystem_controller_damps_the_vibration(summary):
 
 def test_trajectory_modification_holds_the_cutting_force(summary):
     assert summary["no_modification"]["rms_f_t_error"] >= 3.0 * summary["full"]["rms_f_t_error"]
+
+
+def test_the_scenarios_acceptance_criteria_pass(out, summary):
+    """The scenario's [expect] (the figures above, as bounds in the shipped file): all
+    checked, none failed, as the JUnit report CI reads says."""
+    root = ET.parse(out / "junit.xml").getroot()
+    assert (root.get("failures"), root.get("errors")) == ("0", "0")
+    cases = {(c.get("classname"), c.get("name")) for c in root.iter("testcase")}
+    assert {("paper_simulation.full", k) for k in (
+        "rms_lambda_error_rel", "tool_left_edge", "rms_f_t_error_rel", "rms_r_t_error",
+        "n_sections", "max_feed_error_rel")} <= cases
+    assert ("paper_simulation.fast_off", "rms_tip_vibration") in cases
+    assert ("paper_simulation.no_modification", "rms_f_t_error") in cases
+    assert len(cases) == 3 + 8                 # a run per variant, eight criteria
+    js = json.loads((out / "paper_simulation.json").read_text())
+    assert len(js["expect"]) == 8 and all(e["ok"] for e in js["expect"])
 
 
 def profile_feeds(scenario, result) -> list[tuple[float, float, float]]:

@@ -33,7 +33,7 @@ from .aborts import Interrupted, interrupt_handlers
 from .archive import SystemFileError, Unpacked
 from .master import Master, MasterError, StateError
 from .recorder import CsvRecorder, OutputError
-from .scenario import Scenario, ScenarioError, system_path
+from .scenario import DIST_PREFIX, Scenario, ScenarioError, system_path
 from .ssp import read_extracted
 
 __all__ = ["run_scenario", "run_one", "OutputError", "Interrupted", "DEFAULT_STEP_TIMEOUT"]
@@ -386,10 +386,14 @@ def _variants_failed(failed: dict, variants: dict) -> MasterError:
 def resolve_system(sc: Scenario, dist: Path) -> Path:
     """The scenario's system file (see :func:`.scenario.system_path`); refuses a missing
     one, saying to run ``deburr build`` only for a file that the build writes."""
-    ssp_path, from_dist = system_path(sc, dist)
+    ssp_path, built = system_path(sc, dist)
     if not ssp_path.exists():
-        hint = ": run `deburr build` first" if from_dist else ""
-        raise SystemFileError(f"system file {ssp_path} not found{hint}")
+        where = ""
+        if sc.path is not None and not Path(sc.system).is_absolute() \
+                and not sc.system.startswith(DIST_PREFIX):
+            where = f" (nor {Path(sc.path).parent / sc.system})"
+        hint = ": run `deburr build` first" if built else ""
+        raise SystemFileError(f"system file {ssp_path} not found{where}{hint}")
     return ssp_path
 
 

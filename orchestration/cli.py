@@ -57,15 +57,23 @@ def _cmd_build(args) -> int:
 
 def _cmd_validate(args) -> int:
     from . import checks
-    problems = checks.validate_paths([Path(f) for f in args.files] if args.files else None,
-                                     dist=Path(args.dist))
+    files = [Path(f) for f in args.files] or built_files(Path(args.dist))
+    problems = checks.validate_paths(files or None, dist=Path(args.dist))
+    for f in files:
+        print(f"checked {f}")
     for p in problems:
         print(p)
     if problems:
-        print(f"{len(problems)} problem(s) found")
+        print(f"{len(problems)} problem(s) found in {len(files)} file(s)")
         return EXIT_INVALID
-    print("0 problems found")
+    print(f"0 problems found in {len(files)} file(s)")
     return EXIT_OK
+
+
+def built_files(dist: Path) -> list[Path]:
+    """What ``deburr validate`` checks by default: every FMU and SSP the build wrote."""
+    return sorted((dist / "fmus").glob("*.fmu")) + sorted(dist.glob("*.fmu")) + \
+        sorted(dist.glob("*.ssp"))
 
 
 def _cmd_simulate(args) -> int:
@@ -91,6 +99,7 @@ def _cmd_simulate(args) -> int:
         raise CliError(f"--step-timeout {timeout!r}: must be >= 0 s (0: no timeout)")
     return run.run_scenario(sc, Path(args.out), dist=Path(args.dist), progress=not args.quiet,
                             step_timeout=timeout, junit=Path(args.junit) if args.junit else None,
+                            log_level=args.log_level or ("debug" if args.debug else None),
                             save_state=Path(args.save_state) if args.save_state else None,
                             resume=Path(args.resume) if args.resume else None)
 
@@ -141,6 +150,10 @@ def main(argv=None) -> int:
                    help="override a scenario value: Component.parameter=value "
                         "(Controller.fast_enabled=0) or section.key=value (start.r_n=-0.002, "
                         "master.algorithm=\"jacobi\"); the value is read as TOML")
+    p.add_argument("--log-level", choices=("error", "warning", "info", "debug"),
+                   help="print the FMUs' own log messages of at least this level on stderr "
+                        "after each variant (error: fmi2Discard and worse; info, debug: all; "
+                        "default: none, debug with --debug)")
     p.add_argument("--junit", metavar="FILE",
                    help="write the acceptance checks as a JUnit XML report (for CI)")
     p.add_argument("--quiet", action="store_true",

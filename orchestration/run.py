@@ -200,6 +200,28 @@ def _failure(exc: BaseException, csv_path: Path, ctx: dict) -> dict:
     }
 
 
+#: --log-level -> the lowest FMI status shown (fmi2OK 0, Warning 1, Discard 2, Error 3,
+#: Fatal 4); "debug" and "info" both show every message (our FMUs log no separate debug
+#: category: their diagnostics, e.g. the exception under a plant failure, are fmi2OK lines)
+LOG_LEVELS = {"error": 2, "warning": 1, "info": 0, "debug": 0}
+_STATUS = ("ok", "warning", "discard", "error", "fatal", "pending")
+
+
+def show_fmu_log(ctx: dict, level: str | None, stream=None) -> None:
+    """The log messages the FMUs of one run sent (``ctx["master"].logger``) of at least
+    ``level``, one line each: ``deburr: fmu: <instance>: <status>: <message>``."""
+    m = ctx.get("master")
+    if level is None or m is None:
+        return
+    lowest = LOG_LEVELS[level]
+    stream = sys.stderr if stream is None else stream
+    for instance, status, text in m.logger.messages:
+        if status >= lowest:
+            name = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
+            stream.write(f"deburr: fmu: {instance}: {name}: {text}\n")
+    stream.flush()
+
+
 def check_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
                    step_timeout: float | None = None) -> None:
     """Check every variant as its run would (its master settings, its parameter values
@@ -235,7 +257,7 @@ class VariantsFailed(MasterError):
 def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                  step_timeout: float | None = DEFAULT_STEP_TIMEOUT,
                  save_state: Path | None = None, resume: Path | None = None,
-                 junit: Path | None = None) -> int:
+                 junit: Path | None = None, log_level: str | None = None) -> int:
     """Run the scenario and its ablations; write CSV, JSON and PNG files into ``out``.
     ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations).
 
@@ -244,7 +266,9 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     JSON, the plots show the variants that ran, and a :class:`VariantsFailed` (exit code
     4) naming it is raised at the end. An interruption or an output error stops the run.
     The scenario's ``[expect]`` criteria are then checked (:mod:`.expect`): a line each,
-    and exit code 6 when one fails; ``junit``: write them as a JUnit XML report."""
+    and exit code 6 when one fails; ``junit``: write them as a JUnit XML report.
+    ``log_level`` (one of :data:`LOG_LEVELS`): print the FMUs' own log messages of at least
+    that level on stderr after each variant."""
     ssp_path = resolve_system(sc, dist)
     check_output_dir(out)
     blob = None
@@ -283,6 +307,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             except (MasterError, OutputError, Interrupted, KeyboardInterrupt) as exc:
                 if bar and bar.tty:
                     sys.stderr.write("\n")
+                show_fmu_log(ctx, log_level)
                 summary["variants"][label] = {**_failure(exc, csv_path, ctx), "overrides": ov}
                 try:
                     _write_json(json_path, summary)
@@ -297,6 +322,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                 failed[label] = exc
                 continue
             wall = time.monotonic() - t0
+            show_fmu_log(ctx, log_level)
             cell = bool(fig)
             if cell:
                 if note:

@@ -63,22 +63,68 @@ def test_thinned_line_draws_the_full_line():
     assert (full != first).sum() > 0.1 * full.sum()
 
 
-def test_plot_writes_the_figure(tmp_path):
-    n = plots.MAX_POINTS + 1
+COLUMNS = ["Process.lambda", "Process.r_t", "Trajectory.r_td", "Process.f_t",
+           "Controller.tau[1]", "Controller.tau[2]", "Plant.q_r[1]", "Plant.q_r[2]",
+           "Plant.tip_deflection[1]", "Plant.tip_deflection[2]", "Process.dr_t", "Process.b1"]
+
+
+def _result(n):
     t = np.arange(n) / 300.0
-    names = ["Process.lambda", "Process.r_t", "Trajectory.r_td", "Process.f_t",
-             "Controller.tau[1]", "Controller.tau[2]", "Plant.q_r[1]", "Plant.q_r[2]",
-             "Plant.q_f[1]", "Plant.q_f[2]", "Plant.q_f[3]", "Plant.q_f[4]", "Process.dr_t",
-             "Process.b1"]
-    res = np.zeros(n, dtype=[("time", float)] + [(c, float) for c in names])
+    res = np.zeros(n, dtype=[("time", float)] + [(c, float) for c in COLUMNS])
     res["time"] = t
-    for i, c in enumerate(names):
+    for i, c in enumerate(COLUMNS):
         res[c] = np.sin((i + 1) * t)
+    res["Process.b1"] = np.where(t < 1.0, 20.0, 40.0)
+    return res
+
+
+def test_plot_writes_the_figure(tmp_path):
     path = tmp_path / "f.png"
-    plots.plot(res, path, 2.0, 0.5, title="test")
+    plots.plot(_result(plots.MAX_POINTS + 1), path, 2.0, 0.5, title="test", t_from=2.0, b3=0.1)
     from PIL import Image
     with Image.open(path) as im:
-        assert im.size == (1080, 1080)
+        assert im.size == (1080, 1350)
+
+
+def _labels(a):
+    return [h.get_label() for h in a.get_legend().legend_handles] if a.get_legend() else []
+
+
+def test_the_figure_shows_what_the_summary_measures():
+    """Ten lettered panels, each with its unit; the tracking error r_t - r_td in µm; the
+    joint angles from their start; the expected feed (f_td - b3)/b1; the window t < t_from
+    shaded and in the legend; every labelled line in its panel's legend."""
+    res = _result(1200)
+    fig = plots.figure(res, 2.0, 0.5, title="x", t_from=1.5, b3=0.1)
+    ax = fig.axes
+    assert [a.get_title()[:3] for a in ax] == [f"({c})" for c in "abcdefghij"]
+    assert all(a.get_ylabel() for a in ax)
+    err = ax[2].get_lines()[0]
+    assert ax[2].get_ylabel() == "µm"
+    assert np.allclose(err.get_ydata(), 1e6 * (res["Process.r_t"] - res["Trajectory.r_td"]))
+    joints = ax[6].get_lines()
+    assert ax[6].get_ylabel() == "mrad" and [ln.get_ydata()[0] for ln in joints] == [0.0, 0.0]
+    feed = {ln.get_label(): ln for ln in ax[8].get_lines()}
+    expected = np.where(res["Process.b1"] > 0, 1e3 * 0.4 / res["Process.b1"], np.nan)
+    assert np.allclose(feed["(f_td - b3) / b1"].get_ydata(), expected)
+    assert [t.get_text() for t in ax[8].texts] == ["b1 = 20 N s/m", "b1 = 40 N s/m"]
+    for a in ax:
+        spans = [p for p in a.patches]
+        assert len(spans) == 1 and spans[0].get_x() == 0.0 and spans[0].get_width() == 1.5
+        for ln in a.get_lines():
+            if not ln.get_label().startswith("_"):
+                assert ln.get_label() in _labels(a), (a.get_title(), ln.get_label())
+    assert "t < 1.5 s: not in the figures" in _labels(ax[0])
+
+
+def test_the_variants_figure_labels_its_references():
+    res = {"full": _result(1200), "off": _result(1200)}
+    fig = plots.compare_figure(res, 2.0, 0.5, title="x", t_from=1.0)
+    ax = fig.axes
+    assert [a.get_title()[:3] for a in ax] == ["(a)", "(b)", "(c)", "(d)"]
+    assert _labels(ax[0]) == ["full", "off", "lambda_d", "t < 1 s: not in the figures"]
+    assert _labels(ax[1]) == ["full", "off", "f_td"]
+    assert all(a.get_ylabel() for a in ax)
 
 
 @pytest.mark.parametrize("code, absent", [

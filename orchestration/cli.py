@@ -92,6 +92,8 @@ def _cmd_simulate(args) -> int:
                   f"before the scenario's stop time {sc.stop_time:g} s", file=sys.stderr)
             sc.expect = {}
         sc.stop_time = args.stop_time
+    if args.pace is not None and not (0 < args.pace < float("inf")):
+        raise CliError(f"--pace {args.pace!r}: must be a finite factor > 0 (1: real time)")
     timeout = args.step_timeout
     if timeout is None:
         timeout = sc.step_timeout if sc.step_timeout is not None else run.DEFAULT_STEP_TIMEOUT
@@ -100,6 +102,7 @@ def _cmd_simulate(args) -> int:
     return run.run_scenario(sc, Path(args.out), dist=Path(args.dist), progress=not args.quiet,
                             step_timeout=timeout, junit=Path(args.junit) if args.junit else None,
                             log_level=args.log_level or ("debug" if args.debug else None),
+                            pace=args.pace,
                             save_state=Path(args.save_state) if args.save_state else None,
                             resume=Path(args.resume) if args.resume else None)
 
@@ -154,6 +157,9 @@ def main(argv=None) -> int:
                    help="print the FMUs' own log messages of at least this level on stderr "
                         "after each variant (error: fmi2Discard and worse; info, debug: all; "
                         "default: none, debug with --debug)")
+    p.add_argument("--pace", type=float, metavar="FACTOR",
+                   help="run at FACTOR times real time (1: real time), sleeping between "
+                        "macro steps; the JSON counts the steps that overran (pacing)")
     p.add_argument("--junit", metavar="FILE",
                    help="write the acceptance checks as a JUnit XML report (for CI)")
     p.add_argument("--quiet", action="store_true",

@@ -40,3 +40,42 @@ def progress(label: str, stream=None):
     show = bar if tty else lines
     show.tty = tty
     return show
+
+
+class Pacer:
+    """A progress callback that paces a run: simulated time advances ``pace`` times as
+    fast as wall-clock time (1.0: real time), by sleeping after each macro step until its
+    deadline; a macro step that ends after its deadline is an overrun (counted, with the
+    greatest lateness; the steps after a long one are overruns too until the run has
+    caught up). The schedule is absolute (deadline k = start + t_k / pace), so an
+    oversleep does not accumulate; it starts at the first macro step, after the FMUs are
+    initialized. ``inner``: the progress callback it passes each fraction on to."""
+
+    def __init__(self, pace: float, stop_time: float, inner=None, clock=time.monotonic,
+                 sleep=time.sleep):
+        self.pace, self.stop_time, self.inner = pace, stop_time, inner
+        self.tty = getattr(inner, "tty", False)
+        self._clock, self._sleep = clock, sleep
+        self._origin = None
+        self.steps = self.overruns = 0
+        self.max_lateness = 0.0
+
+    def __call__(self, frac: float):
+        t_sim = frac * self.stop_time
+        now = self._clock()
+        if self._origin is None:
+            self._origin = now - t_sim / self.pace
+        deadline = self._origin + t_sim / self.pace
+        self.steps += 1
+        if now > deadline:
+            self.overruns += 1
+            self.max_lateness = max(self.max_lateness, now - deadline)
+        elif deadline > now:
+            self._sleep(deadline - now)
+        if self.inner is not None:
+            self.inner(frac)
+
+    def record(self) -> dict:
+        """The JSON record: ``pace``, ``steps`` paced, ``overruns``, ``max_lateness_s``."""
+        return {"pace": self.pace, "steps": self.steps, "overruns": self.overruns,
+                "max_lateness_s": self.max_lateness}

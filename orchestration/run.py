@@ -28,7 +28,7 @@ from pathlib import Path
 
 from . import expect, plots, report
 from . import junit as junit_report
-from .progress import progress as progress_line
+from .progress import Pacer, progress as progress_line
 from .aborts import Interrupted, interrupt_handlers
 from .archive import SystemFileError, Unpacked
 from .master import Master, MasterError, StateError
@@ -257,7 +257,8 @@ class VariantsFailed(MasterError):
 def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                  step_timeout: float | None = DEFAULT_STEP_TIMEOUT,
                  save_state: Path | None = None, resume: Path | None = None,
-                 junit: Path | None = None, log_level: str | None = None) -> int:
+                 junit: Path | None = None, log_level: str | None = None,
+                 pace: float | None = None) -> int:
     """Run the scenario and its ablations; write CSV, JSON and PNG files into ``out``.
     ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations).
 
@@ -268,7 +269,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     The scenario's ``[expect]`` criteria are then checked (:mod:`.expect`): a line each,
     and exit code 6 when one fails; ``junit``: write them as a JUnit XML report.
     ``log_level`` (one of :data:`LOG_LEVELS`): print the FMUs' own log messages of at least
-    that level on stderr after each variant."""
+    that level on stderr after each variant. ``pace``: run each variant at that many times
+    real time (:class:`.progress.Pacer`), its record in the variant's JSON (``pacing``)."""
     ssp_path = resolve_system(sc, dist)
     check_output_dir(out)
     blob = None
@@ -298,6 +300,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             stem = sc.name if label == "full" else f"{sc.name}__{label}"
             csv_path = out / f"{stem}.csv"
             bar = progress_line(stem) if progress else None
+            pacer = Pacer(pace, sc.stop_time, bar) if pace else None
+            bar = pacer or bar
             t0 = time.monotonic()
             ctx: dict = {}
             try:
@@ -338,6 +342,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                      real_time_factor=sc.stop_time / wall if wall > 0 else None,
                      stepping_wall_s=ctx["stepping_wall_s"],
                      instances=ctx.get("instances", {}))
+            if pacer is not None:
+                s["pacing"] = pacer.record()
             summary["variants"][label] = s
             _write_json(json_path, summary)
         pngs = _plot(sc, out, summary["variants"], results) if cell and results else []

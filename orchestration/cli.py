@@ -79,6 +79,7 @@ def built_files(dist: Path) -> list[Path]:
 def _cmd_simulate(args) -> int:
     from . import scenario as scen
     sc = scen.load(Path(args.scenario), overrides=args.set or [])
+    unchecked = ""
     from . import run           # the master and its FMI layer: once the scenario is fit to run
     if args.no_ablations:
         sc.ablations = {}
@@ -88,8 +89,8 @@ def _cmd_simulate(args) -> int:
         if args.stop_time < sc.stop_time and sc.expect:
             # the criteria are claims about the run the scenario describes: a shortened one
             # is a quick look, not that run
-            print(f"deburr: note: [expect] not checked: the run stops at {args.stop_time:g} s, "
-                  f"before the scenario's stop time {sc.stop_time:g} s", file=sys.stderr)
+            unchecked = (f"[expect] not checked: the run stops at {args.stop_time:g} s, "
+                         f"before the scenario's stop time {sc.stop_time:g} s")
             sc.expect = {}
         sc.stop_time = args.stop_time
     if args.pace is not None and not (0 < args.pace < float("inf")):
@@ -102,7 +103,7 @@ def _cmd_simulate(args) -> int:
     return run.run_scenario(sc, Path(args.out), dist=Path(args.dist), progress=not args.quiet,
                             step_timeout=timeout, junit=Path(args.junit) if args.junit else None,
                             log_level=args.log_level or ("debug" if args.debug else None),
-                            pace=args.pace,
+                            pace=args.pace, unchecked=unchecked,
                             save_state=Path(args.save_state) if args.save_state else None,
                             resume=Path(args.resume) if args.resume else None)
 

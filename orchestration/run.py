@@ -258,7 +258,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                  step_timeout: float | None = DEFAULT_STEP_TIMEOUT,
                  save_state: Path | None = None, resume: Path | None = None,
                  junit: Path | None = None, log_level: str | None = None,
-                 pace: float | None = None) -> int:
+                 pace: float | None = None, unchecked: str = "") -> int:
     """Run the scenario and its ablations; write CSV, JSON and PNG files into ``out``.
     ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations).
 
@@ -270,7 +270,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     and exit code 6 when one fails; ``junit``: write them as a JUnit XML report.
     ``log_level`` (one of :data:`LOG_LEVELS`): print the FMUs' own log messages of at least
     that level on stderr after each variant. ``pace``: run each variant at that many times
-    real time (:class:`.progress.Pacer`), its record in the variant's JSON (``pacing``)."""
+    real time (:class:`.progress.Pacer`), its record in the variant's JSON (``pacing``).
+    ``unchecked``: why the criteria are not checked, printed where their lines would be."""
     ssp_path = resolve_system(sc, dist)
     check_output_dir(out)
     blob = None
@@ -355,6 +356,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
         print(_console_line(label, s, cell))
     for o in outcomes:
         print(o.line())
+    if unchecked:
+        print(f"{'':>6} {unchecked}")
     csvs = [s["csv"] for s in summary["variants"].values() if s.get("csv")]
     written = csvs + [json_path.name] + pngs
     if junit is not None:

@@ -122,6 +122,6 @@ def test_a_shortened_run_does_not_check_the_criteria(tmp_path, dist_system, caps
                  "--quiet", "--stop-time", "0.3"])
     out, err = capsys.readouterr()
     assert code == 0, err
-    assert "deburr: note: [expect] not checked: the run stops at 0.3 s, before the " \
-           "scenario's stop time 12 s" in err
-    assert "FAILED" not in out
+    assert "       [expect] not checked: the run stops at 0.3 s, before the scenario's stop " \
+           "time 12 s" in out.splitlines()
+    assert "FAILED" not in out and "[expect]" not in err

@@ -8,9 +8,12 @@ Exit codes (docs/exit-codes.md):
   4  the simulation failed: an FMU returned an error status, a non-finite output, or
      overran the per-step timeout (results up to the failure are kept)
   5  output folder not writable / disk full (refused before the run, or reported)
+  6  an acceptance criterion of the scenario ([expect]) is not met
   130 interrupted (Ctrl-C / SIGTERM; results so far are kept)
 
-Errors are one line ``deburr: error: ...`` on stderr (no traceback unless --debug).
+Errors are one line ``deburr: error: ...`` on stderr (no traceback unless --debug); a list
+of problems (a system not fit to run, several failed variants) is a header line and an
+indented line per problem.
 """
 from __future__ import annotations
 
@@ -25,6 +28,7 @@ from pathlib import Path
 
 EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INVALID, EXIT_SIMULATION, EXIT_OUTPUT, EXIT_INTERRUPT = \
     0, 1, 2, 3, 4, 5, 130
+EXIT_EXPECT = 6
 
 
 class CliError(Exception):
@@ -53,15 +57,23 @@ def _cmd_build(args) -> int:
 
 def _cmd_validate(args) -> int:
     from . import checks
-    problems = checks.validate_paths([Path(f) for f in args.files] if args.files else None,
-                                     dist=Path(args.dist))
+    files = [Path(f) for f in args.files] or built_files(Path(args.dist))
+    problems = checks.validate_paths(files or None, dist=Path(args.dist))
+    for f in files:
+        print(f"checked {f}")
     for p in problems:
         print(p)
     if problems:
-        print(f"{len(problems)} problem(s) found")
+        print(f"{len(problems)} problem(s) found in {len(files)} file(s)")
         return EXIT_INVALID
-    print("0 problems found")
+    print(f"0 problems found in {len(files)} file(s)")
     return EXIT_OK
+
+
+def built_files(dist: Path) -> list[Path]:
+    """What ``deburr validate`` checks by default: every FMU and SSP the build wrote."""
+    return sorted((dist / "fmus").glob("*.fmu")) + sorted(dist.glob("*.fmu")) + \
+        sorted(dist.glob("*.ssp"))
 
 
 def _cmd_simulate(args) -> int:
@@ -69,20 +81,31 @@ def _cmd_simulate(args) -> int:
     from .components import parse_use
     sc = scen.load(Path(args.scenario), overrides=args.set or [], use=parse_use(args.use))
     sc.strict = args.strict
+    unchecked = ""
     from . import run           # the master and its FMI layer: once the scenario is fit to run
     if args.no_ablations:
         sc.ablations = {}
     if args.stop_time is not None:
         if not (args.stop_time > 0 and args.stop_time != float("inf")):
             raise CliError(f"--stop-time {args.stop_time!r}: must be a finite time > 0")
+        if args.stop_time < sc.stop_time and sc.expect:
+            # the criteria are claims about the run the scenario describes: a shortened one
+            # is a quick look, not that run
+            unchecked = (f"[expect] not checked: the run stops at {args.stop_time:g} s, "
+                         f"before the scenario's stop time {sc.stop_time:g} s")
+            sc.expect = {}
         sc.stop_time = args.stop_time
+    if args.pace is not None and not (0 < args.pace < float("inf")):
+        raise CliError(f"--pace {args.pace!r}: must be a finite factor > 0 (1: real time)")
     timeout = args.step_timeout
     if timeout is None:
         timeout = sc.step_timeout if sc.step_timeout is not None else run.DEFAULT_STEP_TIMEOUT
     if not (timeout >= 0 and timeout != float("inf")):
         raise CliError(f"--step-timeout {timeout!r}: must be >= 0 s (0: no timeout)")
     return run.run_scenario(sc, Path(args.out), dist=Path(args.dist), progress=not args.quiet,
-                            step_timeout=timeout,
+                            step_timeout=timeout, junit=Path(args.junit) if args.junit else None,
+                            log_level=args.log_level or ("debug" if args.debug else None),
+                            pace=args.pace, unchecked=unchecked,
                             save_state=Path(args.save_state) if args.save_state else None,
                             resume=Path(args.resume) if args.resume else None)
 
@@ -174,13 +197,34 @@ def main(argv=None) -> int:
     p.add_argument("files", nargs="*", help="FMU or SSP files (default: everything in DIST)")
     p.add_argument("--dist", default="dist")
     p.set_defaults(func=_cmd_validate)
-    p = sub.add_parser("simulate", help="simulate a scenario TOML file")
-    p.add_argument("scenario")
-    p.add_argument("--out", default="results")
-    p.add_argument("--dist", default="dist")
+    p = sub.add_parser("simulate", help="simulate a scenario TOML file",
+                       description="Run a scenario and its ablations; write the CSV, JSON and "
+                       "PNG results into OUT and check its [expect] criteria (exit code 6 "
+                       "when one fails). Format: docs/scenarios.md; exit codes: "
+                       "docs/exit-codes.md.")
+    p.add_argument("scenario",
+                   help="the scenario file, TOML (e.g. scenarios/paper_simulation.toml)")
+    p.add_argument("--out", default="results", metavar="DIR",
+                   help="folder of the results: <name>.csv, <name>__<variant>.csv, "
+                        "<name>.json, <name>.png, <name>_ablations.png (default: results)")
+    p.add_argument("--dist", default="dist", metavar="DIR",
+                   help="folder of the built system files, where a scenario's `system` is "
+                        "looked up when it is not beside the scenario (default: dist)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="override a scenario value, e.g. Controller.fast_enabled=0")
-    p.add_argument("--quiet", action="store_true", help="no progress bar")
+                   help="override a scenario value: Component.parameter=value "
+                        "(Controller.fast_enabled=0) or section.key=value (start.r_n=-0.002, "
+                        "master.algorithm=\"jacobi\"); the value is read as TOML")
+    p.add_argument("--log-level", choices=("error", "warning", "info", "debug"),
+                   help="print the FMUs' own log messages of at least this level on stderr "
+                        "after each variant (error: fmi2Discard and worse; info, debug: all; "
+                        "default: none, debug with --debug)")
+    p.add_argument("--pace", type=float, metavar="FACTOR",
+                   help="run at FACTOR times real time (1: real time), sleeping between "
+                        "macro steps; the JSON counts the steps that overran (pacing)")
+    p.add_argument("--junit", metavar="FILE",
+                   help="write the acceptance checks as a JUnit XML report (for CI)")
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress (a bar on a terminal, a line every 10 %% otherwise)")
     p.add_argument("--no-ablations", action="store_true", help="run the scenario only")
     p.add_argument("--stop-time", type=float, help="override [experiment] stop_time (s)")
     p.add_argument("--step-timeout", type=float, metavar="SECONDS",

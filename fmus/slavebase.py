@@ -530,8 +530,3 @@ def _all_finite(values: list) -> bool:
     1e308) also gives False, and the caller then checks each value exactly."""
     return math.isfinite(sum(values))
 
-
-def on_grid(t: float, T: float, tol: float = 1e-9) -> tuple[int, bool]:
-    """Sample index k = round(t / T) and whether t lies on the grid k*T (relative tol)."""
-    k = int(round(t / T))
-    return k, math.isclose(t, k * T, rel_tol=0.0, abs_tol=tol * T)

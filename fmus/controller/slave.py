@@ -1,13 +1,18 @@
 """Controller FMU: the composite adaptive hybrid force/position controller (eq. 25-42),
 sampled at T. A thin wrapper over :mod:`.model`.
 
-Sampled-data semantics: at t_k = kT the torque tau_k is a direct function of the inputs
-measured at t_k (direct feedthrough: read it after setting the inputs), and it is held
-over [t_k, t_k + T); ``doStep(t_k, T)`` then commits the controller's state
-(adaptive estimates, fast-controller state) to sample k + 1."""
+Sampled-data semantics: sample k at its instant t_k = t0 + kT (``fmus/sampling.py``).
+At a communication point on t_k the torque tau_k is a direct function of the inputs set
+there (direct feedthrough: read it after setting the inputs); a doStep whose step
+contains t_k commits the controller's state (adaptive estimates, fast-controller state) to
+sample k + 1 and holds tau_k until the next sample. A sample instant strictly inside a
+step uses the inputs of that step's start. Between samples the torque is held, whatever
+inputs are set. So any communication step a host chooses works: ``doStep(t_k, T)`` (our
+master), T/10 (libcosim with one base step), or steps a nanosecond off the grid."""
 from __future__ import annotations
 
-from ..slavebase import DeburrSlave, on_grid, ModelError
+from ..sampling import at_instant, check_step, samples_in
+from ..slavebase import DeburrSlave, ModelError
 from . import model
 
 #: the plant reports modal coordinates without a unit (m.kg^1/2); keep the interface equal
@@ -19,7 +24,7 @@ class Controller(DeburrSlave):
 
     FEEDTHROUGH = True
     REEVALUATE_AFTER_STEP = False   # tau_k is held over the period, whatever the master reads
-    STATE_ATTRS = ("state",)
+    STATE_ATTRS = ("state", "k_next", "t_now")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -46,9 +51,15 @@ class Controller(DeburrSlave):
         self.state = None
         self._last = None     # (state, inputs, model.step_flat of them): see _law
         self.t0 = 0.0
+        #: the next sample to take (its instant t0 + k_next T) and the communication point
+        self.k_next = 0
+        self.t_now = 0.0
+        #: the inputs' names, element by element (for the messages of a refused step)
+        self._input_names = [n if size is None else f"{n}[{i + 1}]"
+                             for n, size, _, _ in model.INPUTS for i in range(size or 1)]
 
     def setup_experiment(self, start_time, stop_time, tolerance):
-        self.t0 = float(start_time)
+        self.t0 = self.t_now = float(start_time)
 
     def configure(self):
         self.design = model.design(self.params)
@@ -58,6 +69,7 @@ class Controller(DeburrSlave):
                       max_spectral_radius=f["max_spectral_radius"])
         self.state = model.initial_state(self.design)
         self._last = None
+        self.k_next = 0
 
     def _law(self):
         """``model.step_flat`` at the current state and inputs (``self.uv``, in the order of
@@ -74,6 +86,8 @@ class Controller(DeburrSlave):
                           f"{list(self.u['q_r'])} rad): J_rq_r is not invertible")
 
     def evaluate(self):
+        if not at_instant(self.k_next, self.t_now, self.params.T, self.t0):
+            return            # between samples: tau of the last sample is held
         res = self._law()
         if res is not None:
             self.yv[:] = res[1]
@@ -87,12 +101,12 @@ class Controller(DeburrSlave):
         self.yv[:] = [0.0] * len(self.yv)
 
     def step(self, t, h):
-        T = self.params.T
-        k, ok = on_grid(t - self.t0, T)
-        if not ok or abs(h - T) > 1e-9 * T:
-            raise ModelError(f"the controller samples at T = {T!r} s: doStep({t!r}, {h!r}) "
-                             "is not one sample period on the grid t0 + k T")
-        res = self._law()
-        if res is None:
-            raise self._singular()
-        self.state, self.yv[:] = res
+        check_step(t, h, self.uv, self._input_names)
+        due = samples_in(self.k_next, t, h, self.params.T, self.t0)
+        for _ in due:         # every sample in [t, t + h), with the inputs set at t
+            res = self._law()
+            if res is None:
+                raise self._singular()
+            self.state, self.yv[:] = res
+        self.k_next = due.stop
+        self.t_now = t + h

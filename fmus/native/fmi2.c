@@ -12,7 +12,8 @@
  *   after an input was set, always for a feedthrough role (MODEL_FEEDTHROUGH), in
  *   initialization mode for every role;
  * - fmi2DoStep calls model_step with the inputs held over the step; a failed step or a
- *   non-finite output gives fmi2Discard with a log message.
+ *   non-finite output gives fmi2Discard with a log message; a step the role refuses
+ *   (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error and the error state.
  *
  * Unlike the Python FMUs, parameters (variability fixed) cannot be set after
  * fmi2ExitInitializationMode (fmi2Error), as the standard says.
@@ -695,7 +696,7 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
 {
     Instance *c = (Instance *)comp;
     char msg[1024], t[40];
-    int i;
+    int i, rc;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2DoStep", IN_MODES(M_STEP))) return fmi2Error;
@@ -709,10 +710,13 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
             return fmi2Discard;
         }
     }
-    if (model_step(&c->setup, currentCommunicationPoint, communicationStepSize, c->u, &c->x,
-                   c->y, msg, sizeof msg)) {
+    rc = model_step(&c->setup, currentCommunicationPoint, communicationStepSize, c->u, &c->x,
+                    c->y, msg, sizeof msg);
+    if (rc) {
         logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t, msg);
-        return fmi2Discard;
+        if (rc != MODEL_STEP_REFUSED) return fmi2Discard;
+        c->mode = M_ERROR;
+        return fmi2Error;
     }
     c->stale = MODEL_REEVALUATE_AFTER_STEP;
     c->time = currentCommunicationPoint + communicationStepSize;

@@ -78,7 +78,10 @@ void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], Mo
 int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
                    double y[N_OUTPUTS], char *msg, size_t len);
 /* Advance the state from t to t + h with the inputs u held; the outputs at t + h.
- * 0: ok; else a message ("ValueError: ...") in msg. */
+ * 0: ok; MODEL_STEP_REFUSED: a step that cannot be taken at all (a negative or non-finite
+ * step size, a non-finite input), fmi2Error; any other value: a failed step, fmi2Discard;
+ * a message ("ValueError: ...") in msg. */
+#define MODEL_STEP_REFUSED (-2)
 int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
                ModelState *x, double y[N_OUTPUTS], char *msg, size_t len);
 

@@ -23,10 +23,13 @@ sample counter; times are computed as ``k * T``, never accumulated):
 * Remark 1: r_td' = r_td + pe_amp sin(2 pi pe_freq t); the derivatives of the
   sinusoid are added to dr_td and ddr_td.
 
-State machine for an FMU (``step``): the samples due in a communication step
-[t, t+h) are taken at its start with the inputs of time t (FMI co-simulation inputs
-are held over the step); the outputs depend on the state and the time only (no direct
-feedthrough from the inputs).
+State machine for an FMU (``step``): samples at their own instants t0 + kT
+(``fmus/sampling.py``) for any communication step a host chooses; the samples due in a
+step [t, t+h) use the inputs of time t (FMI co-simulation inputs are held over the step);
+the outputs depend on the state and the time only (no direct feedthrough from the inputs).
+
+``input_age`` (Jacobi-type hosts): eq. 4 anchored on the measured position advanced by its
+known age, ``r_t + dr_t input_age`` (readme: "Hosts that pass on old inputs").
 """
 from __future__ import annotations
 
@@ -35,9 +38,8 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from ..params import param, check
-
-#: a time within SAMPLE_TOL * T of a grid point k*T counts as that grid point
-SAMPLE_TOL = 1e-6
+from ..sampling import SAMPLE_TOL, StepError, check_step, first_sample, samples_in  # noqa: F401
+from ..sampling import sample_time as grid_time
 
 #: FMI input names, units and meanings (in the order of the ``inputs`` vector)
 INPUTS = (
@@ -83,6 +85,13 @@ class TrajectoryParams:
                         source="chosen: the tool start of the default scenario")
     modify: int = param(1, "1", "1 = on-line modification (eq. 4); 0 = constant feed v0 "
                                 "(ablation)", lo=0, hi=1, source="paper eq. 4")
+    input_age: float = param(0.0, "s", "age of the inputs r_t, dr_t, f_t at a sample (<= T): "
+                                       "eq. 4 anchors on r_t + input_age dr_td; 0 where the "
+                                       "host passes the process outputs of the sample instant "
+                                       "(Gauss-Seidel), the process's communication step in a "
+                                       "Jacobi-type host (e.g. libcosim)", lo=0.0,
+                             source="0: eq. 4 as published (readme: hosts that pass on old "
+                                    "inputs)")
 
 
 def validate(p: TrajectoryParams) -> None:
@@ -109,9 +118,20 @@ class TrajectoryState(NamedTuple):
 STATE_NAMES = TrajectoryState._fields
 
 
-def sample_time(k: int, p: TrajectoryParams) -> float:
-    """The time of sample k: exactly ``k * T`` (never accumulated)."""
-    return k * p.T
+def sample_time(k: int, p: TrajectoryParams, t0: float = 0.0) -> float:
+    """The instant of sample k: exactly ``t0 + k * T`` (never accumulated)."""
+    return grid_time(k, p.T, t0)
+
+
+def anchor(r_t: float, state: "TrajectoryState", p: TrajectoryParams) -> float:
+    """The tool position at the sample instant from a position r_t measured ``input_age``
+    earlier: r_t plus the hold's advance over that age, ``r_t + input_age dr_td`` with
+    dr_td the slope of the hold interval the age lies in (the running one: input_age <= T)
+    (readme: hosts that pass on old inputs); r_t itself for input_age = 0 (eq. 4 as
+    published) and before the first sample."""
+    if p.input_age == 0.0 or state.k < 0:
+        return r_t
+    return r_t + p.input_age * ((state.r_tc - state.r_td_k) / p.T)
 
 
 def command(r_t: float, dr_t: float, f_t: float, p: TrajectoryParams) -> tuple[float, bool]:
@@ -130,42 +150,48 @@ def pe_term(t: float, p: TrajectoryParams) -> tuple[float, float, float]:
     return p.pe_amp * s, p.pe_amp * w * c, -p.pe_amp * w * w * s
 
 
-def sample(state: TrajectoryState, inputs, k: int, p: TrajectoryParams) -> TrajectoryState:
-    """Take sample k with the inputs ``(r_t, dr_t, f_t)``: eq. 4, then start the hold
-    interval [kT, (k+1)T) of eq. 5 at r_td(kT) (the end of the previous interval, =
-    r_tc((k-1)T); for the first sample r_td(kT) = r_tc(kT)).
+def sample(state: TrajectoryState, inputs, k: int, p: TrajectoryParams,
+           t0: float = 0.0) -> TrajectoryState:
+    """Take sample k (at t0 + kT) with the inputs ``(r_t, dr_t, f_t)``: eq. 4 (anchored on
+    :func:`anchor`), then start the hold interval [t0 + kT, t0 + (k+1)T) of eq. 5 at
+    r_td(kT) (the end of the previous interval, = r_tc((k-1)T); for the first sample
+    r_td(kT) = r_tc(kT)).
 
     The excitation of Remark 1 that the tool follows is removed from the measured r_t
     before eq. 4 (otherwise the hold would integrate it sample after sample)."""
     r_t, dr_t, f_t = float(inputs[0]), float(inputs[1]), float(inputs[2])
-    r_t_base = r_t - pe_term(sample_time(k, p), p)[0]
+    r_t_base = anchor(r_t, state, p) - pe_term(sample_time(k, p, t0), p)[0]
     r_tc, adapt = command(r_t_base, dr_t, f_t, p)
     r_td_k = r_tc if state.k < 0 else state.r_tc
     return TrajectoryState(k=int(k), r_td_k=r_td_k, r_tc=r_tc, v_c=(r_tc - r_t_base) / p.T,
                            adapting=int(adapt))
 
 
-def hold(state: TrajectoryState, t: float, p: TrajectoryParams) -> tuple[float, float]:
-    """Eq. 5 without the PE term: (r_td(t), dr_td(t)) for t in [kT, (k+1)T]."""
+def hold(state: TrajectoryState, t: float, p: TrajectoryParams,
+         t0: float = 0.0) -> tuple[float, float]:
+    """Eq. 5 without the PE term: (r_td(t), dr_td(t)) for t in [t0 + kT, t0 + (k+1)T]."""
     if state.k < 0:
         return p.r_t0, 0.0
-    u = (t - sample_time(state.k, p)) / p.T
+    u = (t - sample_time(state.k, p, t0)) / p.T
     return state.r_td_k + (state.r_tc - state.r_td_k) * u, (state.r_tc - state.r_td_k) / p.T
 
 
 #: the output names in the order of ``OUTPUTS`` (of the tuples of ``outputs_flat``)
 OUTPUT_NAMES = tuple(n for n, _, _ in OUTPUTS)
+#: the input names in the order of ``INPUTS`` (of the ``inputs`` vector)
+INPUT_NAMES = tuple(n for n, _, _ in INPUTS)
 
 
-def outputs(state: TrajectoryState, t: float, p: TrajectoryParams) -> dict:
+def outputs(state: TrajectoryState, t: float, p: TrajectoryParams, t0: float = 0.0) -> dict:
     """The outputs (names of ``OUTPUTS``) at time t (after the samples due at t)."""
-    return dict(zip(OUTPUT_NAMES, outputs_flat(state, t, p)))
+    return dict(zip(OUTPUT_NAMES, outputs_flat(state, t, p, t0)))
 
 
-def outputs_flat(state: TrajectoryState, t: float, p: TrajectoryParams) -> tuple:
+def outputs_flat(state: TrajectoryState, t: float, p: TrajectoryParams,
+                 t0: float = 0.0) -> tuple:
     """:func:`outputs` as a tuple of floats in the order of ``OUTPUTS`` (r_td, dr_td,
     ddr_td, r_tc, v_c, adapting)."""
-    r, dr = hold(state, t, p)
+    r, dr = hold(state, t, p, t0)
     w, dw, ddw = pe_term(t, p)
     return (r + w, dr + dw, 0.0 + ddw, state.r_tc if state.k >= 0 else p.r_t0,
             state.v_c, float(state.adapting))
@@ -178,42 +204,33 @@ def initial_state(p: TrajectoryParams | None = None) -> TrajectoryState:
     return TrajectoryState()
 
 
-def _index(t: float, p: TrajectoryParams) -> int:
-    """The grid index of t, which must be on the grid k*T (within SAMPLE_TOL * T)."""
-    k = round(t / p.T)
-    if abs(t - sample_time(k, p)) > SAMPLE_TOL * p.T:
-        raise ValueError(f"start time {t!r} s is not on the sample grid k*T, T = {p.T!r} s")
-    return k
-
-
 def init(inputs, p: TrajectoryParams, t0: float = 0.0) -> TrajectoryState:
-    """Validate p and take the first sample at t0 (on the grid) with the inputs at t0:
-    r_td(t0) = r_tc(t0). For the FMU's exitInitializationMode."""
+    """Validate p and take the first sample (k = 0, at the start time t0) with the inputs
+    at t0: r_td(t0) = r_tc(t0). For the FMU's exitInitializationMode."""
     validate(p)
-    return sample(TrajectoryState(), inputs, _index(t0, p), p)
+    check_step(t0, 0.0, inputs, INPUT_NAMES)
+    return sample(TrajectoryState(), inputs, 0, p, t0)
 
 
-def step(state: TrajectoryState, inputs, t: float, h: float,
-         p: TrajectoryParams) -> tuple[TrajectoryState, dict]:
+def step(state: TrajectoryState, inputs, t: float, h: float, p: TrajectoryParams,
+         t0: float = 0.0) -> tuple[TrajectoryState, dict]:
     """Advance the law over [t, t+h): :func:`step_flat`, with the outputs as a dict."""
-    state, vals = step_flat(state, inputs, t, h, p)
+    state, vals = step_flat(state, inputs, t, h, p, t0)
     return state, dict(zip(OUTPUT_NAMES, vals))
 
 
-def step_flat(state: TrajectoryState, inputs, t: float, h: float,
-              p: TrajectoryParams) -> tuple[TrajectoryState, tuple]:
-    """Advance the law over the communication step [t, t+h), 0 <= h <= T.
+def step_flat(state: TrajectoryState, inputs, t: float, h: float, p: TrajectoryParams,
+              t0: float = 0.0) -> tuple[TrajectoryState, tuple]:
+    """Advance the law over the communication step [t, t+h), any h >= 0.
 
-    Takes every sample k (next after ``state.k``; the first one is the grid point at or
-    after t) with k*T < t + h - SAMPLE_TOL*T, using the inputs of time t (held over the
-    step). A sample at t + h is left to the next step, which gets the inputs of t + h.
-    With h = T/n on the grid every sample is thus taken at the start of a step with its
-    own inputs. Returns ``(new_state, outputs_flat(new_state, t + h))``."""
-    if not 0.0 <= h <= p.T * (1.0 + SAMPLE_TOL):
-        raise ValueError(f"communication step h = {h!r} s must be in [0, T = {p.T!r} s]")
-    tol = SAMPLE_TOL * p.T
-    k = state.k + 1 if state.k >= 0 else math.ceil((t - tol) / p.T)
-    while sample_time(k, p) < t + h - tol:
-        state = sample(state, inputs, k, p)
-        k += 1
-    return state, outputs_flat(state, t + h, p)
+    Takes every sample k (next after ``state.k``; the first one: the sample at or after t)
+    with t0 + kT < t + h - SAMPLE_TOL*T, all with the inputs of time t (held over the step).
+    A sample at t + h is left to the next step, which gets the inputs of t + h. With h = T
+    or T/n on the grid every sample is taken at the start of a step with its own inputs.
+    Returns ``(new_state, outputs_flat(new_state, t + h))``. Raises :class:`StepError` for a
+    step that cannot be taken (h < 0, t or h or an input not finite)."""
+    check_step(t, h, inputs, INPUT_NAMES)
+    k0 = state.k + 1 if state.k >= 0 else first_sample(t, p.T, t0)
+    for k in samples_in(k0, t, h, p.T, t0):
+        state = sample(state, inputs, k, p, t0)
+    return state, outputs_flat(state, t + h, p, t0)

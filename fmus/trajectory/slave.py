@@ -1,5 +1,8 @@
 """Trajectory FMU: on-line cutting trajectory modification (eq. 4) and the modified
-first-order hold (eq. 5). A thin wrapper over :mod:`.model`."""
+first-order hold (eq. 5). A thin wrapper over :mod:`.model`.
+
+Any communication step: the samples at t0 + kT that fall in a step are taken with the
+inputs set for that step, the hold is evaluated at the step's end (``fmus/sampling.py``)."""
 from __future__ import annotations
 
 from ..slavebase import DeburrSlave
@@ -39,7 +42,7 @@ class Trajectory(DeburrSlave):
     def configure(self):
         model.validate(self.params)
         self.state = model.TrajectoryState()
-        self.yv[:] = model.outputs_flat(self.state, self.t0, self.params)
+        self.yv[:] = model.outputs_flat(self.state, self.t0, self.params, self.t0)
 
     def setup_experiment(self, start_time, stop_time, tolerance):
         self.t0 = float(start_time)
@@ -47,8 +50,8 @@ class Trajectory(DeburrSlave):
     def evaluate(self):
         # initialization: the first sample r_td(t0) = r_tc(t0) from the initial inputs
         self.state = model.init(self._inputs(), self.params, self.t0)
-        self.yv[:] = model.outputs_flat(self.state, self.t0, self.params)
+        self.yv[:] = model.outputs_flat(self.state, self.t0, self.params, self.t0)
 
     def step(self, t, h):
         self.state, self.yv[:] = model.step_flat(self.state, self._inputs(), t, h,
-                                                 self.params)
+                                                 self.params, self.t0)

@@ -204,13 +204,25 @@ def test_first_step_without_init_takes_sample_zero():
     assert st.k == 0 and st.r_td_k == st.r_tc == 0.01 + P.v0 * P.T
 
 
-def test_step_errors():
+def test_steps_that_cannot_be_taken_raise_a_step_error():
     st = tm.init((0.0, 0.0, 0.0), P)
-    with pytest.raises(ValueError, match="communication step"):
-        tm.step(st, (0.0, 0.0, 0.0), 0.0, 2 * P.T, P)
-    with pytest.raises(ValueError, match="grid"):
-        tm.init((0.0, 0.0, 0.0), P, t0=0.4 * P.T)
-    assert tm.init((0.0, 0.0, 0.0), P, t0=10 * P.T).k == 10
+    for t, h in ((0.0, -P.T / 2), (0.0, math.nan), (math.inf, P.T), (0.0, math.inf)):
+        with pytest.raises(tm.StepError, match=r"communication step doStep\(.*cannot be taken"):
+            tm.step(st, (0.0, 0.0, 0.0), t, h, P)
+    with pytest.raises(tm.StepError, match="input dr_t = nan is not finite at t = 0.0 s"):
+        tm.step(st, (0.0, math.nan, 0.0), 0.0, P.T, P)
+    with pytest.raises(tm.StepError, match="input f_t = inf"):
+        tm.init((0.0, 0.0, math.inf), P)
+
+
+def test_the_first_sample_is_at_the_start_time_on_or_off_the_grid():
+    for t0 in (10 * P.T, 0.4 * P.T, 1.2345):
+        st = tm.init((0.0, 0.0, 0.0), P, t0=t0)
+        assert st.k == 0
+        st, _ = tm.step(st, (0.0, 0.0, 0.0), t0, P.T, P, t0)
+        assert st.k == 0                              # sample 1 at t0 + T: the next step's
+        st, _ = tm.step(st, (0.0, 0.0, 0.0), t0 + P.T, P.T, P, t0)
+        assert st.k == 1
 
 
 # ------------------------------------------------------------------ parameters

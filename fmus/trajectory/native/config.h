@@ -13,21 +13,22 @@
 /* parameters (Real, causality parameter, variability fixed): vr 0 .. N_PARAMS-1 */
 enum {
     VR_F_TD = 0, VR_B3, VR_V0, VR_V_E, VR_T, VR_PE_AMP, VR_PE_FREQ, VR_R_T0, VR_MODIFY,
-    N_PARAMS                                   /* = 9 */
+    VR_INPUT_AGE, N_PARAMS                     /* = 10 */
 };
 
 /* inputs (Real, discrete): the process's r_t, dr_t, f_t */
-#define VR_INPUT0 9
+#define VR_INPUT0 10
 enum { IN_R_T = 0, IN_DR_T, IN_F_T, N_INPUTS };
 
 /* outputs (Real), in this order from VR_OUTPUT0 */
-#define VR_OUTPUT0 12
+#define VR_OUTPUT0 13
 enum { OUT_R_TD = 0, OUT_DR_TD, OUT_DDR_TD, OUT_R_TC, OUT_V_C, OUT_ADAPTING, N_OUTPUTS };
 
 /* the outputs depend on the state and the time only: the inputs are sampled by a step */
 #define MODEL_FEEDTHROUGH 0
 
-/* a time within SAMPLE_TOL * T of a grid point k T counts as that grid point */
-#define SAMPLE_TOL 1e-6
+/* fmus/sampling.py: an instant within SAMPLE_TOL * T of a communication point counts as
+ * that point */
+#define SAMPLE_TOL 1e-9
 
 #endif

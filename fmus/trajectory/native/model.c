@@ -46,6 +46,11 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      -0.08, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
     {"modify", "1", "1 = on-line modification (eq. 4); 0 = constant feed v0 (ablation)",
      1.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
+    {"input_age", "s", "age of the inputs r_t, dr_t, f_t at a sample (<= T): eq. 4 anchors "
+     "on r_t + input_age dr_td; 0 where the host passes the process outputs of the sample "
+     "instant (Gauss-Seidel), the process's communication step in a Jacobi-type host "
+     "(e.g. libcosim)",
+     0.0, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
 };
 
 /* ------------------------------------------------------------------ validation (model.validate) */
@@ -57,6 +62,13 @@ int trajectory_validate(const double p[N_PARAMS], char *msg, size_t len)
     if (p[VR_MODIFY] != floor(p[VR_MODIFY])) {
         fmu_repr(p[VR_MODIFY], v, sizeof v);
         fmu_say(msg, len, "parameter modify = %s must be 0 or 1", v);
+        return 1;
+    }
+    if (!(p[VR_INPUT_AGE] <= p[VR_T])) {
+        fmu_repr(p[VR_INPUT_AGE], v, sizeof v);
+        fmu_repr(p[VR_T], w, sizeof w);
+        fmu_say(msg, len, "parameter input_age = %s s must be <= T = %s s (the hold reaches "
+                "back one period)", v, w);
         return 1;
     }
     if (!(p[VR_F_TD] > p[VR_B3])) {
@@ -77,10 +89,44 @@ void trajectory_initial_state(ModelState *x)
     x->k = -1;
 }
 
-/* model.sample_time: exactly k T */
-static double sample_time(const double p[N_PARAMS], long long k)
+/* model.sample_time (fmus/sampling.py): exactly t0 + k T */
+static double sample_time(const double p[N_PARAMS], const ModelState *x, long long k)
 {
-    return (double)k * p[VR_T];
+    return x->t0 + (double)k * p[VR_T];
+}
+
+/* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
+ * taken (t or h not finite, h < 0, an input not finite) */
+static const char *const INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t"};
+
+static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
+{
+    char a[40], b[40];
+    int i;
+    if (!(isfinite(t) && isfinite(h) && h >= 0.0)) {
+        fmu_repr(t, a, sizeof a);
+        fmu_repr(h, b, sizeof b);
+        fmu_say(msg, len, "StepError: communication step doStep(%s, %s) cannot be taken: the "
+                "time and the step size must be finite and the step size >= 0", a, b);
+        return MODEL_STEP_REFUSED;
+    }
+    for (i = 0; i < N_INPUTS; i++)
+        if (!isfinite(u[i])) {
+            fmu_repr(u[i], a, sizeof a);
+            fmu_repr(t, b, sizeof b);
+            fmu_say(msg, len, "StepError: input %s = %s is not finite at t = %s s: no sample "
+                    "can be taken from it", INPUT_NAMES[i], a, b);
+            return MODEL_STEP_REFUSED;
+        }
+    return 0;
+}
+
+/* model.anchor: the tool position at the sample instant from r_t measured input_age
+ * earlier, r_t + input_age dr_td (the slope of the running hold interval) */
+static double anchor(const double p[N_PARAMS], const ModelState *x, double r_t)
+{
+    if (p[VR_INPUT_AGE] == 0.0 || x->k < 0) return r_t;
+    return r_t + p[VR_INPUT_AGE] * ((x->r_tc - x->r_td_k) / p[VR_T]);
 }
 
 void trajectory_pe_term(const double p[N_PARAMS], double t, double w[3])
@@ -115,8 +161,8 @@ void trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N
     double w[3], r_t_base, r_tc;
     int adapting;
     /* the excitation the tool follows is removed from the measured r_t before eq. 4 */
-    trajectory_pe_term(p, sample_time(p, k), w);
-    r_t_base = u[IN_R_T] - w[0];
+    trajectory_pe_term(p, sample_time(p, x, k), w);
+    r_t_base = anchor(p, x, u[IN_R_T]) - w[0];
     r_tc = trajectory_command(p, r_t_base, u[IN_DR_T], u[IN_F_T], &adapting);
     x->r_td_k = x->k < 0 ? r_tc : x->r_tc;
     x->k = k;
@@ -134,7 +180,7 @@ void trajectory_hold(const double p[N_PARAMS], const ModelState *x, double t, do
         *dr = 0.0;
         return;
     }
-    s = (t - sample_time(p, x->k)) / p[VR_T];
+    s = (t - sample_time(p, x, x->k)) / p[VR_T];
     *r = x->r_td_k + (x->r_tc - x->r_td_k) * s;
     *dr = (x->r_tc - x->r_td_k) / p[VR_T];
 }
@@ -156,38 +202,24 @@ void trajectory_outputs(const double p[N_PARAMS], const ModelState *x, double t,
 int trajectory_init(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                     double t0, char *msg, size_t len)
 {
-    /* model._index: round half to even, as Python's round */
-    long long k = (long long)nearbyint(t0 / p[VR_T]);
-    if (fabs(t0 - sample_time(p, k)) > SAMPLE_TOL * p[VR_T]) {
-        char a[40], b[40];
-        fmu_repr(t0, a, sizeof a);
-        fmu_repr(p[VR_T], b, sizeof b);
-        fmu_say(msg, len, "ValueError: start time %s s is not on the sample grid k*T, T = %s s",
-                a, b);
-        return -1;
-    }
+    if (check_step(t0, 0.0, u, msg, len)) return MODEL_STEP_REFUSED;
     trajectory_initial_state(x);
-    trajectory_sample(p, x, u, k);
+    x->t0 = t0;
+    trajectory_sample(p, x, u, 0);
     return 0;
 }
 
 int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                     double t, double h, double y[N_OUTPUTS], char *msg, size_t len)
 {
-    double T = p[VR_T], tol;
+    double T = p[VR_T], end;
     long long k;
-    if (!(0.0 <= h && h <= T * (1.0 + SAMPLE_TOL))) {
-        char a[40], b[40];
-        fmu_repr(h, a, sizeof a);
-        fmu_repr(T, b, sizeof b);
-        fmu_say(msg, len, "ValueError: communication step h = %s s must be in [0, T = %s s]",
-                a, b);
-        return -1;
-    }
-    tol = SAMPLE_TOL * T;
-    k = x->k >= 0 ? x->k + 1 : (long long)ceil((t - tol) / T);
-    /* every sample k T < t + h - tol; one at t + h is left to the next step */
-    while (sample_time(p, k) < t + h - tol) {
+    if (check_step(t, h, u, msg, len)) return MODEL_STEP_REFUSED;
+    /* fmus/sampling.first_sample and samples_in: every sample t0 + k T < t + h - tol; one
+     * at t + h is left to the next step */
+    k = x->k >= 0 ? x->k + 1 : (long long)ceil((t - x->t0 - SAMPLE_TOL * T) / T);
+    end = t + h - SAMPLE_TOL * T;
+    while (sample_time(p, x, k) < end) {
         trajectory_sample(p, x, u, k);
         k++;
     }
@@ -226,6 +258,7 @@ void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], Mo
 {
     (void)u;
     trajectory_initial_state(x);
+    x->t0 = t;
     trajectory_outputs(m->p, x, t, y);
 }
 

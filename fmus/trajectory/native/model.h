@@ -17,12 +17,14 @@ struct ModelSetup {
 };
 
 /* The state of the sampled law (model.py's TrajectoryState): k, the index of the last
- * sample taken (-1: none yet); the hold on [kT, (k+1)T) runs from r_td_k = r_td(kT) to
- * r_tc = r_tc(kT); v_c and adapting describe the last sample (outputs only). */
+ * sample taken (-1: none yet); the hold on [t0 + kT, t0 + (k+1)T) runs from r_td_k =
+ * r_td(kT) to r_tc = r_tc(kT); v_c and adapting describe the last sample (outputs only);
+ * t0 the start time, sample k's instant is t0 + k T (the Python slave's t0). */
 struct ModelState {
     long long k;
     double r_td_k, r_tc, v_c;
     int adapting;
+    double t0;
 };
 
 /* Validate p (the checks of model.validate, in its order). 0: valid; else a message naming
@@ -39,11 +41,12 @@ void trajectory_pe_term(const double p[N_PARAMS], double t, double w[3]);
 double trajectory_command(const double p[N_PARAMS], double r_t, double dr_t, double f_t,
                           int *adapting);
 
-/* Take sample k with the inputs u (eq. 4, then the start of the hold interval of eq. 5). */
+/* Take sample k (at t0 + kT) with the inputs u (eq. 4 anchored on model.anchor, then the
+ * start of the hold interval of eq. 5). */
 void trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                        long long k);
 
-/* Eq. 5 without the PE term: r_td(t) and dr_td(t) for t in [kT, (k+1)T]. */
+/* Eq. 5 without the PE term: r_td(t) and dr_td(t) for t in [t0 + kT, t0 + (k+1)T]. */
 void trajectory_hold(const double p[N_PARAMS], const ModelState *x, double t, double *r,
                      double *dr);
 
@@ -51,14 +54,14 @@ void trajectory_hold(const double p[N_PARAMS], const ModelState *x, double t, do
 void trajectory_outputs(const double p[N_PARAMS], const ModelState *x, double t,
                         double y[N_OUTPUTS]);
 
-/* The first sample at the start time t0, which must be on the grid k T (model.init).
- * 0: ok; else a message in msg. */
+/* The first sample (k = 0) at the start time t0 (model.init). 0: ok; MODEL_STEP_REFUSED
+ * (a non-finite input or t0): a message in msg. */
 int trajectory_init(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                     double t0, char *msg, size_t len);
 
-/* Advance over the communication step [t, t+h), 0 <= h <= T (model.step_flat): every
+/* Advance over the communication step [t, t+h), any h >= 0 (model.step_flat): every
  * sample due in it, with the inputs of time t; the outputs at t + h.
- * 0: ok; else a message in msg. */
+ * 0: ok; MODEL_STEP_REFUSED (h < 0, t, h or an input not finite): a message in msg. */
 int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                     double t, double h, double y[N_OUTPUTS], char *msg, size_t len);
 

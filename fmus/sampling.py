@@ -1,0 +1,61 @@
+"""The sample grid of the sampled FMUs (controller, trajectory), for any communication step.
+
+A sampled law takes sample k at its own instant ``t0 + k T`` (t0 the start time, k an
+integer counter: computed exactly, never accumulated). A host may step it by any
+communication step ``[t, t + h)``: the step takes every sample not yet taken whose instant
+falls before ``t + h`` (minus the tolerance), with the inputs the host set for that step
+(FMI co-simulation inputs are held over a step), and the outputs hold the last sample's
+values between samples. An instant within ``SAMPLE_TOL * T`` of ``t + h`` belongs to the
+next step, which gets the inputs of ``t + h``: a host whose times are rounded (libcosim's
+whole nanoseconds, a step one ulp off T) meets every sample at the step it belongs to.
+
+Pure Python, no FMI: the models and the slaves both use it.
+"""
+from __future__ import annotations
+
+import math
+
+#: an instant within SAMPLE_TOL * T of a communication point counts as that point
+SAMPLE_TOL = 1e-9
+
+
+class StepError(ValueError):
+    """A communication step the sampled law cannot take (a negative or non-finite step
+    size or time, a non-finite input): the FMU refuses it with an error status."""
+
+
+def sample_time(k: int, T: float, t0: float = 0.0) -> float:
+    """The instant of sample k: ``t0 + k * T`` (exactly ``k * T`` for t0 = 0)."""
+    return t0 + k * T
+
+
+def first_sample(t: float, T: float, t0: float = 0.0) -> int:
+    """The index of the first sample at or after t (within the tolerance)."""
+    return math.ceil((t - t0 - SAMPLE_TOL * T) / T)
+
+
+def samples_in(k_next: int, t: float, h: float, T: float, t0: float = 0.0) -> range:
+    """The samples a communication step [t, t + h) takes: from ``k_next`` (the first one
+    not taken yet) every k with ``t0 + k T < t + h - SAMPLE_TOL * T``."""
+    end = t + h - SAMPLE_TOL * T
+    k = k_next
+    while sample_time(k, T, t0) < end:
+        k += 1
+    return range(k_next, k)
+
+
+def at_instant(k: int, t: float, T: float, t0: float = 0.0) -> bool:
+    """Whether sample k falls on the communication point t (within the tolerance)."""
+    return abs(sample_time(k, T, t0) - t) <= SAMPLE_TOL * T
+
+
+def check_step(t: float, h: float, inputs, names) -> None:
+    """Raise :class:`StepError` if the step [t, t + h) cannot be taken: t or h not finite,
+    h < 0, or an input (``inputs[i]``, named ``names[i]``) not finite."""
+    if not (math.isfinite(t) and math.isfinite(h) and h >= 0.0):
+        raise StepError(f"communication step doStep({t!r}, {h!r}) cannot be taken: the time "
+                        "and the step size must be finite and the step size >= 0")
+    for name, v in zip(names, inputs):
+        if not math.isfinite(v):
+            raise StepError(f"input {name} = {v!r} is not finite at t = {t!r} s: no sample "
+                            "can be taken from it")

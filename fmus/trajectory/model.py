@@ -28,8 +28,9 @@ State machine for an FMU (``step``): samples at their own instants t0 + kT
 step [t, t+h) use the inputs of time t (FMI co-simulation inputs are held over the step);
 the outputs depend on the state and the time only (no direct feedthrough from the inputs).
 
-``input_age`` (Jacobi-type hosts): eq. 4 anchored on the measured position advanced by its
-known age, ``r_t + dr_t input_age`` (readme: "Hosts that pass on old inputs").
+``input_age`` (Jacobi-type hosts): eq. 4 anchored on the measured position advanced over
+its known age along the hold, ``r_t + input_age dr_td`` (readme: "Hosts that pass on old
+inputs").
 """
 from __future__ import annotations
 
@@ -99,6 +100,9 @@ def validate(p: TrajectoryParams) -> None:
     check(p)
     if p.modify != int(p.modify):
         raise ValueError(f"parameter modify = {p.modify!r} must be 0 or 1")
+    if not p.input_age <= p.T:
+        raise ValueError(f"parameter input_age = {p.input_age!r} s must be <= T = {p.T!r} s "
+                         "(the hold reaches back one period)")
     if not p.f_td > p.b3:
         raise ValueError(f"parameter f_td = {p.f_td!r} N must be > b3 = {p.b3!r} N "
                          "(eq. 4 would command no or a backward feed)")

@@ -68,6 +68,11 @@ CASES = {
     "constant feed (modify = 0), other T": ({"modify": 0.0, "T": 1e-3, "v0": 0.01}, 0.0,
                                             "random"),
     "other forces, r_t0": ({"f_td": 0.8, "b3": 0.05, "v_e": 0.1, "r_t0": 0.02}, 0.0, "random"),
+    "steps up to 3T, start off the grid": ({}, 0.0123, "random 3T"),
+    "libcosim's nanoseconds": ({}, 0.0, "ns"),
+    "one ulp above T": ({}, 0.0, "ulp"),
+    "input_age (Jacobi host), T/10": ({"input_age": T / 10}, 0.0, "T/10"),
+    "input_age = T, random steps, PE": ({"input_age": T, "pe_amp": 1e-4}, 0.5 * T, "random 3T"),
 }
 
 
@@ -77,8 +82,12 @@ def test_random_inputs_bit_for_bit(py_fmu, c_fmu, case):
     rng = np.random.default_rng(sorted(CASES).index(case))
     period = params.get("T", T)
     n = 400
-    h = {"T": period, "T/3": period / 3}.get(steps)
-    times = random_times(rng, t0, n, period) if h is None else t0 + np.arange(n + 1) * h
+    h = {"T": period, "T/3": period / 3, "T/10": period / 10, "ns": round(1e9 * period) * 1e-9,
+         "ulp": np.nextafter(period, 1.0)}.get(steps)
+    if h is not None:
+        times = t0 + np.arange(n + 1) * h
+    else:
+        times = random_times(rng, t0, n, 3 * period if steps == "random 3T" else period)
     u = random_table(rng, n + 1)
     y_py = drive(py_fmu, u, times, params, h)
     y_c = drive(c_fmu, u, times, params, h)
@@ -87,9 +96,9 @@ def test_random_inputs_bit_for_bit(py_fmu, c_fmu, case):
     assert 0 < y_c[:, OUTPUTS.index("adapting")].mean() < 1 or params.get("modify") == 0.0
 
 
-def _errors(fmu, name, params=None, t0=0.0, h=T) -> list[str]:
+def _errors(fmu, name, params=None, t0=0.0, h=T, inputs=None) -> list[str]:
     """The errors an FMU logs (message texts) when it starts at t0 with the parameters
-    and takes one step of h."""
+    and takes one step of h (with ``inputs`` set before it)."""
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s = slave(fmu, extract(str(fmu)), name)
@@ -97,7 +106,9 @@ def _errors(fmu, name, params=None, t0=0.0, h=T) -> list[str]:
     if params:
         s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
     s.enterInitializationMode()
-    for call in (lambda: s.getReal([vr["r_td"]]), s.exitInitializationMode,
+    set_inputs = (lambda: s.setReal([vr[k] for k in inputs], list(inputs.values()))) \
+        if inputs else (lambda: None)
+    for call in (lambda: s.getReal([vr["r_td"]]), s.exitInitializationMode, set_inputs,
                  lambda: s.doStep(t0, h)):
         try:
             call()
@@ -111,7 +122,8 @@ def _errors(fmu, name, params=None, t0=0.0, h=T) -> list[str]:
     ({"f_td": -1.0}, "f_td"), ({"v_e": 0.0}, "v_e"), ({"T": 0.0}, "T"),
     ({"pe_freq": float("nan")}, "pe_freq"), ({"modify": 2.0}, "modify"),
     ({"modify": 0.5}, "modify"), ({"f_td": 0.05}, "f_td"), ({"b3": 0.5}, "f_td"),
-    ({"r_t0": float("inf")}, "r_t0"),
+    ({"r_t0": float("inf")}, "r_t0"), ({"input_age": -1e-3}, "input_age"),
+    ({"input_age": 2 * T}, "input_age"),
 ])
 def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
     msgs = {f.stem: _errors(f, "bad", bad)[0] for f in (py_fmu, c_fmu)}
@@ -121,16 +133,43 @@ def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
         msgs["TrajectoryNative"].split("invalid parameters: ")[1]
 
 
-@pytest.mark.parametrize("t0, h, what", [
-    (0.001, T, "start time 0.001 s is not on the sample grid k*T, T = 0.0033333333333333335 s"),
-    (0.0, 2 * T, "communication step h = 0.006666666666666667 s must be in [0, T = "),
-    (0.0, -T / 2, "communication step h = -0.0016666666666666668 s must be in [0, T = "),
+@pytest.mark.parametrize("t0, h, what, status", [
+    (0.0, -T / 2, "StepError: communication step doStep(0.0, -0.0016666666666666668) cannot "
+     "be taken", "fmi2Error"),
+    (0.0, float("nan"), "StepError: communication step doStep(0.0, nan) cannot be taken",
+     "fmi2Error"),
+    (0.0, T, "StepError: input dr_t = nan is not finite at t = 0.0 s", "fmi2Error"),
 ])
-def test_off_grid_start_and_bad_steps_give_the_same_message(py_fmu, c_fmu, t0, h, what):
-    msgs = {f.stem: _errors(f, "grid", t0=t0, h=h) for f in (py_fmu, c_fmu)}
+def test_steps_that_cannot_be_taken_give_the_same_message(py_fmu, c_fmu, t0, h, what, status):
+    """A negative or non-finite step, a non-finite input: the same message from both; the
+    native FMU returns fmi2Error (the Python FMU fmi2Discard: pythonfmu 0.7.0 has no
+    fmi2Error for a step)."""
+    bad = {"dr_t": float("nan")} if "input" in what else None
+    msgs = {f.stem: _errors(f, "grid", t0=t0, h=h, inputs=bad) for f in (py_fmu, c_fmu)}
     py, c = (next(m for m in msgs[k] if what in m) for k in ("Trajectory", "TrajectoryNative"))
-    assert py.split("ValueError: ")[1] == c.split("ValueError: ")[1]
+    assert py.split("StepError: ")[1] == c.split("StepError: ")[1]
     assert py.replace("Trajectory '", "TrajectoryNative '", 1) == c
+    assert _step_status(c_fmu, h, bad) == status
+
+
+def _step_status(fmu, h, inputs=None) -> str:
+    """The status name of one doStep(0, h) after initialization (inputs set before it)."""
+    from fmpy.fmi1 import FMICallException
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = slave(fmu, extract(str(fmu)), "status")
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    if inputs:
+        s.setReal([vr[k] for k in inputs], list(inputs.values()))
+    try:
+        s.doStep(0.0, h)
+        status = "fmi2OK"
+    except FMICallException as e:
+        status = {1: "fmi2Warning", 2: "fmi2Discard", 3: "fmi2Error", 4: "fmi2Fatal"}[e.status]
+    s.freeInstance()
+    return status
 
 
 def test_fmu_state_get_set_and_serialize(c_fmu, py_fmu):

@@ -44,11 +44,6 @@ def samples_in(k_next: int, t: float, h: float, T: float, t0: float = 0.0) -> ra
     return range(k_next, k)
 
 
-def at_instant(k: int, t: float, T: float, t0: float = 0.0) -> bool:
-    """Whether sample k falls on the communication point t (within the tolerance)."""
-    return abs(sample_time(k, T, t0) - t) <= SAMPLE_TOL * T
-
-
 def check_step(t: float, h: float, inputs, names) -> None:
     """Raise :class:`StepError` if the step [t, t + h) cannot be taken: t or h not finite,
     h < 0, or an input (``inputs[i]``, named ``names[i]``) not finite."""

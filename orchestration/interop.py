@@ -21,11 +21,20 @@ from .archive import safe_extract
 from .wiring import read_model
 
 
+class LibcosimStepError(RuntimeError):
+    """libcosim's ``step()`` returned false: a component did not complete its step."""
+
+
 def run_libcosim(ssp_path, stop_time: float, base_step: float, columns: list[tuple[str, str]],
-                 record_every: int = 1, timeout: float = 900.0):
+                 record_every: int = 1, timeout: float = 900.0,
+                 force: tuple[tuple[str, str, float], ...] = ()):
     """Simulate ``ssp_path`` to ``stop_time`` with libcosim's fixed-step algorithm at
     ``base_step`` (s); return a structured array with ``time`` and ``Comp.var`` columns,
     one row every ``record_every`` base steps (starting after the first step).
+    ``force``: (component, variable, value) held on Real variables by a libcosim override
+    manipulator from the first step on (an input forced in, e.g. a non-finite one, which
+    libcosim's SSP parameter bindings cannot carry). A step that fails (an FMU returns an
+    error status) raises :class:`LibcosimStepError` with libcosim's log.
 
     libcosim runs in a child process: when it destroys an execution it unloads the FMU
     binaries, and unloading a pythonfmu binary from a live interpreter crashes that
@@ -34,23 +43,27 @@ def run_libcosim(ssp_path, stop_time: float, base_step: float, columns: list[tup
     with tempfile.TemporaryDirectory(prefix="deburr_cosim_run_") as tmp:
         out = Path(tmp) / "rows.npy"
         args = json.dumps({"ssp": str(ssp_path), "stop": stop_time, "step": base_step,
-                           "columns": columns, "every": record_every, "out": str(out)})
+                           "columns": columns, "every": record_every, "out": str(out),
+                           "force": [list(f) for f in force]})
         p = subprocess.run([sys.executable, "-m", "orchestration.interop", args],
                            capture_output=True, text=True, timeout=timeout,
                            cwd=str(Path(__file__).resolve().parent.parent))
         if not out.exists():
-            raise RuntimeError(f"libcosim run failed (exit {p.returncode}): "
-                               f"{(p.stderr or p.stdout)[-2000:]}")
+            cls = LibcosimStepError if "LibcosimStepError" in p.stderr else RuntimeError
+            log = "\n".join(x for x in (p.stdout.strip(), p.stderr.strip()) if x)
+            raise cls(f"libcosim run failed (exit {p.returncode}): {log[-3000:]}")
         return np.load(out)
 
 
-def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_every: int = 1):
+def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_every: int = 1,
+              force=()):
     """The libcosim run itself (in the current process; see run_libcosim)."""
     # libcosimpy is an optional test dependency, loaded in the child process only
     from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    log_output_level(CosimLogLevel.ERROR)
+    log_output_level(CosimLogLevel.ERROR)    # the FMUs' error messages reach stderr
 
     ns = round(base_step * 1e9)
     if abs(ns - base_step * 1e9) > 1e-6:
@@ -62,16 +75,25 @@ def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_ever
         observer = CosimObserver.create_last_value()
         execution.add_observer(observer)
         vr = {}
-        for comp, var in columns:
+        for comp, var in list(columns) + [(c, v) for c, v, _ in force]:
             if comp not in vr:
                 info = read_model(Path(tmp) / "resources" / f"{comp}.fmu") if \
                     (Path(tmp) / "resources" / f"{comp}.fmu").exists() else None
                 vr[comp] = info
         index = {comp: execution.slave_index_from_instance_name(comp) for comp in vr}
         refs = [(index[c], vr[c].vars[v].vr) for c, v in columns]
+        if force:
+            override = CosimManipulator.create_override()
+            execution.add_manipulator(override)
+            for c, v, value in force:
+                override.slave_real_values(index[c], [vr[c].vars[v].vr], [float(value)])
         rows = []
         for k in range(1, n_steps + 1):
-            execution.step()
+            if not execution.step():
+                # a component refused or failed its step: libcosim stops there (it logs
+                # the component's message); the rows so far are not a finished run
+                raise LibcosimStepError(f"libcosim: the step to t = {k * base_step!r} s "
+                                        "failed (an FMU returned an error status)")
             if k % record_every == 0:
                 row = [k * base_step]
                 for si, r in refs:
@@ -85,7 +107,8 @@ def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_ever
 
 if __name__ == "__main__":
     a = json.loads(sys.argv[1])
-    rows = _run_here(a["ssp"], a["stop"], a["step"], [tuple(c) for c in a["columns"]], a["every"])
+    rows = _run_here(a["ssp"], a["stop"], a["step"], [tuple(c) for c in a["columns"]], a["every"],
+                     [tuple(f) for f in a["force"]])
     tmp = a["out"] + ".part.npy"
     np.save(tmp, rows)
     os.replace(tmp, a["out"])

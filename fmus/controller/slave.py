@@ -1,17 +1,19 @@
 """Controller FMU: the composite adaptive hybrid force/position controller (eq. 25-42),
 sampled at T. A thin wrapper over :mod:`.model`.
 
-Sampled-data semantics: sample k at its instant t_k = t0 + kT (``fmus/sampling.py``).
-At a communication point on t_k the torque tau_k is a direct function of the inputs set
-there (direct feedthrough: read it after setting the inputs); a doStep whose step
-contains t_k commits the controller's state (adaptive estimates, fast-controller state) to
-sample k + 1 and holds tau_k until the next sample. A sample instant strictly inside a
-step uses the inputs of that step's start. Between samples the torque is held, whatever
-inputs are set. So any communication step a host chooses works: ``doStep(t_k, T)`` (our
-master), T/10 (libcosim with one base step), or steps a nanosecond off the grid."""
+Sampled-data semantics: sample k at its instant t_k = t0 + kT (``fmus/sampling.py``),
+taken by the doStep whose communication step contains t_k, with the inputs set for that
+step (those of its start: a sample instant strictly inside a step can use no other). The
+torque tau_k is a direct function of those inputs (direct feedthrough): read after setting
+the inputs at a communication point t, it is the torque of the sample the coming step will
+take, if one falls in [t, t + h) (h: the last step's size, T before the first step), and
+the held torque of the last sample otherwise. The doStep commits the controller's state
+(adaptive estimates, fast-controller state) to sample k + 1 and holds tau_k until the next
+sample. So any communication step a host chooses works: ``doStep(t_k, T)`` (our master),
+T/10 (libcosim with one base step), steps nanoseconds or an ulp off the grid."""
 from __future__ import annotations
 
-from ..sampling import at_instant, check_step, samples_in
+from ..sampling import check_step, samples_in
 from ..slavebase import DeburrSlave, ModelError
 from . import model
 
@@ -24,7 +26,7 @@ class Controller(DeburrSlave):
 
     FEEDTHROUGH = True
     REEVALUATE_AFTER_STEP = False   # tau_k is held over the period, whatever the master reads
-    STATE_ATTRS = ("state", "k_next", "t_now")
+    STATE_ATTRS = ("state", "k_next", "t_now", "h_last")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -54,6 +56,8 @@ class Controller(DeburrSlave):
         #: the next sample to take (its instant t0 + k_next T) and the communication point
         self.k_next = 0
         self.t_now = 0.0
+        #: the size of the last communication step (T before the first): the coming step's
+        self.h_last = model.ControllerParams().T
         #: the inputs' names, element by element (for the messages of a refused step)
         self._input_names = [n if size is None else f"{n}[{i + 1}]"
                              for n, size, _, _ in model.INPUTS for i in range(size or 1)]
@@ -70,6 +74,7 @@ class Controller(DeburrSlave):
         self.state = model.initial_state(self.design)
         self._last = None
         self.k_next = 0
+        self.h_last = self.params.T
 
     def _law(self):
         """``model.step_flat`` at the current state and inputs (``self.uv``, in the order of
@@ -86,8 +91,8 @@ class Controller(DeburrSlave):
                           f"{list(self.u['q_r'])} rad): J_rq_r is not invertible")
 
     def evaluate(self):
-        if not at_instant(self.k_next, self.t_now, self.params.T, self.t0):
-            return            # between samples: tau of the last sample is held
+        if not samples_in(self.k_next, self.t_now, self.h_last, self.params.T, self.t0):
+            return            # no sample in the coming step: tau of the last one is held
         res = self._law()
         if res is not None:
             self.yv[:] = res[1]
@@ -110,3 +115,5 @@ class Controller(DeburrSlave):
             self.state, self.yv[:] = res
         self.k_next = due.stop
         self.t_now = t + h
+        if h > 0.0:
+            self.h_last = h

@@ -1,0 +1,240 @@
+"""The cell in other hosts: the sampled controller at any communication step (in-process),
+the paper scenario under Jacobi coupling (our master's jacobi mode, composed by
+``bench/inprocess.py`` bit for bit, and libcosim at whole-nanosecond steps), and a step
+that cannot be taken stopping libcosim with an error.
+
+Figures as ``tests/test_paper_scenario.py`` targets them: RMS(f_t - f_td) <= 10 % of f_td,
+the feed within 10 % of (f_td - b3) / b1, RMS(lambda - lambda_d) <= 2 % of lambda_d."""
+from __future__ import annotations
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bench import inprocess as ip
+from fmus.controller import model as cm
+from fmus.controller.slave import Controller
+from fmus.process import model as prm
+from orchestration import ssp as S, system
+from orchestration.scenario import load
+
+T = 1.0 / 300.0
+F_TD, LAMBDA_D = 0.5, 2.0
+
+
+# ------------------------------------------------------------------ the controller, any step
+
+_DESIGNS: dict = {}
+
+
+@pytest.fixture(autouse=True)
+def _one_design(monkeypatch):
+    """The controller's design (Riccati, workspace figures) once per parameter set: the
+    slaves here all use the defaults."""
+    design = cm.design
+
+    def cached(p=None):
+        if p not in _DESIGNS:
+            _DESIGNS[p] = design(p) if p is not None else design()
+        return _DESIGNS[p]
+    monkeypatch.setattr(cm, "design", cached)
+
+
+def _controller():
+    s = Controller(instance_name="c")
+    s.setup_experiment(0.0, None, None)
+    s.enter_initialization_mode()
+    q_r = cm.workspace_configurations(cm.design().p, n=3)[1]
+    s.uv[:] = [*q_r, 0.1, -0.1, 1e-4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.5, 0.0,
+               0.01, 0.0]
+    s._stale = True
+    s.exit_initialization_mode()
+    return s
+
+
+def _inputs(s, rng, j):
+    """Inputs near the initial ones, new at every communication point j."""
+    u = list(s.uv)
+    u[12] = 2.0 + 0.1 * math.sin(j)               # lambda
+    u[13] = 0.5 + 0.05 * rng.standard_normal()    # f_t
+    return u
+
+
+def _read(s):
+    s._stale = True                               # a host set the inputs: read the torque
+    s._refresh(evaluate=True)
+    return list(s.yv)
+
+
+@pytest.mark.parametrize("host", ["T/10", "nanoseconds", "one ulp above T", "2.5 T"])
+def test_the_controller_samples_at_its_instants_for_any_step(host):
+    """Reference: stepped at T, sample k with the inputs set at kT. The same inputs set at
+    kT by a host stepping by T/10 (other inputs in between), by libcosim's 3333333 ns, or
+    by one ulp above T give the same states and torques bit for bit; between samples the
+    torque read is held whatever the inputs. With 2.5 T steps the samples inside a step
+    take that step's inputs."""
+    rng = np.random.default_rng(1)
+    ref, s = _controller(), _controller()
+    h, per = {"T/10": (T / 10, 10), "nanoseconds": (round(1e9 * T) * 1e-9, 1),
+              "one ulp above T": (math.nextafter(T, 1.0), 1), "2.5 T": (2.5 * T, None)}[host]
+    n = 60 if per else 24
+    states, taus = [], []
+    samples = 0
+    for j in range(n):
+        t = j * h
+        u = _inputs(s, rng, j)
+        s.uv[:] = u
+        tau = _read(s)
+        if per is None:            # several samples per step, all with the inputs of t
+            due = [k for k in range(samples, samples + 4) if k * T < t + h - 1e-9 * T]
+            for _ in due:
+                ref.uv[:] = u
+                _read(ref)
+                assert ref.do_step(ref.t_now, T)
+            samples += len(due)
+            assert s.do_step(t, h)
+            assert s.state == ref.state and s.yv == ref.yv
+            continue
+        if j % per == 0:
+            ref.uv[:] = u
+            assert tau == _read(ref)                          # fresh torque of sample j/per
+            assert ref.do_step(ref.t_now, T)
+            states.append(ref.state)
+            taus.append(list(ref.yv))
+        else:
+            assert tau == taus[-1]                            # held between samples
+        assert s.do_step(t, h)
+        assert s.state == states[-1] and s.yv == taus[-1]
+
+
+@pytest.mark.parametrize("t, h, bad, what", [
+    (0.0, -T, None, "cannot be taken"), (0.0, math.inf, None, "cannot be taken"),
+    (0.0, T, 13, "input f_t = nan is not finite"), (0.0, T, 0, "input q_r[1] = nan")])
+def test_the_controller_refuses_a_step_it_cannot_take(t, h, bad, what):
+    s = _controller()
+    messages = []
+    s.log = lambda msg, *a, **k: messages.append(msg)
+    if bad is not None:
+        s.uv[bad] = math.nan
+    assert not s.do_step(t, h)
+    assert any(what in m for m in messages), messages
+
+
+# ------------------------------------------------------------------ the paper scenario, Jacobi
+
+def _figures(sc, t, r_t, f_t, lam, t_from: float, t_to: float) -> dict:
+    """RMS(f_t - f_td) / f_td, RMS(lambda - lambda_d) / lambda_d over [t_from, t_to) and the
+    feed error per burr section of the scenario's profile that the tool is in there for at
+    least 0.25 s (from 0.5 s after it entered)."""
+    proc = ip.cell_from_scenario(sc).process
+    win = (t >= t_from) & (t < t_to)
+    keep = win.copy()
+    feeds = {}
+    feed = np.gradient(r_t, t)
+    for a, b, b1, expected in prm.feed_rates(proc, F_TD):
+        inside = (r_t >= a) & (r_t < b)
+        if not inside.any():
+            continue
+        entered = t[np.argmax(inside)]
+        if entered > t[0]:
+            keep &= ~((t >= entered) & (t < entered + 0.5))
+        m = inside & win & (t >= (entered + 0.5 if entered > t[0] else entered))
+        if np.count_nonzero(m) >= 0.25 / T:
+            feeds[b1] = float(np.mean(feed[m])) / expected - 1.0
+    return {"f_t": float(np.sqrt(np.mean((f_t[keep] - F_TD) ** 2))) / F_TD,
+            "lambda": float(np.sqrt(np.mean((lam[win] - LAMBDA_D) ** 2))) / LAMBDA_D,
+            "feeds": feeds}
+
+
+def _assert_paper_figures(fig, sections):
+    assert sorted(fig["feeds"]) == sections, fig
+    for b1, err in fig["feeds"].items():
+        assert abs(err) <= 0.10, fig
+    assert fig["f_t"] <= 0.10, fig
+    assert fig["lambda"] <= 0.02, fig
+
+
+def _jacobi(divisor, input_age, stop, t_from=1.0):
+    sc = load(system.PAPER_SCENARIO)
+    sc.parameters["Trajectory"]["input_age"] = input_age
+    res = ip.simulate(ip.cell_from_scenario(sc, coupling_divisor=divisor), stop,
+                      algorithm="jacobi")
+    return _figures(sc, res["time"], res["r_t"], res["f_t"], res["lambda"], t_from, stop)
+
+
+def test_jacobi_at_coupling_T_the_first_section_with_input_age():
+    """Our master's jacobi mode at coupling T (bench/inprocess.py composes it bit for bit,
+    tests/bench/test_bench.py): eq. 4 as published halves the feed (10 instead of 20 mm/s,
+    f_t 0.30 N); with input_age = T the first burr section has the paper's figures."""
+    plain = _jacobi(1, 0.0, 2.0)
+    assert plain["feeds"][20.0] == pytest.approx(-0.5, abs=0.01)
+    assert plain["f_t"] > 0.35
+    _assert_paper_figures(_jacobi(1, T, 2.0), [20.0])
+
+
+def test_jacobi_at_coupling_T_over_10_the_whole_paper_scenario_with_input_age():
+    """At coupling T/10 (the plant and the process every T/10) the whole 12 s, summarized
+    as the README's figures (t >= 2 s): eq. 4 leaves the feed 9 % low, input_age = T/10
+    gives every section its feed."""
+    plain = _jacobi(10, 0.0, 12.0, t_from=2.0)
+    assert all(-0.10 < e < -0.07 for e in plain["feeds"].values()), plain
+    _assert_paper_figures(_jacobi(10, T / 10, 12.0, t_from=2.0), [20.0, 40.0, 80.0])
+
+
+# ------------------------------------------------------------------ libcosim
+
+def _cell_ssp(dist, tmp, divisor, input_age):
+    """The paper cell as an SSP whose every component communicates every T / divisor
+    (libcosim's step size hint), with Trajectory.input_age bound."""
+    sc = load(system.PAPER_SCENARIO)
+    sc.parameters["Trajectory"]["input_age"] = input_age
+    spec = system.spec_from_scenario(sc)
+    for c in spec.components:
+        c.step_divisor = divisor
+    fmus = {c: dist / "fmus" / f for c, f in system.COMPONENTS.items()}
+    spec.connectors, spec.units = system._connectors(fmus)
+    return sc, S.write_ssp(spec, fmus, tmp / f"cell_{divisor}.ssp")
+
+
+def _libcosim_figures(dist, tmp_path, divisor, input_age, stop=2.0):
+    from orchestration import interop
+    sc, path = _cell_ssp(dist, tmp_path, divisor, input_age)
+    h = round(1e9 * T / divisor) * 1e-9            # whole nanoseconds: 3333333 or 333333 ns
+    cols = [("Process", "lambda"), ("Process", "r_t"), ("Process", "f_t")]
+    lc = interop.run_libcosim(path, stop, h, cols, record_every=divisor)
+    return _figures(sc, lc["time"], lc["Process.r_t"], lc["Process.f_t"],
+                    lc["Process.lambda"], 1.0, stop)
+
+
+@pytest.mark.parametrize("divisor", [1, 10])
+def test_libcosim_at_whole_nanosecond_steps_gives_the_paper_figures(dist, tmp_path, divisor):
+    """libcosim (a Jacobi-type host) stepping every FMU at round(1e9/300) ns or a tenth of
+    it: the sampled FMUs take its steps (3333333 ns is 0.33 ns short of T, and the lag
+    grows), and with input_age = the step the first burr section has the paper's figures."""
+    pytest.importorskip("libcosimpy")
+    fig = _libcosim_figures(dist, tmp_path, divisor, round(1e9 * T / divisor) * 1e-9)
+    _assert_paper_figures(fig, [20.0])
+
+
+@pytest.mark.parametrize("fmu", ["Trajectory", "TrajectoryNative"])
+def test_a_step_that_cannot_be_taken_stops_libcosim_with_an_error(dist, tmp_path, fmu):
+    """A non-finite input forced in (libcosim's override of dr_t = NaN): the trajectory
+    refuses its first step (native: fmi2Error; Python: fmi2Discard, pythonfmu's strongest
+    short of fmi2Fatal), libcosim's step() fails and the run stops with the FMU's message."""
+    pytest.importorskip("libcosimpy")
+    from orchestration import interop
+    path = dist / "fmus" / f"{fmu}.fmu"
+    if not path.exists():
+        pytest.skip(f"{fmu}.fmu was not built")
+    spec = S.SystemSpec(name="Refused", components=[S.ComponentSpec(
+        name="Trajectory", source="resources/Trajectory.fmu")], connections=[],
+        macro_step=T, stop_time=0.1)
+    ssp = S.write_ssp(spec, {"Trajectory": path}, tmp_path / "refused.ssp")
+    h = round(1e9 * T) * 1e-9
+    assert len(interop.run_libcosim(ssp, 0.1, h, [("Trajectory", "r_td")])) == 30
+    with pytest.raises(interop.LibcosimStepError, match="input dr_t = nan is not finite"):
+        interop.run_libcosim(ssp, 0.1, h, [("Trajectory", "r_td")],
+                             force=(("Trajectory", "dr_t", math.nan),))

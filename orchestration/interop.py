@@ -2,7 +2,8 @@
 libcosimpy) and record the same columns as our master, for the interoperability check.
 
 libcosim counts time in integer nanoseconds: use step sizes it represents exactly (for
-example T = 4 ms with a coupling divisor of 10) when the two masters are compared.
+example T = 4 ms with a coupling divisor of 10) when the two masters are compared bit for
+bit; the sampled FMUs also take its rounded steps (3333333 ns for T = 1/300 s).
 libcosim's fixed-step algorithm steps the due components, then passes their outputs on;
 it is a Jacobi scheme, so compare it with our master's ``jacobi`` mode.
 """

@@ -38,8 +38,8 @@ def _single(dist, name, inputs, tmp):
      ["r_td", "dr_td", "ddr_td"]),                 # with constant inputs only Remark 1's
                                                    # exciting term r_td' moves
     # the controller's default inputs (q_r = 0, the stretched arm) are a singular pose, and
-    # its default T = 1/300 s is no whole number of nanoseconds: libcosim goes on after the
-    # refused steps with the outputs held. So a pose on the edge and T = 4 ms, the period
+    # fmpy's grid k T equals libcosim's only for a T of whole nanoseconds. So a pose on the
+    # edge and T = 4 ms, the period
     ("Controller", {"q_r[1]": -0.87, "q_r[2]": 1.9, "dq_r[1]": 0.01, "q_f[1]": 1e-4,
                     "lambda": 1.8, "f_t": 0.4, "r_td": -0.079, "dr_td": 0.01, "T": T},
      ["tau[1]", "tau[2]", "tau_f[1]", "theta_hat1[1]", "theta_hat2[1]"]),

@@ -181,7 +181,14 @@ def test_jacobi_at_coupling_T_over_10_the_whole_paper_scenario_with_input_age():
     gives every section its feed."""
     plain = _jacobi(10, 0.0, 12.0, t_from=2.0)
     assert all(-0.10 < e < -0.07 for e in plain["feeds"].values()), plain
-    _assert_paper_figures(_jacobi(10, T / 10, 12.0, t_from=2.0), [20.0, 40.0, 80.0])
+    fig = _jacobi(10, T / 10, 12.0, t_from=2.0)
+    _assert_paper_figures(fig, [20.0, 40.0, 80.0])
+    # and the feeds Gauss-Seidel gives (0.4, 1.9, 1.5 % above (f_td - b3) / b1), to 1 %
+    sc = load(system.PAPER_SCENARIO)
+    res = ip.simulate(ip.cell_from_scenario(sc, coupling_divisor=10), 12.0)
+    gs = _figures(sc, res["time"], res["r_t"], res["f_t"], res["lambda"], 2.0, 12.0)
+    for b1, err in fig["feeds"].items():
+        assert abs(err - gs["feeds"][b1]) <= 0.01, (fig, gs)
 
 
 # ------------------------------------------------------------------ libcosim

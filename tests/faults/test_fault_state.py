@@ -104,7 +104,8 @@ def test_pause_and_resume_equals_one_run(cell, one_run, paused):
 def test_the_saved_state_holds_every_hidden_state(paused):
     """What each FMU saves beside its variables: the plant's integrator state, the
     process's removed volume, the trajectory's sampling state, the controller's state
-    vector (adaptive estimates, fast-controller state), and their start times."""
+    vector (adaptive estimates, fast-controller state) and its sampling state (next sample,
+    communication point, last step size), and their start times."""
     st = json.loads(paused[1])
     assert st["format"] == M.Master.STATE_FORMAT and st["m"] == round(T1 / st["h_micro"])
     hidden = {c: json.loads(base64.b64decode(v["state"]))["hidden"] for c, v in st["components"].items()}
@@ -112,7 +113,7 @@ def test_the_saved_state_holds_every_hidden_state(paused):
     assert set(hidden["Process"]) == {"state"}
     assert hidden["Process"]["state"][0] > 0          # material removed by t1 ([m3], a list)
     assert set(hidden["Trajectory"]) == {"state_vec", "t0"} and hidden["Trajectory"]["state_vec"][0] > 0
-    assert set(hidden["Controller"]) == {"state", "t0"}
+    assert set(hidden["Controller"]) == {"state", "t0", "k_next", "t_now", "h_last"}
 
 
 @pytest.mark.filterwarnings("ignore::RuntimeWarning")   # the plant diverging without its state

@@ -7,9 +7,7 @@ Figures as ``tests/test_paper_scenario.py`` targets them: RMS(f_t - f_td) <= 10 
 the feed within 10 % of (f_td - b3) / b1, RMS(lambda - lambda_d) <= 2 % of lambda_d."""
 from __future__ import annotations
 
-import copy
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -18,7 +16,7 @@ from bench import inprocess as ip
 from fmus.controller import model as cm
 from fmus.controller.slave import Controller
 from fmus.process import model as prm
-from orchestration import ssp as S, system
+from orchestration import interop, ssp as S, system
 from orchestration.scenario import load
 
 T = 1.0 / 300.0
@@ -207,7 +205,6 @@ def _cell_ssp(dist, tmp, divisor, input_age):
 
 
 def _libcosim_figures(dist, tmp_path, divisor, input_age, stop=2.0):
-    from orchestration import interop
     sc, path = _cell_ssp(dist, tmp_path, divisor, input_age)
     h = round(1e9 * T / divisor) * 1e-9            # whole nanoseconds: 3333333 or 333333 ns
     cols = [("Process", "lambda"), ("Process", "r_t"), ("Process", "f_t")]
@@ -232,7 +229,6 @@ def test_a_step_that_cannot_be_taken_stops_libcosim_with_an_error(dist, tmp_path
     refuses its first step (native: fmi2Error; Python: fmi2Discard, pythonfmu's strongest
     short of fmi2Fatal), libcosim's step() fails and the run stops with the FMU's message."""
     pytest.importorskip("libcosimpy")
-    from orchestration import interop
     path = dist / "fmus" / f"{fmu}.fmu"
     if not path.exists():
         pytest.skip(f"{fmu}.fmu was not built")

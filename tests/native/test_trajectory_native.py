@@ -12,6 +12,7 @@ import sys
 import numpy as np
 import pytest
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from native_drive import slave
@@ -154,7 +155,6 @@ def test_steps_that_cannot_be_taken_give_the_same_message(py_fmu, c_fmu, t0, h, 
 
 def _step_status(fmu, h, inputs=None) -> str:
     """The status name of one doStep(0, h) after initialization (inputs set before it)."""
-    from fmpy.fmi1 import FMICallException
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s = slave(fmu, extract(str(fmu)), "status")

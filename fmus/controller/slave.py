@@ -1,13 +1,20 @@
 """Controller FMU: the composite adaptive hybrid force/position controller (eq. 25-42),
 sampled at T. A thin wrapper over :mod:`.model`.
 
-Sampled-data semantics: at t_k = kT the torque tau_k is a direct function of the inputs
-measured at t_k (direct feedthrough: read it after setting the inputs), and it is held
-over [t_k, t_k + T); ``doStep(t_k, T)`` then commits the controller's state
-(adaptive estimates, fast-controller state) to sample k + 1."""
+Sampled-data semantics: sample k at its instant t_k = t0 + kT (``fmus/sampling.py``),
+taken by the doStep whose communication step contains t_k, with the inputs set for that
+step (those of its start: a sample instant strictly inside a step can use no other). The
+torque tau_k is a direct function of those inputs (direct feedthrough): read after setting
+the inputs at a communication point t, it is the torque of the sample the coming step will
+take, if one falls in [t, t + h) (h: the last step's size, T before the first step), and
+the held torque of the last sample otherwise. The doStep commits the controller's state
+(adaptive estimates, fast-controller state) to sample k + 1 and holds tau_k until the next
+sample. So any communication step a host chooses works: ``doStep(t_k, T)`` (our master),
+T/10 (libcosim with one base step), steps nanoseconds or an ulp off the grid."""
 from __future__ import annotations
 
-from ..slavebase import DeburrSlave, on_grid, ModelError
+from ..sampling import check_step, samples_in
+from ..slavebase import DeburrSlave, ModelError
 from . import model
 
 #: the plant reports modal coordinates without a unit (m.kg^1/2); keep the interface equal
@@ -19,7 +26,7 @@ class Controller(DeburrSlave):
 
     FEEDTHROUGH = True
     REEVALUATE_AFTER_STEP = False   # tau_k is held over the period, whatever the master reads
-    STATE_ATTRS = ("state",)
+    STATE_ATTRS = ("state", "k_next", "t_now", "h_last")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -46,9 +53,17 @@ class Controller(DeburrSlave):
         self.state = None
         self._last = None     # (state, inputs, model.step_flat of them): see _law
         self.t0 = 0.0
+        #: the next sample to take (its instant t0 + k_next T) and the communication point
+        self.k_next = 0
+        self.t_now = 0.0
+        #: the size of the last communication step (T before the first): the coming step's
+        self.h_last = model.ControllerParams().T
+        #: the inputs' names, element by element (for the messages of a refused step)
+        self._input_names = [n if size is None else f"{n}[{i + 1}]"
+                             for n, size, _, _ in model.INPUTS for i in range(size or 1)]
 
     def setup_experiment(self, start_time, stop_time, tolerance):
-        self.t0 = float(start_time)
+        self.t0 = self.t_now = float(start_time)
 
     def configure(self):
         self.design = model.design(self.params)
@@ -58,6 +73,8 @@ class Controller(DeburrSlave):
                       max_spectral_radius=f["max_spectral_radius"])
         self.state = model.initial_state(self.design)
         self._last = None
+        self.k_next = 0
+        self.h_last = self.params.T
 
     def _law(self):
         """``model.step_flat`` at the current state and inputs (``self.uv``, in the order of
@@ -74,6 +91,8 @@ class Controller(DeburrSlave):
                           f"{list(self.u['q_r'])} rad): J_rq_r is not invertible")
 
     def evaluate(self):
+        if not samples_in(self.k_next, self.t_now, self.h_last, self.params.T, self.t0):
+            return            # no sample in the coming step: tau of the last one is held
         res = self._law()
         if res is not None:
             self.yv[:] = res[1]
@@ -87,12 +106,14 @@ class Controller(DeburrSlave):
         self.yv[:] = [0.0] * len(self.yv)
 
     def step(self, t, h):
-        T = self.params.T
-        k, ok = on_grid(t - self.t0, T)
-        if not ok or abs(h - T) > 1e-9 * T:
-            raise ModelError(f"the controller samples at T = {T!r} s: doStep({t!r}, {h!r}) "
-                             "is not one sample period on the grid t0 + k T")
-        res = self._law()
-        if res is None:
-            raise self._singular()
-        self.state, self.yv[:] = res
+        check_step(t, h, self.uv, self._input_names)
+        due = samples_in(self.k_next, t, h, self.params.T, self.t0)
+        for _ in due:         # every sample in [t, t + h), with the inputs set at t
+            res = self._law()
+            if res is None:
+                raise self._singular()
+            self.state, self.yv[:] = res
+        self.k_next = due.stop
+        self.t_now = t + h
+        if h > 0.0:
+            self.h_last = h

@@ -46,9 +46,9 @@ class Plant(DeburrSlave):
         self.arm = model.build(self.params)
         self.x = model.initial_state(self.arm).tolist()     # [q; q'] as a list of floats
         self.c["mode_freq"][:] = model.mode_frequencies(self.arm)
-        # the model's range (_beyond_reach): phi_ij(l_i) per link, the link lengths, the reach
+        # the model's range (_beyond_reach): phi_ij(l_i) per link, the link lengths
         self._range = ([[float(v) for v in row] for row in self.arm.phiL],
-                       [float(v) for v in self.arm.l], float(np.sum(self.arm.l)))
+                       [float(v) for v in self.arm.l])
 
     def evaluate_lazy(self, group):
         if group == "tip":
@@ -105,27 +105,24 @@ class Plant(DeburrSlave):
         if not (math.isfinite(sum(x)) or all(map(math.isfinite, x))):
             raise ModelError(self._diverged(t, h, x0, f"the state is not finite at "
                                             f"t = {t + h!r} s"))
-        self.x = x
         beyond = self._beyond_reach(x)
         if beyond:
             raise ModelError(self._diverged(t, h, x0, f"{beyond} at t = {t + h!r} s"))
+        self.x = x
 
     def _beyond_reach(self, x) -> str:
         """What puts the state x out of the model's range, or "": a link deflection
-        (phi_i(l_i) q_f,i, the tip of link i off its rigid line) longer than the link, or the
-        tool farther from the base than the arm reaches (sum of the link lengths)."""
+        (phi_i(l_i) q_f,i, the tip of link i off its rigid line) longer than the link. (The
+        tip's distance from the base may exceed l1 + l2 by the deflection's share: the
+        assumed modes bend the link across its rigid line, not along it.)"""
         arm = self.arm
         N, n_e = arm.N, arm.n_e
-        phiL, lengths, reach = self._range
+        phiL, lengths = self._range
         for i in range(N):
             w = sum(phiL[i][j] * x[N + i * n_e + j] for j in range(n_e))
             if abs(w) > lengths[i]:
                 return (f"the deflection of link {i + 1} ({w:.3g} m) exceeds its length "
                         f"({lengths[i]:.3g} m)")
-        (px, py), _ = model.tip_state(arm, x)
-        if math.hypot(px, py) > reach:
-            return (f"the tool left the arm's reach (|x_tip| = {math.hypot(px, py):.3g} m > "
-                    f"{reach:.3g} m)")
         return ""
 
     def _diverged(self, t, h, x0, what: str) -> str:

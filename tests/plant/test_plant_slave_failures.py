@@ -48,6 +48,7 @@ def test_a_deflection_beyond_the_link_is_said(monkeypatch):
     assert not s.do_step(0.0, 1 / 300)
     assert "the deflection of link 1 (" in _messages(s)[-1]
     assert "m) exceeds its length (0.6 m)" in _messages(s)[-1]
+    assert s.x != x                                     # the state before the step is kept
 
 
 def test_a_state_that_is_not_finite_is_said(monkeypatch):

@@ -268,8 +268,28 @@ int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], Mode
     return 0;
 }
 
+/* slave.Plant._diverged, for a mass matrix positive definite at the step's start (where it
+ * is not, the step fails at its first stage instead): the message of a step whose
+ * integration failed, naming what happened and the largest rate at the step's start x0 */
+static void diverged(const ModelSetup *m, double t, const double x0[12], const char *what,
+                     char *msg, size_t len)
+{
+    char from[40];
+    double rates = fabs(x0[6]);
+    int i;
+    for (i = 7; i < 12; i++)
+        if (fabs(x0[i]) > rates)
+            rates = fabs(x0[i]);
+    fmu_repr(t, from, sizeof from);
+    fmu_say(msg, len, "ModelError: the integration diverged in the step from t = %s s (%s; "
+            "the largest joint or modal rate at its start %.3g): the closed loop is unstable "
+            "(e.g. the controller's gains) or Plant.h_max = %g s is too long for the arm's "
+            "fastest mode", from, what, rates, m->p[VR_H_MAX]);
+}
+
 /* slave.Plant.step: ceil(h / h_max) substeps (at least one) of the chosen scheme, the
- * inputs held; a state that is not finite is an error */
+ * inputs held; a state that is not finite, or a link deflection longer than the link, is
+ * an error and the state before the step is kept */
 int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
                ModelState *x, double y[N_OUTPUTS], char *msg, size_t len)
 {
@@ -300,14 +320,29 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
                 "plant solves by LU there)");
         return 1;
     }
-    memcpy(x->x, xs, sizeof xs);
     for (i = 0; i < 12; i++)
         if (!isfinite(xs[i])) {
+            char what[80];
             fmu_repr(t + h, when, sizeof when);
-            fmu_say(msg, len, "ModelError: the plant's state is not finite at t = %s s: the "
-                    "integration diverged", when);
+            snprintf(what, sizeof what, "the state is not finite at t = %s s", when);
+            diverged(m, t, x->x, what, msg, len);
             return 1;
         }
+    {   /* slave.Plant._beyond_reach: a link deflection phi_i(l_i) q_f,i longer than the link */
+        const double w[2] = {m->c.p1 * xs[2] + m->c.p2 * xs[3],
+                             m->c.P1 * xs[4] + m->c.P2 * xs[5]};
+        const double l[2] = {m->c.l1, m->c.l2};
+        for (i = 0; i < 2; i++)
+            if (fabs(w[i]) > l[i]) {
+                char what[160];
+                fmu_repr(t + h, when, sizeof when);
+                snprintf(what, sizeof what, "the deflection of link %d (%.3g m) exceeds its "
+                         "length (%.3g m) at t = %s s", i + 1, w[i], l[i], when);
+                diverged(m, t, x->x, what, msg, len);
+                return 1;
+            }
+    }
+    memcpy(x->x, xs, sizeof xs);
     if (plant_outputs(&m->c, x->x, y)) {
         fmu_say(msg, len, "ValueError: math domain error");
         return 1;

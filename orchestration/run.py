@@ -32,6 +32,7 @@ from . import junit as junit_report
 from .progress import Pacer, progress as progress_line
 from .aborts import Interrupted, interrupt_handlers
 from .archive import SystemFileError, Unpacked
+from .jsonsafe import jsonsafe
 from .master import Master, MasterError, StateError
 from .recorder import CsvRecorder, OutputError
 from .scenario import DIST_PREFIX, Scenario, ScenarioError, system_path
@@ -449,17 +450,9 @@ def resolve_system(sc: Scenario, dist: Path) -> Path:
 
 
 def _write_json(path: Path, data) -> None:
-    def clean(o):
-        if isinstance(o, float) and not math.isfinite(o):
-            return None
-        if isinstance(o, dict):
-            return {k: clean(v) for k, v in o.items()}
-        if isinstance(o, (list, tuple)):
-            return [clean(v) for v in o]
-        return o
     tmp = path.with_suffix(".json.tmp")
     try:
-        tmp.write_text(json.dumps(clean(data), indent=2))
+        tmp.write_text(json.dumps(jsonsafe(data), indent=2))
         tmp.replace(path)
     except OSError as exc:
         raise OutputError(f"cannot write {path}: {exc.strerror or exc}") from None

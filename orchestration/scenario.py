@@ -323,6 +323,19 @@ def parse_overrides(items, components=None, records=None, where="--set"):
     return out
 
 
+def read_toml(path: Path, what: str, error: type[Exception]) -> dict:
+    """The TOML file ``path`` as a dict; ``error`` (its message naming ``what`` and the path)
+    if it is missing, not text or not TOML."""
+    if not path.is_file():
+        raise error(f"{what} {path} does not exist")
+    try:
+        return tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{what} {path} is not valid TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise error(f"{what} {path} is not a text file") from None
+
+
 def load(path: Path, overrides: list[str] = (), use: dict[str, Path] | None = None) -> Scenario:
     """Read and check a scenario file; ``overrides`` are ``Component.parameter=value`` (on
     top of the component tables), ``section.key=value`` (``start.r_n=-0.002``,
@@ -330,14 +343,7 @@ def load(path: Path, overrides: list[str] = (), use: dict[str, Path] | None = No
     a top-level ``key=value`` (``system="Mine.ssp"``); ``use``: role -> another FMU file
     (``--use``)."""
     path = Path(path)
-    if not path.exists():
-        raise ScenarioError(f"scenario file {path} does not exist")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"scenario file {path} is not valid TOML: {exc}") from None
-    except UnicodeDecodeError:
-        raise ScenarioError(f"scenario file {path} is not a text file") from None
+    data = read_toml(path, "scenario file", ScenarioError)
     items = []
     for o in overrides:
         if "=" not in o:

@@ -14,6 +14,7 @@ import math
 import os
 from pathlib import Path
 
+from ..jsonsafe import jsonsafe
 from ..recorder import OutputError
 from .cases import Case, settings
 from .runner import Reply
@@ -37,18 +38,6 @@ def figures(summary: dict) -> dict:
     return out
 
 
-def _clean(o):
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    if isinstance(o, dict):
-        return {k: _clean(v) for k, v in o.items()}
-    if isinstance(o, (list, tuple)):
-        return [_clean(v) for v in o]
-    if isinstance(o, Path):
-        return str(o)
-    return o
-
-
 def _write_atomic(path: Path, data: bytes) -> None:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
@@ -59,7 +48,7 @@ def _write_atomic(path: Path, data: bytes) -> None:
 
 
 def write_json(path: Path, data) -> None:
-    _write_atomic(path, (json.dumps(_clean(data), indent=1) + "\n").encode())
+    _write_atomic(path, (json.dumps(jsonsafe(data), indent=1) + "\n").encode())
 
 
 def case_record(case: Case, reply: Reply, run_id: str) -> dict:

@@ -31,11 +31,10 @@ Keys are ``Component.parameter`` as for ``deburr simulate --set``; the values ar
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..scenario import ScenarioError
+from ..scenario import ScenarioError, read_toml
 
 TOP_KEYS = {"name", "description", "scenario", "stop_time", "figures", "keep_csv",
             "case_timeout", "step_timeout", "grid", "zip", "random"}
@@ -212,12 +211,4 @@ def parse(data: dict, path: Path) -> Study:
 def load(path: Path) -> Study:
     """Read and check a study file (the cases are checked by :mod:`.cases`)."""
     path = Path(path)
-    if not path.is_file():
-        raise StudyError(f"study file {path} does not exist")
-    try:
-        data = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise StudyError(f"study file {path} is not valid TOML: {exc}") from None
-    except UnicodeDecodeError:
-        raise StudyError(f"study file {path} is not a text file") from None
-    return parse(data, path)
+    return parse(read_toml(path, "study file", StudyError), path)

@@ -1,0 +1,344 @@
+/* The controller's law of one sample, in C: fmus/controller/fast.py (_step_scalar), the
+ * nominal arm's M and C q' + G at the slow point (fmus/plant/fast.py, dynamics without
+ * tau), the edge geometry (fmus/process/edge.py: local, jacobian_rate, sgn_reg). Written
+ * in the Python code's floating-point operation order: compiled with -ffp-contract=off it
+ * gives the same doubles (tests/native/test_controller_native.py). */
+#include <math.h>
+
+#include "law.h"
+
+/* ------------------------------------------------------------------ edge geometry (edge.py) */
+
+static void two_prod(double a, double b, double *p, double *e)
+{
+    const double split = 134217729.0;           /* 2^27 + 1 (Dekker) */
+    double t = split * a, ah = t - (t - a), al = a - ah;
+    double u = split * b, bh = u - (u - b), bl = b - bh;
+    *p = a * b;
+    *e = ((ah * bh - *p) + ah * bl + al * bh) + al * bl;
+}
+
+static void two_sum(double a, double b, double *s, double *e)
+{
+    double bb;
+    *s = a + b;
+    bb = *s - a;
+    *e = (a - (*s - bb)) + (b - bb);
+}
+
+/* the correctly rounded hypot that Python's math.hypot returns */
+double ctl_hypot(double x, double y)
+{
+    double a = fabs(x), b = fabs(y), t, p1, e1, p2, e2, s, lo, h, hh, hl, r;
+    int ex;
+    if (isinf(a) || isinf(b)) return INFINITY;
+    if (isnan(a) || isnan(b)) return NAN;
+    if (a < b) { t = a; a = b; b = t; }
+    if (b == 0.0) return a;
+    frexp(a, &ex);
+    a = ldexp(a, 1 - ex);                       /* a in [1, 2) */
+    b = ldexp(b, 1 - ex);
+    two_prod(a, a, &p1, &e1);
+    two_prod(b, b, &p2, &e2);
+    two_sum(p1, p2, &s, &t);
+    lo = t + (e1 + e2);                         /* s + lo = a^2 + b^2 */
+    h = sqrt(s);
+    two_prod(h, h, &hh, &hl);
+    r = ((s - hh) - hl) + lo;                   /* a^2 + b^2 - h^2 */
+    h = h + r / (2.0 * h);
+    return ldexp(h, ex - 1);
+}
+
+void ctl_edge_local(const EdgeGeometry *e, double x1, double x2, double o[10])
+{
+    if (e->kind == 0) {
+        o[0] = x1 - e->L; o[1] = x2;
+        o[2] = 1.0; o[3] = 0.0; o[4] = 0.0; o[5] = 1.0;
+        o[6] = 1.0; o[7] = 0.0; o[8] = 0.0; o[9] = 1.0;
+    } else {
+        double R = e->R, d1 = x1 - e->c1, d2 = x2 - e->c2;
+        double rho2 = d1 * d1 + d2 * d2, rho = sqrt(rho2), hyp = ctl_hypot(d1, d2);
+        o[0] = R - hyp; o[1] = R * atan2(d2, -d1);
+        o[2] = -d1 / rho; o[3] = -d2 / rho; o[4] = R * d2 / rho2; o[5] = -R * d1 / rho2;
+        o[6] = -d1 / hyp; o[7] = -d2 / hyp; o[8] = d2 / hyp; o[9] = -d1 / hyp;
+    }
+}
+
+void ctl_edge_jacobian_rate(const EdgeGeometry *e, double x1, double x2, double v1, double v2,
+                            double o[4])
+{
+    if (e->kind == 0) {
+        o[0] = o[1] = o[2] = o[3] = 0.0;
+    } else {
+        double R = e->R, d1 = x1 - e->c1, d2 = x2 - e->c2;
+        double rho2 = d1 * d1 + d2 * d2, rho = sqrt(rho2);
+        double drho = (d1 * v1 + d2 * v2) / rho;
+        o[0] = -(v1 * rho - d1 * drho) / rho2;
+        o[1] = -(v2 * rho - d2 * drho) / rho2;
+        o[2] = R * (v2 * rho2 - 2.0 * d2 * rho * drho) / pow(rho2, 2.0);
+        o[3] = -R * (v1 * rho2 - 2.0 * d1 * rho * drho) / pow(rho2, 2.0);
+    }
+}
+
+/* min(1.0, max(-1.0, v / v_reg)) as Python's min and max choose (NaN gives -1.0) */
+static double sgn_reg(double v, double v_reg)
+{
+    double x = v / v_reg, m = (x > -1.0) ? x : -1.0;
+    return (m < 1.0) ? m : 1.0;
+}
+
+/* ------------------------------------------------------------------ M and C q' + G (plant fast.py) */
+
+void ctl_mass_and_bias(const ArmConstants *c, const double q[6], const double dq[6],
+                       double mh[27])
+{
+    const double *k = c->kin, *in = c->inertia, *gr = c->gravity, *M = c->mass;
+    double l1 = k[0], p1 = k[2], p2 = k[3], s1 = k[6], s2 = k[7];
+    double c02 = in[0], c03 = in[1], c23 = in[2], s11 = in[3], s12 = in[4], s22 = in[5];
+    double a22 = in[6], a23 = in[7], a33 = in[8], G00 = in[9], G01 = in[10], G02 = in[11];
+    double G03 = in[12], G22 = in[13], G23 = in[14], G33 = in[15];
+    double n1 = gr[0], n2 = gr[1], n3 = gr[2], o0 = gr[3], o1 = gr[4], o2 = gr[5], o3 = gr[6];
+    double g = gr[7];
+    double t1 = q[0], t2 = q[1], d11 = q[2], d12 = q[3], d21 = q[4], d22 = q[5];
+    double w1 = dq[0], w12 = dq[1], v11 = dq[2], v12 = dq[3], v21 = dq[4], v22 = dq[5];
+    double e1 = p1 * d11 + p2 * d12, be = t2 + s1 * d11 + s2 * d12;
+    double cb = cos(be), sb = sin(be);
+    double u1 = a22 * d11 + a23 * d12, u2 = a23 * d11 + a33 * d12;
+    double g2 = G02 * d21 + G03 * d22;
+    double q00 = G00 * e1 * e1, q02 = e1 * (G01 * sb + g2 * cb), q12 = G01 * cb - g2 * sb;
+    double q03 = G02 * sb * e1, q13 = G02 * cb, q04 = G03 * sb * e1, q14 = G03 * cb;
+    double f1 = G22 * d21 + G23 * d22, f2 = G23 * d21 + G33 * d22;
+    double q22 = d21 * f1 + d22 * f2, qa = q22 + q02;
+    double w2, w1s, w2s, h0, h2, h3, arx, ary, bx0, by0, gx0, gy0, z0, z1, z2, z3, z4;
+    mh[0] = M[0] + d11 * u1 + d12 * u2 + q00 + qa + q02 + 2.0 * l1 * q12;
+    mh[1] = M[1] + qa + l1 * q12;
+    mh[2] = M[2] + qa * s1 + q12 * c02;
+    mh[3] = M[3] + qa * s2 + q12 * c03;
+    mh[4] = M[4] + q03 + l1 * q13;
+    mh[5] = M[5] + q04 + l1 * q14;
+    mh[6] = M[6] + q22;
+    mh[7] = M[7] + q22 * s1 + q12 * p1;
+    mh[8] = M[8] + q22 * s2 + q12 * p2;
+    mh[9] = M[9];
+    mh[10] = M[10];
+    mh[11] = M[11] + q22 * s11 + 2.0 * q12 * p1 * s1;
+    mh[12] = M[12] + q22 * s12 + q12 * c23;
+    mh[13] = M[13] + q13 * p1;
+    mh[14] = M[14] + q14 * p1;
+    mh[15] = M[15] + q22 * s22 + 2.0 * q12 * p2 * s2;
+    mh[16] = M[16] + q13 * p2;
+    mh[17] = M[17] + q14 * p2;
+    mh[18] = M[18];
+    mh[19] = M[19];
+    mh[20] = M[20];
+    w2 = w1 + w12 + s1 * v11 + s2 * v12;
+    w1s = w1 * w1;
+    w2s = w2 * w2;
+    h0 = 2.0 * w1 * (u1 * v11 + u2 * v12);
+    h2 = -w1s * u1;
+    h3 = -w1s * u2;
+    arx = -l1 * w1s - 2.0 * w1 * (p1 * v11 + p2 * v12);
+    ary = -w1s * e1;
+    bx0 = cb * arx + sb * ary;
+    by0 = cb * ary - sb * arx;
+    gx0 = G00 * bx0 - G01 * w2s - 2.0 * w2 * (G02 * v21 + G03 * v22);
+    gy0 = G00 * by0 - w2s * g2;
+    z0 = e1 * (sb * gy0 - cb * gx0);
+    z1 = sb * gx0 + cb * gy0;
+    z2 = G01 * by0 - g2 * bx0 + 2.0 * w2 * (f1 * v21 + f2 * v22);
+    z3 = G02 * by0 - w2s * f1;
+    z4 = G03 * by0 - w2s * f2;
+    if (g != 0.0) {                             /* gravity; no tip force here (F = 0) */
+        double al2 = t1 + be, ca2 = cos(al2), sa2 = sin(al2);
+        double fx = ca2 * 0.0 + sa2 * 0.0, fy = ca2 * 0.0 - sa2 * 0.0;
+        double e2 = k[4] * d21 + k[5] * d22, gs = g * sa2, gc = g * ca2;
+        double hx = fx - o0 * gs, hy = fy - o0 * gc, ca1 = cos(t1), sa1 = sin(t1);
+        z0 += e1 * (cb * hx - sb * hy);
+        z1 -= sb * hx + cb * hy;
+        z2 += e2 * fx - k[1] * fy + gc * o1 - gs * (o2 * d21 + o3 * d22);
+        z3 += gc * o2 - k[4] * fy;
+        z4 += gc * o3 - k[5] * fy;
+        h0 += g * (ca1 * n1 - sa1 * (n2 * d11 + n3 * d12));
+        h2 += g * ca1 * n2;
+        h3 += g * ca1 * n3;
+    }
+    h0 += z0 + l1 * z1 + z2;
+    h2 += p1 * z1 + s1 * z2;
+    h3 += p2 * z1 + s2 * z2;
+    mh[21] = h0; mh[22] = z2; mh[23] = h2; mh[24] = h3; mh[25] = z3; mh[26] = z4;
+}
+
+/* ------------------------------------------------------------------ the sample (controller fast.py) */
+
+int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[CTL_N_IN],
+            double xn[CTL_N_STATE], double y[CTL_N_OUT])
+{
+    const double l1 = c->l1, l2 = c->l2, p11 = c->phi11, p12 = c->phi12, p21 = c->phi21;
+    const double p22 = c->phi22, s11 = c->dphi11, s12 = c->dphi12;
+    const double K_r = c->K_r, K_p = c->K_p, lambda_d = c->lambda_d, K_dn = c->K_dn;
+    const double g = c->g, a1 = c->a1, b1 = c->b1, a2 = c->a2, b2 = c->b2;
+    const double *th1 = x + 1, *th2 = x + 1 + CTL_N_THETA, *Kf = c->Kf;
+    const double tf0 = x[1 + 2 * CTL_N_THETA], tf1 = x[2 + 2 * CTL_N_THETA];
+    const double t1 = u[0], t2 = u[1], w1 = u[2], w12 = u[3];
+    const double *qf = u + 4, *dqf = u + 8;
+    const double lam = u[12], f_t = u[13], r_td = u[14], dr_td = u[15], ddr_td = u[16];
+    double d11, d12, d21, d22, v11, v12, v21, v22, e1, e2, de1, de2, al2, w2;
+    double ca1, sa1, ca2, sa2, X1x, X1y, X2x, X2y, V1x, V1y, V2x, V2y, xt1, xt2, vt1, vt2;
+    double j10, j20, j11, j21, jd10, jd20, jd11, jd21, L[10], F[4];
+    double r_n, r_t, E00, E01, E10, E11, n1, n2, tw1, tw2, dr_n, dr_t;
+    double J00, J01, J10, J11, Jd00, Jd01, Jd10, Jd11;
+    double e, de, s, uu, du, det, i00, i01, i10, i11, va0, va1, g0, g1, aa0, aa1;
+    double c2, s2, cor1, cor2, gc1, gc12, Y0[6], Y1[6], W1[6], W2[6];
+    double f_tc, f_mt, e_f, f_mn, tb0, tb1, sum;
+    double Fx, Fy, qs[6], dqs[6], mh[27], c12, s12_, P2x, P2y, P1x, P1y, gP2, gn1, gn2;
+    double Q0, Q1, dm, ar0, ar1, z[4], eta[8], to0, to1, tn0, tn1, xi2;
+    int i, j;
+
+    if (isinf(t1)) return 2;                    /* math.cos(t1) raises */
+    if (c->deflected) {
+        d11 = qf[0]; d12 = qf[1]; d21 = qf[2]; d22 = qf[3];
+        v11 = dqf[0]; v12 = dqf[1]; v21 = dqf[2]; v22 = dqf[3];
+    } else {
+        d11 = d12 = d21 = d22 = v11 = v12 = v21 = v22 = 0.0;
+    }
+    e1 = p11 * d11 + p12 * d12;
+    e2 = p21 * d21 + p22 * d22;
+    de1 = p11 * v11 + p12 * v12;
+    de2 = p21 * v21 + p22 * v22;
+    al2 = t1 + (t2 + s11 * d11 + s12 * d12);
+    w2 = w1 + w12 + s11 * v11 + s12 * v12;
+    if (isinf(al2)) return 2;
+    ca1 = cos(t1); sa1 = sin(t1);
+    ca2 = cos(al2); sa2 = sin(al2);
+    X1x = ca1 * l1 - sa1 * e1; X1y = sa1 * l1 + ca1 * e1;
+    X2x = ca2 * l2 - sa2 * e2; X2y = sa2 * l2 + ca2 * e2;
+    V1x = -w1 * X1y - de1 * sa1; V1y = w1 * X1x + de1 * ca1;
+    V2x = -w2 * X2y - de2 * sa2; V2y = w2 * X2x + de2 * ca2;
+    xt1 = X1x + X2x; xt2 = X1y + X2y;
+    vt1 = V1x + V2x; vt2 = V1y + V2y;
+    j10 = -X1y - X2y; j20 = X1x + X2x;
+    j11 = -X2y; j21 = X2x;
+    jd10 = -V1y - V2y; jd20 = V1x + V2x;
+    jd11 = -V2y; jd21 = V2x;
+    ctl_edge_local(&c->edge, xt1, xt2, L);
+    r_n = L[0]; r_t = L[1]; E00 = L[2]; E01 = L[3]; E10 = L[4]; E11 = L[5];
+    n1 = L[6]; n2 = L[7]; tw1 = L[8]; tw2 = L[9];
+    ctl_edge_jacobian_rate(&c->edge, xt1, xt2, vt1, vt2, F);
+    dr_n = E00 * vt1 + E01 * vt2;
+    dr_t = E10 * vt1 + E11 * vt2;
+    J00 = E00 * j10 + E01 * j20; J01 = E00 * j11 + E01 * j21;
+    J10 = E10 * j10 + E11 * j20; J11 = E10 * j11 + E11 * j21;
+    Jd00 = F[0] * j10 + F[1] * j20 + E00 * jd10 + E01 * jd20;
+    Jd01 = F[0] * j11 + F[1] * j21 + E00 * jd11 + E01 * jd21;
+    Jd10 = F[2] * j10 + F[3] * j20 + E10 * jd10 + E11 * jd20;
+    Jd11 = F[2] * j11 + F[3] * j21 + E10 * jd11 + E11 * jd21;
+
+    /* motion part, eq. 25-28 */
+    e = r_t - r_td;
+    de = dr_t - dr_td;
+    s = de + K_r * e;
+    uu = K_r * e - dr_td;
+    du = K_r * de - ddr_td;
+    det = J00 * J11 - J01 * J10;
+    if (det == 0.0 || !isfinite(det)) return 1;
+    i00 = J11 / det; i01 = -J01 / det; i10 = -J10 / det; i11 = J00 / det;
+    va0 = i01 * uu; va1 = i11 * uu;
+    g0 = -(Jd00 * va0 + Jd01 * va1);
+    g1 = du - (Jd10 * va0 + Jd11 * va1);
+    aa0 = i00 * g0 + i01 * g1; aa1 = i10 * g0 + i11 * g1;
+    if (isinf(t2)) return 2;
+    c2 = cos(t2); s2 = sin(t2);
+    cor1 = s2 * (-w12 * va0 - (w1 + w12) * va1);
+    cor2 = s2 * w1 * va0;
+    if (g != 0.0) {
+        if (isinf(t1 + t2)) return 2;
+        gc1 = g * cos(t1); gc12 = g * cos(t1 + t2);
+    } else {
+        gc1 = gc12 = 0.0;
+    }
+    Y0[0] = aa0; Y0[1] = aa1; Y0[2] = c2 * (2.0 * aa0 + aa1) + cor1; Y0[3] = 0.0;
+    Y0[4] = -gc1; Y0[5] = -gc12;
+    Y1[0] = 0.0; Y1[1] = aa0 + aa1; Y1[2] = c2 * aa0 + cor2; Y1[3] = aa1; Y1[4] = 0.0;
+    Y1[5] = -gc12;
+    for (i = 0; i < 6; i++) {
+        W1[i] = i00 * Y0[i] + i10 * Y1[i];
+        W2[i] = i01 * Y0[i] + i11 * Y1[i];
+    }
+    f_tc = -f_t * sgn_reg(dr_td, c->v_reg);
+    sum = W2[0] * th2[0];
+    for (i = 1; i < 6; i++) sum += W2[i] * th2[i];
+    f_mt = -sum - f_tc - K_p * s;               /* eq. 28 */
+    e_f = lambda_d - lam;
+    sum = W1[0] * th1[0];
+    for (i = 1; i < 6; i++) sum += W1[i] * th1[i];
+    f_mn = -sum + lambda_d - K_dn * dr_n;       /* eq. 33 */
+    tb0 = J00 * f_mn + J10 * f_mt;
+    tb1 = J01 * f_mn + J11 * f_mt;
+
+    /* fast part, eq. 15, 22, 39: z_bar at the slow point */
+    Fx = -lam * n1 + f_tc * tw1;
+    Fy = -lam * n2 + f_tc * tw2;
+    qs[0] = t1; qs[1] = t2; dqs[0] = w1; dqs[1] = w12;
+    for (i = 2; i < 6; i++) qs[i] = dqs[i] = 0.0;
+    ctl_mass_and_bias(&c->arm, qs, dqs, mh);
+    if (isinf(t1 + t2)) return 2;
+    c12 = cos(t1 + t2); s12_ = sin(t1 + t2);
+    P2x = -l2 * s12_; P2y = l2 * c12;
+    P1x = -l1 * sa1; P1y = l1 * ca1;
+    gP2 = P2x * Fx + P2y * Fy;
+    gn1 = -sa1 * Fx + ca1 * Fy;
+    gn2 = -s12_ * Fx + c12 * Fy;
+    Q0 = P1x * Fx + P1y * Fy + gP2 - mh[21] + tb0;
+    Q1 = gP2 - mh[22] + tb1;
+    dm = mh[0] * mh[6] - mh[1] * mh[1];
+    ar0 = (mh[6] * Q0 - mh[1] * Q1) / dm;
+    ar1 = (mh[0] * Q1 - mh[1] * Q0) / dm;
+    /* M_fr columns: M[2 + j][0] = mh[2 + j], M[2 + j][1] = mh[7 + j] */
+    z[0] = (p11 * gn1 + s11 * gP2 - mh[23]) - (mh[2] * ar0 + mh[7] * ar1);
+    z[1] = (p12 * gn1 + s12 * gP2 - mh[24]) - (mh[3] * ar0 + mh[8] * ar1);
+    z[2] = (p21 * gn2 - mh[25]) - (mh[4] * ar0 + mh[9] * ar1);
+    z[3] = (p22 * gn2 - mh[26]) - (mh[5] * ar0 + mh[10] * ar1);
+    for (i = 0; i < 4; i++) {
+        const double *r = Kf + 4 * i;
+        eta[i] = r[0] * qf[0] + r[1] * qf[1] + r[2] * qf[2] + r[3] * qf[3] - z[i];
+        eta[4 + i] = r[0] * dqf[0] + r[1] * dqf[1] + r[2] * dqf[2] + r[3] * dqf[3];
+    }
+    if (c->fast_on) {
+        double bd[2];
+        to0 = tf0; to1 = tf1;
+        for (i = 0; i < 2; i++) {
+            const double *r = c->Bd + 8 * i;
+            bd[i] = r[0] * eta[0];
+            for (j = 1; j < 8; j++) bd[i] += r[j] * eta[j];
+        }
+        tn0 = c->Ad[0] * tf0 + c->Ad[1] * tf1 + bd[0];
+        tn1 = c->Ad[2] * tf0 + c->Ad[3] * tf1 + bd[1];
+    } else {
+        to0 = to1 = tn0 = tn1 = 0.0;
+    }
+    xi2 = 0.0;
+    for (i = 0; i < 4; i++) {
+        const double *r = c->Si1 + 4 * i;
+        double v = r[0] * eta[0] + r[1] * eta[1] + r[2] * eta[2] + r[3] * eta[3];
+        xi2 += v * v;
+    }
+    for (i = 0; i < 4; i++) {
+        const double *r = c->Si2 + 4 * i;
+        double v = r[0] * eta[4] + r[1] * eta[5] + r[2] * eta[6] + r[3] * eta[7];
+        xi2 += v * v;
+    }
+
+    /* adaptation, eq. 29 and 36' with sigma (Remark 2), exact ZOH over T */
+    xn[0] = x[0] + 1.0;
+    for (i = 0; i < 6; i++) {
+        xn[1 + i] = a1 * th1[i] + b1 * (-W1[i] * e_f);
+        xn[7 + i] = a2 * th2[i] + b2 * (W2[i] * s);
+    }
+    xn[13] = tn0;
+    xn[14] = tn1;
+    y[0] = tb0 + to0; y[1] = tb1 + to1; y[2] = tb0; y[3] = tb1; y[4] = to0; y[5] = to1;
+    for (i = 0; i < 6; i++) { y[6 + i] = th1[i]; y[12 + i] = th2[i]; }
+    y[18] = s; y[19] = e; y[20] = e_f; y[21] = f_mn; y[22] = f_mt;
+    y[23] = r_n; y[24] = r_t; y[25] = dr_n; y[26] = dr_t; y[27] = sqrt(xi2);
+    return 0;
+}

@@ -1,0 +1,59 @@
+/* The composite law of one sample in scalars (fmus/controller/fast.py, _step_scalar) and
+ * the nominal arm's M and C q' + G at a point (fmus/plant/fast.py, dynamics without tau),
+ * in the same floating-point operation order. */
+#ifndef DEBURR_CONTROLLER_LAW_H
+#define DEBURR_CONTROLLER_LAW_H
+
+#define CTL_N_THETA 6
+#define CTL_N_STATE 15      /* k, theta_hat1[6], theta_hat2[6], tau_f[2] */
+#define CTL_N_IN 17         /* q_r[2], dq_r[2], q_f[4], dq_f[4], lambda, f_t, r_td, dr_td, ddr_td */
+#define CTL_N_OUT 28        /* tau[2], tau_bar[2], tau_f[2], theta_hat1[6], theta_hat2[6], s,
+                             * e_t, e_f, f_mn, f_mt, r_n, r_t, dr_n, dr_t, eta_norm */
+
+/* The plant's fast.Constants of the nominal arm, the fields dynamics() reads, in the
+ * order of its named tuples: Kinematics (8), Inertia (16), Gravity (8), MassMatrix (21). */
+typedef struct {
+    double kin[8];
+    double inertia[16];
+    double gravity[8];
+    double mass[21];
+} ArmConstants;
+
+/* fmus/process/edge.py Edge */
+typedef struct {
+    int kind;               /* 0 straight x1 = L, 1 arc (c1, c2), R */
+    double L, c1, c2, R;
+} EdgeGeometry;
+
+/* fmus/controller/fast.py FastConstants, in its field order */
+typedef struct {
+    ArmConstants arm;
+    double l1, l2, phi11, phi12, phi21, phi22, dphi11, dphi12;
+    EdgeGeometry edge;
+    double K_r, K_p, lambda_d, K_dn, v_reg;
+    int fast_on, deflected;
+    double g;
+    double Kf[16], Ad[4], Bd[16], Si1[16], Si2[16];   /* rows */
+    double a1, b1, a2, b2;
+} LawConstants;
+
+/* M(q) (upper triangle row by row, 21) and C(q, q') q' + G(q) (6) into mh[27]
+ * (plant fast.mass_matrix_and_bias: no tip force). */
+void ctl_mass_and_bias(const ArmConstants *c, const double q[6], const double dq[6],
+                       double mh[27]);
+
+/* edge.local: (r_n, r_t, E00, E01, E10, E11, n1, n2, t1, t2) into o[10] */
+void ctl_edge_local(const EdgeGeometry *e, double x1, double x2, double o[10]);
+/* edge.jacobian_rate into o[4] */
+void ctl_edge_jacobian_rate(const EdgeGeometry *e, double x1, double x2, double v1, double v2,
+                            double o[4]);
+/* Python's math.hypot (correctly rounded), which glibc's hypot is not always */
+double ctl_hypot(double x, double y);
+
+/* One sample: the state at k + 1 (xn) and the outputs of sample k (y).
+ * 0: ok; 1: J_rq_r singular (the Python law returns None); 2: an infinite angle (Python's
+ * math.cos raises "math domain error"). */
+int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[CTL_N_IN],
+            double xn[CTL_N_STATE], double y[CTL_N_OUT]);
+
+#endif

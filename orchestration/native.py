@@ -31,7 +31,8 @@ FMUS = ROOT / "fmus"
 SHARED = FMUS / "native"
 
 #: role -> model identifier of its native FMU (the C files in fmus/<role>/native)
-NATIVE_ROLES: dict[str, str] = {"process": "ProcessNative", "trajectory": "TrajectoryNative"}
+NATIVE_ROLES: dict[str, str] = {"process": "ProcessNative", "trajectory": "TrajectoryNative",
+                                 "controller": "ControllerNative"}
 
 #: C99, no fused multiply-add: the same doubles as the Python model
 NATIVE_CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off",

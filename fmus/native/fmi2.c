@@ -49,6 +49,14 @@ typedef struct {
     ModelSetup setup;
 } Instance;
 
+/* a role that needs to know whether it is in initialization mode is told before each
+ * evaluation (role.h: MODEL_TRACKS_INIT) */
+#ifdef MODEL_TRACKS_INIT
+#define TELL_INIT(c) model_set_init(&(c)->x, (c)->in_init)
+#else
+#define TELL_INIT(c) ((void)0)
+#endif
+
 /* ------------------------------------------------------------------ logging */
 
 static void vlog(const fmi2CallbackFunctions *cb, const char *name, int logging_on,
@@ -183,6 +191,7 @@ static int refresh(Instance *c, int evaluate)
     char msg[1024];
     if (configure(c)) return 1;
     if (evaluate && c->stale && (MODEL_FEEDTHROUGH || c->in_init)) {
+        TELL_INIT(c);
         if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
             fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
             return 1;
@@ -313,6 +322,15 @@ fmi2Status fmi2Reset(fmi2Component comp)
 /* ------------------------------------------------------------------ get / set */
 
 static int is_param(fmi2ValueReference r) { return r < N_PARAMS; }
+static int is_calculated(fmi2ValueReference r)
+{
+#if N_CALCULATED > 0
+    return r >= VR_CALC0 && r < VR_CALC0 + N_CALCULATED;
+#else
+    (void)r;
+    return 0;
+#endif
+}
 static int is_input(fmi2ValueReference r) { return r >= VR_INPUT0 && r < VR_INPUT0 + N_INPUTS; }
 static int is_output(fmi2ValueReference r)
 {
@@ -348,6 +366,13 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
         fmi2ValueReference r = vr[i];
         if (is_param(r)) {
             value[i] = c->p[r];
+        } else if (is_calculated(r)) {
+#if N_CALCULATED > 0
+            double calc[N_CALCULATED];
+            if (refresh(c, 0)) return fmi2Error;
+            model_calculated(&c->setup, calc);
+            value[i] = calc[r - VR_CALC0];
+#endif
         } else if (is_input(r)) {
             value[i] = c->u[r - VR_INPUT0];
         } else if (is_output(r)) {
@@ -383,6 +408,11 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
                 return fail(c, "fmi2SetReal: not allowed in the current state of the FMU");
             c->u[r - VR_INPUT0] = value[i];
             c->stale = 1;
+        } else if (is_calculated(r)) {
+#if N_CALCULATED > 0
+            return fail(c, "fmi2SetReal: value reference %u is the calculated parameter %s: it "
+                        "cannot be set", r, MODEL_CALCULATED_NAMES[r - VR_CALC0]);
+#endif
         } else if (is_output(r)) {
             return fail(c, "fmi2SetReal: value reference %u is the output %s: it cannot be set",
                         r, MODEL_OUTPUT_NAMES[r - VR_OUTPUT0]);
@@ -703,6 +733,7 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
     fmu_repr(currentCommunicationPoint, t, sizeof t);
     /* a feedthrough role's outputs at the start of the step, as a host reading them sees */
     if (MODEL_FEEDTHROUGH && c->stale) {
+        TELL_INIT(c);
         if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
             logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
                   msg);

@@ -29,6 +29,11 @@
 #define VR_STRING0 0         /* unused: no String parameter */
 #endif
 
+#ifndef N_CALCULATED
+#define N_CALCULATED 0       /* no calculated parameter */
+#define VR_CALC0 0
+#endif
+
 /* the outputs are evaluated again after a step (new state, inputs held) */
 #ifndef MODEL_REEVALUATE_AFTER_STEP
 #define MODEL_REEVALUATE_AFTER_STEP 1
@@ -59,6 +64,17 @@ extern const char *const MODEL_STRING_NAMES[N_STRINGS];
 #endif
 /* the outputs' names as the Python FMU's messages give them, from VR_OUTPUT0 */
 extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
+
+#if N_CALCULATED > 0
+/* the calculated parameters (Real, fixed; from VR_CALC0): names, and their values from a
+ * setup (read after the parameters are validated) */
+extern const char *const MODEL_CALCULATED_NAMES[N_CALCULATED];
+void model_calculated(const ModelSetup *m, double c[N_CALCULATED]);
+#endif
+#ifdef MODEL_TRACKS_INIT
+/* told before each model_evaluate whether the FMU is in initialization mode */
+void model_set_init(ModelState *x, int in_init);
+#endif
 
 /* Validate the parameters (the checks of the Python model's validate, in its order) and
  * build the setup. 0: ready; else a message naming the first invalid parameter in msg. */

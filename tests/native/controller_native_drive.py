@@ -1,15 +1,19 @@
-"""The C law of the controller (fmus/controller/native/law.c) as a library for the tests:
+"""Drive a controller FMU (Python or native) with fmpy through an input table, random input
+tables, and the C law of the controller (fmus/controller/native/law.c) as a library:
 compiled with the FMU's flags and tests/native/controller_law_hook.c, called through ctypes
 on the Python design's constants, flattened here in the order of law.h's structs."""
 from __future__ import annotations
 
 import ctypes
+import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
+from fmpy import extract, read_model_description
 
-from fmus.controller import fast
+from fmus.controller import fast, kinematics, law
+from native_drive import slave
 from orchestration import native
 
 HERE = Path(__file__).resolve().parent
@@ -72,3 +76,57 @@ class CLaw:
         mh = np.zeros(27)
         self.lib.hook_mass_and_bias(_ptr(self.flat), _ptr(q), _ptr(dq), _ptr(mh))
         return mh
+
+
+#: the controller's inputs and outputs element by element (fmus/controller/law.py)
+INPUTS = tuple(f"{n}[{i}]" if size else n for n, size, _, _ in law.INPUTS
+               for i in range(1, (size or 1) + 1))
+OUTPUTS = tuple(f"{n}[{i}]" if size else n for n, size, _, _ in law.OUTPUTS
+                for i in range(1, (size or 1) + 1))
+CALCULATED = ("lyapunov_margin", "model_variation", "margin_ratio", "max_real_eig",
+              "max_spectral_radius")
+T = 1.0 / 300.0
+
+
+def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0):
+    """Start at t0 with the inputs ``u[0]``, then per row k: set ``u[k]``, read the outputs
+    (the torque of sample k), step from t0 + k T by T. Returns (the calculated parameters,
+    the outputs read before each step: len(u) rows)."""
+    md = read_model_description(str(fmu))
+    unzip = extract(str(fmu))
+    try:
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
+        s = slave(fmu, unzip, "drive")
+        s.setupExperiment(startTime=t0)
+        if params:
+            s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
+        s.enterInitializationMode()
+        s.setReal(ivr, [float(x) for x in u[0]])
+        s.exitInitializationMode()
+        calc = np.array(s.getReal([vr[n] for n in CALCULATED]))
+        rows = []
+        for k in range(len(u)):
+            s.setReal(ivr, [float(x) for x in u[k]])
+            rows.append(s.getReal(ovr))
+            s.doStep(currentCommunicationPoint=t0 + k * T, communicationStepSize=T)
+        s.terminate()
+        s.freeInstance()
+    finally:
+        shutil.rmtree(unzip, ignore_errors=True)
+    return calc, np.array(rows)
+
+
+def random_inputs(rng: np.random.Generator, n: int, l1: float = 0.6, l2: float = 0.6,
+                  x1: float = 0.85) -> np.ndarray:
+    """n rows of the 17 inputs: the tool near the edge x1 (rigid inverse kinematics), joint
+    rates, deflections and their rates of the size a run shows, contact and cutting forces,
+    and a desired trajectory along the edge."""
+    rows = []
+    for _ in range(n):
+        q = kinematics.inverse_kinematics(l1, l2, [x1 + rng.normal(0.0, 0.01),
+                                                   rng.uniform(-0.1, 0.1)])
+        rows.append([*q, *rng.normal(0.0, 0.5, 2), *rng.normal(0.0, 0.01, 4),
+                     *rng.normal(0.0, 0.3, 4), rng.uniform(0.0, 4.0), rng.uniform(0.0, 2.0),
+                     rng.uniform(-0.1, 0.1), rng.normal(0.0, 0.02), rng.normal(0.0, 0.1)])
+    return np.array(rows)

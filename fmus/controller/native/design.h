@@ -1,0 +1,33 @@
+/* The controller's design at initialization (fmus/controller/design.py): validation, the
+ * nominal arm and edge, the nominal theta, the fast-subsystem gains F, G of eq. 39 by LQR
+ * with their exact ZOH at T, the ZOH of the adaptation laws, and the Theorem 3.3 figures. */
+#ifndef DEBURR_CONTROLLER_DESIGN_H
+#define DEBURR_CONTROLLER_DESIGN_H
+
+#include <stddef.h>
+
+#include "arm.h"
+#include "config.h"
+#include "law.h"
+
+/* the design's matrices of eq. 38-41 (design.py Design), row major */
+typedef struct {
+    double q_design[2];
+    double A0[64], B0[16], S[100], F[16], G[4], Ad[4], Bd[16];
+} FastDesign;
+
+typedef struct {
+    LawConstants law;       /* what ctl_law reads */
+    double theta0[CTL_N_THETA];   /* nominal theta (initial estimates) */
+    double calc[N_CALCULATED];    /* lyapunov_margin, model_variation, margin_ratio,
+                                   * max_real_eig, max_spectral_radius */
+    double max_real_nominal;
+    FastDesign fast;
+} Design;
+
+/* design.validate, in its order, with its messages. 0: valid. */
+int ctl_validate(const double p[N_PARAMS], char *msg, size_t len);
+/* design.design: validate, then design. 0: ok; else a message in msg. */
+int ctl_design(const double p[N_PARAMS], Design *d, char *msg, size_t len);
+
+#endif

@@ -20,6 +20,12 @@ HERE = Path(__file__).resolve().parent
 FOLDER = native.role_folder("controller")
 
 N_STATE, N_IN, N_OUT = 15, 17, 28
+#: the role's C files (the FMU's SourceFiles but the FMI layer)
+C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c")
+#: what hook_design writes: name -> shape, in order
+DESIGN_LAYOUT = (("theta0", (6,)), ("calc", (5,)), ("max_real_nominal", ()),
+                 ("q_design", (2,)), ("A0", (8, 8)), ("B0", (8, 2)), ("S", (10, 10)),
+                 ("F", (2, 8)), ("G", (2, 2)), ("Ad", (2, 2)), ("Bd", (2, 8)), ("law", (146,)))
 
 
 def flatten(fc: fast.FastConstants) -> np.ndarray:
@@ -41,7 +47,9 @@ def flatten(fc: fast.FastConstants) -> np.ndarray:
 def compile_hook(cc: list[str], where: Path) -> ctypes.CDLL:
     so = where / "controller_law_hook.so"
     cmd = [*cc, *native.NATIVE_CFLAGS, "-fvisibility=default", "-I", str(FOLDER),
-           str(FOLDER / "law.c"), str(HERE / "controller_law_hook.c"), "-o", str(so), "-lm"]
+           "-I", str(native.SHARED), *[str(FOLDER / f) for f in C_FILES],
+           str(native.SHARED / "params.c"), str(HERE / "controller_law_hook.c"), "-o", str(so),
+           "-lm"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     lib = ctypes.CDLL(str(so))
@@ -49,11 +57,29 @@ def compile_hook(cc: list[str], where: Path) -> ctypes.CDLL:
     lib.hook_law.argtypes = [dp] * 5
     lib.hook_law.restype = ctypes.c_int
     lib.hook_mass_and_bias.argtypes = [dp] * 4
+    lib.hook_design.argtypes = [dp, dp, ctypes.c_char_p, ctypes.c_int]
+    lib.hook_design.restype = ctypes.c_int
     return lib
 
 
 def _ptr(a: np.ndarray):
     return a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+
+
+def c_design(lib: ctypes.CDLL, p: dict[str, float]) -> dict | str:
+    """The C design of the parameters ``p`` (every parameter of the record, by name, in
+    value-reference order): the arrays of DESIGN_LAYOUT, or the C message if it refuses."""
+    vec = np.ascontiguousarray(list(p.values()), float)
+    out = np.zeros(sum(int(np.prod(s)) for _, s in DESIGN_LAYOUT))
+    msg = ctypes.create_string_buffer(1024)
+    if lib.hook_design(_ptr(vec), _ptr(out), msg, len(msg)):
+        return msg.value.decode()
+    res, j = {}, 0
+    for name, shape in DESIGN_LAYOUT:
+        n = int(np.prod(shape))
+        res[name] = out[j:j + n].reshape(shape) if shape else float(out[j])
+        j += n
+    return res
 
 
 class CLaw:
@@ -90,8 +116,9 @@ T = 1.0 / 300.0
 
 def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0):
     """Start at t0 with the inputs ``u[0]``, then per row k: set ``u[k]``, read the outputs
-    (the torque of sample k), step from t0 + k T by T. Returns (the calculated parameters,
-    the outputs read before each step: len(u) rows)."""
+    (the torque of sample k), step from t0 + k T by T (the parameter T if given). Returns
+    (the calculated parameters, the outputs read before each step: len(u) rows)."""
+    period = float((params or {}).get("T", T))
     md = read_model_description(str(fmu))
     unzip = extract(str(fmu))
     try:
@@ -109,7 +136,8 @@ def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0):
         for k in range(len(u)):
             s.setReal(ivr, [float(x) for x in u[k]])
             rows.append(s.getReal(ovr))
-            s.doStep(currentCommunicationPoint=t0 + k * T, communicationStepSize=T)
+            s.doStep(currentCommunicationPoint=t0 + k * period,
+                     communicationStepSize=period)
         s.terminate()
         s.freeInstance()
     finally:

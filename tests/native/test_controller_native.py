@@ -1,0 +1,449 @@
+"""ControllerNative against the Python Controller FMU and its design.
+
+* The law alone (law.c) on the Python design's constants: bit for bit with
+  ``fast.step_flat`` on random inputs and on the inputs the controller sees in the paper
+  scenario (recorded from a run, where the Python FMU gives the run's own outputs).
+* The design in C (design.c, arm.c, linalg.c) against design.py (numpy/scipy): to 1e-10
+  relative (max |difference| over max |entry| of each matrix) on the scenarios' parameters
+  and on random admissible ones; the kernels against numpy/scipy on random matrices.
+* The FMU: its outputs agree with the Python FMU's to 1e-10 of each output's largest
+  magnitude (the design is not bit for bit, the law then carries its rounding); the same
+  interface, parameter-error and step-error messages; the FMU state round trip; fmpy's
+  validator finds nothing; it runs in the plain C host with no Python.
+"""
+from __future__ import annotations
+
+import ctypes
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from fmpy import extract, read_model_description
+from fmpy.validation import validate_fmu
+
+import controller_native_drive as cd
+from fmus.controller import model as ctl
+from fmus.plant import model as arm_model
+from native_drive import slave
+from native_host import run_host
+from orchestration import build, interface, run, system
+from orchestration.scenario import load
+
+#: agreement of the C design with scipy's, and of the FMU outputs with the Python FMU's
+#: (relative to the largest magnitude of each matrix / output): measured 1e-12 and 2e-11
+DESIGN_RTOL = 1e-10
+OUTPUT_RTOL = 1e-10
+
+SCENARIOS = ("paper_simulation", "paper_experiment", "paper_native", "arc_edge",
+             "approach_contact_damping")
+SOURCE = {"q_r": "Plant", "dq_r": "Plant", "q_f": "Plant", "dq_f": "Plant",
+          "lambda": "Process", "f_t": "Process", "r_td": "Trajectory", "dr_td": "Trajectory",
+          "ddr_td": "Trajectory"}
+
+
+@pytest.fixture(scope="module")
+def py_fmu(dist):
+    return dist / "fmus" / "Controller.fmu"
+
+
+@pytest.fixture(scope="module")
+def c_fmu(dist):
+    fmu = dist / "fmus" / "ControllerNative.fmu"
+    if not fmu.exists():
+        pytest.skip("ControllerNative.fmu was not built (no C compiler)")
+    return fmu
+
+
+@pytest.fixture(scope="module")
+def lib(tmp_path_factory):
+    cc = build.find_c_compiler()
+    if cc is None:
+        pytest.skip("needs a C compiler")
+    return cd.compile_hook(cc, tmp_path_factory.mktemp("ctl_hook"))
+
+
+@pytest.fixture(scope="module")
+def paper_run(dist_system, tmp_path_factory):
+    """The paper scenario's 12 s (Python cell): its controller parameters, the controller's
+    inputs at each row and the outputs the run recorded."""
+    sc = load(system.PAPER_SCENARIO)
+    csv = tmp_path_factory.mktemp("paper") / "paper.csv"
+    rec, _, _ = run.run_one(sc, dist_system / sc.system, csv)
+    r = rec.result()
+    u = np.c_[[r[f"{SOURCE[n.split('[')[0]]}.{n}"] for n in cd.INPUTS]].T
+    y = np.c_[[r[f"Controller.{n}"] for n in cd.OUTPUTS]].T
+    return dict(sc.parameters.get("Controller", {})), u, y
+
+
+def _rel(a, b) -> float:
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    scale = np.max(np.abs(b))
+    return float(np.max(np.abs(a - b)) / scale) if scale else float(np.max(np.abs(a)))
+
+
+def _columns_rel(y, ref) -> np.ndarray:
+    """max |y - ref| of each column over the column's largest |ref|."""
+    scale = np.max(np.abs(ref), axis=0)
+    return np.max(np.abs(y - ref), axis=0) / np.where(scale > 0, scale, 1.0)
+
+
+# ---------------------------------------------------------------------- the law, bit for bit
+
+def _law_run(lib, d, u):
+    """Python's step_flat and the C law from the initial state through the rows u."""
+    c = cd.CLaw(lib, d.fast)
+    x = ctl.initial_state(d).tolist()
+    for row in u:
+        row = [float(v) for v in row]
+        res = ctl.step_flat(x, row, d)
+        got = c.step(x, row)
+        if res is None:
+            assert got == 1
+            continue
+        xn, y = res
+        np.testing.assert_array_equal(got[0], xn)
+        np.testing.assert_array_equal(got[1], y)
+        x = list(xn)
+
+
+@pytest.mark.parametrize("params", [
+    {}, {"edge_kind": 1}, {"nom_gravity": 1, "L": 0.9}, {"fast_enabled": 0},
+    {"deflected_kinematics": 0, "adaptive_enabled": 0}, {"K_dn": 40.0, "sigma1": 0.0},
+], ids=str)
+def test_law_bit_for_bit_on_random_inputs(lib, params):
+    rng = np.random.default_rng(len(str(params)))
+    d = ctl.design(ctl.ControllerParams(**params))
+    _law_run(lib, d, cd.random_inputs(rng, 300, x1=params.get("L", 0.85)))
+
+
+def test_law_bit_for_bit_on_the_paper_scenario_inputs(lib, paper_run):
+    params, u, _ = paper_run
+    _law_run(lib, ctl.design(ctl.ControllerParams(**params)), u)
+
+
+def test_mass_and_bias_is_the_plants(lib):
+    rng = np.random.default_rng(5)
+    d = ctl.design(ctl.ControllerParams(nom_gravity=1))
+    c = cd.CLaw(lib, d.fast)
+    for _ in range(200):
+        q, dq = rng.normal(0.0, 1.0, 6), rng.normal(0.0, 1.0, 6)
+        py = arm_model.mass_matrix_and_bias22(d.arm, q.tolist(), dq.tolist())
+        np.testing.assert_array_equal(c.mass_and_bias(q, dq), py)
+
+
+def test_singular_and_infinite_inputs_are_refused_as_python_does(lib):
+    d = ctl.design()
+    c = cd.CLaw(lib, d.fast)
+    x = ctl.initial_state(d).tolist()
+    u = [0.0] * 17                                     # arm stretched: J_rq_r singular
+    assert ctl.step_flat(x, u, d) is None and c.step(x, u) == 1
+    u = [float("inf")] + [0.3] * 16
+    with pytest.raises(ValueError, match="math domain error"):
+        ctl.step_flat(x, u, d)
+    assert c.step(x, u) == 2
+
+
+# ---------------------------------------------------------------------- the design
+
+def _py_design(p: ctl.ControllerParams) -> dict:
+    d = ctl.design(p)
+    f = d.figures
+    return {"theta0": d.theta0, "calc": [f["margin"], f["alpha"], f["ratio"],
+                                         f["max_real_workspace"], f["max_spectral_radius"]],
+            "max_real_nominal": f["max_real_nominal"], "q_design": d.q_design, "A0": d.A0,
+            "B0": d.B0, "S": d.S, "F": d.F, "G": d.G, "Ad": d.Ad, "Bd": d.Bd,
+            "law": cd.flatten(d.fast)}
+
+
+def _assert_design_agrees(lib, p: ctl.ControllerParams):
+    py = _py_design(p)
+    c = cd.c_design(lib, dataclasses.asdict(p))
+    assert not isinstance(c, str), c
+    for k, v in py.items():
+        v = np.atleast_1d(np.asarray(v, float))
+        got = np.atleast_1d(c[k])
+        if k == "calc":                                # each figure on its own scale
+            for j, (a, b) in enumerate(zip(got, v)):
+                assert abs(a - b) <= DESIGN_RTOL * abs(b) or a == b, (k, j, a, b)
+        else:
+            assert _rel(got, v) <= DESIGN_RTOL, (k, _rel(got, v))
+    # what is computed in the Python order is bit for bit: theta, the workspace's middle,
+    # the ZOH of the adaptation, the switches and gains
+    np.testing.assert_array_equal(c["theta0"], py["theta0"])
+    np.testing.assert_array_equal(c["q_design"], py["q_design"])
+    np.testing.assert_array_equal(c["law"][-4:], py["law"][-4:])
+
+
+def _scenario_records():
+    for name in SCENARIOS:
+        sc = load(system.PAPER_SCENARIO.parent / f"{name}.toml")
+        base = dict(sc.parameters.get("Controller", {}))
+        yield name, base
+        for ab, over in sc.ablations.items():
+            extra = {k.split(".", 1)[1]: v for k, v in over.items() if k.startswith("Controller.")}
+            if extra:
+                yield f"{name}/{ab}", {**base, **extra}
+
+
+@pytest.mark.parametrize("name, params", list(_scenario_records()), ids=lambda v: str(v)[:40])
+def test_design_agrees_with_scipy_on_the_scenarios(lib, name, params):
+    _assert_design_agrees(lib, ctl.ControllerParams(**params))
+
+
+def _random_record(rng) -> ctl.ControllerParams:
+    arc = rng.random() < 0.4
+    l1, l2 = rng.uniform(0.45, 0.8, 2)
+    edge = ({"edge_kind": 1, "R": rng.uniform(0.1, 0.3), "c2": rng.uniform(-0.1, 0.1)}
+            if arc else {"edge_kind": 0, "L": rng.uniform(0.7, 0.95)})
+    if arc:   # the arc's nearest point in reach, with the workspace on it
+        edge["c1"] = rng.uniform(0.7, 0.95) + edge["R"]
+    lo = rng.uniform(-0.12, 0.0)
+    return ctl.ControllerParams(
+        T=1.0 / rng.choice([200.0, 300.0, 500.0, 1000.0]), K_r=rng.uniform(1, 30),
+        K_p=rng.uniform(5, 300), Gamma1_inv=rng.choice([0.0, rng.uniform(0, 50)]),
+        sigma2=rng.choice([0.0, 1e-4]), fast_E_max=10 ** rng.uniform(-5, -3),
+        fast_tau_max=rng.uniform(0.1, 2.0), fast_dtau_max=rng.uniform(10, 200),
+        fast_beta=rng.uniform(0, 5), ws_r_t_lo=lo, ws_r_t_hi=lo + rng.uniform(0.0, 0.12),
+        elbow=int(rng.choice([1, -1])), nom_l1=l1, nom_l2=l2,
+        nom_rho1=rng.uniform(0.8, 2.0), nom_rho2=rng.uniform(0.5, 1.5),
+        nom_EI1=rng.uniform(150, 500), nom_EI2=rng.uniform(60, 250),
+        nom_m_h2=rng.uniform(0.5, 2.0), nom_m_p=rng.uniform(0.1, 1.0),
+        nom_J_p=rng.uniform(0, 1e-3), nom_zeta=rng.uniform(0, 0.05),
+        nom_J_m1=rng.uniform(0.1, 1.0), nom_J_m2=rng.uniform(0.1, 0.6),
+        nom_gravity=int(rng.random() < 0.3), **edge)
+
+
+def test_design_agrees_with_scipy_on_random_admissible_records(lib):
+    rng = np.random.default_rng(11)
+    done = 0
+    while done < 8:
+        p = _random_record(rng)
+        try:
+            ctl.design(p)
+        except ValueError:                              # out of reach: not admissible
+            continue
+        _assert_design_agrees(lib, p)
+        done += 1
+
+
+def test_design_refuses_what_python_refuses_with_its_message(lib):
+    for over in ({"nom_l1": 0.3, "nom_l2": 0.3}, {"elbow": 0.0}, {"edge_kind": 0.5},
+                 {"ws_r_t_lo": 0.2, "ws_r_t_hi": 0.1}, {"nom_l1": 0.005}, {"K_r": -1.0}):
+        p = {**dataclasses.asdict(ctl.ControllerParams()), **over}
+        with pytest.raises(ValueError) as e:
+            ctl.design(ctl.ControllerParams(**p))
+        assert cd.c_design(lib, p) == str(e.value)
+
+
+# ---------------------------------------------------------------------- the kernels
+
+def _kernels(lib):
+    dp = ctypes.POINTER(ctypes.c_double)
+    for name in ("la_expm", "la_eig", "la_lyap", "la_care", "la_sym_eig"):
+        getattr(lib, name).restype = ctypes.c_int
+    lib.la_norm2.restype = ctypes.c_double
+    return lambda a: np.ascontiguousarray(a, float).ctypes.data_as(dp)
+
+
+def test_linear_algebra_kernels_agree_with_numpy_and_scipy(lib):
+    ptr = _kernels(lib)
+    rng = np.random.default_rng(13)
+    n = 10
+    for _ in range(40):
+        A = rng.normal(size=(n, n)) * 10 ** rng.uniform(-1, 1)
+        E = np.zeros((n, n))
+        assert lib.la_expm(n, ptr(A), E.ctypes.data_as(ctypes.POINTER(ctypes.c_double))) == 0
+        assert _rel(E, sla.expm(A)) < 1e-12
+        wr, wi = np.zeros(n), np.zeros(n)
+        assert lib.la_eig(n, ptr(A), wr.ctypes.data_as(ctypes.POINTER(ctypes.c_double)),
+                          wi.ctypes.data_as(ctypes.POINTER(ctypes.c_double))) == 0
+        ev = np.linalg.eigvals(A)
+        np.testing.assert_allclose(np.sort_complex(wr + 1j * wi), np.sort_complex(ev),
+                                   rtol=0, atol=1e-12 * np.max(np.abs(ev)))
+        assert abs(lib.la_norm2(n, n, ptr(A)) / np.linalg.norm(A, 2) - 1) < 1e-14
+        As = A - (np.max(ev.real) + 1.0) * np.eye(n)           # Hurwitz
+        X = np.zeros((n, n))
+        Xp = X.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+        assert lib.la_lyap(n, ptr(As), ptr(-np.eye(n)), Xp) == 0
+        assert _rel(X, sla.solve_continuous_lyapunov(As.T, -np.eye(n))) < 1e-11
+        # the Riccati equation: a residual no larger than scipy's (la_care also checks that
+        # its X stabilizes); random data make some of these equations ill conditioned, which
+        # limits how closely two accurate solvers agree (the design's agree to 1e-12 above)
+        A1, B = rng.normal(size=(n, n)), rng.normal(size=(n, 2))
+        R = np.diag(rng.uniform(0.1, 10.0, 2))
+        assert lib.la_care(n, 2, ptr(A1), ptr(B), ptr(np.eye(n)), ptr(R), Xp) == 0
+        Xs = sla.solve_continuous_are(A1, B, np.eye(n), R)
+        assert _rel(X, Xs) < 1e-7
+
+        def residual(Y):
+            return np.abs(A1.T @ Y + Y @ A1 - Y @ B @ np.linalg.solve(R, B.T) @ Y
+                          + np.eye(n)).max()
+        assert residual(X) <= max(4 * residual(Xs), 1e-13 * np.abs(Xs).max())
+
+
+# ---------------------------------------------------------------------- the FMU
+
+def test_paper_scenario_inputs(py_fmu, c_fmu, paper_run):
+    """Driven by the inputs the controller saw in the paper run, the Python FMU gives the
+    run's outputs bit for bit; the C FMU agrees with them to OUTPUT_RTOL."""
+    params, u, recorded = paper_run
+    c_py, y_py = cd.drive(py_fmu, u, params)
+    c_c, y_c = cd.drive(c_fmu, u, params)
+    np.testing.assert_array_equal(y_py, recorded)
+    assert np.max(_columns_rel(y_c, y_py)) <= OUTPUT_RTOL
+    np.testing.assert_allclose(c_c, c_py, rtol=DESIGN_RTOL)
+    assert np.max(np.abs(y_c[:, cd.OUTPUTS.index("tau_f[1]")])) > 0      # the fast law acts
+
+
+@pytest.mark.parametrize("params, t0", [({}, 0.0), ({"edge_kind": 1, "fast_beta": 2.0}, 0.5),
+                                        ({"nom_gravity": 1, "T": 1e-3}, 0.0)], ids=str)
+def test_random_inputs(py_fmu, c_fmu, params, t0):
+    rng = np.random.default_rng(int(t0 * 10) + len(params))
+    u = cd.random_inputs(rng, 300)
+    c_py, y_py = cd.drive(py_fmu, u, params, t0)
+    c_c, y_c = cd.drive(c_fmu, u, params, t0)
+    assert np.all(np.isfinite(y_c))
+    assert np.max(_columns_rel(y_c, y_py)) <= OUTPUT_RTOL
+    np.testing.assert_allclose(c_c, c_py, rtol=DESIGN_RTOL)
+
+
+def _errors(fmu, name, params=None, t0=0.0, h=cd.T, u=None) -> list[str]:
+    """The errors an FMU logs when it starts at t0 with the parameters and inputs u and
+    takes one step of h."""
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    s = slave(fmu, extract(str(fmu)), name)
+    s.setupExperiment(startTime=t0)
+    if params:
+        s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
+    s.enterInitializationMode()
+    if u is not None:
+        s.setReal([vr[n] for n in cd.INPUTS], [float(v) for v in u])
+    for call in (lambda: s.getReal([vr["tau[1]"]]), s.exitInitializationMode,
+                 lambda: s.doStep(t0, h)):
+        try:
+            call()
+        except Exception:  # noqa: BLE001 - the FMU's fmi2Error / fmi2Discard
+            pass
+    s.freeInstance()
+    return [m for inst, status, m in s.log.messages if inst == name and status >= 3]
+
+
+@pytest.mark.parametrize("bad, name", [
+    ({"T": 0.0}, "T"), ({"K_p": -1.0}, "K_p"), ({"fast_enabled": 0.5}, "fast_enabled"),
+    ({"elbow": 0.0}, "elbow"), ({"nom_EI1": float("nan")}, "nom_EI1"),
+    ({"ws_r_t_lo": 0.2}, "ws_r_t_lo"), ({"L": 1.5}, "out of reach"), ({"nom_l1": 0.005}, "thick1"),
+])
+def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
+    msgs = {f.stem: _errors(f, "bad", bad)[0] for f in (py_fmu, c_fmu)}
+    assert msgs["Controller"].split("invalid parameters: ")[1] == \
+        msgs["ControllerNative"].split("invalid parameters: ")[1]
+    assert name in msgs["ControllerNative"]
+
+
+def _good_inputs():
+    return cd.random_inputs(np.random.default_rng(1), 1)[0]
+
+
+@pytest.mark.parametrize("t0, h, u", [
+    (0.0, 2 * cd.T, "good"), (0.0, cd.T / 2, "good"), (0.0, cd.T * (1 + 1e-6), "good"),
+    (0.0, cd.T, "singular"),
+])
+def test_step_errors_give_the_same_message(py_fmu, c_fmu, t0, h, u):
+    u = _good_inputs() if u == "good" else np.zeros(17)
+    msgs = {f.stem: _errors(f, "grid", t0=t0, h=h, u=u) for f in (py_fmu, c_fmu)}
+    py, c = msgs["Controller"][-1], msgs["ControllerNative"][-1]
+    assert "ModelError: " in py
+    assert py.replace("Controller '", "ControllerNative '", 1) == c
+
+
+def test_fmu_state_get_set_and_serialize(c_fmu, py_fmu):
+    """Save the state mid-run, run on, restore (and deserialize) it, run on again: the same
+    continuation, which is also the run without a restore."""
+    md = read_model_description(str(c_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    ivr, ovr = [vr[n] for n in cd.INPUTS], [vr[n] for n in cd.OUTPUTS]
+    u = cd.random_inputs(np.random.default_rng(7), 200)
+    s = slave(c_fmu, extract(str(c_fmu)), "state")
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    s.setReal(ivr, list(u[0]))
+    s.exitInitializationMode()
+
+    def steps(k0, k1):
+        rows = []
+        for k in range(k0, k1):
+            s.setReal(ivr, list(u[k]))
+            rows.append(s.getReal(ovr))
+            s.doStep(k * cd.T, cd.T)
+        return np.array(rows)
+
+    first = steps(0, 100)
+    state = s.getFMUstate()
+    blob = s.serializeFMUstate(state)
+    ref = steps(100, 200)
+    s.setFMUstate(state)
+    np.testing.assert_array_equal(steps(100, 200), ref)
+    again = s.deSerializeFMUstate(blob)
+    s.setFMUstate(again)
+    np.testing.assert_array_equal(steps(100, 200), ref)
+    s.freeFMUstate(state)
+    s.freeFMUstate(again)
+    s.terminate()
+    s.freeInstance()
+    _, y_c = cd.drive(c_fmu, u)
+    np.testing.assert_array_equal(np.r_[first, ref], y_c)
+    _, y_py = cd.drive(py_fmu, u)
+    assert np.max(_columns_rel(y_c, y_py)) <= OUTPUT_RTOL
+
+
+def test_same_interface_as_the_python_controller_fmu(py_fmu, c_fmu):
+    assert interface.compare(py_fmu, c_fmu, starts=True) == []
+    a, b = (read_model_description(str(f)) for f in (py_fmu, c_fmu))
+    assert [(v.name, v.valueReference, v.description, v.start) for v in a.modelVariables] == \
+        [(v.name, v.valueReference, v.description, v.start) for v in b.modelVariables]
+
+
+def test_c_defaults_are_the_declared_start_values(c_fmu):
+    md = read_model_description(str(c_fmu))
+    s = slave(c_fmu, extract(str(c_fmu)), "defaults")
+    params = [v for v in md.modelVariables if v.causality == "parameter"]
+    assert s.getReal([v.valueReference for v in params]) == [float(v.start) for v in params]
+    s.freeInstance()
+
+
+def test_fmpy_validate_reports_no_problem(c_fmu):
+    assert validate_fmu(str(c_fmu)) == []
+    p = subprocess.run([sys.executable, "-m", "fmpy", "validate", str(c_fmu)],
+                       capture_output=True, text=True)
+    assert p.returncode == 0, p.stdout + p.stderr
+
+
+def test_runs_in_a_plain_c_host_without_python(c_host, c_fmu, py_fmu, unpacked):
+    """Inputs a + b t: the arm turning slowly near the edge with small vibrations and the
+    contact force rising; the host's outputs are the C FMU's (the same binary through
+    fmpy) bit for bit and the Python FMU's to OUTPUT_RTOL."""
+    md = read_model_description(str(c_fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    q = ctl.inverse_kinematics(0.6, 0.6, [0.85, -0.08])
+    a = np.r_[q, 0.0, 0.0, 1e-3, -2e-4, 5e-4, 1e-4, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, -0.08,
+              0.01, 0.0]
+    b = np.r_[0.05, -0.05, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.02, 0.01, -0.01, 0.0, 2.0, 0.0,
+              0.01, 0.0, 0.0]
+    n = 300
+    p = run_host(c_host, unpacked(c_fmu), md, n, cd.T, env={},
+                 inputs={vr[k]: (float(a[j]), float(b[j])) for j, k in enumerate(cd.INPUTS)},
+                 outputs=[vr[o] for o in cd.OUTPUTS], extra=["--no-python"])
+    assert p.returncode == 0, p.stderr
+    assert "library unloaded" in p.stderr
+    y = np.array([[float(x) for x in line.split(",")] for line in p.stdout.splitlines()])
+    times = np.arange(n + 1) * cd.T
+    np.testing.assert_array_equal(y[:, 0], times)
+    u = a + np.outer(times, b)
+    _, y_c = cd.drive(c_fmu, u)
+    np.testing.assert_array_equal(y[:, 1:], y_c)
+    _, y_py = cd.drive(py_fmu, u)
+    assert np.max(_columns_rel(y[:, 1:], y_py)) <= OUTPUT_RTOL

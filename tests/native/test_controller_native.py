@@ -310,9 +310,9 @@ def test_random_inputs(py_fmu, c_fmu, params, t0):
     np.testing.assert_allclose(c_c, c_py, rtol=DESIGN_RTOL)
 
 
-def _errors(fmu, name, params=None, t0=0.0, h=cd.T, u=None) -> list[str]:
+def _errors(fmu, name, params=None, t0=0.0, h=cd.T, u=None, after=None) -> list[str]:
     """The errors an FMU logs when it starts at t0 with the parameters and inputs u and
-    takes one step of h."""
+    takes one step of h (with the inputs ``after`` set and the torque read before it)."""
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s = slave(fmu, extract(str(fmu)), name)
@@ -322,7 +322,12 @@ def _errors(fmu, name, params=None, t0=0.0, h=cd.T, u=None) -> list[str]:
     s.enterInitializationMode()
     if u is not None:
         s.setReal([vr[n] for n in cd.INPUTS], [float(v) for v in u])
-    for call in (lambda: s.getReal([vr["tau[1]"]]), s.exitInitializationMode,
+    def then():
+        if after is not None:
+            s.setReal([vr[n] for n in cd.INPUTS], [float(v) for v in after])
+            s.getReal([vr["tau[1]"]])
+
+    for call in (lambda: s.getReal([vr["tau[1]"]]), s.exitInitializationMode, then,
                  lambda: s.doStep(t0, h)):
         try:
             call()
@@ -348,14 +353,18 @@ def _good_inputs():
     return cd.random_inputs(np.random.default_rng(1), 1)[0]
 
 
-@pytest.mark.parametrize("t0, h, u", [
-    (0.0, 2 * cd.T, "good"), (0.0, cd.T / 2, "good"), (0.0, cd.T * (1 + 1e-6), "good"),
-    (0.0, cd.T, "singular"),
+@pytest.mark.parametrize("t0, h, u, after", [
+    (0.0, 2 * cd.T, "good", None), (0.0, cd.T / 2, "good", None),
+    (0.0, cd.T * (1 + 1e-6), "good", None),
+    (0.0, cd.T, "singular", None),       # zero torque in initialization, refused at the step
+    (0.0, cd.T, "good", "singular"),     # refused when read after initialization
 ])
-def test_step_errors_give_the_same_message(py_fmu, c_fmu, t0, h, u):
+def test_step_errors_give_the_same_message(py_fmu, c_fmu, t0, h, u, after):
     u = _good_inputs() if u == "good" else np.zeros(17)
-    msgs = {f.stem: _errors(f, "grid", t0=t0, h=h, u=u) for f in (py_fmu, c_fmu)}
-    py, c = msgs["Controller"][-1], msgs["ControllerNative"][-1]
+    after = None if after is None else np.zeros(17)
+    msgs = {f.stem: _errors(f, "grid", t0=t0, h=h, u=u, after=after) for f in (py_fmu, c_fmu)}
+    assert msgs["Controller"] and msgs["ControllerNative"], msgs
+    py, c = msgs["Controller"][0], msgs["ControllerNative"][0]
     assert "ModelError: " in py
     assert py.replace("Controller '", "ControllerNative '", 1) == c
 

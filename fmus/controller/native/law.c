@@ -6,48 +6,11 @@
 #include <math.h>
 
 #include "law.h"
+#include "pyhypot.h"
 
 /* ------------------------------------------------------------------ edge geometry (edge.py) */
 
-static void two_prod(double a, double b, double *p, double *e)
-{
-    const double split = 134217729.0;           /* 2^27 + 1 (Dekker) */
-    double t = split * a, ah = t - (t - a), al = a - ah;
-    double u = split * b, bh = u - (u - b), bl = b - bh;
-    *p = a * b;
-    *e = ((ah * bh - *p) + ah * bl + al * bh) + al * bl;
-}
-
-static void two_sum(double a, double b, double *s, double *e)
-{
-    double bb;
-    *s = a + b;
-    bb = *s - a;
-    *e = (a - (*s - bb)) + (b - bb);
-}
-
-/* the correctly rounded hypot that Python's math.hypot returns */
-double ctl_hypot(double x, double y)
-{
-    double a = fabs(x), b = fabs(y), t, p1, e1, p2, e2, s, lo, h, hh, hl, r;
-    int ex;
-    if (isinf(a) || isinf(b)) return INFINITY;
-    if (isnan(a) || isnan(b)) return NAN;
-    if (a < b) { t = a; a = b; b = t; }
-    if (b == 0.0) return a;
-    frexp(a, &ex);
-    a = ldexp(a, 1 - ex);                       /* a in [1, 2) */
-    b = ldexp(b, 1 - ex);
-    two_prod(a, a, &p1, &e1);
-    two_prod(b, b, &p2, &e2);
-    two_sum(p1, p2, &s, &t);
-    lo = t + (e1 + e2);                         /* s + lo = a^2 + b^2 */
-    h = sqrt(s);
-    two_prod(h, h, &hh, &hl);
-    r = ((s - hh) - hl) + lo;                   /* a^2 + b^2 - h^2 */
-    h = h + r / (2.0 * h);
-    return ldexp(h, ex - 1);
-}
+double ctl_hypot(double x, double y) { return py_hypot(x, y); }
 
 void ctl_edge_local(const EdgeGeometry *e, double x1, double x2, double o[10])
 {

@@ -9,12 +9,14 @@
 * The FMU: its outputs agree with the Python FMU's to 1e-10 of each output's largest
   magnitude (the design is not bit for bit, the law then carries its rounding); the same
   interface, parameter-error and step-error messages; the FMU state round trip; fmpy's
-  validator finds nothing; it runs in the plain C host with no Python.
+  validator finds nothing; it runs in the plain C host with no Python; fmpy compiles its
+  sources/ into the same model.
 """
 from __future__ import annotations
 
 import ctypes
 import dataclasses
+import shutil
 import subprocess
 import sys
 
@@ -31,6 +33,7 @@ from native_drive import slave
 from native_host import run_host
 from orchestration import build, interface, run, system
 from orchestration.scenario import load
+from test_native_sources import _rebuilt
 
 #: agreement of the C design with scipy's, and of the FMU outputs with the Python FMU's
 #: (relative to the largest magnitude of each matrix / output): measured 1e-12 and 2e-11
@@ -456,3 +459,17 @@ def test_runs_in_a_plain_c_host_without_python(c_host, c_fmu, py_fmu, unpacked):
     np.testing.assert_array_equal(y[:, 1:], y_c)
     _, y_py = cd.drive(py_fmu, u)
     assert np.max(_columns_rel(y[:, 1:], y_py)) <= OUTPUT_RTOL
+
+
+def test_sources_compile_into_the_same_model(c_fmu, py_fmu, tmp_path):
+    """fmpy builds the binary from sources/ (CMake, the SourceFiles of the
+    modelDescription): the same outputs as the built binary, bit for bit."""
+    if shutil.which("cmake") is None:
+        pytest.skip("no cmake")
+    rebuilt = _rebuilt(c_fmu, tmp_path)
+    u = cd.random_inputs(np.random.default_rng(17), 200)
+    params = {"edge_kind": 1, "nom_gravity": 1}
+    c_src, y_src = cd.drive(rebuilt, u, params)
+    c_c, y_c = cd.drive(c_fmu, u, params)
+    np.testing.assert_array_equal(y_src, y_c)
+    np.testing.assert_array_equal(c_src, c_c)

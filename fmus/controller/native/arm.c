@@ -11,6 +11,13 @@
 
 #include "arm.h"
 
+/* no fused multiply-add, whatever the build flags (see model.c) */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize ("fp-contract=off")
+#endif
+
 #define PI 3.141592653589793
 #define MAX_GAUSS 256
 

@@ -11,6 +11,13 @@
 #include "linalg.h"
 #include "role.h"
 
+/* no fused multiply-add, whatever the build flags (see model.c) */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize ("fp-contract=off")
+#endif
+
 #define NF 4                    /* flexible coordinates */
 #define NE 8                    /* eta */
 #define NZ 10                   /* zeta = [eta; tau_f] */

@@ -8,6 +8,13 @@
 #include "law.h"
 #include "pyhypot.h"
 
+/* no fused multiply-add, whatever the build flags (see model.c) */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize ("fp-contract=off")
+#endif
+
 /* ------------------------------------------------------------------ edge geometry (edge.py) */
 
 double ctl_hypot(double x, double y) { return py_hypot(x, y); }

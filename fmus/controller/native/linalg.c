@@ -6,6 +6,13 @@
 
 #include "linalg.h"
 
+/* no fused multiply-add, whatever the build flags (see model.c) */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize ("fp-contract=off")
+#endif
+
 void la_mul(int n, int m, int p, const double *A, const double *B, double *C)
 {
     int i, j, k;

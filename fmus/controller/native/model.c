@@ -8,6 +8,8 @@
 
 #include "model.h"
 
+/* no fused multiply-add, whatever the build flags (fmpy's CMake build of the sources uses
+ * gnu99, where GCC contracts a * b + c on targets with FMA, e.g. aarch64) */
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
 #elif defined(__GNUC__)

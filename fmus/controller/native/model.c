@@ -179,7 +179,7 @@ void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], Mo
 {
     int i;
     (void)u;
-    memset(x->x, 0, sizeof x->x);
+    memset(x, 0, sizeof *x);                    /* padding too: the state is serialized */
     for (i = 0; i < CTL_N_THETA; i++) x->x[1 + i] = x->x[1 + CTL_N_THETA + i] = m->d.theta0[i];
     x->t0 = t;
     x->in_init = 1;

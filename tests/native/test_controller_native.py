@@ -10,7 +10,8 @@
   magnitude (the design is not bit for bit, the law then carries its rounding); the same
   interface, parameter-error and step-error messages; the FMU state round trip; fmpy's
   validator finds nothing; it runs in the plain C host with no Python; fmpy compiles its
-  sources/ into the same model.
+  sources/ into the same model; the paper scenario's cell with it for the controller gives
+  the Python cell's signals to 1e-9 of their largest magnitudes.
 """
 from __future__ import annotations
 
@@ -78,7 +79,7 @@ def paper_run(dist_system, tmp_path_factory):
     r = rec.result()
     u = np.c_[[r[f"{SOURCE[n.split('[')[0]]}.{n}"] for n in cd.INPUTS]].T
     y = np.c_[[r[f"Controller.{n}"] for n in cd.OUTPUTS]].T
-    return dict(sc.parameters.get("Controller", {})), u, y
+    return dict(sc.parameters.get("Controller", {})), u, y, r
 
 
 def _rel(a, b) -> float:
@@ -123,7 +124,7 @@ def test_law_bit_for_bit_on_random_inputs(lib, params):
 
 
 def test_law_bit_for_bit_on_the_paper_scenario_inputs(lib, paper_run):
-    params, u, _ = paper_run
+    params, u, _, _ = paper_run
     _law_run(lib, ctl.design(ctl.ControllerParams(**params)), u)
 
 
@@ -292,7 +293,7 @@ def test_linear_algebra_kernels_agree_with_numpy_and_scipy(lib):
 def test_paper_scenario_inputs(py_fmu, c_fmu, paper_run):
     """Driven by the inputs the controller saw in the paper run, the Python FMU gives the
     run's outputs bit for bit; the C FMU agrees with them to OUTPUT_RTOL."""
-    params, u, recorded = paper_run
+    params, u, recorded, _ = paper_run
     c_py, y_py = cd.drive(py_fmu, u, params)
     c_c, y_c = cd.drive(c_fmu, u, params)
     np.testing.assert_array_equal(y_py, recorded)
@@ -473,3 +474,24 @@ def test_sources_compile_into_the_same_model(c_fmu, py_fmu, tmp_path):
     c_c, y_c = cd.drive(c_fmu, u, params)
     np.testing.assert_array_equal(y_src, y_c)
     np.testing.assert_array_equal(c_src, c_c)
+
+
+#: the closed loop carries the controller's rounding through the plant: measured 6e-11 of
+#: each signal's largest magnitude over the paper scenario's 12 s
+LOOP_RTOL = 1e-9
+
+
+def test_closed_loop_paper_scenario(dist, c_fmu, paper_run, tmp_path):
+    """The paper scenario's cell with ControllerNative for the controller (an SSP made here
+    from the same FMUs): every recorded signal as in the Python cell to LOOP_RTOL."""
+    shutil.copytree(dist / "fmus", tmp_path / "fmus")
+    ssp = system.build_ssp(tmp_path, components={**system.COMPONENTS,
+                                                 "Controller": c_fmu.name}, name="CNative")
+    sc = load(system.PAPER_SCENARIO)
+    rec, _, _ = run.run_one(sc, ssp, tmp_path / "c.csv")
+    got, ref = rec.result(), paper_run[3]
+    assert got.dtype.names == ref.dtype.names
+    for n in ref.dtype.names:
+        scale = np.max(np.abs(ref[n]))
+        assert np.max(np.abs(got[n] - ref[n])) <= LOOP_RTOL * scale, n
+    assert np.max(ref["Process.removed_volume"]) > 0                   # it deburrs

@@ -21,7 +21,7 @@ FOLDER = native.role_folder("controller")
 
 N_STATE, N_IN, N_OUT = 15, 17, 28
 #: the role's C files (the FMU's SourceFiles but the FMI layer)
-C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c")
+C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c", "eigen.c")
 #: what hook_design writes: name -> shape, in order
 DESIGN_LAYOUT = (("theta0", (6,)), ("calc", (5,)), ("max_real_nominal", ()),
                  ("q_design", (2,)), ("A0", (8, 8)), ("B0", (8, 2)), ("S", (10, 10)),

@@ -1,6 +1,7 @@
 /* Dense linear algebra for the controller's design (design.c): small real matrices, row
  * major, n <= LA_MAX (the Kronecker form of a 10 x 10 Lyapunov equation is 100 x 100).
- * The algorithms are the textbook ones, chosen for accuracy at these sizes (readme.md). */
+ * The algorithms are the textbook ones, chosen for accuracy at these sizes (readme.md);
+ * linalg.c holds the solvers, eigen.c the eigenvalue routines. */
 #ifndef DEBURR_CONTROLLER_LINALG_H
 #define DEBURR_CONTROLLER_LINALG_H
 

@@ -7,6 +7,7 @@
       <File name="arm.c" />
       <File name="law.c" />
       <File name="linalg.c" />
+      <File name="eigen.c" />
       <File name="fmi2.c" />
       <File name="params.c" />
     </SourceFiles>

@@ -63,12 +63,18 @@ extern const ParamInfo MODEL_PARAMS[N_PARAMS];
 extern const char *const MODEL_STRING_NAMES[N_STRINGS];
 #endif
 #if N_CALCULATED > 0
-/* the calculated parameters' names (from VR_CALCULATED0), and their values from a setup */
+/* the calculated parameters (Real, fixed, from VR_CALCULATED0): their names, and their values
+ * from a setup (read after the parameters are validated) */
 extern const char *const MODEL_CALCULATED_NAMES[N_CALCULATED];
 void model_calculated(const ModelSetup *m, double c[N_CALCULATED]);
 #endif
 /* the outputs' names as the Python FMU's messages give them, from VR_OUTPUT0 */
 extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
+
+#ifdef MODEL_TRACKS_INIT
+/* told before each model_evaluate whether the FMU is in initialization mode */
+void model_set_init(ModelState *x, int in_init);
+#endif
 
 /* Validate the parameters (the checks of the Python model's validate, in its order) and
  * build the setup. 0: ready; else a message naming the first invalid parameter in msg. */

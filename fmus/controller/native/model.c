@@ -1,8 +1,8 @@
 /* ControllerNative: the functions the shared FMI layer calls (fmus/native/role.h), as
  * fmus/controller/slave.py implements the Python Controller FMU: the design once the
- * parameters are known (design.c), one sample of the law per period (law.c) with the
- * torque of sample k a direct function of its inputs and held over [t_k, t_k + T), and
- * the sample grid t0 + k T. */
+ * parameters are known (design.c), the samples of the law (law.c) at t0 + k T for any
+ * communication step (fmus/sampling.py: a sample uses the inputs of the step its instant
+ * falls in), the torque of sample k a direct function of its inputs, held until the next. */
 #include <math.h>
 #include <string.h>
 
@@ -173,7 +173,7 @@ void model_calculated(const ModelSetup *m, double c[N_CALCULATED])
 
 void model_set_init(ModelState *x, int in_init) { x->in_init = in_init; }
 
-/* law.initial_state: k = 0, theta_hat = the nominal theta, tau_f = 0 */
+/* law.initial_state: k = 0, theta_hat = the nominal theta, tau_f = 0; the grid from t */
 void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
                      double y[N_OUTPUTS])
 {
@@ -181,9 +181,49 @@ void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], Mo
     (void)u;
     memset(x, 0, sizeof *x);                    /* padding too: the state is serialized */
     for (i = 0; i < CTL_N_THETA; i++) x->x[1 + i] = x->x[1 + CTL_N_THETA + i] = m->d.theta0[i];
-    x->t0 = t;
+    x->t0 = x->t_now = t;
+    x->k_next = 0;
+    x->h_last = m->p[VR_T];
     x->in_init = 1;
     for (i = 0; i < N_OUTPUTS; i++) y[i] = 0.0;
+}
+
+/* fmus/sampling.py sample_time and samples_in: the first sample not taken in the step
+ * [t, t + h) from k_next, i.e. the first k >= k_next with t0 + k T >= t + h - SAMPLE_TOL T */
+static long long samples_end(const ModelSetup *m, const ModelState *x, double t, double h)
+{
+    double T = m->p[VR_T], end = t + h - SAMPLE_TOL * T;
+    long long k = x->k_next;
+    while (x->t0 + (double)k * T < end) k++;
+    return k;
+}
+
+/* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
+ * taken (t or h not finite, h < 0, an input not finite); the inputs as slave.py names them */
+static const char *const INPUT_NAMES[N_INPUTS] = {
+    "q_r[1]", "q_r[2]", "dq_r[1]", "dq_r[2]", "q_f[1]", "q_f[2]", "q_f[3]", "q_f[4]",
+    "dq_f[1]", "dq_f[2]", "dq_f[3]", "dq_f[4]", "lambda", "f_t", "r_td", "dr_td", "ddr_td"};
+
+static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
+{
+    char a[40], b[40];
+    int i;
+    if (!(isfinite(t) && isfinite(h) && h >= 0.0)) {
+        fmu_repr(t, a, sizeof a);
+        fmu_repr(h, b, sizeof b);
+        fmu_say(msg, len, "StepError: communication step doStep(%s, %s) cannot be taken: the "
+                "time and the step size must be finite and the step size >= 0", a, b);
+        return MODEL_STEP_REFUSED;
+    }
+    for (i = 0; i < N_INPUTS; i++)
+        if (!isfinite(u[i])) {
+            fmu_repr(u[i], a, sizeof a);
+            fmu_repr(t, b, sizeof b);
+            fmu_say(msg, len, "StepError: input %s = %s is not finite at t = %s s: no sample "
+                    "can be taken from it", INPUT_NAMES[i], a, b);
+            return MODEL_STEP_REFUSED;
+        }
+    return 0;
 }
 
 /* the message of slave.py _singular */
@@ -196,14 +236,16 @@ static void singular(const double u[N_INPUTS], char *msg, size_t len)
             "[np.float64(%s), np.float64(%s)] rad): J_rq_r is not invertible", a, b);
 }
 
-/* slave.py evaluate: the outputs of sample k from the state and the inputs */
+/* slave.py evaluate: the torque of the sample the coming step (of the last step's size)
+ * takes, from the state and the inputs; if it takes none, the last sample's is held */
 int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
                    double y[N_OUTPUTS], char *msg, size_t len)
 {
-    double xn[CTL_N_STATE];
+    double xn[CTL_N_STATE], yn[N_OUTPUTS];
     int rc;
     (void)t;
-    rc = ctl_law(&m->d.law, x->x, u, xn, y);
+    if (samples_end(m, x, x->t_now, x->h_last) == x->k_next) return 0;
+    rc = ctl_law(&m->d.law, x->x, u, xn, yn);
     if (rc == 2) {
         fmu_say(msg, len, "ValueError: math domain error");
         return 1;
@@ -216,37 +258,38 @@ int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], Mode
         }
         /* initialization before the inputs are connected: zero torque until they are set */
         for (i = 0; i < N_OUTPUTS; i++) y[i] = 0.0;
+        return 0;
     }
+    memcpy(y, yn, sizeof yn);
     return 0;
 }
 
-/* slave.py step: one sample period on the grid t0 + k T commits sample k */
+/* slave.py step: every sample t0 + k T in [t, t + h) with the inputs held, each committing
+ * the state to the next and setting the torque held until the next sample */
 int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
                ModelState *x, double y[N_OUTPUTS], char *msg, size_t len)
 {
-    double T = m->p[VR_T], r = (t - x->t0) / T, k, xn[CTL_N_STATE];
-    int rc, ok;
+    double xn[CTL_N_STATE], yn[N_OUTPUTS];
+    long long k, stop;
+    int rc;
     x->in_init = 0;
-    k = nearbyint(r);                           /* Python's round: half to even */
-    ok = isfinite(r) && fabs((t - x->t0) - k * T) <= 1e-9 * T;
-    if (!ok || fabs(h - T) > 1e-9 * T) {
-        char a[40], b[40], c[40];
-        fmu_repr(T, a, sizeof a);
-        fmu_repr(t, b, sizeof b);
-        fmu_repr(h, c, sizeof c);
-        fmu_say(msg, len, "ModelError: the controller samples at T = %s s: doStep(%s, %s) is "
-                "not one sample period on the grid t0 + k T", a, b, c);
-        return 1;
+    if (check_step(t, h, u, msg, len)) return MODEL_STEP_REFUSED;
+    stop = samples_end(m, x, t, h);
+    for (k = x->k_next; k < stop; k++) {
+        rc = ctl_law(&m->d.law, x->x, u, xn, yn);
+        if (rc == 2) {
+            fmu_say(msg, len, "ValueError: math domain error");
+            return 1;
+        }
+        if (rc == 1) {
+            singular(u, msg, len);
+            return 1;
+        }
+        memcpy(x->x, xn, sizeof xn);
+        memcpy(y, yn, sizeof yn);
     }
-    rc = ctl_law(&m->d.law, x->x, u, xn, y);
-    if (rc == 2) {
-        fmu_say(msg, len, "ValueError: math domain error");
-        return 1;
-    }
-    if (rc == 1) {
-        singular(u, msg, len);
-        return 1;
-    }
-    memcpy(x->x, xn, sizeof xn);
+    x->k_next = stop;
+    x->t_now = t + h;
+    if (h > 0.0) x->h_last = h;
     return 0;
 }

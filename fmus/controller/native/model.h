@@ -16,11 +16,16 @@ struct ModelSetup {
     Design d;
 };
 
-/* [k, theta_hat1[6], theta_hat2[6], tau_f[2]], the grid's start time t0, and whether the
- * FMU is in initialization mode (set by the layer: MODEL_TRACKS_INIT) */
+/* [k, theta_hat1[6], theta_hat2[6], tau_f[2]]; the sample grid (slave.py STATE_ATTRS):
+ * its start time t0, the next sample to take k_next (at t0 + k_next T), the communication
+ * point t_now and the size of the last step h_last (T before the first: the coming step's);
+ * whether the FMU is in initialization mode (set by the layer: MODEL_TRACKS_INIT) */
 struct ModelState {
     double x[CTL_N_STATE];
     double t0;
+    long long k_next;
+    double t_now;
+    double h_last;
     int in_init;
 };
 

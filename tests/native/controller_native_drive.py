@@ -114,18 +114,23 @@ CALCULATED = ("lyapunov_margin", "model_variation", "margin_ratio", "max_real_ei
 T = 1.0 / 300.0
 
 
-def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0):
-    """Start at t0 with the inputs ``u[0]``, then per row k: set ``u[k]``, read the outputs
-    (the torque of sample k), step from t0 + k T by T (the parameter T if given). Returns
-    (the calculated parameters, the outputs read before each step: len(u) rows)."""
-    period = float((params or {}).get("T", T))
+def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0,
+          times: np.ndarray | None = None, h: float | None = None):
+    """Start at ``times[0]`` with the inputs ``u[0]``, then per row k: set ``u[k]``, read the
+    outputs (the torque a host sees at that communication point), step from ``times[k]`` by
+    h (if given, else to ``times[k + 1]``). Without times: the grid t0 + k T, steps of T
+    (the parameter T if given). Returns (the calculated parameters, the outputs read before
+    each step: len(u) rows)."""
+    if times is None:
+        h = float((params or {}).get("T", T))
+        times = t0 + np.arange(len(u) + 1) * h
     md = read_model_description(str(fmu))
     unzip = extract(str(fmu))
     try:
         vr = {v.name: v.valueReference for v in md.modelVariables}
         ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
         s = slave(fmu, unzip, "drive")
-        s.setupExperiment(startTime=t0)
+        s.setupExperiment(startTime=float(times[0]))
         if params:
             s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
         s.enterInitializationMode()
@@ -136,8 +141,8 @@ def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0):
         for k in range(len(u)):
             s.setReal(ivr, [float(x) for x in u[k]])
             rows.append(s.getReal(ovr))
-            s.doStep(currentCommunicationPoint=t0 + k * period,
-                     communicationStepSize=period)
+            step = h if h is not None else float(times[k + 1] - times[k])
+            s.doStep(currentCommunicationPoint=float(times[k]), communicationStepSize=step)
         s.terminate()
         s.freeInstance()
     finally:

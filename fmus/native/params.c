@@ -88,3 +88,27 @@ int fmu_check_params(const ParamInfo info[], const double p[], int n, char *msg,
     }
     return 0;
 }
+
+/* fmus/sampling.py check_step, in its words (role.h) */
+int fmu_check_step(double t, double h, const double u[], const char *const names[], int n,
+                   char *msg, size_t len)
+{
+    char a[40], b[40];
+    int i;
+    if (!(isfinite(t) && isfinite(h) && h >= 0.0)) {
+        fmu_repr(t, a, sizeof a);
+        fmu_repr(h, b, sizeof b);
+        fmu_say(msg, len, "StepError: communication step doStep(%s, %s) cannot be taken: the "
+                "time and the step size must be finite and the step size >= 0", a, b);
+        return MODEL_STEP_REFUSED;
+    }
+    for (i = 0; i < n; i++)
+        if (!isfinite(u[i])) {
+            fmu_repr(u[i], a, sizeof a);
+            fmu_repr(t, b, sizeof b);
+            fmu_say(msg, len, "StepError: input %s = %s is not finite at t = %s s: no sample "
+                    "can be taken from it", names[i], a, b);
+            return MODEL_STEP_REFUSED;
+        }
+    return 0;
+}

@@ -110,5 +110,10 @@ void fmu_say(char *msg, size_t len, const char *fmt, ...);
 /* fmus/params.py check(): every value finite and within its range, in table order.
  * 0: valid; else the Python message naming the first invalid parameter in msg. */
 int fmu_check_params(const ParamInfo info[], const double p[], int n, char *msg, size_t len);
+/* fmus/sampling.py check_step for a sampled role: t and h finite, h >= 0, every input u[i]
+ * (named names[i]) finite. 0: the step can be taken; else MODEL_STEP_REFUSED with the
+ * Python message ("StepError: ...") in msg. */
+int fmu_check_step(double t, double h, const double u[], const char *const names[], int n,
+                   char *msg, size_t len);
 
 #endif

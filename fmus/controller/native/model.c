@@ -206,24 +206,7 @@ static const char *const INPUT_NAMES[N_INPUTS] = {
 
 static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
 {
-    char a[40], b[40];
-    int i;
-    if (!(isfinite(t) && isfinite(h) && h >= 0.0)) {
-        fmu_repr(t, a, sizeof a);
-        fmu_repr(h, b, sizeof b);
-        fmu_say(msg, len, "StepError: communication step doStep(%s, %s) cannot be taken: the "
-                "time and the step size must be finite and the step size >= 0", a, b);
-        return MODEL_STEP_REFUSED;
-    }
-    for (i = 0; i < N_INPUTS; i++)
-        if (!isfinite(u[i])) {
-            fmu_repr(u[i], a, sizeof a);
-            fmu_repr(t, b, sizeof b);
-            fmu_say(msg, len, "StepError: input %s = %s is not finite at t = %s s: no sample "
-                    "can be taken from it", INPUT_NAMES[i], a, b);
-            return MODEL_STEP_REFUSED;
-        }
-    return 0;
+    return fmu_check_step(t, h, u, INPUT_NAMES, N_INPUTS, msg, len);
 }
 
 /* the message of slave.py _singular */

@@ -37,7 +37,7 @@ def test_every_key_of_the_parser_is_in_the_reference_and_no_other():
     for table in scenario.TABLES:
         assert any(s.startswith(table) for s in doc), table
     # and no section documented that the parser does not know
-    assert set(doc) <= set(scenario.KEYS) | {"ablations.<variant>", "expect"}
+    assert set(doc) <= set(scenario.KEYS) | {"ablations.<variant>", *scenario.TABLES}
 
 
 def test_every_figure_of_expect_is_in_the_reference_and_no_other():

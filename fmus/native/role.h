@@ -63,12 +63,18 @@ extern const ParamInfo MODEL_PARAMS[N_PARAMS];
 extern const char *const MODEL_STRING_NAMES[N_STRINGS];
 #endif
 #if N_CALCULATED > 0
-/* the calculated parameters' names (from VR_CALCULATED0), and their values from a setup */
+/* the calculated parameters (Real, fixed, from VR_CALCULATED0): their names, and their values
+ * from a setup (read after the parameters are validated) */
 extern const char *const MODEL_CALCULATED_NAMES[N_CALCULATED];
 void model_calculated(const ModelSetup *m, double c[N_CALCULATED]);
 #endif
 /* the outputs' names as the Python FMU's messages give them, from VR_OUTPUT0 */
 extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
+
+#ifdef MODEL_TRACKS_INIT
+/* told before each model_evaluate whether the FMU is in initialization mode */
+void model_set_init(ModelState *x, int in_init);
+#endif
 
 /* Validate the parameters (the checks of the Python model's validate, in its order) and
  * build the setup. 0: ready; else a message naming the first invalid parameter in msg. */
@@ -104,5 +110,10 @@ void fmu_say(char *msg, size_t len, const char *fmt, ...);
 /* fmus/params.py check(): every value finite and within its range, in table order.
  * 0: valid; else the Python message naming the first invalid parameter in msg. */
 int fmu_check_params(const ParamInfo info[], const double p[], int n, char *msg, size_t len);
+/* fmus/sampling.py check_step for a sampled role: t and h finite, h >= 0, every input u[i]
+ * (named names[i]) finite. 0: the step can be taken; else MODEL_STEP_REFUSED with the
+ * Python message ("StepError: ...") in msg. */
+int fmu_check_step(double t, double h, const double u[], const char *const names[], int n,
+                   char *msg, size_t len);
 
 #endif

@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import atexit
 import gc
+import os
 import sys
 from pathlib import Path
 
@@ -301,5 +302,16 @@ def main(argv=None) -> int:
         return EXIT_INTERNAL
 
 
+def entry() -> None:
+    """The ``deburr`` command: :func:`main`, then the process ends without the interpreter's
+    teardown. A pythonfmu FMU built without our exit guard (a user's own, swapped in) can
+    abort the process there, after the results are written (docs/pythonfmu.md, the exit
+    guard): the exit status stays the command's."""
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

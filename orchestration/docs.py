@@ -53,12 +53,19 @@ def table(fmu: Path) -> str:
 
 #: other implementations of a role: (role FMU, note) appended after that role's table
 IMPLEMENTATIONS = {
-    "Process": "A second implementation of this role, in C: `ProcessNative.fmu` "
-               "(`fmus/process/native`, built by `deburr build` when a C compiler is found). "
-               "It declares this table exactly (value references and descriptions too); "
-               "`deburr check-interface dist/fmus/Process.fmu dist/fmus/ProcessNative.fmu "
-               "--starts` finds no difference, and `tests/native` keeps it so. "
-               "`DeburringSystemNative.ssp` is the cell with it as the Process component.",
+    role: (f"A second implementation of this role, in C: `{role}Native.fmu` "
+           f"(`fmus/{role.lower()}/native`, on the FMI layer `fmus/native`, built by "
+           f"`deburr build` when a C compiler is found; it needs no Python). It declares this "
+           f"table exactly (value references and descriptions too); `deburr check-interface "
+           f"dist/fmus/{role}.fmu dist/fmus/{role}Native.fmu --starts` finds no difference, "
+           f"and `tests/native` keeps it so." + extra)
+    for role, extra in (
+        ("Plant", ""),
+        ("Process", " `DeburringSystemNative.ssp` is the cell with it as the Process "
+                    "component."),
+        ("Trajectory", ""),
+        ("Controller", ""),
+    )
 }
 
 

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "arm.h"
+#include "modes.h"
 
 /* no fused multiply-add, whatever the build flags (see model.c) */
 #if defined(__clang__)
@@ -26,13 +27,6 @@ typedef struct {
     double l, lam[2], beta[2], C1[2], C2[2], S[2], D[2];
 } LinkModes;
 
-/* modes.py frequency_function */
-static double frequency(double lam, double mbar, double jbar)
-{
-    double c = cos(lam), s = sin(lam), th = tanh(lam), ich = 1.0 / cosh(lam);
-    double mu = mbar * lam, nu = jbar * pow(lam, 3.0);
-    return ich + c + mu * (c * th - s) - nu * (s + c * th) + mu * nu * (ich - c);
-}
 
 /* Brent's root finder on [xa, xb] (f(xa) f(xb) <= 0), the method and stopping rule of
  * scipy.optimize.brentq */
@@ -42,8 +36,8 @@ static double brent(double xa, double xb, double mbar, double jbar, double xtol,
     double xpre = xa, xcur = xb, xblk = 0.0, fpre, fcur, fblk = 0.0, spre = 0.0, scur = 0.0;
     double sbis, stry, dpre, dblk, delta;
     int i;
-    fpre = frequency(xpre, mbar, jbar);
-    fcur = frequency(xcur, mbar, jbar);
+    fpre = modes_frequency_function(xpre, mbar, jbar);
+    fcur = modes_frequency_function(xcur, mbar, jbar);
     if (fpre == 0.0) return xpre;
     if (fcur == 0.0) return xcur;
     for (i = 0; i < iter; i++) {
@@ -82,7 +76,7 @@ static double brent(double xa, double xb, double mbar, double jbar, double xtol,
         fpre = fcur;
         if (fabs(scur) > delta) xcur += scur;
         else xcur += (sbis > 0.0 ? delta : -delta);
-        fcur = frequency(xcur, mbar, jbar);
+        fcur = modes_frequency_function(xcur, mbar, jbar);
     }
     return xcur;
 }
@@ -98,11 +92,11 @@ static int roots(int n, double mbar, double jbar, double *out)
         double stop = lo + 20.0 + 1e-12, delta = (lo + dlam) - lo, fa, a, b, fb;
         long m = (long)ceil((stop - lo) / dlam), k;
         a = lo;
-        fa = frequency(a, mbar, jbar);
+        fa = modes_frequency_function(a, mbar, jbar);
         for (k = 0; k + 1 < m && found < n; k++) {
             double r;
             b = lo + (double)(k + 1) * delta;
-            fb = frequency(b, mbar, jbar);
+            fb = modes_frequency_function(b, mbar, jbar);
             if (((fa > 0) - (fa < 0)) * ((fb > 0) - (fb < 0)) <= 0) {
                 r = fa == 0.0 ? a : brent(a, b, mbar, jbar, 1e-15, 4.0 * DBL_EPSILON, 200);
                 if (found == 0 || r - out[found - 1] > 1e-9) out[found++] = r;
@@ -118,19 +112,7 @@ static int roots(int n, double mbar, double jbar, double *out)
 /* modes.py Modes.eval for both modes at x: v[j] = phi_j^(der)(x) */
 static void mode_eval(const LinkModes *md, double x, int der, double v[2])
 {
-    int j;
-    for (j = 0; j < 2; j++) {
-        double b = md->beta[j], bx = b * x;
-        double E = 0.5 * md->S[j] * exp(bx), e = 0.5 * md->D[j] * exp(-bx);
-        double c = cos(bx), s = sin(bx), r;
-        switch (der) {
-        case 0: r = E + e - md->C1[j] * c - md->C2[j] * s; break;
-        case 1: r = E - e + md->C1[j] * s - md->C2[j] * c; break;
-        case 2: r = E + e + md->C1[j] * c + md->C2[j] * s; break;
-        default: r = E - e - md->C1[j] * s + md->C2[j] * c; break;
-        }
-        v[j] = r * pow(b, (double)der);
-    }
+    modes_eval(md->beta, md->C1, md->C2, md->S, md->D, x, der, v);
 }
 
 static int n_gauss(double lam_max) { return (int)(60 + 6 * (int)ceil(lam_max)); }

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "model.h"
+#include "modes.h"
 
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
@@ -30,9 +31,7 @@
 
 double plant_frequency_function(double lam, double mbar, double jbar)
 {
-    double c = cos(lam), s = sin(lam), th = tanh(lam), ich = 1.0 / cosh(lam);
-    double mu = mbar * lam, nu = jbar * pow(lam, 3.0);
-    return ich + c + mu * (c * th - s) - nu * (s + c * th) + mu * nu * (ich - c);
+    return modes_frequency_function(lam, mbar, jbar);
 }
 
 static int sign_of(double v) { return (v > 0.0) - (v < 0.0); }
@@ -113,17 +112,7 @@ typedef struct {
 /* Modes.eval: phi_j^(der)(x), j = 0, 1 */
 static void mode_eval(const Modes *md, double x, int der, double v[2])
 {
-    int j;
-    for (j = 0; j < 2; j++) {
-        double b = md->beta[j], bx = b * x;
-        double E = 0.5 * md->S[j] * exp(bx), e = 0.5 * md->D[j] * exp(-bx);
-        double c = cos(bx), s = sin(bx), r;
-        if (der == 0) r = E + e - md->C1[j] * c - md->C2[j] * s;
-        else if (der == 1) r = E - e + md->C1[j] * s - md->C2[j] * c;
-        else if (der == 2) r = E + e + md->C1[j] * c + md->C2[j] * s;
-        else r = E - e - md->C1[j] * s + md->C2[j] * c;
-        v[j] = r * pow(b, (double)der);
-    }
+    modes_eval(md->beta, md->C1, md->C2, md->S, md->D, x, der, v);
 }
 
 static int n_gauss(double lam_max)

@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .system import CONNECTIONS, JACOBIAN_CONNECTIONS, SENSED_CONNECTIONS
+from .system import CONNECTIONS, COUPLING_CONNECTIONS, SENSED_CONNECTIONS
 from .wiring import read_model
 
 #: the causalities that make up a role's interface
@@ -149,7 +149,7 @@ def contract(role: str, ours: Path) -> Contract:
     ports = interface(ours)
     wired = {v for sc, sv, ec, ev in _connections(role) for c, v in ((sc, sv), (ec, ev))
              if c == role}
-    jac = {v for sc, sv, ec, ev in JACOBIAN_CONNECTIONS for c, v in ((sc, sv), (ec, ev))
+    jac = {v for sc, sv, ec, ev in COUPLING_CONNECTIONS for c, v in ((sc, sv), (ec, ev))
            if c == role}
     return Contract(role,
                     {n: p for n, p in ports.items() if n in wired},

@@ -69,10 +69,20 @@ SENSED_CONNECTIONS = (
        ("Sensors", "f_t", "Trajectory", "f_t")]
 )
 
-#: the applied-force coupling with the interface Jacobian (a cell whose Plant has
-#: force_jacobian = 1: the paper cell for Jacobi-type hosts; fmus/plant/readme.md)
+#: the time of the tool state, from the plant through the process to the users of the
+#: process's outputs: any host's coupling order (fmus/plant/readme.md, force Jacobian)
+_TOOL_STAMP = ("Plant", "t_x", "Process", "t_x")
+#: the applied-force coupling with the interface Jacobian, about the tool state the force
+#: was computed from (a cell whose Plant has force_jacobian = 1; fmus/plant/readme.md)
 JACOBIAN_CONNECTIONS = tuple(_vec("Process", "Plant", "dF_dx", 4)
-                             + _vec("Process", "Plant", "dF_dv", 4))
+                             + _vec("Process", "Plant", "dF_dv", 4)
+                             + [_TOOL_STAMP, ("Process", "t_s", "Plant", "t_s")])
+#: the age of the trajectory's inputs from their stamp (a cell whose Trajectory has
+#: stamped = 1; fmus/trajectory/readme.md, hosts that pass on old inputs)
+STAMP_CONNECTIONS = (_TOOL_STAMP, ("Process", "t_s", "Trajectory", "t_s"))
+#: every connection a cell may add to CONNECTIONS (the ports of a role's contract that a
+#: part may lack)
+COUPLING_CONNECTIONS = tuple(dict.fromkeys(JACOBIAN_CONNECTIONS + STAMP_CONNECTIONS))
 
 #: communication step divisors (of the controller period T) used when a scenario names none
 DEFAULT_COUPLING_DIVISOR = 10
@@ -91,9 +101,12 @@ def spec_from_scenario(sc, name: str = "DeburringSystem",
                                 step_divisor=div if c in ("Plant", "Process") else 1)
              for c, f in (components or COMPONENTS).items()]
     jacobian = sc.parameters.get("Plant", {}).get("force_jacobian", 0) != 0
+    stamped = sc.parameters.get("Trajectory", {}).get("stamped", 0) != 0
     return _ssp.SystemSpec(name=name, components=comps,
-                           connections=list(CONNECTIONS if connections is None else connections)
-                           + list(JACOBIAN_CONNECTIONS if jacobian else ()),
+                           connections=list(dict.fromkeys(
+                               list(CONNECTIONS if connections is None else connections)
+                               + list(JACOBIAN_CONNECTIONS if jacobian else ())
+                               + list(STAMP_CONNECTIONS if stamped else ()))),
                            stop_time=sc.stop_time, macro_step=T,
                            algorithm=sc.algorithm or "gauss-seidel",
                            output_divisor=sc.output_divisor, start=dict(sc.start))

@@ -108,10 +108,14 @@ def unit_warnings(spec: SystemSpec, models: dict[str, ModelInfo]) -> list[str]:
     return out
 
 
-#: the force Jacobians of a process (outputs) and of a plant (inputs), by base name, and the
-#: plant's switch that uses them: recorded only where a system connects them, and a plant's
-#: inputs may stay unconnected (their start 0) unless its switch is bound to 1
-FORCE_JACOBIAN_SIGNALS = {"dF_dx": "force_jacobian", "dF_dv": "force_jacobian"}
+#: the coupling signals a cell may leave out, by base name, and the switches of the
+#: components that use them as inputs: the force Jacobians of a process and the time stamps
+#: of the tool state (the plant's t_x, the process's t_s). They are recorded only where a
+#: system connects them, and an input of them may stay unconnected (its start value) unless
+#: a switch of its component is bound nonzero (the plant's force_jacobian, the
+#: trajectory's stamped; none for the process's t_x, which it only passes on)
+COUPLING_SIGNALS = {"dF_dx": ("force_jacobian",), "dF_dv": ("force_jacobian",),
+                    "t_s": ("force_jacobian", "stamped"), "t_x": ()}
 
 
 def _base(name: str) -> str:
@@ -122,7 +126,8 @@ def _base(name: str) -> str:
 #: strain-gauge signals, read by the Sensors FMU of the sensed cell, and the process's force
 #: Jacobians, read by the plant of the Jacobi cell; the standard cell records the columns it
 #: always had
-RECORDED_WHEN_CONNECTED = {("Plant", "eps")} | {("Process", n) for n in FORCE_JACOBIAN_SIGNALS}
+RECORDED_WHEN_CONNECTED = ({("Plant", "eps"), ("Plant", "t_x"), ("Process", "t_s")}
+                           | {("Process", n) for n in ("dF_dx", "dF_dv")})
 #: (component, output array) -> its switches: recorded where one of them is set nonzero (in
 #: the system or by the scenario) or a connection reads it; the torque the drives apply
 #: differs from the commanded one only with the drives' limits on
@@ -223,7 +228,7 @@ def check_system(spec: SystemSpec, models: dict[str, ModelInfo] | None = None,
                  overrides: dict[str, dict] | None = None) -> list[str]:
     """Every problem of the system, as messages (empty list: fit to run); ``overrides``
     (component -> parameter values a run sets on top of the system's) for the switches of
-    :data:`FORCE_JACOBIAN_SIGNALS`."""
+    :data:`COUPLING_SIGNALS`."""
     problems = []
     if models is None:
         models = {}
@@ -277,12 +282,14 @@ def check_system(spec: SystemSpec, models: dict[str, ModelInfo] | None = None,
         for i in m.inputs:
             if (c.name, i.name) in connected or i.name in c.parameters:
                 continue
-            switch = FORCE_JACOBIAN_SIGNALS.get(_base(i.name))
-            if switch is None:
+            switches = COUPLING_SIGNALS.get(_base(i.name))
+            if switches is None:
                 problems.append(f"component {c.name}: input {i.name!r} is neither connected "
                                 "nor given a value")
-            elif values.get(switch, 0) != 0:
-                unused.setdefault(switch, []).append(i.name)
+                continue
+            for switch in switches:
+                if values.get(switch, 0) != 0:
+                    unused.setdefault(switch, []).append(i.name)
         for switch, names in unused.items():
             problems.append(f"component {c.name}: inputs {', '.join(names)} are not "
                             f"connected, but {switch} = {values[switch]!r} uses them")

@@ -169,6 +169,7 @@ class PlantFmuParams(PlantParams):
                          source=_GAUGES, lo=0.0)
     force_jacobian: int = param(0, "1", "1: F_tip linear in the tool's state over a step, "
                                 "F_tip + dF_dx (x_tip - x_tip0) + dF_dv (v_tip - v_tip0) about "
-                                "the step's start (inputs dF_dx, dF_dv); 0: F_tip held",
+                                "the tool state the force was computed from (inputs dF_dx, "
+                                "dF_dv, and its time t_s); 0: F_tip held",
                                 lo=0, hi=1, source="Kuebler & Schiehlen 2000, applied-force "
                                 "coupling with the interface Jacobian (fmus/plant/readme.md)")

@@ -14,7 +14,7 @@ from .params import PlantFmuParams
 class Plant(DeburrSlave):
     """Two-link planar flexible manipulator, assumed modes, Lagrangian closed form (Lin & Fu eq. 6-12; De Luca & Siciliano 1991)."""
 
-    STATE_ATTRS = ("x", "tau_held")
+    STATE_ATTRS = ("x", "tau_held", "t_x", "x_prev", "t_prev")
     #: the outputs are computed on read after a step (a step only advances x), in three
     #: groups: the tip signals, read at every coupling step; the joint and modal
     #: coordinates (copies of the state), read by the controller at its samples; and the
@@ -23,7 +23,7 @@ class Plant(DeburrSlave):
     LAZY_OUTPUTS = True
     LAZY_GROUPS = {"x_tip": "tip", "v_tip": "tip", "strain": "signals",
                    "tip_deflection": "signals", "energy": "signals", "tau_applied": "drives",
-                   "eps": "gauges"}
+                   "eps": "gauges", "t_x": "time"}
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -39,22 +39,34 @@ class Plant(DeburrSlave):
                       "frame (used with force_jacobian = 1)", size=4)
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", unit, doc, size=size)
+        # the time stamps (declared last, after the model's variables): the time of the
+        # state the outputs describe, and the time of the tool state the force was
+        # computed from (readme, force Jacobian: any host's coupling order)
+        self.add_real("t_x", "output", "s", "time of the state the outputs describe",
+                      discrete=True)
+        self.add_real("t_s", "input", "s", "time of the tool state F_tip, dF_dx, dF_dv were "
+                      "computed from (the process's t_s; used with force_jacobian = 1)",
+                      discrete=True)
         # where the outputs live in yv (declaration order above)
         self._sl = {n: self.out_slice(n) for n in ("q_r", "dq_r", "q_f", "dq_f", "strain",
                                                    "tip_deflection", "energy")}
         self._sl_tau, self._sl_F = self.in_slice("tau"), self.in_slice("F_tip")
         self._sl_dx, self._sl_dv = self.in_slice("dF_dx"), self.in_slice("dF_dv")
+        self._i_ts, self._j_tx = self.in_slice("t_s").start, self.out_slice("t_x").start
         self._j_tip = self.out_slice("x_tip").start
         assert self.out_slice("v_tip").start == self._j_tip + 2
         self._sl_applied = self.out_slice("tau_applied")
         self.x = None
         self.tau_held = [0.0, 0.0]      # the input torque held over the last step
+        self.t_x = 0.0                  # the time of the state x
+        self.x_prev = self.t_prev = None    # the state before the last step, and its time
 
     def configure(self):
         self.arm = model.build(self.params)
         self.x = model.initial_state(self.arm).tolist()     # [q; q'] as a list of floats
         self.drives = model.drives_of(self.params)           # None: ideal drives
         self.tau_held = [0.0, 0.0]
+        self.x_prev = self.t_prev = None
         self.c["mode_freq"][:] = model.mode_frequencies(self.arm)
         model.validate_gauges(self.params)
         self._gauges = model.gauge_constants(self.arm, model.gauge_positions(self.params))
@@ -63,8 +75,13 @@ class Plant(DeburrSlave):
         self._range = ([[float(v) for v in row] for row in self.arm.phiL],
                        [float(v) for v in self.arm.l])
 
+    def setup_experiment(self, start_time, stop_time, tolerance):
+        self.t_x = float(start_time)
+
     def evaluate_lazy(self, group):
-        if group == "tip":
+        if group == "time":
+            self.yv[self._j_tx] = self.t_x
+        elif group == "tip":
             self._publish_tip()
         elif group == "signals":
             self._publish_signals()
@@ -118,7 +135,8 @@ class Plant(DeburrSlave):
             # a diverging state overflows: said below in words, not as numpy's warnings
             with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
                 tau = uv[self._sl_tau]
-                lin = model.linear_force_of(self.arm, x0, uv[self._sl_dx], uv[self._sl_dv]) \
+                lin = model.linear_force_of(self.arm, self._state_at(uv[self._i_ts]),
+                                            uv[self._sl_dx], uv[self._sl_dv]) \
                     if self.params.force_jacobian else None
                 x = model.step_list(self.arm, x0, tau, uv[self._sl_F], h, n_sub,
                                     method="dop853" if self.params.integrator else "rk4",
@@ -136,8 +154,25 @@ class Plant(DeburrSlave):
         beyond = self._beyond_reach(x)
         if beyond:
             raise ModelError(self._diverged(t, h, x0, f"{beyond} at t = {t + h!r} s"))
+        self.x_prev, self.t_prev = x0, self.t_x
         self.x = x
+        self.t_x = t + h
         self.tau_held = [float(tau[0]), float(tau[1])]
+
+    def _state_at(self, t_s: float) -> list:
+        """The state the force inputs were computed from, by their stamp ``t_s``: the
+        current state (a host that passes the outputs of this communication point, e.g.
+        Gauss-Seidel) or the one before the last step (a host that passes those of the
+        previous point, Jacobi). ModelError if t_s is neither (the stamp unconnected, or
+        older than one step)."""
+        if t_s == self.t_x:
+            return self.x
+        if self.t_prev is not None and t_s == self.t_prev:
+            return self.x_prev
+        held = f"{self.t_x!r} s" + ("" if self.t_prev is None else f" and {self.t_prev!r} s")
+        raise ModelError(f"with force_jacobian = 1 the force inputs must describe the tool state at the current or the previous "
+                         f"communication point ({held}), but their stamp t_s is {t_s!r} s: "
+                         "connect the process's t_s to the plant's t_s")
 
     def _beyond_reach(self, x) -> str:
         """What puts the state x out of the model's range, or "": a link deflection

@@ -44,8 +44,17 @@ class Process(DeburrSlave):
                 continue
             self.add_real(name, "output", unit, doc,
                           feedthrough=name not in [s for s, _, _ in model.STATES])
-        # the outputs in yv are those of model.OUTPUTS, in that order (F_tip[1], F_tip[2], ...)
-        assert len(self.yv) == len(model.OUTPUT_NAMES) and len(self.uv) == len(model.INPUTS)
+        # the time stamp of the tool state, passed through (declared last, after the
+        # model's variables): the outputs' own time in any host's coupling order
+        self.add_real("t_x", "input", "s", "time of the tool state x_tip, v_tip (the plant's "
+                      "t_x)", discrete=True)
+        self.add_real("t_s", "output", "s", "time of the tool state every other output is "
+                      "computed from: the input t_x (for a plant's force_jacobian and the "
+                      "trajectory's stamped inputs)", discrete=True, feedthrough=True)
+        # yv: the outputs of model.OUTPUTS in that order (F_tip[1], F_tip[2], ...), then t_s;
+        # uv: the inputs of model.INPUTS, then t_x
+        self._n_model = len(model.INPUTS)
+        assert len(self.yv) == len(model.OUTPUT_NAMES) + 1 and len(self.uv) == self._n_model + 1
         self.state = [0.0]            # [removed_volume]
         self._sig_inputs = None       # the inputs of self._sig
         self._sig = None              # model.signals of those inputs
@@ -53,13 +62,14 @@ class Process(DeburrSlave):
     def _signals(self):
         """``model.signals`` of the current inputs, computed once for each input values
         (the outputs are read after the inputs are set, then the step holds them)."""
-        if self._sig_inputs != self.uv:
-            self._sig = model.signals(self.setup, self.uv)
-            self._sig_inputs = list(self.uv)
+        u = self.uv[:self._n_model]    # x_tip[1], x_tip[2], v_tip[1], v_tip[2] (model.INPUTS)
+        if self._sig_inputs != u:
+            self._sig = model.signals(self.setup, u)
+            self._sig_inputs = u
         return self._sig
 
     def _inputs(self):
-        return self.uv              # x_tip[1], x_tip[2], v_tip[1], v_tip[2] (model.INPUTS)
+        return self.uv[:self._n_model]
 
     def configure(self):
         self.setup = model.setup(self.params)
@@ -68,8 +78,10 @@ class Process(DeburrSlave):
         self.evaluate()
 
     def evaluate(self):
-        self.yv[:] = model.outputs_of(self.state, self._signals())
+        self.yv[:-1] = model.outputs_of(self.state, self._signals())
+        self.yv[-1] = self.uv[-1]
 
     def step(self, t, h):
-        v, self.yv[:] = model.step_of(self.state[0], self._signals(), h)
+        v, self.yv[:-1] = model.step_of(self.state[0], self._signals(), h)
+        self.yv[-1] = self.uv[-1]
         self.state = [v]

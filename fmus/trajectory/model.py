@@ -47,6 +47,8 @@ INPUTS = (
     ("r_t", "m", "measured tangential tool position along the edge (process output r_t)"),
     ("dr_t", "m/s", "measured tangential tool velocity (process output dr_t)"),
     ("f_t", "N", "measured tangential cutting force (process output f_t)"),
+    ("t_s", "s", "time of the tool state r_t, dr_t, f_t describe (process output t_s; used "
+                 "with stamped = 1)"),
 )
 
 #: FMI output names, units and meanings (keys of the dict returned by ``outputs``)
@@ -93,6 +95,10 @@ class TrajectoryParams:
                                        "Jacobi-type host (e.g. libcosim)", lo=0.0,
                              source="0: eq. 4 as published (readme: hosts that pass on old "
                                     "inputs)")
+    stamped: int = param(0, "1", "1: the inputs' age at a sample is the sample instant less "
+                                 "their stamp t_s (any host's coupling order); 0: input_age",
+                         lo=0, hi=1, source="0: eq. 4 as published (readme: hosts that pass on "
+                                            "old inputs)")
 
 
 def validate(p: TrajectoryParams) -> None:
@@ -100,6 +106,11 @@ def validate(p: TrajectoryParams) -> None:
     check(p)
     if p.modify != int(p.modify):
         raise ValueError(f"parameter modify = {p.modify!r} must be 0 or 1")
+    if p.stamped != int(p.stamped):
+        raise ValueError(f"parameter stamped = {p.stamped!r} must be 0 or 1")
+    if p.stamped and p.input_age != 0.0:
+        raise ValueError(f"parameter input_age = {p.input_age!r} s must be 0 with stamped = 1 "
+                         "(the stamp gives the inputs' age)")
     if not p.input_age <= p.T:
         raise ValueError(f"parameter input_age = {p.input_age!r} s must be <= T = {p.T!r} s "
                          "(the hold reaches back one period)")
@@ -127,15 +138,29 @@ def sample_time(k: int, p: TrajectoryParams, t0: float = 0.0) -> float:
     return grid_time(k, p.T, t0)
 
 
-def anchor(r_t: float, state: "TrajectoryState", p: TrajectoryParams) -> float:
-    """The tool position at the sample instant from a position r_t measured ``input_age``
-    earlier: r_t plus the hold's advance over that age, ``r_t + input_age dr_td`` with
-    dr_td the slope of the hold interval the age lies in (the running one: input_age <= T)
-    (readme: hosts that pass on old inputs); r_t itself for input_age = 0 (eq. 4 as
-    published) and before the first sample."""
-    if p.input_age == 0.0 or state.k < 0:
+def stamped_age(t_k: float, t_s: float, p: TrajectoryParams) -> float:
+    """The age of inputs stamped t_s at the sample instant t_k (``stamped``): t_k - t_s, 0
+    within the sample tolerance (as a host with rounded times meets the sample instants).
+    StepError for an age beyond [-T, 2T] (readme: hosts that pass on old inputs)."""
+    age = t_k - t_s
+    if abs(age) <= SAMPLE_TOL * p.T:
+        return 0.0
+    if not -p.T <= age <= 2.0 * p.T:
+        raise StepError(f"the inputs r_t, dr_t, f_t at the sample t = {t_k!r} s are stamped "
+                        f"t_s = {t_s!r} s: their age {age!r} s lies beyond [-T, 2T] (T = "
+                        f"{p.T!r} s); is the process's t_s connected to the trajectory's t_s?")
+    return age
+
+
+def anchor(r_t: float, age: float, state: "TrajectoryState", p: TrajectoryParams) -> float:
+    """The tool position at the sample instant from a position r_t measured ``age``
+    earlier (``input_age`` or :func:`stamped_age`): r_t plus the hold's advance over that age, ``r_t + age
+    dr_td`` with dr_td the slope of the running hold interval (exact for 0 <= age <= T,
+    an extrapolation along it beyond) (readme: hosts that pass on old inputs); r_t itself
+    for age = 0 (eq. 4 as published) and before the first sample."""
+    if age == 0.0 or state.k < 0:
         return r_t
-    return r_t + p.input_age * ((state.r_tc - state.r_td_k) / p.T)
+    return r_t + age * ((state.r_tc - state.r_td_k) / p.T)
 
 
 def command(r_t: float, dr_t: float, f_t: float, p: TrajectoryParams) -> tuple[float, bool]:
@@ -164,7 +189,14 @@ def sample(state: TrajectoryState, inputs, k: int, p: TrajectoryParams,
     The excitation of Remark 1 that the tool follows is removed from the measured r_t
     before eq. 4 (otherwise the hold would integrate it sample after sample)."""
     r_t, dr_t, f_t = float(inputs[0]), float(inputs[1]), float(inputs[2])
-    r_t_base = anchor(r_t, state, p) - pe_term(sample_time(k, p, t0), p)[0]
+    t_k = sample_time(k, p, t0)
+    if state.k < 0:
+        age = 0.0
+    elif p.stamped:
+        age = stamped_age(t_k, float(inputs[3]), p)
+    else:
+        age = p.input_age
+    r_t_base = anchor(r_t, age, state, p) - pe_term(t_k, p)[0]
     r_tc, adapt = command(r_t_base, dr_t, f_t, p)
     r_td_k = r_tc if state.k < 0 else state.r_tc
     return TrajectoryState(k=int(k), r_td_k=r_td_k, r_tc=r_tc, v_c=(r_tc - r_t_base) / p.T,

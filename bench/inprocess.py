@@ -100,8 +100,8 @@ def _columns_index(columns):
     from fmus.process import model as prm
     from fmus.trajectory import model as tm
     from fmus.controller import model as cm
-    names = {"Plant": _flat_names((n, size) for n, size, _, _ in pm.OUTPUTS),
-             "Process": list(prm.OUTPUT_NAMES),
+    names = {"Plant": _flat_names((n, size) for n, size, _, _ in pm.OUTPUTS) + ["t_x"],
+             "Process": list(prm.OUTPUT_NAMES) + ["t_s"],
              "Trajectory": list(tm.OUTPUT_NAMES),
              "Controller": _flat_names((n, size) for n, size, _, _ in cm.OUTPUTS)}
     index = {c: {n: j for j, n in enumerate(ns)} for c, ns in names.items()}
@@ -165,7 +165,7 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
     vol = 0.0
     pin = [*tip[0], *tip[1]]
     pout = prm.outputs_flat([vol], pin, proc)
-    tstate = tm.init((pout[irt], pout[idrt], pout[ift]), tp, t0)
+    tstate = tm.init((pout[irt], pout[idrt], pout[ift], t0), tp, t0)
     tout = tm.outputs_flat(tstate, t0, tp)   # the trajectory FMU's outputs after init
     cstate = cm.initial_state(d)
     tau = [0.0] * NR
@@ -173,6 +173,10 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
         u = x[:NR] + x[nq:nq + NR] + x[NR:nq] + x[nq + NR:] + [pout[il], pout[ift], *tout[:3]]
         tau = list(cm.step_flat(cstate, u, d)[1][:NR])
     pin_prev = pin
+    # the time stamps: the plant's t_x (the time of its state, t + h after a step from t),
+    # the one before its last step, and the stamp the process last got with its inputs
+    t_x = t_x_prev = stamp_prev = t0
+    x_prev = x
     rec = {k: [] for k in ("time", "lambda", "r_t", "f_t", "tau1", "tau2", "x_tip1",
                            "x_tip2")}
     writer = specs = None
@@ -187,6 +191,7 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
         pin = [*tip[0], *tip[1]]
         pout = prm.outputs_flat([vol], pin, proc)
         seen = pout if not jacobi else prm.outputs_flat([vol], pin_prev, proc)
+        t_s = t_x if not jacobi else stamp_prev      # the stamp the process's outputs show
         F = [seen[iF], seen[iF + 1]]
         tau_in = tau                                   # jacobi: the torque published before
         if sample:
@@ -197,7 +202,8 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
             if not jacobi:
                 tau_in = tau
             if writer is not None:
-                src = {"Plant": plant_outputs(x, tip), "Process": pout, "Trajectory": tout,
+                src = {"Plant": plant_outputs(x, tip) + [t_x], "Process": pout + (t_x,),
+                       "Trajectory": tout,
                        "Controller": cout}
                 writer.sample(t, [src[c][j] for c, j in specs])
             if record:
@@ -212,16 +218,20 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
         if m == n_total:
             break
         # steps: plant, process, trajectory, controller
-        lin = pm.linear_force_of(arm, x, seen[iJ:iJ + 4], seen[iJ + 4:iJ + 8]) \
-            if cell.plant.force_jacobian else None          # Plant.force_jacobian = 1
+        # Plant.force_jacobian = 1: about the tool state of the stamp (the plant's _state_at)
+        lin = pm.linear_force_of(arm, x if t_s == t_x else x_prev, seen[iJ:iJ + 4],
+                                 seen[iJ + 4:iJ + 8]) if cell.plant.force_jacobian else None
+        x_prev, t_x_prev = x, t_x
         x = pm.step_list(arm, x, tau_in, F, h, n_sub, method=method, drives=drives, lin=lin)
+        t_x = t + h
         tau_held = [float(tau_in[0]), float(tau_in[1])]
         tip = pm.tip_state(arm, x)
         vol, _ = prm.step_flat(vol, pin, h, proc)
-        pin_prev = pin
+        pin_prev, stamp_prev = pin, t_x_prev
         if sample:
             # the hold at t + T, as the trajectory FMU publishes it after this step
-            tstate, tout = tm.step_flat(tstate, (seen[irt], seen[idrt], seen[ift]), t, T, tp)
+            tstate, tout = tm.step_flat(tstate, (seen[irt], seen[idrt], seen[ift], t_s), t, T,
+                                        tp)
             cstate = cnext
     if writer is not None:
         writer.close()

@@ -19,7 +19,7 @@ from .wiring import read_model
 ROOT = Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
 PAPER_SCENARIO = SCENARIOS / "paper_simulation.toml"
-#: the paper scenario for Jacobi-type hosts (DeburringSystemJacobi.ssp)
+#: the paper scenario under our master's Jacobi coupling, on the same system file
 JACOBI_SCENARIO = SCENARIOS / "paper_jacobi.toml"
 
 #: component name -> FMU file name (in dist/fmus and in the SSP's resources/)
@@ -80,9 +80,14 @@ JACOBIAN_CONNECTIONS = tuple(_vec("Process", "Plant", "dF_dx", 4)
 #: the age of the trajectory's inputs from their stamp (a cell whose Trajectory has
 #: stamped = 1; fmus/trajectory/readme.md, hosts that pass on old inputs)
 STAMP_CONNECTIONS = (_TOOL_STAMP, ("Process", "t_s", "Trajectory", "t_s"))
+#: the sensed cell's check of the host's coupling order: the Sensors refuse force signals
+#: older than their sample (Sensors.stamped = 1; fmus/sensors/readme.md, hosts)
+SENSED_STAMP_CONNECTIONS = (("Process", "t_s", "Sensors", "t_s"),)
+SENSED_PARAMETERS = {"Sensors": {"stamped": 1}}
 #: every connection a cell may add to CONNECTIONS (the ports of a role's contract that a
 #: part may lack)
-COUPLING_CONNECTIONS = tuple(dict.fromkeys(JACOBIAN_CONNECTIONS + STAMP_CONNECTIONS))
+COUPLING_CONNECTIONS = tuple(dict.fromkeys(JACOBIAN_CONNECTIONS + STAMP_CONNECTIONS
+                                           + SENSED_STAMP_CONNECTIONS))
 
 #: communication step divisors (of the controller period T) used when a scenario names none
 DEFAULT_COUPLING_DIVISOR = 10
@@ -90,23 +95,28 @@ DEFAULT_COUPLING_DIVISOR = 10
 
 def spec_from_scenario(sc, name: str = "DeburringSystem",
                        components: dict[str, str] | None = None,
-                       connections=None) -> _ssp.SystemSpec:
+                       connections=None, parameters: dict | None = None) -> _ssp.SystemSpec:
     """A :class:`~orchestration.ssp.SystemSpec` with the scenario's parameter values;
     ``components``: component name -> FMU file (default :data:`COMPONENTS`);
-    ``connections``: default :data:`CONNECTIONS`."""
+    ``connections``: default :data:`CONNECTIONS`; ``parameters``: component -> values bound
+    unless the scenario sets them."""
     T = float(sc.parameters.get("Controller", {}).get("T", 1.0 / 300.0))
     div = sc.coupling_divisor or DEFAULT_COUPLING_DIVISOR
     comps = [_ssp.ComponentSpec(name=c, source=f"resources/{f}",
-                                parameters=dict(sc.parameters.get(c, {})),
+                                parameters={**(parameters or {}).get(c, {}),
+                                            **sc.parameters.get(c, {})},
                                 step_divisor=div if c in ("Plant", "Process") else 1)
              for c, f in (components or COMPONENTS).items()]
     jacobian = sc.parameters.get("Plant", {}).get("force_jacobian", 0) != 0
     stamped = sc.parameters.get("Trajectory", {}).get("stamped", 0) != 0
+    sensed = {**(parameters or {}).get("Sensors", {}),
+              **sc.parameters.get("Sensors", {})}.get("stamped", 0) != 0
     return _ssp.SystemSpec(name=name, components=comps,
                            connections=list(dict.fromkeys(
                                list(CONNECTIONS if connections is None else connections)
                                + list(JACOBIAN_CONNECTIONS if jacobian else ())
-                               + list(STAMP_CONNECTIONS if stamped else ()))),
+                               + list(STAMP_CONNECTIONS if stamped else ())
+                               + list(SENSED_STAMP_CONNECTIONS if sensed else ()))),
                            stop_time=sc.stop_time, macro_step=T,
                            algorithm=sc.algorithm or "gauss-seidel",
                            output_divisor=sc.output_divisor, start=dict(sc.start))
@@ -127,7 +137,8 @@ def _connectors(fmus: dict[str, Path]):
 def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
               components: dict[str, str] | None = None,
               name: str = "DeburringSystem", use: dict[str, Path] | None = None,
-              out: Path | None = None, strict: bool = False, connections=None) -> Path:
+              out: Path | None = None, strict: bool = False, connections=None,
+              parameters: dict | None = None) -> Path:
     """``dist/<name>.ssp``: the four FMUs, their connections and the parameter values of
     the paper scenario. ``components`` (component -> FMU file in ``dist/fmus``, default
     :data:`COMPONENTS`) chooses the implementation of each role, e.g.
@@ -135,10 +146,12 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
     FMU file in it (:mod:`.components`; bindings it lacks are left out, with a warning),
     the system checked before it is written to ``out`` (default ``dist/<name>.ssp``);
     ``connections``: default :data:`CONNECTIONS` (:data:`SENSED_CONNECTIONS` for the sensed
-    cell)."""
+    cell); ``parameters``: component -> values bound unless the scenario sets them
+    (:data:`SENSED_PARAMETERS` for the sensed cell)."""
     sc = load(scenario_path, use=use)
     components = components or COMPONENTS
-    spec = spec_from_scenario(sc, name=name, components=components, connections=connections)
+    spec = spec_from_scenario(sc, name=name, components=components, connections=connections,
+                              parameters=parameters)
     fmus = {c: dist / "fmus" / f for c, f in components.items()}
     if use:
         fmus = place(spec, fmus, use, strict=strict)
@@ -151,15 +164,14 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
 
 
 def build_system(dist: Path) -> list[Path]:
-    """Build the SSP, ``DeburringSystemJacobi.ssp`` (the cell set for Jacobi-type hosts),
-    ``DeburringSystemNative.ssp`` when the four native FMUs were built,
+    """Build the SSP, ``DeburringSystemNative.ssp`` when the four native FMUs were built,
     ``DeburringSystemSensed.ssp`` when the Sensors FMU was, and the system FMU (after the
     four FMUs)."""
-    out = [build_ssp(dist), build_ssp(dist, JACOBI_SCENARIO, name="DeburringSystemJacobi")]
+    out = [build_ssp(dist)]
     if all((dist / "fmus" / f).exists() for f in NATIVE_COMPONENTS.values()):
         out.append(build_ssp(dist, components=NATIVE_COMPONENTS, name="DeburringSystemNative"))
     if (dist / "fmus" / SENSED_COMPONENTS["Sensors"]).exists():
         out.append(build_ssp(dist, components=SENSED_COMPONENTS, name="DeburringSystemSensed",
-                             connections=SENSED_CONNECTIONS))
+                             connections=SENSED_CONNECTIONS, parameters=SENSED_PARAMETERS))
     out.append(build_system_fmu(dist))
     return out

@@ -1,8 +1,9 @@
 """The cell in other hosts: the sampled controller at any communication step (in-process),
 the paper scenario under Jacobi coupling (our master's jacobi mode, composed by
-``bench/inprocess.py`` bit for bit, and libcosim at whole-nanosecond steps), the
-controller's one-sample compute delay, and a step that cannot be taken stopping libcosim
-with an error.
+``bench/inprocess.py`` bit for bit, and libcosim at whole-nanosecond steps) from the same
+system file as under Gauss-Seidel, what the stamps of the tool state do there (the cell
+without them, eq. 4 as published and the held force), the controller's one-sample compute
+delay, and a step that cannot be taken stopping libcosim with an error.
 
 Figures as ``tests/test_paper_scenario.py`` targets them: RMS(f_t - f_td) <= 10 % of f_td,
 the feed within 10 % of (f_td - b3) / b1, RMS(lambda - lambda_d) <= 2 % of lambda_d; over
@@ -160,9 +161,16 @@ def _assert_paper_figures(fig, sections):
     assert fig["lambda"] <= 0.02, fig
 
 
+def _unstamped(sc, input_age: float = 0.0):
+    """The scenario's cell without the stamps of the tool state: the force held over a step
+    (Plant.force_jacobian = 0) and eq. 4 on inputs of the age ``input_age`` (stamped = 0)."""
+    sc.parameters["Plant"]["force_jacobian"] = 0
+    sc.parameters["Trajectory"].update(stamped=0, input_age=input_age)
+    return sc
+
+
 def _jacobi(divisor, input_age, stop, t_from=1.0):
-    sc = load(system.PAPER_SCENARIO)
-    sc.parameters["Trajectory"]["input_age"] = input_age
+    sc = _unstamped(load(system.PAPER_SCENARIO), input_age)
     res = ip.simulate(ip.cell_from_scenario(sc, coupling_divisor=divisor), stop,
                       algorithm="jacobi")
     return _figures(sc, res["time"], res["r_t"], res["f_t"], res["lambda"], t_from, stop)
@@ -170,7 +178,7 @@ def _jacobi(divisor, input_age, stop, t_from=1.0):
 
 def test_jacobi_at_coupling_T_the_first_section_with_input_age():
     """Our master's jacobi mode at coupling T (bench/inprocess.py composes it bit for bit,
-    tests/bench/test_bench.py): eq. 4 as published halves the feed (10 instead of 20 mm/s,
+    tests/bench/test_bench.py), the cell without stamps: eq. 4 as published halves the feed (10 instead of 20 mm/s,
     f_t 0.30 N); with input_age = T the first burr section has the paper's figures."""
     plain = _jacobi(1, 0.0, 2.0)
     assert plain["feeds"][20.0] == pytest.approx(-0.5, abs=0.01)
@@ -179,15 +187,15 @@ def test_jacobi_at_coupling_T_the_first_section_with_input_age():
 
 
 def test_jacobi_at_coupling_T_over_10_the_whole_paper_scenario_with_input_age():
-    """At coupling T/10 (the plant and the process every T/10) the whole 12 s, summarized
-    as the README's figures (t >= 2 s): eq. 4 leaves the feed 9 % low, input_age = T/10
+    """At coupling T/10 (the plant and the process every T/10), the cell without stamps, the
+    whole 12 s, summarized as the README's figures (t >= 2 s): eq. 4 leaves the feed 9 % low, input_age = T/10
     gives every section its feed."""
     plain = _jacobi(10, 0.0, 12.0, t_from=2.0)
     assert all(-0.10 < e < -0.07 for e in plain["feeds"].values()), plain
     fig = _jacobi(10, T / 10, 12.0, t_from=2.0)
     _assert_paper_figures(fig, [20.0, 40.0, 80.0])
     # and the feeds Gauss-Seidel gives (0.4, 1.9, 1.5 % above (f_td - b3) / b1), to 1 %
-    sc = load(system.PAPER_SCENARIO)
+    sc = _unstamped(load(system.PAPER_SCENARIO))
     res = ip.simulate(ip.cell_from_scenario(sc, coupling_divisor=10), 12.0)
     gs = _figures(sc, res["time"], res["r_t"], res["f_t"], res["lambda"], 2.0, 12.0)
     for b1, err in fig["feeds"].items():
@@ -215,10 +223,14 @@ def _failed_expectations(sc, res) -> list[str]:
     return [o.text() for o in outcomes if not o.ok]
 
 
-def _paper_run(tmp_path, stop=12.0, algorithm="gauss-seidel", divisor=1, **params):
+def _paper_run(tmp_path, stop=12.0, algorithm="gauss-seidel", divisor=1, unstamped=False,
+               **params):
     """The paper scenario in-process (the master's result bit for bit) with parameters set
-    as ``Component__field=value``; its scenario and its recorded summary columns."""
+    as ``Component__field=value`` (``unstamped``: on the cell without the stamps); its
+    scenario and its recorded summary columns."""
     sc = load(system.PAPER_SCENARIO)
+    if unstamped:
+        _unstamped(sc)
     for key, v in params.items():
         comp, field = key.split("__")
         sc.parameters[comp][field] = v
@@ -229,32 +241,34 @@ def _paper_run(tmp_path, stop=12.0, algorithm="gauss-seidel", divisor=1, **param
 
 
 def test_jacobi_with_plant_and_process_at_T_over_2_meets_the_paper_expectations(tmp_path):
-    """Our master's jacobi mode with plant and process coupled every T/2 (the controller and
-    the trajectory sample at T) and Trajectory.input_age = T/2: the whole 12 s meet every
-    [expect] criterion of the paper scenario. (At T the plant-process contact closes through
-    one more step of delay and diverges in the b1 = 80 N s/m section: fmus/trajectory/
-    readme.md, hosts that pass on old inputs.)"""
-    sc, res = _paper_run(tmp_path, algorithm="jacobi", divisor=2, Trajectory__input_age=T / 2)
+    """Our master's jacobi mode on the cell without stamps, plant and process coupled every
+    T/2 (the controller and the trajectory sample at T) and Trajectory.input_age = T/2: the
+    whole 12 s meet every [expect] criterion of the paper scenario. (At T the held force
+    closes the contact through one more step of delay and diverges in the b1 = 80 N s/m
+    section: fmus/trajectory/readme.md, hosts that pass on old inputs.)"""
+    sc, res = _paper_run(tmp_path, algorithm="jacobi", divisor=2, unstamped=True,
+                         Trajectory__input_age=T / 2)
     assert _failed_expectations(sc, res) == []
 
 
-def test_jacobi_at_coupling_T_with_the_force_jacobian_meets_the_paper_expectations(tmp_path):
-    """Our master's jacobi mode with every FMU at T, Trajectory.input_age = T and the plant
-    taking the process's force linear in the tool's state over its step (Plant.force_jacobian
-    = 1, the process's dF_dx, dF_dv): the whole 12 s meet every [expect] criterion of the
-    paper scenario, the same as the shipped Jacobi scenario's run (bench/inprocess.py
-    composes that run bit for bit), and each section's feed is the Gauss-Seidel paper run's
-    to 1 %. (Without the Jacobian term the contact diverges at 7.23 s: the libcosim test
-    below.)"""
-    sc, res = _paper_run(tmp_path, algorithm="jacobi", divisor=1, Trajectory__input_age=T,
-                         Plant__force_jacobian=1)
+def test_the_paper_scenario_meets_its_expectations_in_either_coupling_order(tmp_path):
+    """The paper scenario's own parameters (the system file every host gets) under our
+    master's jacobi mode, every FMU at T: the whole 12 s meet every [expect] criterion, and
+    each section's feed is the Gauss-Seidel run's to 1 %. The stamps do it: the plant
+    linearizes the process's force about the tool state it was computed from (one exchange
+    old here) and the trajectory anchors eq. 4 one step along the hold; the same scenario
+    under Gauss-Seidel is eq. 4 as published (the stamps' age 0) with the force linearized
+    about the step's start. Without the stamps the Jacobi run halves the feed."""
+    sc, res = _paper_run(tmp_path, algorithm="jacobi")
     assert _failed_expectations(sc, res) == []
     jac = load(system.JACOBI_SCENARIO)
     assert (jac.algorithm, jac.coupling_divisor) == ("jacobi", 1)
-    assert jac.parameters["Plant"]["force_jacobian"] == 1
     _, gs = _paper_run(tmp_path)
+    assert _failed_expectations(sc, gs) == []
     feeds = [[x["feed_error_rel"] for x in _summary(sc, r)["sections"]] for r in (res, gs)]
     np.testing.assert_allclose(*feeds, rtol=0, atol=0.01)
+    _, plain = _paper_run(tmp_path, stop=2.0, algorithm="jacobi", unstamped=True)
+    assert any("max_feed_error_rel" in f for f in _failed_expectations(sc, plain))
 
 
 def test_a_controller_computing_between_samples_keeps_the_paper_figures(tmp_path):
@@ -268,11 +282,10 @@ def test_a_controller_computing_between_samples_keeps_the_paper_figures(tmp_path
 # ------------------------------------------------------------------ libcosim
 
 def _cell_ssp(dist, tmp, divisor, input_age, sampled_divisor=None):
-    """The paper cell as an SSP whose plant and process communicate every T / divisor and
-    whose trajectory and controller every T / sampled_divisor (default: divisor; libcosim's
-    step size hints), with Trajectory.input_age bound."""
-    sc = load(system.PAPER_SCENARIO)
-    sc.parameters["Trajectory"]["input_age"] = input_age
+    """The paper cell without the stamps as an SSP whose plant and process communicate every
+    T / divisor and whose trajectory and controller every T / sampled_divisor (default:
+    divisor; libcosim's step size hints), with Trajectory.input_age bound."""
+    sc = _unstamped(load(system.PAPER_SCENARIO), input_age)
     spec = system.spec_from_scenario(sc)
     for c in spec.components:
         c.step_divisor = divisor if c.name in ("Plant", "Process") or sampled_divisor is None \
@@ -292,9 +305,10 @@ def _libcosim_figures(dist, tmp_path, divisor, input_age, stop=2.0):
 
 
 def test_libcosim_at_whole_nanosecond_steps_gives_the_paper_figures(dist, tmp_path):
-    """libcosim (a Jacobi-type host) stepping every FMU at round(1e9/300) ns: the sampled
-    FMUs take its steps (3333333 ns is 0.33 ns short of T, and the lag grows), and with
-    input_age = the step the first burr section has the paper's figures."""
+    """libcosim (a Jacobi-type host) stepping every FMU at round(1e9/300) ns, the cell
+    without stamps: the sampled FMUs take its steps (3333333 ns is 0.33 ns short of T, and
+    the lag grows), and with input_age = the step the first burr section has the paper's
+    figures."""
     pytest.importorskip("libcosimpy")
     fig = _libcosim_figures(dist, tmp_path, 1, round(1e9 * T) * 1e-9)
     _assert_paper_figures(fig, [20.0])
@@ -308,19 +322,19 @@ def _libcosim_run(path, h, divisor):
     return lc
 
 
-def test_libcosim_runs_the_jacobi_ssp_with_the_paper_expectations(dist_system, tmp_path):
-    """The SSP shipped for Jacobi-type hosts (DeburringSystemJacobi.ssp, from
-    scenarios/paper_jacobi.toml) in libcosim at step_size = round(1e9/300) ns = 3333333 ns,
-    every FMU at that step, Plant.force_jacobian = 1 with the connections Process.dF_dx,
-    dF_dv -> Plant and Trajectory.input_age = T bound in the SSP: the whole 12 s meet every
-    [expect] criterion of the paper scenario. Without the Jacobian connections and switch (the standard cell at
-    that step) the plant diverges at 7.23 s, in the b1 = 80 N s/m section."""
+def test_libcosim_runs_the_standard_ssp_with_the_paper_expectations(dist_system, tmp_path):
+    """The standard SSP (DeburringSystem.ssp, the one our master runs under Gauss-Seidel) in
+    libcosim at step_size = round(1e9/300) ns = 3333333 ns, every FMU at that step: the
+    whole 12 s meet every [expect] criterion of the paper scenario, the stamps connected in
+    the file (Plant.t_x -> Process.t_x, Process.t_s -> Plant.t_s and Trajectory.t_s) and no
+    parameter set for the host. The same cell without the stamps, with input_age = T (the
+    setting a Jacobi host needed before), diverges at 7.23 s in the b1 = 80 N s/m section."""
     pytest.importorskip("libcosimpy")
-    sc = load(system.JACOBI_SCENARIO)
-    lc = _libcosim_run(dist_system / "DeburringSystemJacobi.ssp", 3333333e-9, 1)
+    sc = load(system.PAPER_SCENARIO)
+    lc = _libcosim_run(dist_system / "DeburringSystem.ssp", 3333333e-9, 1)
     assert _failed_expectations(sc, lc) == []
-    spec = S.read_ssp(dist_system / "DeburringSystemJacobi.ssp", tmp_path / "jacobi")
-    assert set(system.JACOBIAN_CONNECTIONS) <= set(spec.connections)
+    spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "standard")
+    assert set(system.COUPLING_CONNECTIONS) <= set(spec.connections)
     _, path = _cell_ssp(dist_system, tmp_path, 1, round(1e9 * T) * 1e-9)
     with pytest.raises(interop.LibcosimStepError, match=r"Plant 'Plant' failed at t = 7\.2"):
         _libcosim_run(path, 3333333e-9, 1)
@@ -331,24 +345,22 @@ def test_libcosim_with_plant_and_process_at_T_over_2_meets_the_paper_expectation
     """The coarsest coupling that keeps the figures (T/2), in libcosim: base step 1666666 ns,
     rounded down so that its communication points lag the sample instants t0 + kT and each
     sample is taken at the start of its step (1666667 ns would run ahead, and make the
-    inputs one step older), the trajectory and the controller every T, input_age = the base
-    step: the whole 12 s meet every [expect] criterion."""
+    inputs one step older), the trajectory and the controller every T, the cell without
+    stamps and input_age = the base step: the whole 12 s meet every [expect] criterion."""
     pytest.importorskip("libcosimpy")
     h = 1666666e-9
     sc, path = _cell_ssp(dist, tmp_path, 2, h, sampled_divisor=1)
     assert _failed_expectations(sc, _libcosim_run(path, h, 2)) == []
 
 
-def test_the_jacobi_scenario_is_the_paper_scenario_but_for_the_jacobi_settings():
+def test_the_jacobi_scenario_is_the_paper_scenario_but_for_the_algorithm():
     """scenarios/paper_jacobi.toml differs from paper_simulation.toml only in its name, its
-    system and description, the master's algorithm and coupling (every FMU at T),
-    Plant.force_jacobian = 1 and Trajectory.input_age = the coupling step."""
+    description and the master's algorithm: the same system file and parameters."""
     a, b = load(system.PAPER_SCENARIO), load(system.JACOBI_SCENARIO)
-    assert (b.algorithm, b.coupling_divisor) == ("jacobi", 1)
-    assert b.parameters["Trajectory"].pop("input_age") == T
-    assert b.parameters["Plant"].pop("force_jacobian") == 1
-    assert b.parameters == a.parameters
-    for key in ("stop_time", "start", "summary", "expect", "ablations", "output_divisor"):
+    assert (a.algorithm, b.algorithm) == ("gauss-seidel", "jacobi")
+    assert b.system == a.system and b.parameters == a.parameters
+    for key in ("stop_time", "start", "summary", "expect", "ablations", "output_divisor",
+                "coupling_divisor"):
         assert getattr(b, key) == getattr(a, key), key
 
 

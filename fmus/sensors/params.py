@@ -57,6 +57,11 @@ class SensorsParams:
                               source=_SWITCH, lo=0, hi=1)
     force_filter: int = param(1, "1", "1: the force sensor's first-order low-pass on; 0: off",
                               source=_SWITCH, lo=0, hi=1)
+    stamped: int = param(0, "1", "1: a sample whose force signals (stamp t_s, the time of the "
+                                 "tool state they describe) are older than the sample instant "
+                                 "is refused (a Jacobi-type host: readme, hosts); 0: no check",
+                         source="chosen: the sensed cell's loop does not tolerate the extra "
+                                "exchange of delay (readme, hosts)", lo=0, hi=1)
     # -- strain gauges -> modal coordinates
     sigma_eps: float = param(_SIGMA_EPS, "1", "strain noise of each gauge channel, 1 sigma",
                              source=_INA125, lo=0.0)

@@ -9,6 +9,7 @@ the controller takes at the same instant), held until the next sample."""
 from __future__ import annotations
 
 from ..sampledslave import SampledSlave
+from ..sampling import SAMPLE_TOL, StepError, sample_time, samples_in
 from . import model
 
 
@@ -25,6 +26,10 @@ class Sensors(SampledSlave):
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", unit, doc, size=size, discrete=True)
         assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)
+        # the stamp of the force signals (declared last, after the model's variables)
+        self.add_real("t_s", "input", "s", "time of the tool state lambda_true, f_t_true "
+                      "describe (the process's t_s; used with stamped = 1)", discrete=True)
+        self._i_ts = self.in_slice("t_s").start
         self.state = model.initial_state()
         self._start_clock(model.SensorsParams().T, model.INPUTS)
 
@@ -46,13 +51,35 @@ class Sensors(SampledSlave):
 
     def _sample(self):
         """``model.step_flat`` at the current state and inputs, computed once for each."""
-        return self._memo(lambda: model.step_flat(self.setup, self.state, self.uv))
+        return self._memo(lambda: model.step_flat(self.setup, self.state,
+                                                  self.uv[:self._i_ts]))
 
     def evaluate(self):
         if self._sample_due():
             self.yv[:] = self._sample()[1]
 
+    def _check_stamp(self, t, h):
+        """``stamped``: StepError if the first sample of the step [t, t + h) gets force
+        signals older than its instant, as a Jacobi-type host passes them (readme, hosts)."""
+        p = self.params
+        due = samples_in(self.k_next, t, h, p.T, self.t0)
+        if not due:
+            return
+        t_k, t_s = sample_time(due.start, p.T, self.t0), self.uv[self._i_ts]
+        if t_k - t_s > SAMPLE_TOL * p.T:
+            raise StepError(
+                f"the force signals of the sample at t = {t_k!r} s describe the tool at t_s = "
+                f"{t_s!r} s, {t_k - t_s:.6g} s earlier: the host steps every FMU on the "
+                "outputs of the previous exchange (a Jacobi-type host), so these measurements "
+                "reach the controller one more exchange late, a delay the sensed cell's loop "
+                "does not tolerate (it diverges); run this system in a Gauss-Seidel host (deburr "
+                "simulate), or the standard DeburringSystem.ssp in this host "
+                "(fmus/sensors/readme.md, hosts)")
+
     def step(self, t, h):
+        if self.params.stamped:
+            self._check_stamp(t, h)
+
         def take():
             self.state, self.yv[:] = self._sample()
         self._take_samples(t, h, take)

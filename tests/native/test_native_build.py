@@ -62,7 +62,7 @@ def test_build_without_a_compiler_builds_the_python_cell(tmp_path):
     assert sorted(f.name for f in (dist / "fmus").iterdir()) == \
         ["Controller.fmu", "Plant.fmu", "Process.fmu", "Sensors.fmu", "Trajectory.fmu"]
     assert sorted(f.name for f in dist.glob("*.*")) == [
-        "DeburringSystem.fmu", "DeburringSystem.ssp", "DeburringSystemJacobi.ssp",
+        "DeburringSystem.fmu", "DeburringSystem.ssp",
         "DeburringSystemSensed.ssp"]
     # the native scenario then says what is missing, and why
     p = _deburr(["simulate", str(ROOT / "scenarios" / "paper_native.toml"), "--dist", str(dist),

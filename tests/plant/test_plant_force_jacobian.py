@@ -1,6 +1,7 @@
 """The plant's force_jacobian: F_tip linear in the tool's state over a step,
-F = F_tip + dF_dx (x_tip - x_tip,0) + dF_dv (v_tip - v_tip,0) about the step's start. A
-linear spring-damper at the tool is integrated as the monolithic model integrates it; zero
+F = F_tip + dF_dx (x_tip - x_tip,0) + dF_dv (v_tip - v_tip,0) about the tool state the force
+was computed from (its stamp t_s: the step's start, or the state before it). A linear
+spring-damper at the tool is integrated as the monolithic model integrates it; zero
 Jacobians give the held force bit for bit; force_jacobian = 0 ignores the inputs."""
 from __future__ import annotations
 
@@ -88,8 +89,8 @@ def test_the_slave_uses_the_jacobian_inputs_only_when_switched_on():
     for fj in (0, 1):
         s, ref = _slave(force_jacobian=fj, h_max=T / 2), _slave(h_max=T / 2)
         u = [0.3, -0.1, -2.0, -0.45]
-        s.uv[:] = u + list(A) + list(B)
-        ref.uv[:] = u + [0.0] * 8
+        s.uv[:] = u + list(A) + list(B) + [0.0]          # t_s: the state at t = 0
+        ref.uv[:] = u + [0.0] * 8 + [0.0]
         x0 = list(s.x)
         assert s.do_step(0.0, T) and ref.do_step(0.0, T)
         if fj:
@@ -103,3 +104,38 @@ def test_the_slave_uses_the_jacobian_inputs_only_when_switched_on():
 def test_force_jacobian_must_be_0_or_1():
     with pytest.raises(ValueError, match="parameter force_jacobian = 0.5 must be 0 or 1"):
         model.build(dataclasses.replace(PlantFmuParams(), force_jacobian=0.5))
+
+
+def test_the_force_is_linearized_about_the_state_of_its_stamp():
+    """With force_jacobian = 1 the stamp t_s picks the tool state the force was computed
+    from: the current state (t_s = the plant's t_x, a Gauss-Seidel host) or the one before
+    the last step (t_s = the previous t_x, a Jacobi host); a force about the previous state
+    is the same force moved to the current one by the Jacobian, up to the force's own
+    linear change; any other stamp is refused with a message naming it."""
+    def t_x(slave):       # the output as a host reads it (computed on read)
+        return slave._read_output("t_x", slave.out_slice("t_x").start)
+
+    s = _slave(force_jacobian=1, h_max=T / 2)
+    i_ts = s.in_slice("t_s").start
+    u = [0.3, -0.1, -2.0, -0.45]
+    s.uv[:] = u + list(A) + list(B) + [0.0]
+    assert t_x(s) == 0.0
+    x0 = list(s.x)
+    assert s.do_step(0.0, T) and t_x(s) == T
+    x1 = list(s.x)
+    for stamp, about in ((T, x1), (0.0, x0)):
+        r = _slave(force_jacobian=1, h_max=T / 2)
+        r._set_fmu_state(s._get_fmu_state())
+        r.uv[i_ts] = stamp
+        assert r.do_step(T, T), stamp
+        lin = model.linear_force_of(r.arm, about, A, B)
+        assert r.x == model.step_list(r.arm, x1, u[:2], u[2:], T, 2, "rk4", lin=lin)
+        assert t_x(r) == T + T
+    # a stamp that is neither: the step is refused with the stamp and the plant's times
+    s.uv[i_ts] = T / 2
+    logs = []
+    s.log = lambda msg, *a, **k: logs.append(msg)
+    assert not s.do_step(T, T)
+    assert any("their stamp t_s is 0.0016666666666666668 s" in m and "(0.0033333333333333335 s "
+               "and 0.0 s)" in m and "connect the process's t_s to the plant's t_s" in m
+               for m in logs), logs

@@ -127,21 +127,25 @@ def test_between_samples_the_command_is_held_and_r_td_follows_the_hold():
 
 # ------------------------------------------------------------------ Jacobi-type hosts
 
-def _ideal_loop(age_of_inputs: float, input_age: float, b1: float = 20.0, n_samples: int = 600):
+def _ideal_loop(age_of_inputs: float, input_age: float, b1: float = 20.0, n_samples: int = 600,
+                stamped: int = 0, commands: list | None = None):
     """The law with an ideal tool that follows r_td exactly (and the cutting force of eq. 3,
     f_t = b1 |dr_t| + b3), in a host that gives it the process outputs computed from the
     tool state ``age_of_inputs`` earlier (0: Gauss-Seidel; one coupling step: Jacobi),
-    stepping it at that coupling step (T for age 0). Returns the settled feed: the command's
-    advance over the last two samples / 2T (at age T, eq. 4 alternates about its mean)."""
-    p = dataclasses.replace(P, input_age=input_age)
+    stamped with the time of that state, stepping it at that coupling step (T for age 0).
+    Returns the settled feed: the command's advance over the last two samples / 2T (at age
+    T, eq. 4 alternates about its mean); ``commands``: filled with r_tc of every sample."""
+    p = dataclasses.replace(P, input_age=input_age, stamped=stamped)
     h = age_of_inputs or T
     m = round(T / h)
-    st = tm.init((p.r_t0, 0.0, 0.0), p)
+    st = tm.init((p.r_t0, 0.0, 0.0, 0.0), p)
     history = [tm.outputs_flat(st, 0.0, p)]          # the tool's r_td, dr_td at t_j
-    commands = []
+    commands = [] if commands is None else commands
     for j in range(n_samples * m):
-        r, dr = history[-2][:2] if age_of_inputs and j else history[-1][:2]
-        st, y = tm.step_flat(st, (r, dr, b1 * abs(dr) + p.b3), j * h, h, p)
+        old = bool(age_of_inputs and j)
+        r, dr = history[-2][:2] if old else history[-1][:2]
+        t_s = (j - 1) * h if old else j * h
+        st, y = tm.step_flat(st, (r, dr, b1 * abs(dr) + p.b3, t_s), j * h, h, p)
         history.append(y)
         if j % m == 0:
             commands.append(st.r_tc)
@@ -158,6 +162,52 @@ def test_in_a_jacobi_host_eq4_loses_the_feed_and_input_age_restores_it(age):
     assert gauss_seidel == pytest.approx(v, rel=1e-12)
     assert _ideal_loop(age, 0.0) == pytest.approx(v * T / (T + age), rel=1e-6)
     assert _ideal_loop(age, age) == pytest.approx(v, rel=1e-9)
+
+
+@pytest.mark.parametrize("age", [T, T / 10])
+def test_stamped_inputs_give_the_feed_in_either_host(age):
+    """With ``stamped`` the law takes the inputs' age from their stamp (the time of the tool
+    state they describe): under Gauss-Seidel (age 0) that is eq. 4 bit for bit, and in a
+    Jacobi host (inputs one coupling step old) the feed is v again, as with input_age set
+    to the step, from the same parameter set in both hosts."""
+    v = (P.f_td - P.b3) / 20.0
+    eq4, stamped = [], []
+    _ideal_loop(0.0, 0.0, commands=eq4)
+    _ideal_loop(0.0, 0.0, stamped=1, commands=stamped)
+    assert stamped == eq4
+    assert _ideal_loop(age, 0.0, stamped=1) == pytest.approx(v, rel=1e-9)
+    assert _ideal_loop(age, age) == pytest.approx(v, rel=1e-9)
+
+
+@pytest.mark.parametrize("t_s, ok", [(1.0, True), (1.0 - 1e-13, True), (1.0 + 0.99 * T, True),
+                                     (1.0 - 1.99 * T, True), (1.0 - 2.01 * T, False),
+                                     (1.0 + 1.01 * T, False), (0.0, False)])
+def test_stamped_ages_beyond_minus_T_to_2T_are_refused(t_s, ok):
+    """An age within the sample tolerance counts as 0 (the anchor is r_t itself), one
+    within [-T, 2T] moves the anchor along the hold's slope, one beyond (an unconnected
+    stamp, here 0 at t = 1 s) is a refused step naming the stamp."""
+    p = dataclasses.replace(P, stamped=1)
+    k = round(1.0 / T)
+    st = tm.sample(tm.init((0.0, 0.01, 0.3, 0.0), p), (0.001, 0.01, 0.3, 0.0), 1, p)
+    st = st._replace(k=k - 1)          # the running interval ends at sample k, t = kT
+    t_k = tm.sample_time(k, p)
+    if ok:
+        age = tm.stamped_age(t_k, t_s, p)
+        assert age == (0.0 if abs(t_k - t_s) <= tm.SAMPLE_TOL * T else t_k - t_s)
+        new = tm.sample(st, (0.002, 0.01, 0.3, t_s), k, p)
+        slope = (st.r_tc - st.r_td_k) / T
+        assert new.r_tc == tm.command(0.002 + age * slope if age else 0.002, 0.01, 0.3, p)[0]
+    else:
+        with pytest.raises(tm.StepError, match=rf"stamped t_s = {t_s!r} s: their age .* "
+                                               r"beyond \[-T, 2T\]"):
+            tm.sample(st, (0.002, 0.01, 0.3, t_s), k, p)
+
+
+def test_stamped_needs_input_age_0_and_is_0_or_1():
+    with pytest.raises(ValueError, match=r"parameter input_age = .* must be 0 with stamped = 1"):
+        tm.init((0.0, 0.0, 0.0, 0.0), dataclasses.replace(P, stamped=1, input_age=T))
+    with pytest.raises(ValueError, match=r"parameter stamped = 0.5 must be 0 or 1"):
+        tm.init((0.0, 0.0, 0.0, 0.0), dataclasses.replace(P, stamped=0.5))
 
 
 def test_input_age_beyond_one_period_is_refused():

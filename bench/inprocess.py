@@ -151,13 +151,15 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
     drives = pm.drives_of(cell.plant)                  # the drives' limits (None: ideal)
     tau_held = [0.0, 0.0]                              # the torque held over the plant's last step
 
-    def plant_outputs(x, tip):
-        """The plant's outputs as its slave publishes them, in the order of pm.OUTPUTS."""
+    def plant_outputs(x, tip, t_x):
+        """The plant's outputs as its slave publishes them, in the order of pm.OUTPUTS (the
+        strain gauges' eps, recorded only where connected, as NaN), then its t_x."""
         strain, tip_rigid, energy = pm.state_signals(arm, x)
         (px, py), (vx, vy) = tip
         return (x[:NR] + x[nq:nq + NR] + x[NR:nq] + x[nq + NR:] + [px, py, vx, vy]
                 + list(strain) + [px - tip_rigid[0], py - tip_rigid[1], energy]
-                + list(pm.applied_torque(drives, tau_held, x[nq:nq + 2])))
+                + list(pm.applied_torque(drives, tau_held, x[nq:nq + 2])) + [math.nan] * 4
+                + [t_x])
 
     # --- initial values (the master's initialization exchange)
     x = pm.initial_state(arm).tolist()
@@ -202,7 +204,7 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
             if not jacobi:
                 tau_in = tau
             if writer is not None:
-                src = {"Plant": plant_outputs(x, tip) + [t_x], "Process": pout + (t_x,),
+                src = {"Plant": plant_outputs(x, tip, t_x), "Process": pout + (t_x,),
                        "Trajectory": tout,
                        "Controller": cout}
                 writer.sample(t, [src[c][j] for c, j in specs])

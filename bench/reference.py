@@ -54,7 +54,8 @@ def simulate(cell, stop_time: float, rtol: float = 1e-10, atol: float = 1e-12,
 
     x = pm.initial_state(arm)
     out, xt = force(x)
-    tstate = tm.init((out["r_t"], out["dr_t"], out["f_t"]), tp, t0)
+    # the process's outputs at the exact state of their instant: stamped with it (age 0)
+    tstate = tm.init((out["r_t"], out["dr_t"], out["f_t"], t0), tp, t0)
     tout = tm.outputs(tstate, t0, tp)
     cstate = cm.initial_state(d)
     rec = {k: [] for k in ("time", "lambda", "r_t", "f_t", "tau1", "tau2", "x_tip1",
@@ -73,7 +74,7 @@ def simulate(cell, stop_time: float, rtol: float = 1e-10, atol: float = 1e-12,
             rec[key].append(v)
         if k == n_T:
             break
-        tstate, tout = tm.step(tstate, (out["r_t"], out["dr_t"], out["f_t"]), t, T, tp)
+        tstate, tout = tm.step(tstate, (out["r_t"], out["dr_t"], out["f_t"], t), t, T, tp)
         cstate = cstate_next
         sol = solve_ivp(rhs, (t, t0 + (k + 1) * T), x, method=method, rtol=rtol, atol=atol,
                         args=(tau,))

@@ -334,7 +334,7 @@ def test_libcosim_runs_the_standard_ssp_with_the_paper_expectations(dist_system,
     lc = _libcosim_run(dist_system / "DeburringSystem.ssp", 3333333e-9, 1)
     assert _failed_expectations(sc, lc) == []
     spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "standard")
-    assert set(system.COUPLING_CONNECTIONS) <= set(spec.connections)
+    assert {c for c in system.COUPLING_CONNECTIONS if c[2] != "Sensors"} <= set(spec.connections)
     _, path = _cell_ssp(dist_system, tmp_path, 1, round(1e9 * T) * 1e-9)
     with pytest.raises(interop.LibcosimStepError, match=r"Plant 'Plant' failed at t = 7\.2"):
         _libcosim_run(path, 3333333e-9, 1)

@@ -63,27 +63,39 @@ def test_unconnected_input_without_value_is_refused(spec):
     assert p == ["component Trajectory: input 'f_t' is neither connected nor given a value"]
 
 
-def test_the_force_jacobians_are_connected_and_recorded_only_in_a_jacobian_cell(
-        spec, dist_system, tmp_path):
-    """The standard cell leaves the plant's dF_dx, dF_dv unconnected (their start 0, unused
-    with force_jacobian = 0) and records none of the process's; the Jacobi cell connects
-    and records them; a plant switched on with its Jacobian inputs unconnected is refused."""
-    models = W.load_models(spec)
-    cols = [(c, n) for c, n, _ in W.recorded_columns(spec, models)]
-    assert not [n for c, n in cols if n.startswith("dF_d")]
+def test_the_coupling_signals_are_connected_and_recorded_only_where_a_cell_uses_them(
+        spec, dist_system):
+    """The force Jacobians and the stamps of the tool state: a cell without them (the plant's
+    force held, Plant.force_jacobian = 0, and Trajectory.stamped = 0) leaves the plant's and
+    the trajectory's inputs unconnected (their start 0, unused) and records none of them;
+    the standard cell connects and records them; a plant switched on with its coupling
+    inputs unconnected is refused, as a trajectory with its stamp unconnected."""
+    sc = load(system.PAPER_SCENARIO)
+    sc.parameters["Plant"]["force_jacobian"] = 0
+    sc.parameters["Trajectory"]["stamped"] = 0
+    bare = system.spec_from_scenario(sc)
+    bare.path = spec.path
+    assert W.check_system(bare) == []
+    coupling = ["dF_dx", "dF_dv", "t_x", "t_s"]
+    cols = [(c, n) for c, n, _ in W.recorded_columns(bare, W.load_models(bare))]
+    assert not [n for c, n in cols if n.split("[")[0] in coupling]
     assert ("Process", "F_tip[1]") in cols
-    jac = S.read_ssp(dist_system / "DeburringSystemJacobi.ssp", tmp_path / "jacobi")
-    assert W.check_system(jac) == []
-    jcols = [(c, n) for c, n, _ in W.recorded_columns(jac, W.load_models(jac))]
-    assert jcols == cols[:cols.index(("Process", "in_contact")) + 1] \
+    assert W.check_system(spec) == []
+    scols = [(c, n) for c, n, _ in W.recorded_columns(spec, W.load_models(spec))]
+    plant_end = cols.index(("Plant", "tau_applied[2]")) if ("Plant", "tau_applied[2]") in cols \
+        else max(i for i, (c, _) in enumerate(cols) if c == "Plant")
+    i_contact = cols.index(("Process", "in_contact"))
+    assert scols == cols[:plant_end + 1] + [("Plant", "t_x")] + cols[plant_end + 1:i_contact + 1] \
         + [("Process", f"dF_d{w}[{i}]") for w in "xv" for i in range(1, 5)] \
-        + cols[cols.index(("Process", "in_contact")) + 1:]
-    p = _broken(spec, lambda s: s.components[[c.name for c in s.components].index(
+        + [("Process", "t_s")] + cols[i_contact + 1:]
+    p = _broken(bare, lambda s: s.components[[c.name for c in s.components].index(
         "Plant")].parameters.update(force_jacobian=1))
     assert p == ["component Plant: inputs " + ", ".join(
         f"dF_d{w}[{i}]" for w in "xv" for i in range(1, 5))
-        + " are not connected, but force_jacobian = 1 uses them"]
-    assert W.check_system(spec, overrides={"Plant": {"force_jacobian": 1}}) == p   # --set
+        + ", t_s are not connected, but force_jacobian = 1 uses them"]
+    assert W.check_system(bare, overrides={"Plant": {"force_jacobian": 1}}) == p   # --set
+    assert W.check_system(bare, overrides={"Trajectory": {"stamped": 1}}) == [
+        "component Trajectory: inputs t_s are not connected, but stamped = 1 uses them"]
 
 
 def test_algebraic_loop_is_found(spec):

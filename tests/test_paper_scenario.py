@@ -127,13 +127,13 @@ def test_feed_rate_per_burr_section_of_the_scenarios_profile(scenario, result, s
 def test_deviation_from_the_tight_tolerance_reference(scenario, result):
     """The co-simulation at the scenario's steps against ``bench/reference.py`` (the arm and
     the contact integrated by DOP853 at rtol 1e-10 between controller samples) over the
-    whole 12 s: RMS(lambda - lambda_ref) = 0.44 % of lambda_d (target <= 1 %) and
-    RMS(r_t - r_t_ref) = 0.054 mm, the README's figures."""
+    whole 12 s: RMS(lambda - lambda_ref) = 0.24 % of lambda_d (target <= 1 %) and
+    RMS(r_t - r_t_ref) = 0.052 mm, the README's figures."""
     ref = rf.simulate(ip.cell_from_scenario(scenario), scenario.stop_time)
     np.testing.assert_allclose(result["time"], ref["time"], rtol=0, atol=1e-12)
     lambda_d = scenario.parameters["Controller"]["lambda_d"]
     dev_lambda = np.sqrt(np.mean((result["Process.lambda"] - ref["lambda"]) ** 2))
     dev_r_t = np.sqrt(np.mean((result["Process.r_t"] - ref["r_t"]) ** 2))
     assert dev_lambda <= 0.01 * lambda_d
-    assert round(100 * dev_lambda / lambda_d, 2) == 0.44, dev_lambda
-    assert round(1e3 * dev_r_t, 3) == 0.054, dev_r_t
+    assert round(100 * dev_lambda / lambda_d, 2) == 0.24, dev_lambda
+    assert round(1e3 * dev_r_t, 3) == 0.052, dev_r_t

@@ -12,7 +12,7 @@ from fmpy.ssp.ssd import read_ssd as fmpy_read_ssd
 from orchestration import cli
 from orchestration import ssp as S
 from orchestration.checks import ssd_schema_problems, ssp_schema_problems, validate_ssp
-from orchestration.system import CONNECTIONS
+from orchestration.system import COUPLING_CONNECTIONS, CONNECTIONS
 
 SSPS = ("DeburringSystem.ssp", "DeburringSystemNative.ssp")
 
@@ -26,7 +26,9 @@ def test_fmpy_reads_our_ssp_against_the_schema(dist_system, name):
     assert [e.name for e in ssd.system.elements] == [c.name for c in ours.components]
     fmpy_conns = {(c.startElement, c.startConnector, c.endElement, c.endConnector)
                   for c in ssd.system.connections}
-    assert fmpy_conns == set(CONNECTIONS) == set(ours.connections)
+    # the paper cell: the standard connections and the stamps and Jacobians of the coupling
+    assert fmpy_conns == set(CONNECTIONS) | {c for c in COUPLING_CONNECTIONS
+                                             if c[2] != "Sensors"} == set(ours.connections)
     for e in ssd.system.elements:      # fmpy reads the same inline parameter values
         values = {p.name: float(p.value) for b in e.parameterBindings
                   for ps in b.parameterValues for p in ps.parameters}

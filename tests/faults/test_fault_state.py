@@ -102,15 +102,18 @@ def test_pause_and_resume_equals_one_run(cell, one_run, paused):
 
 
 def test_the_saved_state_holds_every_hidden_state(paused):
-    """What each FMU saves beside its variables: the plant's integrator state and the torque
-    held over its last step, the process's removed volume, the trajectory's sampling state,
+    """What each FMU saves beside its variables: the plant's integrator state, the torque
+    held over its last step, its time and the state and time before its last step (the
+    stamps' linearization points), the process's removed volume, the trajectory's sampling state,
     the controller's state vector (adaptive estimates, fast-controller state) and its
     sampling state (next sample, communication point, last step size), and their start
     times."""
     st = json.loads(paused[1])
     assert st["format"] == M.Master.STATE_FORMAT and st["m"] == round(T1 / st["h_micro"])
     hidden = {c: json.loads(base64.b64decode(v["state"]))["hidden"] for c, v in st["components"].items()}
-    assert set(hidden["Plant"]) == {"x", "tau_held"} and len(hidden["Plant"]["x"]) == 12
+    assert set(hidden["Plant"]) == {"x", "tau_held", "t_x", "x_prev", "t_prev"}
+    assert len(hidden["Plant"]["x"]) == len(hidden["Plant"]["x_prev"]) == 12
+    assert hidden["Plant"]["t_x"] == pytest.approx(T1) and hidden["Plant"]["t_prev"] < T1
     assert len(hidden["Plant"]["tau_held"]) == 2
     assert set(hidden["Process"]) == {"state"}
     assert hidden["Process"]["state"][0] > 0          # material removed by t1 ([m3], a list)
@@ -139,9 +142,11 @@ def test_leaving_out_a_hidden_state_changes_the_continuation(cell, one_run, paus
             m.run(T2, rec)
         except M.MasterError as exc:
             # the plant, its integrator back at the initial state (the arm at rest in the
-            # start pose) under the contact force and torques of t1, diverges: a step fails
+            # start pose) and its time at the start time: the trajectory sees inputs stamped
+            # at the start time in its first sample past t1 and refuses the step
             assert component == "Plant", exc
-            assert exc.component == "Plant" and T1 < exc.time < T2, exc
+            assert exc.component == "Trajectory" and T1 <= exc.time < T2, exc
+            assert f"stamped t_s = 0.0 s" in str(exc), exc
         else:
             assert component != "Plant", "the plant without its hidden state ran to the end"
     second = rec.result()

@@ -85,8 +85,11 @@ def contract_text(role: str, fmu: Path) -> str:
             f"- connected outputs, required likewise: {_names(outs)}\n"
             f"- diagnostic outputs, optional (recorded when present): "
             f"{_names(c.diagnostic.items())}\n"
-            + (f"- force-Jacobian ports, optional (connected, and recorded, in a cell whose "
-               f"Plant has `force_jacobian = 1`): {_names(c.jacobian.items())}\n"
+            + (f"- coupling ports, optional (connected, and recorded, in a cell that uses "
+               f"them: the force Jacobians `dF_dx`, `dF_dv` where the Plant has "
+               f"`force_jacobian = 1`, the stamps `t_x`, `t_s` of the tool state there or "
+               f"where the Trajectory has `stamped = 1` or the Sensors `stamped = 1`; the "
+               f"standard cells do): {_names(c.jacobian.items())}\n"
                if c.jacobian else "")
             + f"- parameters: optional; a value a scenario sets for one the FMU lacks is not "
             f"applied (a warning; an error with `--strict`)\n")

@@ -132,7 +132,8 @@ class Contract:
     connected: dict[str, Port]      # inputs and outputs of the system's connections
     diagnostic: dict[str, Port]     # outputs nobody connects (recorded, some plotted)
     parameters: dict[str, Port]     # parameters and calculated parameters of ours
-    #: the ports of the force-Jacobian connections (a cell whose plant has force_jacobian = 1)
+    #: the ports of the coupling connections: the force Jacobians and the stamps of the tool
+    #: state (a cell whose plant has force_jacobian = 1 or whose trajectory has stamped = 1)
     jacobian: dict[str, Port] = field(default_factory=dict)
 
 
@@ -207,8 +208,9 @@ def check_role(role: str, fmu: Path, ours: Path) -> Findings:
                         f"applied): {', '.join(lacks)}")
     lacks = [n for n in c.jacobian if n not in theirs]
     if lacks:
-        out.info.append(f"force-Jacobian ports it lacks (a cell with Plant.force_jacobian = 1 "
-                        f"connects them): {', '.join(lacks)}")
+        out.info.append(f"coupling ports it lacks (the force Jacobians and the stamps of the "
+                        f"tool state, which a cell with Plant.force_jacobian = 1 or "
+                        f"Trajectory.stamped = 1 connects): {', '.join(lacks)}")
     own = [n for n in theirs if n not in c.connected and n not in c.diagnostic
            and n not in c.parameters and n not in c.jacobian]
     if own:

@@ -18,6 +18,7 @@ import pytest
 
 from fmpy.util import read_csv
 
+import hostruns
 from bench import inprocess as ip
 from fmus.controller import model as cm
 from fmus.controller.slave import Controller
@@ -330,9 +331,9 @@ def test_libcosim_runs_the_standard_ssp_with_the_paper_expectations(dist_system,
     parameter set for the host. The same cell without the stamps, with input_age = T (the
     setting a Jacobi host needed before), diverges at 7.23 s in the b1 = 80 N s/m section."""
     pytest.importorskip("libcosimpy")
-    sc = load(system.PAPER_SCENARIO)
-    lc = _libcosim_run(dist_system / "DeburringSystem.ssp", 3333333e-9, 1)
-    assert _failed_expectations(sc, lc) == []
+    lc = hostruns.run(dist_system, "libcosim", "DeburringSystem.ssp")   # docs/hosts.md's run
+    assert not isinstance(lc, hostruns.Refused), str(lc)
+    assert _failed_expectations(load(system.PAPER_SCENARIO), lc) == []
     spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "standard")
     assert {c for c in system.COUPLING_CONNECTIONS if c[2] != "Sensors"} <= set(spec.connections)
     _, path = _cell_ssp(dist_system, tmp_path, 1, round(1e9 * T) * 1e-9)

@@ -61,52 +61,30 @@ def test_a_bad_parameter_is_refused(fmu):
 
 
 def test_stamped_refuses_force_signals_older_than_the_sample(fmu):
-    """With stamped = 1 a sample whose force signals are stamped at its own instant (what a
-    Gauss-Seidel host gives) is taken, and the outputs equal those without the check; one
-    whose signals are one exchange older (a Jacobi-type host) stops the run with the cause
-    in the FMU's message."""
-    from fmpy import read_model_description, extract
-    from fmpy.fmi2 import FMU2Slave
-    md = read_model_description(str(fmu))
-    vr = {v.name: v.valueReference for v in md.modelVariables}
-    logs = []
-    where = extract(str(fmu))
-
-    def run(stamped, lag):
-        s = FMU2Slave(guid=md.guid, unzipDirectory=where,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="s")
-        s.instantiate(loggingOn=True, callbacks=None)
-        s.setupExperiment(startTime=0.0)
-        s.setReal([vr["stamped"]], [float(stamped)])
-        s.setReal([vr[k] for k in START], list(START.values()))
-        s.enterInitializationMode()
-        s.exitInitializationMode()
-        out = []
-        try:
-            for k in range(30):
-                t = k * T
-                s.setReal([vr["t_s"]], [t - lag if k else 0.0])
-                s.doStep(t, T)
-                out.append(s.getReal([vr["lambda"], vr["q_r[1]"]]))
-        except Exception as exc:     # noqa: BLE001 - fmpy raises on a failed doStep
-            logs.append(str(exc))
-            return None
-        finally:
-            s.terminate() if not logs else None
-            s.freeInstance()
-        return out
-
-    base = run(0, T)
-    assert base is not None and run(1, 0.0) == base
-    assert run(1, T) is None and "discard" in logs[-1]
-    # a stamp left at its start 0: refused at the second sample, with the cause logged
+    """With stamped = 1 samples whose force signals are stamped at their own instant (what a
+    Gauss-Seidel host gives) are taken, and the outputs equal those without the check;
+    signals one exchange older (a Jacobi-type host) stop the run at the second sample with
+    the cause in the FMU's message, whatever loggingOn says."""
     said = []
 
     def logger(component, instance, status, category, message):
         said.append(message.decode())
 
-    res = simulate_fmu(str(fmu), stop_time=0.1, step_size=T, output_interval=T,
-                       start_values={**START, "stamped": 1}, logger=logger, debug_logging=True)
-    assert res["time"][-1] < 2.5 * T          # fmpy ends the run at the discarded step
+    def run(stamped, lag):
+        t = np.arange(31) * T
+        signal = np.array(list(zip(t, np.maximum(t - lag, 0.0))),
+                          dtype=[("time", float), ("t_s", float)])
+        return simulate_fmu(str(fmu), stop_time=0.1, step_size=T, output_interval=T,
+                            start_values={**START, "stamped": stamped}, input=signal,
+                            logger=logger, debug_logging=True,
+                            output=["lambda", "q_r[1]", "dq_f[1]"])
+
+    base = run(0, T)
+    assert len(base) == 31 and not [m for m in said if "failed" in m]
+    same = run(1, 0.0)
+    assert all(np.array_equal(same[n], base[n]) for n in base.dtype.names)
+    assert not [m for m in said if "failed" in m]
+    res = run(1, T)
+    assert res["time"][-1] < 2.5 * T          # fmpy ends the run at the refused step
     assert any("describe the tool at t_s = 0.0 s" in m and "a Jacobi-type host" in m
                and "the standard DeburringSystem.ssp in this host" in m for m in said), said

@@ -8,6 +8,7 @@
  * The step is plant/slave.py's: ceil(h / h_max) equal substeps of exactly h / n_sub.
  */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "model.h"
@@ -142,8 +143,7 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "q_r", "q_r", "dq_r", "dq_r", "q_f", "q_f", "q_f", "q_f", "dq_f", "dq_f", "dq_f", "dq_f",
     "x_tip", "x_tip", "v_tip", "v_tip", "strain", "strain", "tip_deflection",
-    "tip_deflection", "energy", "tau_applied", "tau_applied",
-    "tip_deflection", "energy", "eps", "eps", "eps", "eps",
+    "tip_deflection", "energy", "tau_applied", "tau_applied", "eps", "eps", "eps", "eps",
 };
 
 const char *const MODEL_CALCULATED_NAMES[N_CALCULATED] = {

@@ -278,6 +278,9 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined,
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2SetupExperiment", IN_MODES(M_INSTANTIATED))) return fmi2Error;
     c->time = startTime;
+#ifdef MODEL_TRACKS_START
+    if (c->configured) model_set_start(&c->setup, startTime, &c->x, c->y);
+#endif
     return fmi2OK;
 }
 
@@ -332,10 +335,27 @@ static int is_calculated(fmi2ValueReference r)
     return 0;
 #endif
 }
-static int is_input(fmi2ValueReference r) { return r >= VR_INPUT0 && r < VR_INPUT0 + N_INPUTS; }
-static int is_output(fmi2ValueReference r)
+/* the index in u of the input r, -1 if r is none (role.h: the inputs from VR_INPUT0, the
+ * last N_INPUTS_TAIL from VR_INPUT_TAIL) */
+static long input_index(fmi2ValueReference r)
 {
-    return r >= VR_OUTPUT0 && r < VR_OUTPUT0 + N_OUTPUTS;
+    if (r >= VR_INPUT0 && r < VR_INPUT0 + (N_INPUTS - N_INPUTS_TAIL)) return (long)(r - VR_INPUT0);
+#if N_INPUTS_TAIL > 0
+    if (r >= VR_INPUT_TAIL && r < VR_INPUT_TAIL + N_INPUTS_TAIL)
+        return (long)(N_INPUTS - N_INPUTS_TAIL) + (long)(r - VR_INPUT_TAIL);
+#endif
+    return -1;
+}
+/* the index in y of the output r, -1 if r is none */
+static long output_index(fmi2ValueReference r)
+{
+    if (r >= VR_OUTPUT0 && r < VR_OUTPUT0 + (N_OUTPUTS - N_OUTPUTS_TAIL))
+        return (long)(r - VR_OUTPUT0);
+#if N_OUTPUTS_TAIL > 0
+    if (r >= VR_OUTPUT_TAIL && r < VR_OUTPUT_TAIL + N_OUTPUTS_TAIL)
+        return (long)(N_OUTPUTS - N_OUTPUTS_TAIL) + (long)(r - VR_OUTPUT_TAIL);
+#endif
+    return -1;
 }
 static int is_string(fmi2ValueReference r)
 {
@@ -374,14 +394,14 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
             model_calculated(&c->setup, calc);
             value[i] = calc[r - VR_CALCULATED0];
 #endif
-        } else if (is_input(r)) {
-            value[i] = c->u[r - VR_INPUT0];
-        } else if (is_output(r)) {
+        } else if (input_index(r) >= 0) {
+            value[i] = c->u[input_index(r)];
+        } else if (output_index(r) >= 0) {
             if (!refreshed) {
                 if (refresh(c, 1)) return fmi2Error;
                 refreshed = 1;
             }
-            value[i] = c->y[r - VR_OUTPUT0];
+            value[i] = c->y[output_index(r)];
         } else {
             return fail(c, "fmi2GetReal: unknown value reference %u", r);
         }
@@ -404,19 +424,19 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
                 c->p[r] = value[i];
                 unconfigure(c);
             }
-        } else if (is_input(r)) {
+        } else if (input_index(r) >= 0) {
             if (c->mode == M_TERMINATED || c->mode == M_ERROR)
                 return fail(c, "fmi2SetReal: not allowed in the current state of the FMU");
-            c->u[r - VR_INPUT0] = value[i];
+            c->u[input_index(r)] = value[i];
             c->stale = 1;
         } else if (is_calculated(r)) {
 #if N_CALCULATED > 0
             return fail(c, "fmi2SetReal: value reference %u is the calculated parameter %s: it "
                         "cannot be set", r, MODEL_CALCULATED_NAMES[r - VR_CALCULATED0]);
 #endif
-        } else if (is_output(r)) {
+        } else if (output_index(r) >= 0) {
             return fail(c, "fmi2SetReal: value reference %u is the output %s: it cannot be set",
-                        r, MODEL_OUTPUT_NAMES[r - VR_OUTPUT0]);
+                        r, MODEL_OUTPUT_NAMES[output_index(r)]);
         } else {
             return fail(c, "fmi2SetReal: unknown value reference %u", r);
         }

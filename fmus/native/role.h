@@ -5,8 +5,11 @@
  *
  * - config.h: MODEL_IDENTIFIER, MODEL_GUID and the value references: Real parameters at
  *   0 .. N_PARAMS-1, N_STRINGS String parameters from VR_STRING0, N_INPUTS Real inputs from
- *   VR_INPUT0, N_OUTPUTS Real outputs from VR_OUTPUT0; MODEL_FEEDTHROUGH (1: the outputs
- *   are functions of the inputs at the same instant, 0: of the state and the time only);
+ *   VR_INPUT0, N_OUTPUTS Real outputs from VR_OUTPUT0 (but the last N_INPUTS_TAIL inputs
+ *   from VR_INPUT_TAIL and the last N_OUTPUTS_TAIL outputs from VR_OUTPUT_TAIL, if
+ *   defined: variables the Python FMU declares after all others); MODEL_FEEDTHROUGH (1:
+ *   the outputs are functions of the inputs at the same instant, 0: of the state and the
+ *   time only);
  * - model.h: the definitions of struct ModelSetup (a validated parameter set, what the
  *   equations need; may own heap memory) and struct ModelState (the state that a step
  *   advances: plain numbers, copied and serialized byte for byte);
@@ -32,6 +35,17 @@
 #ifndef N_CALCULATED
 #define N_CALCULATED 0
 #define VR_CALCULATED0 0     /* unused: no calculated parameter */
+#endif
+
+/* the last N_INPUTS_TAIL inputs (u[N_INPUTS - N_INPUTS_TAIL ..]) have the value references
+ * VR_INPUT_TAIL .., the others VR_INPUT0 ..; the same for the outputs */
+#ifndef N_INPUTS_TAIL
+#define N_INPUTS_TAIL 0
+#define VR_INPUT_TAIL 0      /* unused: the inputs are one block */
+#endif
+#ifndef N_OUTPUTS_TAIL
+#define N_OUTPUTS_TAIL 0
+#define VR_OUTPUT_TAIL 0     /* unused: the outputs are one block */
 #endif
 
 /* the outputs are evaluated again after a step (new state, inputs held) */
@@ -74,6 +88,11 @@ extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
 #ifdef MODEL_TRACKS_INIT
 /* told before each model_evaluate whether the FMU is in initialization mode */
 void model_set_init(ModelState *x, int in_init);
+#endif
+#ifdef MODEL_TRACKS_START
+/* told the start time at fmi2SetupExperiment when the state is configured already (an
+ * output read before it); model_configure gets it otherwise (the slave's setup_experiment) */
+void model_set_start(const ModelSetup *m, double t, ModelState *x, double y[N_OUTPUTS]);
 #endif
 
 /* Validate the parameters (the checks of the Python model's validate, in its order) and

@@ -26,21 +26,29 @@ enum {
 #define VR_STRING0 VR_BURR_TABLE
 #define N_STRINGS 1
 
-/* inputs (Real, continuous): x_tip[1], x_tip[2], v_tip[1], v_tip[2] */
+/* inputs (Real): x_tip[1], x_tip[2], v_tip[1], v_tip[2] (continuous) from VR_INPUT0; then
+ * t_x (discrete, the time of that tool state), declared after the outputs: VR_INPUT_TAIL */
 #define VR_INPUT0 23
-enum { IN_X1 = 0, IN_X2, IN_V1, IN_V2, N_INPUTS };
+enum { IN_X1 = 0, IN_X2, IN_V1, IN_V2, IN_T_X, N_INPUTS };
+#define VR_INPUT_TAIL 49
+#define N_INPUTS_TAIL 1
 
-/* outputs (Real, continuous), in this order from VR_OUTPUT0 */
+/* outputs (Real, continuous), in this order from VR_OUTPUT0; then t_s (discrete, the time
+ * of the tool state every other output is computed from: the input t_x), declared last:
+ * VR_OUTPUT_TAIL */
 #define VR_OUTPUT0 27
 enum {
     OUT_F_TIP_1 = 0, OUT_F_TIP_2, OUT_LAMBDA, OUT_F_T, OUT_R_N, OUT_R_T, OUT_DR_N, OUT_DR_T,
     OUT_BURR_HEIGHT, OUT_CHAMFER_DEPTH, OUT_MRR, OUT_REMOVED_VOLUME, OUT_B1, OUT_IN_CONTACT,
     OUT_DF_DX = 14,                            /* dF_dx[1..4], row-major 2x2 */
     OUT_DF_DV = 18,                            /* dF_dv[1..4] */
-    N_OUTPUTS = 22
+    OUT_T_S = 22,
+    N_OUTPUTS = 23
 };
+#define VR_OUTPUT_TAIL 50
+#define N_OUTPUTS_TAIL 1
 
-#define N_VR (VR_OUTPUT0 + N_OUTPUTS)          /* = 49 */
+#define N_VR (VR_OUTPUT_TAIL + N_OUTPUTS_TAIL) /* = 51 */
 
 /* the outputs are direct functions of the inputs (the contact force) */
 #define MODEL_FEEDTHROUGH 1

@@ -604,6 +604,8 @@ void process_outputs(const ModelSetup *m, double removed_volume, const double u[
         force_jacobians(m, u, y + OUT_DF_DX);
     else
         for (int i = 0; i < 8; i++) y[OUT_DF_DX + i] = 0.0;
+    /* the time of the tool state these outputs are computed from, passed on */
+    y[OUT_T_S] = u[IN_T_X];
 }
 
 int process_step(const ModelSetup *m, double *removed_volume, const double u[N_INPUTS],
@@ -629,7 +631,7 @@ const char *const MODEL_STRING_NAMES[N_STRINGS] = {"burr_table"};
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "F_tip", "F_tip", "lambda", "f_t", "r_n", "r_t", "dr_n", "dr_t", "burr_height",
     "chamfer_depth", "MRR", "removed_volume", "b1", "in_contact",
-    "dF_dx", "dF_dx", "dF_dx", "dF_dx", "dF_dv", "dF_dv", "dF_dv", "dF_dv"};
+    "dF_dx", "dF_dx", "dF_dx", "dF_dx", "dF_dv", "dF_dv", "dF_dv", "dF_dv", "t_s"};
 
 int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], char *msg,
                 size_t len)

@@ -32,6 +32,9 @@
     <Unit name="m3/s">
       <BaseUnit m="3" s="-1" />
     </Unit>
+    <Unit name="s">
+      <BaseUnit s="1" />
+    </Unit>
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Log messages with fmi2Warning status." />
@@ -188,31 +191,38 @@
     <ScalarVariable name="dF_dv[4]" valueReference="48" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N.s/m" />
     </ScalarVariable>
+    <ScalarVariable name="t_x" valueReference="49" description="time of the tool state x_tip, v_tip (the plant's t_x)" causality="input" variability="discrete">
+      <Real start="0.0" unit="s" />
+    </ScalarVariable>
+    <ScalarVariable name="t_s" valueReference="50" description="time of the tool state every other output is computed from: the input t_x (for a plant's force_jacobian and the trajectory's stamped inputs)" causality="output" variability="discrete">
+      <Real unit="s" />
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="28" dependencies="24 25 26 27" />
-      <Unknown index="29" dependencies="24 25 26 27" />
-      <Unknown index="30" dependencies="24 25 26 27" />
-      <Unknown index="31" dependencies="24 25 26 27" />
-      <Unknown index="32" dependencies="24 25 26 27" />
-      <Unknown index="33" dependencies="24 25 26 27" />
-      <Unknown index="34" dependencies="24 25 26 27" />
-      <Unknown index="35" dependencies="24 25 26 27" />
-      <Unknown index="36" dependencies="24 25 26 27" />
-      <Unknown index="37" dependencies="24 25 26 27" />
-      <Unknown index="38" dependencies="24 25 26 27" />
+      <Unknown index="28" dependencies="24 25 26 27 50" />
+      <Unknown index="29" dependencies="24 25 26 27 50" />
+      <Unknown index="30" dependencies="24 25 26 27 50" />
+      <Unknown index="31" dependencies="24 25 26 27 50" />
+      <Unknown index="32" dependencies="24 25 26 27 50" />
+      <Unknown index="33" dependencies="24 25 26 27 50" />
+      <Unknown index="34" dependencies="24 25 26 27 50" />
+      <Unknown index="35" dependencies="24 25 26 27 50" />
+      <Unknown index="36" dependencies="24 25 26 27 50" />
+      <Unknown index="37" dependencies="24 25 26 27 50" />
+      <Unknown index="38" dependencies="24 25 26 27 50" />
       <Unknown index="39" dependencies="" />
-      <Unknown index="40" dependencies="24 25 26 27" />
-      <Unknown index="41" dependencies="24 25 26 27" />
-      <Unknown index="42" dependencies="24 25 26 27" />
-      <Unknown index="43" dependencies="24 25 26 27" />
-      <Unknown index="44" dependencies="24 25 26 27" />
-      <Unknown index="45" dependencies="24 25 26 27" />
-      <Unknown index="46" dependencies="24 25 26 27" />
-      <Unknown index="47" dependencies="24 25 26 27" />
-      <Unknown index="48" dependencies="24 25 26 27" />
-      <Unknown index="49" dependencies="24 25 26 27" />
+      <Unknown index="40" dependencies="24 25 26 27 50" />
+      <Unknown index="41" dependencies="24 25 26 27 50" />
+      <Unknown index="42" dependencies="24 25 26 27 50" />
+      <Unknown index="43" dependencies="24 25 26 27 50" />
+      <Unknown index="44" dependencies="24 25 26 27 50" />
+      <Unknown index="45" dependencies="24 25 26 27 50" />
+      <Unknown index="46" dependencies="24 25 26 27 50" />
+      <Unknown index="47" dependencies="24 25 26 27 50" />
+      <Unknown index="48" dependencies="24 25 26 27 50" />
+      <Unknown index="49" dependencies="24 25 26 27 50" />
+      <Unknown index="51" dependencies="24 25 26 27 50" />
     </Outputs>
     <InitialUnknowns>
       <Unknown index="28" />
@@ -237,6 +247,7 @@
       <Unknown index="47" />
       <Unknown index="48" />
       <Unknown index="49" />
+      <Unknown index="51" />
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -51,6 +51,9 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      "instant (Gauss-Seidel), the process's communication step in a Jacobi-type host "
      "(e.g. libcosim)",
      0.0, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"stamped", "1", "1: the inputs' age at a sample is the sample instant less their stamp "
+     "t_s (any host's coupling order); 0: input_age",
+     0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
 };
 
 /* ------------------------------------------------------------------ validation (model.validate) */
@@ -62,6 +65,17 @@ int trajectory_validate(const double p[N_PARAMS], char *msg, size_t len)
     if (p[VR_MODIFY] != floor(p[VR_MODIFY])) {
         fmu_repr(p[VR_MODIFY], v, sizeof v);
         fmu_say(msg, len, "parameter modify = %s must be 0 or 1", v);
+        return 1;
+    }
+    if (p[VR_STAMPED] != floor(p[VR_STAMPED])) {
+        fmu_repr(p[VR_STAMPED], v, sizeof v);
+        fmu_say(msg, len, "parameter stamped = %s must be 0 or 1", v);
+        return 1;
+    }
+    if (p[VR_STAMPED] != 0.0 && p[VR_INPUT_AGE] != 0.0) {
+        fmu_repr(p[VR_INPUT_AGE], v, sizeof v);
+        fmu_say(msg, len, "parameter input_age = %s s must be 0 with stamped = 1 (the stamp "
+                "gives the inputs' age)", v);
         return 1;
     }
     if (!(p[VR_INPUT_AGE] <= p[VR_T])) {
@@ -97,19 +111,43 @@ static double sample_time(const double p[N_PARAMS], const ModelState *x, long lo
 
 /* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
  * taken (t or h not finite, h < 0, an input not finite) */
-static const char *const INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t"};
+static const char *const INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t", "t_s"};
 
 static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
 {
     return fmu_check_step(t, h, u, INPUT_NAMES, N_INPUTS, msg, len);
 }
 
-/* model.anchor: the tool position at the sample instant from r_t measured input_age
- * earlier, r_t + input_age dr_td (the slope of the running hold interval) */
-static double anchor(const double p[N_PARAMS], const ModelState *x, double r_t)
+int trajectory_stamped_age(const double p[N_PARAMS], double t_k, double t_s, double *age,
+                           char *msg, size_t len)
 {
-    if (p[VR_INPUT_AGE] == 0.0 || x->k < 0) return r_t;
-    return r_t + p[VR_INPUT_AGE] * ((x->r_tc - x->r_td_k) / p[VR_T]);
+    const double T = p[VR_T], a = t_k - t_s;
+    if (fabs(a) <= SAMPLE_TOL * T) {        /* the sample instant, as a rounded host meets it */
+        *age = 0.0;
+        return 0;
+    }
+    if (!(-T <= a && a <= 2.0 * T)) {
+        char tk[40], ts[40], av[40], tv[40];
+        fmu_repr(t_k, tk, sizeof tk);
+        fmu_repr(t_s, ts, sizeof ts);
+        fmu_repr(a, av, sizeof av);
+        fmu_repr(T, tv, sizeof tv);
+        fmu_say(msg, len, "StepError: the inputs r_t, dr_t, f_t at the sample t = %s s are "
+                "stamped t_s = %s s: their age %s s lies beyond [-T, 2T] (T = %s s); is the "
+                "process's t_s connected to the trajectory's t_s?", tk, ts, av, tv);
+        return MODEL_STEP_REFUSED;
+    }
+    *age = a;
+    return 0;
+}
+
+/* model.anchor: the tool position at the sample instant from r_t measured age earlier,
+ * r_t + age dr_td (the slope of the running hold interval); r_t itself for age 0 and
+ * before the first sample */
+static double anchor(const double p[N_PARAMS], const ModelState *x, double r_t, double age)
+{
+    if (age == 0.0 || x->k < 0) return r_t;
+    return r_t + age * ((x->r_tc - x->r_td_k) / p[VR_T]);
 }
 
 void trajectory_pe_term(const double p[N_PARAMS], double t, double w[3])
@@ -138,20 +176,30 @@ double trajectory_command(const double p[N_PARAMS], double r_t, double dr_t, dou
     return r_t + p[VR_V0] * p[VR_T];
 }
 
-void trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
-                       long long k)
+int trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
+                      long long k, char *msg, size_t len)
 {
-    double w[3], r_t_base, r_tc;
-    int adapting;
+    const double t_k = sample_time(p, x, k);
+    double w[3], r_t_base, r_tc, age;
+    int adapting, rc;
+    /* the inputs' age at the sample instant: none at the first sample, else the stamp's
+     * (stamped) or input_age */
+    if (x->k < 0)
+        age = 0.0;
+    else if (p[VR_STAMPED] != 0.0) {
+        if ((rc = trajectory_stamped_age(p, t_k, u[IN_T_S], &age, msg, len))) return rc;
+    } else
+        age = p[VR_INPUT_AGE];
     /* the excitation the tool follows is removed from the measured r_t before eq. 4 */
-    trajectory_pe_term(p, sample_time(p, x, k), w);
-    r_t_base = anchor(p, x, u[IN_R_T]) - w[0];
+    trajectory_pe_term(p, t_k, w);
+    r_t_base = anchor(p, x, u[IN_R_T], age) - w[0];
     r_tc = trajectory_command(p, r_t_base, u[IN_DR_T], u[IN_F_T], &adapting);
     x->r_td_k = x->k < 0 ? r_tc : x->r_tc;
     x->k = k;
     x->r_tc = r_tc;
     x->v_c = (r_tc - r_t_base) / p[VR_T];
     x->adapting = adapting;
+    return 0;
 }
 
 void trajectory_hold(const double p[N_PARAMS], const ModelState *x, double t, double *r,
@@ -188,24 +236,26 @@ int trajectory_init(const double p[N_PARAMS], ModelState *x, const double u[N_IN
     if (check_step(t0, 0.0, u, msg, len)) return MODEL_STEP_REFUSED;
     trajectory_initial_state(x);
     x->t0 = t0;
-    trajectory_sample(p, x, u, 0);
-    return 0;
+    return trajectory_sample(p, x, u, 0, msg, len);     /* the first: no age, no refusal */
 }
 
 int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                     double t, double h, double y[N_OUTPUTS], char *msg, size_t len)
 {
     double T = p[VR_T], end;
+    ModelState next = *x;       /* the samples of the step, kept only if all are taken */
     long long k;
+    int rc;
     if (check_step(t, h, u, msg, len)) return MODEL_STEP_REFUSED;
     /* fmus/sampling.first_sample and samples_in: every sample t0 + k T < t + h - tol; one
      * at t + h is left to the next step */
     k = x->k >= 0 ? x->k + 1 : (long long)ceil((t - x->t0 - SAMPLE_TOL * T) / T);
     end = t + h - SAMPLE_TOL * T;
-    while (sample_time(p, x, k) < end) {
-        trajectory_sample(p, x, u, k);
+    while (sample_time(p, &next, k) < end) {
+        if ((rc = trajectory_sample(p, &next, u, k, msg, len))) return rc;
         k++;
     }
+    *x = next;
     trajectory_outputs(p, x, t + h, y);
     return 0;
 }

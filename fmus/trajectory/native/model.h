@@ -41,10 +41,18 @@ void trajectory_pe_term(const double p[N_PARAMS], double t, double w[3]);
 double trajectory_command(const double p[N_PARAMS], double r_t, double dr_t, double f_t,
                           int *adapting);
 
-/* Take sample k (at t0 + kT) with the inputs u (eq. 4 anchored on model.anchor, then the
- * start of the hold interval of eq. 5). */
-void trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
-                       long long k);
+/* The age of inputs stamped t_s at the sample instant t_k (model.stamped_age): t_k - t_s,
+ * 0 within SAMPLE_TOL T. 0: ok (*age); MODEL_STEP_REFUSED (an age beyond [-T, 2T]): a
+ * message in msg. */
+int trajectory_stamped_age(const double p[N_PARAMS], double t_k, double t_s, double *age,
+                           char *msg, size_t len);
+
+/* Take sample k (at t0 + kT) with the inputs u (eq. 4 anchored on model.anchor with the
+ * inputs' age: input_age, or the stamp's with stamped = 1, then the start of the hold
+ * interval of eq. 5). 0: ok; MODEL_STEP_REFUSED (the stamp's age out of range, x
+ * unchanged): a message in msg. */
+int trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
+                      long long k, char *msg, size_t len);
 
 /* Eq. 5 without the PE term: r_td(t) and dr_td(t) for t in [t0 + kT, t0 + (k+1)T]. */
 void trajectory_hold(const double p[N_PARAMS], const ModelState *x, double t, double *r,
@@ -61,7 +69,8 @@ int trajectory_init(const double p[N_PARAMS], ModelState *x, const double u[N_IN
 
 /* Advance over the communication step [t, t+h), any h >= 0 (model.step_flat): every
  * sample due in it, with the inputs of time t; the outputs at t + h.
- * 0: ok; MODEL_STEP_REFUSED (h < 0, t, h or an input not finite): a message in msg. */
+ * 0: ok; MODEL_STEP_REFUSED (h < 0, t, h or an input not finite, the stamp's age out of
+ * range at a sample; x unchanged): a message in msg. */
 int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                     double t, double h, double y[N_OUTPUTS], char *msg, size_t len);
 

@@ -28,18 +28,32 @@ enum {
 #define VR_CALCULATED0 35
 #define N_CALCULATED 4
 
-/* inputs (Real, continuous): tau[1..2], F_tip[1..2], dF_dx[1..4], dF_dv[1..4] */
+/* inputs (Real): tau[1..2], F_tip[1..2], dF_dx[1..4], dF_dv[1..4] (continuous) from
+ * VR_INPUT0; then t_s (discrete: the time of the tool state F_tip, dF_dx, dF_dv were
+ * computed from), declared after every other variable: VR_INPUT_TAIL */
 #define VR_INPUT0 39
-enum { IN_TAU1 = 0, IN_TAU2, IN_F_TIP1, IN_F_TIP2, IN_DF_DX = 4, IN_DF_DV = 8, N_INPUTS = 12 };
+enum {
+    IN_TAU1 = 0, IN_TAU2, IN_F_TIP1, IN_F_TIP2, IN_DF_DX = 4, IN_DF_DV = 8, IN_T_S = 12,
+    N_INPUTS = 13
+};
+#define VR_INPUT_TAIL 79
+#define N_INPUTS_TAIL 1
 
-/* outputs (Real), in this order from VR_OUTPUT0 (fmus/plant/model.py OUTPUTS) */
+/* outputs (Real), in this order from VR_OUTPUT0 (fmus/plant/model.py OUTPUTS); then t_x
+ * (discrete: the time of the state the outputs describe), declared after them: VR_OUTPUT_TAIL */
 #define VR_OUTPUT0 51
 enum {
     OUT_Q_R = 0, OUT_DQ_R = 2, OUT_Q_F = 4, OUT_DQ_F = 8, OUT_X_TIP = 12, OUT_V_TIP = 14,
     OUT_STRAIN = 16, OUT_TIP_DEFLECTION = 18, OUT_ENERGY = 20, OUT_TAU_APPLIED = 21,
     OUT_EPS = 23,                              /* the strain gauges (gauges.c) */
-    N_OUTPUTS = 27
+    OUT_T_X = 27,
+    N_OUTPUTS = 28
 };
+#define VR_OUTPUT_TAIL 78
+#define N_OUTPUTS_TAIL 1
+
+/* the start time reaches the state also after an early configure (role.h) */
+#define MODEL_TRACKS_START
 
 /* the outputs depend on the state only: the inputs are held over a step */
 #define MODEL_FEEDTHROUGH 0

@@ -136,7 +136,8 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      0.37, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
     {"force_jacobian", "1",
      "1: F_tip linear in the tool's state over a step, F_tip + dF_dx (x_tip - x_tip0) + "
-     "dF_dv (v_tip - v_tip0) about the step's start (inputs dF_dx, dF_dv); 0: F_tip held",
+     "dF_dv (v_tip - v_tip0) about the tool state the force was computed from (inputs "
+     "dF_dx, dF_dv, and its time t_s); 0: F_tip held",
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
 };
 
@@ -144,6 +145,7 @@ const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "q_r", "q_r", "dq_r", "dq_r", "q_f", "q_f", "q_f", "q_f", "dq_f", "dq_f", "dq_f", "dq_f",
     "x_tip", "x_tip", "v_tip", "v_tip", "strain", "strain", "tip_deflection",
     "tip_deflection", "energy", "tau_applied", "tau_applied", "eps", "eps", "eps", "eps",
+    "t_x",
 };
 
 const char *const MODEL_CALCULATED_NAMES[N_CALCULATED] = {
@@ -321,11 +323,13 @@ static void drive_outputs(const PlantDrives *d, const ModelState *x, double y[N_
     y[OUT_TAU_APPLIED + 1] = sat[1] - f[1];
 }
 
-/* plant_outputs and the strain gauges' eps: every output of the setup m at state x */
-static int outputs(const ModelSetup *m, const double x[12], double y[N_OUTPUTS])
+/* plant_outputs, the strain gauges' eps and the state's time t_x: every output of the
+ * setup m at state x */
+static int outputs(const ModelSetup *m, const ModelState *x, double y[N_OUTPUTS])
 {
-    plant_gauge_strain(&m->gauges, x, y + OUT_EPS);
-    return plant_outputs(&m->c, x, y);
+    y[OUT_T_X] = x->t_x;
+    plant_gauge_strain(&m->gauges, x->x, y + OUT_EPS);
+    return plant_outputs(&m->c, x->x, y);
 }
 
 /* ------------------------------------------------------------------ the role (role.h) */
@@ -401,13 +405,20 @@ static int initial_state(const ModelSetup *m, ModelState *x)
 void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
                      double y[N_OUTPUTS])
 {
-    (void)t;
     (void)u;
     initial_state(m, x);
-    if (outputs(m, x->x, y))
+    x->t_x = t;                         /* the start time (slave.setup_experiment) */
+    if (outputs(m, x, y))
         for (int i = 0; i < N_OUTPUTS; i++) y[i] = NAN;
     else
         drive_outputs(&m->d, x, y);
+}
+
+void model_set_start(const ModelSetup *m, double t, ModelState *x, double y[N_OUTPUTS])
+{
+    (void)m;
+    x->t_x = t;
+    y[OUT_T_X] = t;
 }
 
 int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,
@@ -415,7 +426,7 @@ int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], Mode
 {
     (void)t;
     (void)u;
-    if (outputs(m, x->x, y)) {
+    if (outputs(m, x, y)) {
         fmu_say(msg, len, "ValueError: math domain error");
         return 1;
     }
@@ -442,6 +453,26 @@ static void diverged(const ModelSetup *m, double t, const double x0[12], const c
             "fastest mode", from, what, rates, m->p[VR_H_MAX]);
 }
 
+/* slave.Plant._state_at: the state the force inputs were computed from, by their stamp
+ * t_s: the current one (a host passing the outputs of this communication point, e.g.
+ * Gauss-Seidel) or the one before the last step (the previous point's, Jacobi); NULL with
+ * the message if t_s is neither (the stamp unconnected, or older than one step) */
+static const double *state_at(const ModelState *x, double t_s, char *msg, size_t len)
+{
+    char now[40], before[40], ts[40];
+    if (t_s == x->t_x) return x->x;
+    if (x->has_prev != 0.0 && t_s == x->t_prev) return x->x_prev;
+    fmu_repr(x->t_x, now, sizeof now);
+    fmu_repr(x->t_prev, before, sizeof before);
+    fmu_repr(t_s, ts, sizeof ts);
+    fmu_say(msg, len, "ModelError: with force_jacobian = 1 the force inputs must describe the "
+            "tool state at the current or the previous communication point (%s s%s%s%s), but "
+            "their stamp t_s is %s s: connect the process's t_s to the plant's t_s", now,
+            x->has_prev != 0.0 ? " and " : "", x->has_prev != 0.0 ? before : "",
+            x->has_prev != 0.0 ? " s" : "", ts);
+    return NULL;
+}
+
 /* slave.Plant.step: ceil(h / h_max) substeps (at least one) of the chosen scheme, the
  * inputs held; a state that is not finite, or a link deflection longer than the link, is
  * an error and the state before the step is kept */
@@ -463,10 +494,13 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
     }
     memcpy(xs, x->x, sizeof xs);
     plant_saturate(&m->d, u + IN_TAU1, tau);      /* the clip: once, the input is held */
-    if (m->p[VR_FORCE_JACOBIAN] != 0.0) {       /* model.linear_force_of: about x at the start */
+    if (m->p[VR_FORCE_JACOBIAN] != 0.0) {
+        /* model.linear_force_of: about the tool state of the force's stamp */
+        const double *x_s = state_at(x, u[IN_T_S], msg, len);
+        if (x_s == NULL) return 1;
         memcpy(lin.dF_dx, u + IN_DF_DX, sizeof lin.dF_dx);
         memcpy(lin.dF_dv, u + IN_DF_DV, sizeof lin.dF_dv);
-        plant_tip(&m->c, xs, xs + 6, lin.tip0);
+        plant_tip(&m->c, x_s, x_s + 6, lin.tip0);
     }
     if (m->p[VR_INTEGRATOR] != 0.0)
         rc = plant_dop853_drives(&m->c, &m->d, xs, tau, u[IN_F_TIP1], u[IN_F_TIP2], h / n_sub,
@@ -506,10 +540,14 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
                 return 1;
             }
     }
+    memcpy(x->x_prev, x->x, sizeof x->x_prev);
+    x->t_prev = x->t_x;
+    x->has_prev = 1.0;
     memcpy(x->x, xs, sizeof xs);
+    x->t_x = t + h;
     x->tau_held[0] = u[IN_TAU1];
     x->tau_held[1] = u[IN_TAU2];
-    if (outputs(m, x->x, y)) {
+    if (outputs(m, x, y)) {
         fmu_say(msg, len, "ValueError: math domain error");
         return 1;
     }

@@ -58,10 +58,16 @@ struct ModelSetup {
     GaugeConstants gauges;    /* the strain gauges (gauges.c) */
 };
 
-/* x = [q; q'], q = [t1, t2, d11, d12, d21, d22] */
+/* x = [q; q'], q = [t1, t2, d11, d12, d21, d22]; the state before the last step and the
+ * two times, for the force Jacobian about the tool state the force was computed from
+ * (slave.Plant._state_at: its stamp t_s is one of them) */
 struct ModelState {
     double x[12];
     double tau_held[2];       /* the input torque held over the last step (slave.tau_held) */
+    double t_x;               /* the time of x (slave.t_x): the start time, then t + h */
+    double x_prev[12];        /* x before the last step (slave.x_prev) */
+    double t_prev;            /* its time (slave.t_prev) */
+    double has_prev;          /* 1: x_prev, t_prev hold a state; 0: no step yet (None) */
 };
 
 /* ------------------------------------------------------------------ setup.c */

@@ -167,7 +167,7 @@
     <ScalarVariable name="x_g_4" valueReference="33" description="strain gauge 4 on link 2: distance from joint 2 [source: chosen: the two gauges of a link straddle the curvature node of its second mode (fmus/plant/readme.md, strain gauges: condition numbers)]" causality="parameter" variability="fixed">
       <Real start="0.37" unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="force_jacobian" valueReference="34" description="1: F_tip linear in the tool's state over a step, F_tip + dF_dx (x_tip - x_tip0) + dF_dv (v_tip - v_tip0) about the step's start (inputs dF_dx, dF_dv); 0: F_tip held [source: Kuebler &amp; Schiehlen 2000, applied-force coupling with the interface Jacobian (fmus/plant/readme.md)]" causality="parameter" variability="fixed">
+    <ScalarVariable name="force_jacobian" valueReference="34" description="1: F_tip linear in the tool's state over a step, F_tip + dF_dx (x_tip - x_tip0) + dF_dv (v_tip - v_tip0) about the tool state the force was computed from (inputs dF_dx, dF_dv, and its time t_s); 0: F_tip held [source: Kuebler &amp; Schiehlen 2000, applied-force coupling with the interface Jacobian (fmus/plant/readme.md)]" causality="parameter" variability="fixed">
       <Real start="0.0" />
     </ScalarVariable>
     <ScalarVariable name="mode_freq[1]" valueReference="35" description="clamped-mass mode frequencies: link 1 mode 1, link 1 mode 2, link 2 mode 1, link 2 mode 2" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -299,6 +299,12 @@
     <ScalarVariable name="eps[4]" valueReference="77" description="surface bending strain at the strain gauges x_g_1 .. x_g_4 (gauges 1, 2 on link 1, 3, 4 on link 2; -thick/2 w''(x_g), +y surface)" causality="output" variability="continuous">
       <Real />
     </ScalarVariable>
+    <ScalarVariable name="t_x" valueReference="78" description="time of the state the outputs describe" causality="output" variability="discrete">
+      <Real unit="s" />
+    </ScalarVariable>
+    <ScalarVariable name="t_s" valueReference="79" description="time of the tool state F_tip, dF_dx, dF_dv were computed from (the process's t_s; used with force_jacobian = 1)" causality="input" variability="discrete">
+      <Real start="0.0" unit="s" />
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -329,6 +335,7 @@
       <Unknown index="76" dependencies="" />
       <Unknown index="77" dependencies="" />
       <Unknown index="78" dependencies="" />
+      <Unknown index="79" dependencies="" />
     </Outputs>
     <InitialUnknowns>
       <Unknown index="36" />
@@ -362,6 +369,7 @@
       <Unknown index="76" />
       <Unknown index="77" />
       <Unknown index="78" />
+      <Unknown index="79" />
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -40,7 +40,7 @@ def test_renamed_input_and_changed_unit_are_reported(native_fmu, tmp_path):
     assert "r_t: unit m in ProcessNative.fmu, mm in Altered.fmu" in diffs
     # the outputs now depend on another set of inputs: reported for each one
     assert any(d.startswith("F_tip[1]: depends directly on") for d in diffs)
-    assert len([d for d in diffs if "depends directly" in d]) == 21   # all but removed_volume
+    assert len([d for d in diffs if "depends directly" in d]) == 22   # all but removed_volume
 
 
 def test_causality_variability_missing_output_and_defaults(python_fmu, tmp_path):

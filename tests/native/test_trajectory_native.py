@@ -1,9 +1,10 @@
 """TrajectoryNative against the Python Trajectory FMU, standalone: bit for bit on the inputs
 the trajectory sees in the paper scenario (recorded from a run, where both also give the
 run's own trajectory outputs), on random inputs, parameters and communication points (finer
-than T, off the grid, zero steps); the same parameter-error and step-error messages; the
-FMU state round trip; the same interface; fmpy's validator finds nothing; it runs in the
-plain C host with no Python."""
+than T, off the grid, zero steps), on stamped inputs (stamped = 1: ages 0, T, 1.5 T and
+others, a host's rounded times); the same parameter-error and step-error messages (a stamp
+whose age lies beyond [-T, 2T] too); the FMU state round trip; the same interface; fmpy's
+validator finds nothing; it runs in the plain C host with no Python."""
 from __future__ import annotations
 
 import subprocess
@@ -18,7 +19,7 @@ from fmpy.validation import validate_fmu
 from native_drive import slave
 from native_host import run_host
 from orchestration import interface
-from trajectory_drive import INPUTS, OUTPUTS, T, drive, random_table, random_times
+from trajectory_drive import INPUTS, OUTPUTS, STAMPED, T, drive, random_table, random_times
 
 
 @pytest.fixture(scope="module")
@@ -34,24 +35,23 @@ def c_fmu(dist):
     return fmu
 
 
-@pytest.fixture(scope="module")
-def paper_run(paper_python_run):
-    """The paper scenario's 12 s (Python cell): the recorded rows."""
-    return paper_python_run[1]
-
-
-def test_paper_scenario_inputs_bit_for_bit(py_fmu, c_fmu, paper_run):
-    """The trajectory's inputs are the process's r_t, dr_t, f_t; at row k they are what the
-    trajectory got before its step from t_k. Both FMUs, driven by them alone, give the
-    trajectory outputs the run recorded, and each other's, bit for bit."""
-    r = paper_run
-    u = np.c_[[r[f"Process.{n}"] for n in INPUTS]].T
+def test_paper_scenario_inputs_bit_for_bit(py_fmu, c_fmu, paper_python_run):
+    """The trajectory's inputs are the process's r_t, dr_t, f_t and their stamp t_s; at row
+    k they are what the trajectory got before its step from t_k. Both FMUs, with the
+    scenario's parameters (stamped = 1) and driven by them alone, give the trajectory
+    outputs the run recorded, and each other's, bit for bit."""
+    sc, r = paper_python_run
+    params = sc.parameters["Trajectory"]
+    assert params["stamped"] == 1
+    u = np.c_[[r[f"Process.{n}"] for n in STAMPED]].T
     times = np.arange(len(u)) * T
     recorded = np.c_[[r[f"Trajectory.{n}"] for n in OUTPUTS]].T
-    y_py = drive(py_fmu, u, times, h=T)
-    y_c = drive(c_fmu, u, times, h=T)
+    y_py = drive(py_fmu, u, times, params, h=T, inputs=STAMPED)
+    y_c = drive(c_fmu, u, times, params, h=T, inputs=STAMPED)
     np.testing.assert_array_equal(y_c, y_py)
     np.testing.assert_array_equal(y_py, recorded)
+    # Gauss-Seidel: the stamps are the sample instants (to the tolerance), the age 0
+    assert np.max(np.abs(u[:, 3] - times)) <= 1e-9 * T
     adapting = y_c[:, OUTPUTS.index("adapting")]
     assert 0.5 < adapting.mean() < 1.0                    # both branches of eq. 4
     assert len(np.unique(np.round(y_c[:, OUTPUTS.index("v_c")], 4))) > 3   # the feed adapts
@@ -93,6 +93,66 @@ def test_random_inputs_bit_for_bit(py_fmu, c_fmu, case):
     assert 0 < y_c[:, OUTPUTS.index("adapting")].mean() < 1 or params.get("modify") == 0.0
 
 
+#: stamped = 1: (parameters, start time, steps, the inputs' ages at the step's start: a list
+#: to draw from, or (lo, hi) of uniform ones)
+STAMPED_CASES = {
+    "ages 0, T, 1.5 T on the grid": ({}, 0.0, "T", [0.0, T, 1.5 * T]),
+    "ages 0, T, 1.5 T, T/3 steps": ({}, 0.0, "T/3", [0.0, T, 1.5 * T]),
+    "ages -T/2 .. 0.9 T, random steps, PE": ({"pe_amp": 1e-4}, 0.5 * T, "random",
+                                             (-0.5 * T, 0.9 * T)),
+    "other T, start off the grid, ages 0 .. T": ({"T": 1e-3, "v0": 0.01}, 0.0123, "random",
+                                                 (0.0, 1e-3)),
+    # the host's time as the stamp: libcosim's whole nanoseconds fall behind the sample
+    # instants by 0.33 ns a step, a real age; one ulp a step stays within the tolerance
+    "libcosim's nanoseconds, stamped with the host's time": ({}, 0.0, "ns", [0.0]),
+    "one ulp above T, stamped with the host's time": ({}, 0.0, "ulp", [0.0]),
+}
+#: the cases whose ages all lie within the sample tolerance: eq. 4 as published
+AGE_ZERO = {"one ulp above T, stamped with the host's time"}
+
+
+@pytest.mark.parametrize("case", list(STAMPED_CASES))
+def test_stamped_inputs_bit_for_bit(py_fmu, c_fmu, case):
+    """The inputs' age at a sample from their stamp (model.stamped_age, anchor): the same
+    doubles in both; an age of 0 within the sample tolerance (a host's rounded times) is
+    eq. 4 as published, any other moves the anchor."""
+    params, t0, steps, ages = STAMPED_CASES[case]
+    params = {**params, "stamped": 1}
+    rng = np.random.default_rng(100 + sorted(STAMPED_CASES).index(case))
+    period = params.get("T", T)
+    n = 400
+    h = {"T": period, "T/3": period / 3, "ns": round(1e9 * period) * 1e-9,
+         "ulp": np.nextafter(period, 1.0)}.get(steps)
+    times = t0 + np.arange(n + 1) * h if h is not None else random_times(rng, t0, n, period)
+    age = rng.choice(ages, n + 1) if isinstance(ages, list) else rng.uniform(*ages, n + 1)
+    u = np.c_[random_table(rng, n + 1), times - age]
+    y_py = drive(py_fmu, u, times, params, h, inputs=STAMPED)
+    y_c = drive(c_fmu, u, times, params, h, inputs=STAMPED)
+    np.testing.assert_array_equal(y_c, y_py)
+    assert np.all(np.isfinite(y_c))
+    y_unstamped = drive(c_fmu, u, times, {**params, "stamped": 0}, h, inputs=STAMPED)
+    if case in AGE_ZERO:
+        np.testing.assert_array_equal(y_c, y_unstamped)
+    else:
+        assert np.max(np.abs(y_c - y_unstamped)) > 1e-6
+
+
+@pytest.mark.parametrize("t_s", [-1.5 * T, 2.5 * T, -10.0])
+def test_a_stamp_beyond_the_ages_is_refused_with_the_python_message(py_fmu, c_fmu, t_s):
+    """The sample at T of a step [0, 2T) with inputs stamped t_s: an age T - t_s beyond
+    [-T, 2T] is refused with the Python model's StepError text; the native FMU returns
+    fmi2Error (the Python FMU fmi2Discard), as for the other steps that cannot be taken."""
+    msgs = {f.stem: _errors(f, "stamp", {"stamped": 1}, h=2 * T, inputs={"t_s": t_s})
+            for f in (py_fmu, c_fmu)}
+    said = (f"StepError: the inputs r_t, dr_t, f_t at the sample t = {T!r} s are stamped "
+            f"t_s = {t_s!r} s: their age {T - t_s!r} s lies beyond [-T, 2T] (T = {T!r} s); is "
+            "the process's t_s connected to the trajectory's t_s?")
+    assert msgs["TrajectoryNative"] == [f"TrajectoryNative 'stamp' failed at t = 0.0 s: {said}"]
+    assert msgs["Trajectory"] == [f"Trajectory 'stamp' failed at t = 0.0 s: {said}"]
+    assert _step_status(c_fmu, 2 * T, {"t_s": t_s}, {"stamped": 1}) == "fmi2Error"
+    assert _step_status(c_fmu, 2 * T, {"t_s": t_s}) == "fmi2OK"          # unstamped: unused
+
+
 def _errors(fmu, name, params=None, t0=0.0, h=T, inputs=None) -> list[str]:
     """The errors an FMU logs (message texts) when it starts at t0 with the parameters
     and takes one step of h (with ``inputs`` set before it)."""
@@ -120,7 +180,10 @@ def _errors(fmu, name, params=None, t0=0.0, h=T, inputs=None) -> list[str]:
     ({"pe_freq": float("nan")}, "pe_freq"), ({"modify": 2.0}, "modify"),
     ({"modify": 0.5}, "modify"), ({"f_td": 0.05}, "f_td"), ({"b3": 0.5}, "f_td"),
     ({"r_t0": float("inf")}, "r_t0"), ({"input_age": -1e-3}, "input_age"),
-    ({"input_age": 2 * T}, "input_age"),
+    ({"input_age": 2 * T}, "input_age"), ({"stamped": 0.5}, "stamped"),
+    ({"stamped": 2.0}, "stamped"), ({"stamped": -1.0}, "stamped"),
+    ({"stamped": 1.0, "input_age": T / 10}, "input_age"),
+    ({"stamped": 1.0, "input_age": 2 * T, "modify": 0.5}, "modify"),
 ])
 def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
     msgs = {f.stem: _errors(f, "bad", bad)[0] for f in (py_fmu, c_fmu)}
@@ -136,12 +199,14 @@ def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
     (0.0, float("nan"), "StepError: communication step doStep(0.0, nan) cannot be taken",
      "fmi2Error"),
     (0.0, T, "StepError: input dr_t = nan is not finite at t = 0.0 s", "fmi2Error"),
+    (0.0, T, "StepError: input t_s = inf is not finite at t = 0.0 s", "fmi2Error"),
 ])
 def test_steps_that_cannot_be_taken_give_the_same_message(py_fmu, c_fmu, t0, h, what, status):
-    """A negative or non-finite step, a non-finite input: the same message from both; the
-    native FMU returns fmi2Error (the Python FMU fmi2Discard: pythonfmu 0.7.0 has no
-    fmi2Error for a step)."""
-    bad = {"dr_t": float("nan")} if "input" in what else None
+    """A negative or non-finite step, a non-finite input (the stamp too, whether used or
+    not): the same message from both; the native FMU returns fmi2Error (the Python FMU
+    fmi2Discard: pythonfmu 0.7.0 has no fmi2Error for a step)."""
+    bad = ({"t_s": float("inf")} if "t_s" in what else {"dr_t": float("nan")}) \
+        if "input" in what else None
     msgs = {f.stem: _errors(f, "grid", t0=t0, h=h, inputs=bad) for f in (py_fmu, c_fmu)}
     py, c = (next(m for m in msgs[k] if what in m) for k in ("Trajectory", "TrajectoryNative"))
     assert py.split("StepError: ")[1] == c.split("StepError: ")[1]
@@ -149,12 +214,15 @@ def test_steps_that_cannot_be_taken_give_the_same_message(py_fmu, c_fmu, t0, h, 
     assert _step_status(c_fmu, h, bad) == status
 
 
-def _step_status(fmu, h, inputs=None) -> str:
-    """The status name of one doStep(0, h) after initialization (inputs set before it)."""
+def _step_status(fmu, h, inputs=None, params=None) -> str:
+    """The status name of one doStep(0, h) after initialization with the parameters
+    (inputs set before the step)."""
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     s = slave(fmu, extract(str(fmu)), "status")
     s.setupExperiment(startTime=0.0)
+    if params:
+        s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
     s.enterInitializationMode()
     s.exitInitializationMode()
     if inputs:
@@ -232,8 +300,9 @@ def test_fmpy_validate_reports_no_problem(c_fmu):
 
 
 #: inputs a + b t for the C host: the tool moving at 12 mm/s, the force rising through
-#: the thresholds b3 and b3 + v_e into the adaptive branch
-RAMP = {"r_t": (-0.08, 0.012), "dr_t": (0.012, 0.0), "f_t": (0.0, 1.0)}
+#: the thresholds b3 and b3 + v_e into the adaptive branch, stamped half a period before
+#: the step's start (stamped = 1: the anchor half a period along the hold)
+RAMP = {"r_t": (-0.08, 0.012), "dr_t": (0.012, 0.0), "f_t": (0.0, 1.0), "t_s": (-T / 2, 1.0)}
 
 
 def test_runs_in_a_plain_c_host_without_python(c_host, c_fmu, py_fmu, unpacked):
@@ -242,12 +311,14 @@ def test_runs_in_a_plain_c_host_without_python(c_host, c_fmu, py_fmu, unpacked):
     n = 300
     p = run_host(c_host, unpacked(c_fmu), md, n, T, env={},
                  inputs={vr[k]: ab for k, ab in RAMP.items()},
-                 outputs=[vr[o] for o in OUTPUTS], extra=["--no-python"])
+                 outputs=[vr[o] for o in OUTPUTS], params={vr["stamped"]: 1.0},
+                 extra=["--no-python"])
     assert p.returncode == 0, p.stderr
     assert "library unloaded" in p.stderr
     y = np.array([[float(x) for x in line.split(",")] for line in p.stdout.splitlines()])
     np.testing.assert_array_equal(y[:, 0], np.arange(n + 1) * T)
     times = np.arange(n + 1) * T
-    u = np.c_[[RAMP[k][0] + RAMP[k][1] * times for k in INPUTS]].T
-    np.testing.assert_array_equal(y[:, 1:], drive(py_fmu, u, times, h=T))
+    u = np.c_[[RAMP[k][0] + RAMP[k][1] * times for k in STAMPED]].T
+    np.testing.assert_array_equal(y[:, 1:], drive(py_fmu, u, times, {"stamped": 1}, h=T,
+                                                  inputs=STAMPED))
     assert set(y[:, 1 + OUTPUTS.index("adapting")]) == {0.0, 1.0}

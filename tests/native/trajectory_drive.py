@@ -11,22 +11,24 @@ from fmpy import extract, read_model_description
 from native_drive import slave
 
 INPUTS = ("r_t", "dr_t", "f_t")
+#: with the stamp of the tool state they describe (stamped = 1)
+STAMPED = INPUTS + ("t_s",)
 OUTPUTS = ("r_td", "dr_td", "ddr_td", "r_tc", "v_c", "adapting")
 T = 1.0 / 300.0
 
 
 def drive(fmu, u: np.ndarray, times, params: dict | None = None,
-          h: float | None = None) -> np.ndarray:
+          h: float | None = None, inputs=INPUTS) -> np.ndarray:
     """Start at ``times[0]`` with the inputs ``u[0]``, then step from ``times[k]`` to
     ``times[k + 1]`` (step size ``times[k + 1] - times[k]``, or ``h`` if given, as a master
-    stepping by a fixed h passes it) with the inputs ``u[k]`` set before the step. Returns
-    the outputs (columns: OUTPUTS) after initialization and after each step: len(times)
-    rows."""
+    stepping by a fixed h passes it) with the inputs ``u[k]`` (columns: ``inputs``) set
+    before the step. Returns the outputs (columns: OUTPUTS) after initialization and after
+    each step: len(times) rows."""
     md = read_model_description(str(fmu))
     unzip = extract(str(fmu))
     try:
         vr = {v.name: v.valueReference for v in md.modelVariables}
-        ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
+        ivr, ovr = [vr[n] for n in inputs], [vr[n] for n in OUTPUTS]
         s = slave(fmu, unzip, "drive")
         s.setupExperiment(startTime=float(times[0]))
         if params:
@@ -64,3 +66,4 @@ def random_times(rng: np.random.Generator, t0: float, n: int, h_max: float) -> n
     h[rng.integers(0, n, max(1, n // 20))] = h_max
     h[rng.integers(0, n, max(1, n // 50))] = 0.0
     return t0 + np.r_[0.0, np.cumsum(h)]
+

@@ -1,6 +1,6 @@
 """Drive a process FMU (Python or native) through an input table with fmpy, and the input
 tables the agreement tests use: the tool moving along the edge through contact and every
-burr section, on the straight edge and on the arc."""
+burr section, on the straight edge and on the arc, stamped with its time (t_x)."""
 from __future__ import annotations
 
 import shutil
@@ -11,7 +11,7 @@ from fmpy.fmi2 import FMU2Slave
 
 from orchestration.instance import Logger
 
-INPUTS = ("x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]")
+INPUTS = ("x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]", "t_x")
 
 
 def Log():
@@ -70,7 +70,7 @@ def straight_table(n: int = 400, h: float = 1e-3, L: float = 0.85) -> np.ndarray
     """The tool on the straight edge x1 = L: r_n oscillates +-0.4 mm about -0.15 mm with a
     period of 0.08 s (in and out of contact), r_t sweeps -0.12 .. 0.12 m (every burr
     section and beyond both ends) with a speed that falls to zero every 0.1 s (the
-    regularized sign)."""
+    regularized sign); t_x, the time of that tool state, is k h at row k."""
     t = np.arange(n) * h
     T = n * h
     wn = 2 * np.pi / 0.08
@@ -80,7 +80,7 @@ def straight_table(n: int = 400, h: float = 1e-3, L: float = 0.85) -> np.ndarray
     vt = 0.24 / T
     r_t = -0.12 + vt * (t - np.sin(w * t) / w)
     dr_t = vt * (1 - np.cos(w * t))
-    return np.c_[L + r_n, r_t, dr_n, dr_t]
+    return np.c_[L + r_n, r_t, dr_n, dr_t, t]
 
 
 def arc_table(n: int = 400, h: float = 1e-3, c=(1.05, 0.0), R: float = 0.2) -> np.ndarray:
@@ -95,7 +95,7 @@ def arc_table(n: int = 400, h: float = 1e-3, c=(1.05, 0.0), R: float = 0.2) -> n
     drho, dphi = -dr_n, dr_t / R
     v1 = -drho * np.cos(phi) + rho * np.sin(phi) * dphi
     v2 = drho * np.sin(phi) + rho * np.cos(phi) * dphi
-    return np.c_[x1, x2, v1, v2]
+    return np.c_[x1, x2, v1, v2, rt[:, 4]]
 
 
 def rel_diff(a: np.ndarray, b: np.ndarray) -> float:

@@ -23,15 +23,16 @@ import pytest
 from fmpy import read_model_description
 
 from native_host import run_host, unpack
-from native_drive import rel_diff, run
+from native_drive import INPUTS, rel_diff, run
 from orchestration import build
 
 H = 1e-3
 N = 300
 #: inputs a + b t: the tool enters the straight edge (x1 crosses L = 0.85 m at t = 0.2 s)
-#: while moving along it across burr sections 1 and 2 (x2 from -0.11 m at 0.1 m/s)
+#: while moving along it across burr sections 1 and 2 (x2 from -0.11 m at 0.1 m/s), stamped
+#: with its time t_x = t
 RAMP = {"x_tip[1]": (0.8498, 1e-3), "x_tip[2]": (-0.11, 0.1), "v_tip[1]": (1e-3, 0.0),
-        "v_tip[2]": (0.1, 0.0)}
+        "v_tip[2]": (0.1, 0.0), "t_x": (0.0, 1.0)}
 
 
 def _vrs(md):
@@ -56,14 +57,14 @@ def test_native_fmu_runs_in_a_plain_c_host_without_python(c_host, native_fmu, py
     np.testing.assert_array_equal(y[:, 0], np.arange(N + 1) * H)
     # the same inputs through the Python process FMU in fmpy
     t = np.arange(N) * H
-    u = np.c_[[RAMP[k][0] + RAMP[k][1] * t for k in ("x_tip[1]", "x_tip[2]", "v_tip[1]",
-                                                     "v_tip[2]")]].T
+    u = np.c_[[RAMP[k][0] + RAMP[k][1] * t for k in INPUTS]].T
     names, y_py = run(python_fmu, u, H)
     assert names == outs
     r = rel_diff(y[:N, 1:], y_py[1::2])
     print(f"C host vs fmpy + Python FMU: max relative difference {r:.3g}")
     assert r <= 1e-12
     assert y[:, 1 + outs.index("in_contact")].max() == 1.0
+    np.testing.assert_array_equal(y[:N, 1 + outs.index("t_s")], t)      # the stamp passed on
 
 
 def _python_run(c_host, fmu, unpacked, env, steps=30, h=1.0 / 300):

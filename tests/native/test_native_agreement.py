@@ -1,6 +1,7 @@
 """Standalone, driven by the same input table, the C and the Python process FMUs give the
 same outputs to 1e-12 relative (measured: bit for bit): the straight edge through
-contact and every burr section, the arc edge, other burr sections, the burr CSV table."""
+contact and every burr section, the arc edge, other burr sections, the burr CSV table;
+the stamp t_s is the input t_x in both."""
 from __future__ import annotations
 
 import numpy as np
@@ -35,6 +36,9 @@ def test_straight_edge_through_contact_and_every_burr_section(python_fmu, native
     assert {0.0, 5.0, 10.0, 20.0, 8.0} <= heights            # no burr, sections 1..4
     assert _col(names, y, "removed_volume")[-1] > 0
     assert np.any(np.abs(_col(names, y, "dr_t")) < 1e-3)     # the regularized sign too
+    # t_s is t_x: at initialization (row 0's), at each step's start and after it
+    np.testing.assert_array_equal(_col(names, y, "t_s"), np.r_[u[0, 4], np.repeat(u[:, 4], 2)])
+    assert u[-1, 4] > 0.3
 
 
 def test_arc_edge(python_fmu, native_fmu):

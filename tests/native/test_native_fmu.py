@@ -13,7 +13,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-from native_drive import slave, straight_table
+from native_drive import INPUTS, slave, straight_table
 from orchestration import interface
 
 
@@ -57,8 +57,8 @@ def test_fmu_state_get_set_and_serialize(native_fmu):
     s.enterInitializationMode()
     s.exitInitializationMode()
     u = straight_table(n=60)
-    ins = [vr[n] for n in ("x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]")]
-    out = [vr[n] for n in ("removed_volume", "lambda", "F_tip[2]")]
+    ins = [vr[n] for n in INPUTS]
+    out = [vr[n] for n in ("removed_volume", "lambda", "F_tip[2]", "t_s")]
 
     def steps(k0, k1):
         for k in range(k0, k1):
@@ -75,7 +75,7 @@ def test_fmu_state_get_set_and_serialize(native_fmu):
     again = s.deSerializeFMUstate(blob)
     s.setFMUstate(again)
     assert steps(30, 60) == ref
-    assert ref[0] > 0
+    assert ref[0] > 0 and ref[3] == u[59, 4]
     s.freeFMUstate(state)
     s.freeFMUstate(again)
     s.terminate()

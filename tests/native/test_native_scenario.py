@@ -2,7 +2,8 @@
 DeburringSystemNative.ssp, whose four components are PlantNative, ProcessNative,
 TrajectoryNative and ControllerNative): the same system but for the components' sources,
 and over the full 12 s every recorded column within 1e-9 of its largest magnitude of the
-Python cell's, with the same summary figures to the digits `deburr simulate` prints.
+Python cell's, with the same summary figures to the digits `deburr simulate` prints, in
+Gauss-Seidel and in Jacobi order (the coupling stamps t_x, t_s make both right).
 
 Measured per role (one twin swapped in at a time): the process and the trajectory bit for
 bit (tested together below); the plant and the controller each carry the rounding of their setup (the plant's modal
@@ -20,8 +21,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cell_figures import RTOL, columns_rel, printed
-from orchestration import run, system
+from cell_figures import RTOL, columns_rel, figures, printed
+from orchestration import expect, run, system
 from orchestration.scenario import load
 from orchestration.ssp import read_ssp
 from orchestration.wiring import check_system
@@ -78,6 +79,31 @@ def test_paper_scenario_all_native_agrees_with_the_python_cell(native_ssp, paper
     assert printed(sc, c) == printed(sc_py, py)
     assert py["Process.lambda"].max() > 1.0                  # the tool is cutting
     assert sum(line.startswith("section ") for line in printed(sc, c)) == 3
+
+
+def test_under_jacobi_the_native_cell_agrees_with_the_python_cell(native_ssp, dist_system,
+                                                                  paper_python_run, tmp_path):
+    """Stepped Jacobi-style (every FMU on the outputs of the previous exchange: the plant's
+    force about the state before its last step, the trajectory's inputs a step old, as
+    their stamps t_s say): every recorded column of the native cell within RTOL of the
+    Python cell's, the same printed figures, every expectation met, and other figures than
+    Gauss-Seidel's (the coupling order changes the run)."""
+    sc_py, sc = load(system.PAPER_SCENARIO), load(NATIVE_SCENARIO)
+    rec_py, _, alg_py = run.run_one(sc_py, dist_system / sc_py.system, tmp_path / "py.csv",
+                                    algorithm="jacobi")
+    rec, _, alg = run.run_one(sc, native_ssp, tmp_path / "native.csv", algorithm="jacobi")
+    assert alg_py == alg == "jacobi"
+    py, c = rec_py.result(), rec.result()
+    assert py.dtype.names == c.dtype.names and len(c) == round(12.0 * 300) + 1
+    rel = columns_rel(c, py)
+    worst = max(rel, key=rel.get)
+    print(f"jacobi: worst column: {worst}, {rel[worst]:.3g} of its largest magnitude")
+    assert rel[worst] <= RTOL, worst
+    lines = printed(sc, c)
+    assert lines == printed(sc_py, py)
+    outcomes = expect.check(sc, {"full": {**figures(sc, c), "status": "ok"}})
+    assert len(outcomes) == 6 and all(o.ok for o in outcomes), [o.line() for o in outcomes]
+    assert lines[0] != printed(*paper_python_run)[0]
 
 
 def test_the_process_and_trajectory_twins_in_the_cell_bit_for_bit(dist_system, paper_python_run,

@@ -67,20 +67,34 @@ def outputs(arm, x) -> list:
             py - rigid[1], energy]
 
 
-def run_model(arm, x0, u, h, h_max, integrator=0, constants=None) -> np.ndarray:
-    """slave.Plant's steps of h from x0 with the inputs u[k] (tau, F_tip), in-process, on
-    ``constants`` (default: the arm's own); DOP853 with sequential stage sums. The outputs
-    after each step and at the start: len(u) + 1 rows."""
+def run_model(arm, x0, u, h, h_max, integrator=0, constants=None, t0=0.0) -> np.ndarray:
+    """slave.Plant's steps of h from t0 + k h with the inputs u[k] (tau, F_tip; or tau,
+    F_tip, dF_dx, dF_dv, t_s: force_jacobian = 1, the force linear about the state whose
+    time is t_s, the current one or the one before the last step, as slave.Plant._state_at
+    chooses it), in-process, on ``constants`` (default: the arm's own); DOP853 with
+    sequential stage sums (without the force Jacobian). The outputs after each step and at
+    the start: len(u) + 1 rows."""
     if constants is not None:
         arm = dataclasses.replace(arm, fast=constants)
     n_sub = max(1, math.ceil(h / h_max - 1e-9))
     x = list(x0)
+    t_x, prev = t0, None          # the time of x; the state before the last step, its time
     rows = [outputs(arm, x)]
-    for row in u:
+    for k, row in enumerate(u):
         tau, F = [float(row[0]), float(row[1])], [float(row[2]), float(row[3])]
+        lin = None
+        if len(row) > 4:
+            t_s = float(row[12])
+            base = x if t_s == t_x else prev[0] if prev and t_s == prev[1] else None
+            assert base is not None, f"stamp t_s = {t_s!r} s of neither state"
+            lin = model.linear_force_of(arm, base, [float(v) for v in row[4:8]],
+                                        [float(v) for v in row[8:12]])
         if integrator:
-            x = dop853_sequential(arm.fast, x, tau, F[0], F[1], h / n_sub, n_sub)
+            assert lin is None
+            x_next = dop853_sequential(arm.fast, x, tau, F[0], F[1], h / n_sub, n_sub)
         else:
-            x = model.step_list(arm, x, tau, F, h, n_sub, "rk4")
+            x_next = model.step_list(arm, x, tau, F, h, n_sub, "rk4", lin=lin)
+        prev, x = (x, t_x), x_next
+        t_x = (t0 + k * h) + h                 # the communication point plus the step
         rows.append(outputs(arm, x))
     return np.array(rows)

@@ -27,7 +27,8 @@ from fmpy.validation import validate_fmu
 
 from native_drive import slave
 from native_host import run_host
-from orchestration import interface
+from orchestration import interface, run, system
+from orchestration.scenario import load
 from fmus import params as record
 from fmus.plant import fast, integrators, model
 from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
@@ -75,16 +76,35 @@ def probe(c_fmu, tmp_path_factory):
     return Probe(compile_probe(tmp_path_factory.mktemp("plant_probe")))
 
 
-@pytest.fixture(scope="module")
-def paper_inputs(paper_python_run):
-    """The paper scenario's 12 s (Python cell): the plant's parameters there, its inputs
-    at each row (Controller.tau, Process.F_tip: what the plant got before its step from
-    t_k) and its recorded outputs."""
-    sc, r = paper_python_run
-    u = np.c_[r["Controller.tau[1]"], r["Controller.tau[2]"], r["Process.F_tip[1]"],
-              r["Process.F_tip[2]"]]
+#: the plant's inputs with force_jacobian = 1 (the paper cell's): torques, the force, its
+#: Jacobians and their stamp
+JACOBIAN_INPUTS = INPUTS + tuple(f"dF_d{w}[{i}]" for w in "xv" for i in range(1, 5)) + ("t_s",)
+
+
+def _plant_inputs(sc, r, names):
+    """The plant's parameters in a run of scenario sc, its inputs ``names`` at each row of
+    the recorded rows r (Controller.tau, Process.F_tip, ...: what the plant got before its
+    step from t_k) and its recorded outputs."""
+    u = np.c_[[r[("Controller." if n.startswith("tau") else "Process.") + n] for n in names]].T
     recorded = np.c_[[r[f"Plant.{n}"] for n in OUTPUTS]].T
     return dict(sc.parameters["Plant"]), u, recorded
+
+
+@pytest.fixture(scope="module")
+def paper_inputs(paper_python_run):
+    """The paper scenario's 12 s (Python cell, force_jacobian = 1): the plant's parameters,
+    inputs (torques, force, its Jacobians and their stamp) and outputs."""
+    return _plant_inputs(*paper_python_run, JACOBIAN_INPUTS)
+
+
+@pytest.fixture(scope="module")
+def paper_held_inputs(dist_system, tmp_path_factory):
+    """The paper scenario's 12 s in the Python cell with the force held over each step
+    (Plant.force_jacobian = 0): the plant's parameters, inputs (torques, force), outputs."""
+    sc = load(system.PAPER_SCENARIO, ["Plant.force_jacobian=0"])
+    csv = tmp_path_factory.mktemp("paper_held") / "paper_held.csv"
+    rec, _, _ = run.run_one(sc, dist_system / sc.system, csv)
+    return _plant_inputs(sc, rec.result(), INPUTS)
 
 
 # ------------------------------------------------------------------ the arithmetic, bit for bit
@@ -179,15 +199,13 @@ def test_frequency_function_agrees_with_numpy(probe):
 
 # ------------------------------------------------------------------ the FMUs, end to end
 
-def test_paper_scenario_inputs(py_fmu, c_fmu, probe, paper_inputs):
-    """The plant's recorded inputs of the paper run (RK4, two substeps per T): the Python
-    FMU gives the run's plant outputs again, bit for bit; PlantNative gives what the Python
-    plant gives on the C arm's constants, bit for bit, and the Python FMU's outputs to
-    1e-12 of each output's range (seen: 3e-13, in tip_deflection and q_f[4])."""
-    params, u, recorded = paper_inputs
+def _replay(py_fmu, c_fmu, probe, params, u, recorded, inputs):
+    """Both FMUs driven by a run's recorded plant inputs: the Python FMU gives the run's
+    plant outputs again, bit for bit; PlantNative gives what the Python plant gives on the
+    C arm's constants, bit for bit. Returns both outputs."""
     times = np.arange(len(u)) * T
-    freq_py, y_py = drive(py_fmu, u, times, params, h=T)
-    freq_c, y_c = drive(c_fmu, u, times, params, h=T)
+    freq_py, y_py = drive(py_fmu, u, times, params, h=T, inputs=inputs)
+    freq_c, y_c = drive(c_fmu, u, times, params, h=T, inputs=inputs)
     np.testing.assert_array_equal(y_py, recorded)
     rec = dataclasses.replace(PlantFmuParams(), **params)
     kc, _, freq = probe.build(_vector(rec))
@@ -196,9 +214,34 @@ def test_paper_scenario_inputs(py_fmu, c_fmu, probe, paper_inputs):
     x0 = model.initial_state(arm).tolist()
     twin = run_model(arm, x0, u[:-1], T, rec.h_max, constants=constants_from_flat(kc))
     np.testing.assert_array_equal(y_c, twin)
-    assert np.max(column_rel_diff(y_py, y_c)) < 1e-12
     np.testing.assert_allclose(freq_c, freq_py, rtol=2e-15)
     assert np.ptp(y_c[:, OUTPUTS.index("x_tip[2]")]) > 0.1       # the tool moved along the edge
+    return y_py, y_c
+
+
+def test_paper_scenario_inputs(py_fmu, c_fmu, probe, paper_inputs):
+    """The plant's recorded inputs of the paper run (RK4, two substeps per T, the force
+    linear about the stamped tool state): the Python FMU gives the run's plant outputs
+    again, and PlantNative the Python plant's on the C arm's constants, bit for bit. (Open
+    loop, the recorded torques against a force that follows the arm's own state have a
+    growing mode, about e^(0.9 t/s) from 6 s on: the setups' rounding, 4e-11 of an output's
+    range up to 6 s, grows in v_tip[2] to 1.1e-10 at 8 s and 4e-9 at 12 s, measured; in
+    the closed cell it stays below 3e-11, test_native_scenario.py.)"""
+    params, u, recorded = paper_inputs
+    assert params["force_jacobian"] == 1 and 0 < np.count_nonzero(u[:, 4]) < len(u)
+    _replay(py_fmu, c_fmu, probe, params, u, recorded, JACOBIAN_INPUTS)
+
+
+def test_paper_scenario_inputs_force_held(py_fmu, c_fmu, probe, paper_held_inputs):
+    """The same with the force held over each step (force_jacobian = 0: the arm free under
+    the recorded torques and forces): bit for bit as above, and the Python FMU's outputs to
+    1e-12 of each output's range (seen: 3e-13, in tip_deflection and q_f[4])."""
+    params, u, recorded = paper_held_inputs
+    assert params["force_jacobian"] == 0
+    y_py, y_c = _replay(py_fmu, c_fmu, probe, params, u, recorded, INPUTS)
+    rel = column_rel_diff(y_py, y_c)
+    print(f"held force: {rel.max():.3g} of the range of {OUTPUTS[int(np.argmax(rel))]}")
+    assert np.max(rel) < 1e-12
 
 
 CASES = {

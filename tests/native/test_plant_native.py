@@ -225,8 +225,8 @@ def test_paper_scenario_inputs(py_fmu, c_fmu, probe, paper_inputs):
     again, and PlantNative the Python plant's on the C arm's constants, bit for bit. (Open
     loop, the recorded torques against a force that follows the arm's own state have a
     growing mode, about e^(0.9 t/s) from 6 s on: the setups' rounding, 4e-11 of an output's
-    range up to 6 s, grows in v_tip[2] to 1.1e-10 at 8 s and 4e-9 at 12 s, measured; in
-    the closed cell it stays below 3e-11, test_native_scenario.py.)"""
+    range up to 6 s, grows in v_tip[2] to 1.1e-10 at 8 s and 4e-9 at 12 s, measured; the
+    closed cell keeps it at 4e-11, test_native_scenario.py.)"""
     params, u, recorded = paper_inputs
     assert params["force_jacobian"] == 1 and 0 < np.count_nonzero(u[:, 4]) < len(u)
     _replay(py_fmu, c_fmu, probe, params, u, recorded, JACOBIAN_INPUTS)

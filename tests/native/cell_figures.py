@@ -7,7 +7,9 @@ import numpy as np
 from orchestration import expect, report, run
 
 #: the largest |native - Python| of a recorded column over its largest |Python| allowed
-#: (measured: 6e-11 in our master, 3e-10 in libcosim at T, both in Plant.dq_f[4])
+#: (measured on the paper cell with its coupling stamps: 2.5e-11 in our master in
+#: Gauss-Seidel order, in Plant.dq_f[4]; 4.1e-11 in Jacobi order and 4.4e-11 in libcosim at
+#: T, in Controller.f_mt)
 RTOL = 1e-9
 
 def columns_rel(got, ref) -> dict[str, float]:

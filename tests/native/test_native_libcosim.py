@@ -4,11 +4,12 @@ with the Python FMUs, in the same host with the same algorithm (libcosim's fixed
 Jacobi-type), over the scenario's 12 s.
 
 * At round(1e9/300) ns, every FMU every step: every output of every component within 1e-9
-  of its largest magnitude of the Python SSP's (measured: 3.1e-10, in Plant.dq_f[4]), and
+  of its largest magnitude of the Python SSP's (measured: 4.4e-11, in Controller.f_mt), and
   the same summary figures to the digits `deburr simulate` prints, so the native SSP meets
   exactly the scenario's criteria the Python SSP meets there.
-* At a tenth of that step, with the trajectory's input_age set to it (Jacobi coupling,
-  fmus/trajectory/readme.md): the native SSP meets every one of the paper's figures.
+* At a tenth of that step (Jacobi coupling: the trajectory's inputs a step old, their age
+  from their stamp t_s, fmus/trajectory/readme.md): the native SSP meets every one of the
+  paper's figures.
 * The cell for Jacobi-type hosts (scenarios/paper_jacobi.toml, the force Jacobian) all in C
   at round(1e9/300) ns: every one of the paper's figures."""
 from __future__ import annotations
@@ -41,10 +42,11 @@ def _columns(dist) -> list[tuple[str, str]]:
 
 def _cell(dist, tmp: Path, components: dict[str, str], divisor: int):
     """The paper scenario as an SSP whose every component communicates every T / divisor,
-    Trajectory.input_age = that step when it is below T; its scenario."""
+    Trajectory.input_age = that step when it is below T and the trajectory is not stamped
+    (a stamped one takes the age from t_s); its scenario."""
     sc = load(system.PAPER_SCENARIO)
     h = round(1e9 * T / divisor) * 1e-9
-    if divisor > 1:
+    if divisor > 1 and not sc.parameters["Trajectory"].get("stamped", 0):
         sc.parameters["Trajectory"]["input_age"] = h
     spec = system.spec_from_scenario(sc)
     for c in spec.components:

@@ -88,8 +88,8 @@ def test_the_slave_uses_the_jacobian_inputs_only_when_switched_on():
     for fj in (0, 1):
         s, ref = _slave(force_jacobian=fj, h_max=T / 2), _slave(h_max=T / 2)
         u = [0.3, -0.1, -2.0, -0.45]
-        s.uv[:] = u + list(A) + list(B) + [0.0]          # t_s: the state's time, the start
-        ref.uv[:] = u + [0.0] * 8 + [0.0]
+        s.uv[:] = u + list(A) + list(B)
+        ref.uv[:] = u + [0.0] * 8
         x0 = list(s.x)
         assert s.do_step(0.0, T) and ref.do_step(0.0, T)
         if fj:

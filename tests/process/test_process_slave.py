@@ -15,11 +15,11 @@ def test_the_process_computes_its_signals_once_per_inputs(monkeypatch):
     signals = pm.signals
     calls = mock.Mock(wraps=signals)          # counts the slave's calls
     monkeypatch.setattr(pm, "signals", calls)
-    s.uv[:] = [0.8501, 0.01, 0.0, 0.01, 0.0]    # x_tip, v_tip, t_x
+    s.uv[:] = [0.8501, 0.01, 0.0, 0.01]
     s.evaluate()
     assert s.do_step(0.0, 1e-3)                 # the signals of the outputs read
     assert calls.call_count == 1
-    assert tuple(s.yv[:-1]) == pm.step_of(0.0, signals(s.setup, s.uv[:4]), 1e-3)[1]
+    assert tuple(s.yv) == pm.step_of(0.0, signals(s.setup, s.uv), 1e-3)[1]
     s.uv[3] = 0.02
     s.evaluate()
     assert calls.call_count == 2                # new inputs: computed anew

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .archive import safe_extract
+from .ssp import read_ssd
 from .wiring import read_model
 
 
@@ -75,12 +76,13 @@ def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_ever
         execution = CosimExecution.from_ssp_file(str(Path(tmp)), step_size=ns)
         observer = CosimObserver.create_last_value()
         execution.add_observer(observer)
+        # each component's FMU by its source in the SSP (e.g. resources/PlantNative.fmu)
+        sources = {c.name: Path(tmp) / c.source
+                   for c in read_ssd((Path(tmp) / "SystemStructure.ssd").read_bytes()).components}
         vr = {}
         for comp, var in list(columns) + [(c, v) for c, v, _ in force]:
             if comp not in vr:
-                info = read_model(Path(tmp) / "resources" / f"{comp}.fmu") if \
-                    (Path(tmp) / "resources" / f"{comp}.fmu").exists() else None
-                vr[comp] = info
+                vr[comp] = read_model(sources[comp])
         index = {comp: execution.slave_index_from_instance_name(comp) for comp in vr}
         refs = [(index[c], vr[c].vars[v].vr) for c, v in columns]
         # one observer call per component: column positions and value references

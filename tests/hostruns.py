@@ -91,9 +91,20 @@ def _libcosim(dist: Path, file: str):
 
 
 def _fmpy_system_fmu(dist: Path, file: str):
+    """The system FMU through fmpy.simulate_fmu, its outputs under the components' names
+    (orchestration/system_slave.py OUTPUTS; in_contact is the process's r_n > 0)."""
+    import numpy as np
     from fmpy import simulate_fmu
-    return simulate_fmu(str(dist / file), stop_time=scenario().stop_time, step_size=T,
-                        output_interval=T, output=SUMMARY_COLUMNS)
+    from orchestration.system_slave import OUTPUTS
+    res = simulate_fmu(str(dist / file), stop_time=scenario().stop_time, step_size=T,
+                       output_interval=T, output=list(OUTPUTS))
+    cols = {"time": res["time"]}
+    cols.update({f"{c}.{v}": res[name] for name, (c, v) in OUTPUTS.items()})
+    cols["Process.in_contact"] = (res["r_n"] > 0.0).astype(float)
+    out = np.zeros(len(res), dtype=[(n, float) for n in cols])
+    for n, v in cols.items():
+        out[n] = v
+    return out
 
 
 RUNNERS = {"deburr simulate, Gauss-Seidel": (lambda d, f: _ours(d, f, "gauss-seidel"), "T"),

@@ -37,11 +37,10 @@ from fmus.modeldescription import describe
 # the units table and the C process FMU's build are importable from here too
 from fmus.units import DIMENSIONLESS, UNITS, UnitError, unit_exponents  # noqa: F401
 from .builderror import BuildError
-from .bundle import stage_package
+from .bundle import ROLE_REQUIRES, Package, stage_packages
 from . import native as native_fmus
 from .native import NATIVE_CFLAGS, find_c_compiler, fmi2_headers  # noqa: F401
 from .reproducible import fmu_guid, iso_time, set_guid, source_epoch, write_zip
-from .system_slave import FMUS_MODULES
 
 ROOT = Path(__file__).resolve().parent.parent
 FMUS = ROOT / "fmus"
@@ -50,6 +49,12 @@ FMUS = ROOT / "fmus"
 ROLES: dict[str, str] = {"plant": "Plant", "process": "Process",
                          "trajectory": "Trajectory", "controller": "Controller",
                          "sensors": "Sensors"}
+
+#: what the system FMU carries of our packages, under its own names
+SYSTEM_PACKAGES = (Package("orchestration", ROOT / "orchestration", "_deburr_system"),
+                   Package("fmus", FMUS, "_deburr_system_fmus"))
+#: the third-party modules the system FMU's code may import (its master runs on fmpy)
+SYSTEM_REQUIRES = ROLE_REQUIRES + ("fmpy",)
 
 #: the capabilities the role FMUs declare (their slaves save and restore their state)
 STATE_OPTIONS = {"canGetAndSetFMUstate": True, "canSerializeFMUstate": True}
@@ -112,7 +117,7 @@ def stage(role: str, where: Path, namespace_refs: int = NAMESPACE_REFS,
     if not start.exists():
         raise BuildError(f"fmus/{role}/slave.py is missing")
     name = ROLES[role]
-    stage_package(FMUS, start, "fmus", where / f"_deburr_{role}")
+    stage_packages(start, [Package("fmus", FMUS, f"_deburr_{role}")], where, ROLE_REQUIRES)
     script = where / f"deburr_{role}_fmu.py"
     script.write_text(entry_script(f"the deburr {name} FMU", f"_deburr_{role}.{role}.slave", name,
                                    namespace_refs, exit_guard))
@@ -229,18 +234,16 @@ def _bounds(root: ET.Element, slave) -> None:
 
 def build_system_fmu(dist: Path) -> Path:
     """``dist/DeburringSystem.fmu``: the SSP and our master inside one pythonfmu FMU, with
-    the modules of fmus it uses (the parameter records, the start pose's kinematics) as its
-    package ``_deburr_system_fmus`` (orchestration/system_slave.py)."""
+    the import closure of ``orchestration/system_slave.py`` as its packages
+    :data:`SYSTEM_PACKAGES` (orchestration/bundle.py: the modules of fmus it reaches, the
+    parameter records, the start pose's kinematics, become ``_deburr_system_fmus``)."""
     ssp = dist / "DeburringSystem.ssp"
     if not ssp.exists():
         raise BuildError(f"{ssp} is missing: build the SSP first")
-    here = ROOT / "orchestration"
     with tempfile.TemporaryDirectory(prefix="deburr_system_") as tmp:
         stage_dir = Path(tmp) / "stage"
-        stage_package(here, here / "system_slave.py", "orchestration", stage_dir / "_deburr_system")
-        for module in FMUS_MODULES:
-            stage_package(FMUS, FMUS.joinpath(*module.split(".")).with_suffix(".py"), "fmus",
-                          stage_dir / "_deburr_system_fmus")
+        stage_packages(ROOT / "orchestration" / "system_slave.py", SYSTEM_PACKAGES, stage_dir,
+                       SYSTEM_REQUIRES)
         (stage_dir / "DeburringSystem.ssp").write_bytes(ssp.read_bytes())
         script = stage_dir / "deburr_system_fmu.py"
         script.write_text(entry_script("the deburr system FMU", "_deburr_system.system_slave",

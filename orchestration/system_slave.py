@@ -27,7 +27,6 @@ from __future__ import annotations
 import atexit
 import dataclasses
 import hashlib
-import importlib
 import math
 import shutil
 import tempfile
@@ -37,6 +36,19 @@ from pythonfmu import (Fmi2Slave, Fmi2Causality, Fmi2Variability, Real, String,
                        DefaultExperiment)
 from pythonfmu.enums import Fmi2Status
 
+# Inside the FMU these name its own copy of fmus (the build rewrites them to the private
+# package _deburr_system_fmus: pythonfmu FMUs share sys.modules, orchestration/bundle.py).
+# All are imported now: a host may delete the folder this FMU was extracted to after its
+# first run, and a later instantiation would not find a module imported only then.
+from fmus import copies
+from fmus.controller import kinematics
+from fmus.controller.params import ControllerParams
+from fmus.params import check_value
+from fmus.plant.params import PlantFmuParams
+from fmus.process import edge
+from fmus.process.model import ProcessParams
+from fmus.trajectory.model import TrajectoryParams
+
 from .archive import SystemFileError, Unpacked
 from .instance import Logger
 from .master import Master, MasterError
@@ -45,26 +57,9 @@ from .wiring import load_models
 
 SSP_NAME = "DeburringSystem.ssp"
 
-#: The parameter records, the start pose's kinematics and the loaded-copies check are the
-#: fmus package's: the source tree's, or inside the FMU the copy build_system_fmu bundles
-#: under a private name (pythonfmu FMUs share sys.modules, orchestration/bundle.py).
-FMUS_PACKAGE = "fmus" if __package__ == "orchestration" else f"{__package__}_fmus"
-#: the modules of fmus this slave imports (build_system_fmu bundles their import closure)
-FMUS_MODULES = ("params", "copies", "plant.params", "process.model", "process.edge",
-                "trajectory.model", "controller.params", "controller.kinematics")
-# all imported now: a host may delete the folder this FMU was extracted to after its first
-# run, and a later instantiation would not find a module imported only then
-_MODULES = {m: importlib.import_module(f"{FMUS_PACKAGE}.{m}") for m in FMUS_MODULES}
-
-
-def _fmus(module: str):
-    return _MODULES[module]
-
-
-#: component -> (module of fmus, record class): the record of each component's parameters
-RECORDS = {"Plant": ("plant.params", "PlantFmuParams"), "Process": ("process.model", "ProcessParams"),
-           "Trajectory": ("trajectory.model", "TrajectoryParams"),
-           "Controller": ("controller.params", "ControllerParams")}
+#: component -> the record of its parameters
+RECORDS = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams,
+           "Controller": ControllerParams}
 
 #: the tool's start on the edge (a scenario's [start]): key -> (unit, description)
 START = {
@@ -130,8 +125,8 @@ def exposed_parameters() -> list[Exposed]:
     """Every parameter of the system FMU, from the parameter records (:data:`RECORDS`) and
     :data:`START`, in that order."""
     out = []
-    for comp, (module, cls) in RECORDS.items():
-        for f in dataclasses.fields(getattr(_fmus(module), cls)):
+    for comp, record in RECORDS.items():
+        for f in dataclasses.fields(record):
             m = f.metadata
             if "doc" not in m or m.get("causality", "parameter") != "parameter":
                 continue
@@ -153,7 +148,7 @@ def _checked(e: Exposed, value):
     if e.field is None:
         return float(value)
     try:
-        _fmus("params").check_value(e.field, value)
+        check_value(e.field, value)
     except ValueError as exc:
         raise ParameterError(f"{e.name}: {exc}") from None
     default = e.field.default
@@ -169,12 +164,11 @@ def start_pose(process: dict, plant: dict, start: dict) -> dict[str, dict[str, f
     does (orchestration/scenario.py ``apply_start``): the plant's initial joint angles by
     rigid inverse kinematics of the edge point, the trajectory's r_t0. ``process`` and
     ``plant``: the components' parameter values (over their records' defaults)."""
-    edge, kin = _fmus("process.edge"), _fmus("controller.kinematics")
     elbow = start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ParameterError(f"start.elbow = {elbow!r} must be 1 or -1")
-    pp = dataclasses.replace(getattr(_fmus("process.model"), "ProcessParams")(), **process)
-    arm = dataclasses.replace(getattr(_fmus("plant.params"), "PlantFmuParams")(), **plant)
+    pp = dataclasses.replace(ProcessParams(), **process)
+    arm = dataclasses.replace(PlantFmuParams(), **plant)
     try:
         e = edge.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
     except ValueError as exc:
@@ -182,7 +176,7 @@ def start_pose(process: dict, plant: dict, start: dict) -> dict[str, dict[str, f
     r_t, r_n = start.get("r_t", 0.0), start.get("r_n", 0.0)
     x = edge.point(e, r_n, r_t)
     try:
-        q = kin.inverse_kinematics(arm.l1, arm.l2, x, int(elbow))
+        q = kinematics.inverse_kinematics(arm.l1, arm.l2, x, int(elbow))
     except ValueError:
         raise ParameterError(f"start: the edge point ({x[0]:.4g}, {x[1]:.4g}) m (r_t = {r_t} m) "
                              f"is out of reach of the arm (l1 + l2 = {arm.l1 + arm.l2:.4g} m)") from None
@@ -214,7 +208,7 @@ class DeburringSystem(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        _fmus("copies").report_many_copies(self)
+        copies.report_many_copies(self)
         self.fmi_units, self.fmi_feedthrough, self.fmi_bounds = {}, {}, {}
         self.master = None
         self._failure: str | None = None

@@ -7,13 +7,16 @@ resources are checked against the closure ``modulefinder`` finds independently.
 from __future__ import annotations
 
 import modulefinder
+import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
 import pytest
 
 from orchestration import build
-from orchestration.bundle import BundleError, import_closure, stage_package
+from orchestration.bundle import (BundleError, Package, carried_imports, import_closure,
+                                  stage_packages)
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -51,9 +54,13 @@ def _names(root: Path, files) -> set[str]:
     return {f.relative_to(root.resolve()).as_posix() for f in files}
 
 
+def _closure(pkg: Path, **kw) -> list[Path]:
+    return import_closure(pkg / "a" / "slave.py", [Package("pkg", pkg, "_priv")], **kw)["pkg"]
+
+
 def test_the_closure_follows_every_kind_of_relative_import(tmp_path):
     pkg = _tree(tmp_path / "pkg", TREE)
-    assert _names(pkg, import_closure(pkg, pkg / "a" / "slave.py", "pkg")) == CLOSURE
+    assert _names(pkg, _closure(pkg)) == CLOSURE
 
 
 def test_a_module_added_to_the_closure_is_bundled_with_no_edit(tmp_path):
@@ -61,9 +68,11 @@ def test_a_module_added_to_the_closure_is_bundled_with_no_edit(tmp_path):
                                    "b/new.py": "z = 5\n", "edge.py": "e = 6\n",
                                    "a/fast.py": "from ..edge import e\n",
                                    "a/model.py": TREE["a/model.py"] + "from . import fast\n"})
-    written = stage_package(pkg, pkg / "a" / "slave.py", "pkg", tmp_path / "stage" / "_priv")
+    written = stage_packages(pkg / "a" / "slave.py", [Package("pkg", pkg, "_priv")],
+                             tmp_path / "stage")
     expect = CLOSURE | {"b/new.py", "edge.py", "a/fast.py"}
-    assert {p.as_posix() for p in written} == expect | {"a/readme.md", "b/readme.md"}
+    assert {p.as_posix() for p in written} == {f"_priv/{n}" for n in
+                                               expect | {"a/readme.md", "b/readme.md"}}
     staged = {p.relative_to(tmp_path / "stage" / "_priv").as_posix()
               for p in (tmp_path / "stage").rglob("*") if p.is_file()}
     assert staged == expect | {"a/readme.md", "b/readme.md"}
@@ -73,24 +82,76 @@ def test_a_module_added_to_the_closure_is_bundled_with_no_edit(tmp_path):
 def test_an_absolute_import_of_the_package_is_refused_with_its_place(tmp_path, line):
     pkg = _tree(tmp_path / "pkg", {**TREE, "a/model.py": "t = 1\n" + line})
     with pytest.raises(BundleError, match=r"a/model\.py:2: .*relative import"):
-        import_closure(pkg, pkg / "a" / "slave.py", "pkg")
+        _closure(pkg)
+
+
+#: a second package that ``pkg`` imports absolutely, in every form the bundle rewrites
+LIB = {"__init__.py": "", "units.py": "U = 7\n", "rec/__init__.py": "", "rec/params.py": "P = 8\n",
+       "rec/readme.md": "# rec\n", "rec/other.py": "O = 9\n"}
+CROSS = ("from lib.units import U\nimport lib.rec.params as lp\n\n\n"
+         "def late():\n    from lib import rec   # inside a function\n"
+         "    from lib.rec import (other,\n                         params)\n"
+         "    return U + lp.P + other.O + params.P + len(rec.__name__)\n")
+
+
+def _two(tmp_path, slave=CROSS, lib=LIB) -> tuple[Path, list[Package]]:
+    pkg = _tree(tmp_path / "pkg", {**TREE, "a/slave.py": TREE["a/slave.py"] + slave})
+    _tree(tmp_path / "lib", lib)
+    return pkg, [Package("pkg", pkg, "_priv"), Package("lib", tmp_path / "lib", "_priv_lib")]
+
+
+def test_an_absolute_import_of_another_carried_package_is_followed_and_rewritten(tmp_path):
+    pkg, packages = _two(tmp_path)
+    got = import_closure(pkg / "a" / "slave.py", packages)
+    assert _names(pkg, got["pkg"]) == CLOSURE
+    assert _names(tmp_path / "lib", got["lib"]) == {"__init__.py", "units.py", "rec/__init__.py",
+                                                    "rec/params.py", "rec/other.py"}
+    stage = tmp_path / "stage"
+    written = stage_packages(pkg / "a" / "slave.py", packages, stage)
+    assert Path("_priv_lib/rec/readme.md") in written
+    text = (stage / "_priv" / "a" / "slave.py").read_text()
+    assert carried_imports(text, ["lib"]) == [] != carried_imports(CROSS, ["lib"])
+    assert "from _priv_lib.units import U\nimport _priv_lib.rec.params as lp\n" in text
+    assert "from _priv_lib import rec" in text and "from _priv_lib.rec import (other," in text
+    assert text.count("\n") == (pkg / "a" / "slave.py").read_text().count("\n")
+    # the staged packages run with neither source tree importable
+    p = subprocess.run([sys.executable, "-I", "-c", "import sys; sys.path.insert(0, sys.argv[1]); "
+                        "from _priv.a.slave import late; print(late())", str(stage)],
+                       cwd=tmp_path / "stage", capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0 and p.stdout.strip() == str(7 + 8 + 9 + 8 + len("_priv_lib.rec")), p
+
+
+@pytest.mark.parametrize("line, what", [
+    ("import lib.units\n", r"'import lib\.units' binds the name lib"),
+    ("from orchestration.ssp import read_ssp\n", r"imports the package orchestration, which "
+                                                   r"this FMU does not carry"),
+    ("import importlib\nm = importlib.import_module('lib.units')\n", "a dynamic import"),
+    ("m = __import__('lib')\n", "a dynamic import"),
+    ("import matplotlib.pyplot as plt\n", r"imports matplotlib, which the FMU's host is not "
+                                           r"required to have"),
+])
+def test_an_import_the_bundle_cannot_carry_is_refused_with_its_place(tmp_path, line, what):
+    pkg, packages = _two(tmp_path, slave="")
+    (pkg / "a" / "model.py").write_text("t = 1\n\n\ndef f():\n    " + line.replace("\n", "\n    "))
+    with pytest.raises(BundleError, match=rf"a/model\.py:\d+: .*{what}"):
+        import_closure(pkg / "a" / "slave.py", packages, requires=("numpy",))
 
 
 def test_an_import_of_a_missing_module_is_refused(tmp_path):
     pkg = _tree(tmp_path / "pkg", {**TREE, "a/model.py": "from ..b.gone import t\n"})
     with pytest.raises(BundleError, match=r"a/model\.py:1: .*no module pkg\.b\.gone"):
-        import_closure(pkg, pkg / "a" / "slave.py", "pkg")
+        _closure(pkg)
 
 
-def _modulefinder_closure(tmp_path: Path, module: str) -> set[str]:
-    """The files of the ``fmus`` / ``orchestration`` modules that importing ``module``
-    imports (module level and inside functions), found by the standard library's
-    modulefinder on the source tree alone."""
+def _modulefinder_closure(tmp_path: Path, module: str, package: str | None = None) -> set[str]:
+    """The files of the modules of ``package`` (default: ``module``'s own, ``fmus`` or
+    ``orchestration``) that importing ``module`` imports (module level and inside
+    functions), found by the standard library's modulefinder on the source tree alone."""
     script = tmp_path / f"import_{module.replace('.', '_')}.py"
     script.write_text(f"import {module}\n")
     finder = modulefinder.ModuleFinder(path=[str(ROOT)])
     finder.run_script(str(script))
-    package = module.split(".")[0]
+    package = package or module.split(".")[0]
     return {Path(m.__file__).resolve().relative_to(ROOT / package).as_posix()
             for name, m in finder.modules.items() if name.split(".")[0] == package}
 
@@ -117,4 +178,27 @@ def test_each_fmu_bundles_exactly_the_import_closure_of_its_slave(dist, tmp_path
 def test_the_system_fmu_bundles_exactly_the_import_closure_of_its_slave(dist_system, tmp_path):
     py, other = _bundled(dist_system / "DeburringSystem.fmu", "_deburr_system")
     assert py == _modulefinder_closure(tmp_path, "orchestration.system_slave")
-    assert {"system_slave.py", "master.py", "ssp.py"} <= py and other == set()
+    assert {"system_slave.py", "master.py", "ssp.py", "components.py"} <= py and other == set()
+    py, other = _bundled(dist_system / "DeburringSystem.fmu", "_deburr_system_fmus")
+    closure = _modulefinder_closure(tmp_path, "orchestration.system_slave", "fmus")
+    assert py == closure
+    assert {"units.py", "params.py", "controller/params.py", "trajectory/model.py"} <= py
+    subpackages = {n.rsplit("/", 1)[0] for n in closure if "/" in n}
+    assert other == {f"{s}/readme.md" for s in subpackages if (ROOT / "fmus" / s / "readme.md").exists()}
+
+
+def _fmus_built(dist_system) -> list[Path]:
+    return sorted(dist_system.glob("DeburringSystem.fmu")) + [
+        dist_system / "fmus" / f"{n}.fmu" for n in build.ROLES.values()]
+
+
+def test_no_module_inside_an_fmu_imports_our_packages_by_name(dist_system):
+    """Every Python file an FMU carries (but pythonfmu's own): no absolute import of fmus or
+    orchestration, which do not exist inside the FMU under those names."""
+    for fmu in _fmus_built(dist_system):
+        with zipfile.ZipFile(fmu) as z:
+            sources = {n: z.read(n).decode() for n in z.namelist() if n.endswith(".py")
+                       and n.startswith("resources/") and not n.startswith("resources/pythonfmu/")}
+        assert len(sources) > 5, fmu
+        for name, text in sources.items():
+            assert carried_imports(text) == [], f"{fmu.name}: {name}"

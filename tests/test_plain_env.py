@@ -25,14 +25,11 @@ RUNS = {"Plant": (0.01, 1e-3, {"tau[1]": 0.1}),
         "Sensors": (0.1, T, {"eps[1]": 1e-5, "lambda_true": 1.0}),
         "DeburringSystem": (0.1, T, {})}
 
-#: runs each FMU of RUNS with fmpy.simulate_fmu and saves each result as <out>/<name>.npy
+#: runs each FMU of RUNS with fmpy.simulate_fmu, saves each result as <out>/<name>.npy and
+#: says whether our package is importable
 SCRIPT = r'''
-import json, sys
-try:
-    import fmus  # noqa: F401
-    print("our package is importable here"); sys.exit(3)
-except ImportError:
-    pass
+import importlib.util, json, sys
+print("our package:", importlib.util.find_spec("fmus") is not None)
 import fmpy
 import numpy as np
 folder, out, runs = sys.argv[1], sys.argv[2], json.loads(sys.argv[3])
@@ -53,15 +50,17 @@ def plain_python(tmp_path_factory):
     return py
 
 
-def _run_all(python, folder, out, cwd):
+def _run_all(python, folder, out, cwd, package: bool):
     """SCRIPT run by ``python`` (isolated: no PYTHONPATH, no user site, not the checkout on
-    sys.path) from ``cwd``, on the FMUs of RUNS in ``folder``; the results by name."""
+    sys.path) from ``cwd``, on the FMUs of RUNS in ``folder``, where our package is
+    importable or not (``package``); the results by name."""
     out.mkdir()
     script = cwd / "run_fmus.py"
     script.write_text(SCRIPT)
     p = subprocess.run([str(python), "-I", str(script), str(folder), str(out), json.dumps(RUNS)],
                        cwd=cwd, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
+    assert f"our package: {package}" in p.stdout
     return {name: np.load(out / f"{name}.npy") for name in RUNS}
 
 
@@ -85,8 +84,8 @@ def _assert_equal(a, b, what):
 def test_every_fmu_runs_without_our_package_as_it_runs_here(plain_python, fmu_folder, tmp_path):
     cwd = tmp_path / "cwd"
     cwd.mkdir()
-    plain = _run_all(plain_python, fmu_folder, tmp_path / "plain", cwd)
-    ours = _run_all(sys.executable, fmu_folder, tmp_path / "ours", cwd)
+    plain = _run_all(plain_python, fmu_folder, tmp_path / "plain", cwd, package=False)
+    ours = _run_all(sys.executable, fmu_folder, tmp_path / "ours", cwd, package=True)
     for name in RUNS:
         stop, h, _ = RUNS[name]
         assert len(plain[name]) == round(stop / h) + 1, name

@@ -64,10 +64,10 @@ def test_every_scenario_parameter_is_exposed_from_its_record(dist_system):
     from fmus.params import fields
     from orchestration.scenario import START_KEYS, component_records
     from orchestration.system import COMPONENTS
-    from orchestration.system_slave import RECORDS, _fmus
+    from orchestration.system_slave import RECORDS
     # the system FMU wraps DeburringSystem.ssp: the records of its components
     records = {c: r for c, r in component_records().items() if c in COMPONENTS}
-    assert {c: getattr(_fmus(m), cls) for c, (m, cls) in RECORDS.items()} == records
+    assert RECORDS == records
     params = _variables(dist_system)
     expected = {f"{c}.{f.name}": f for c, rec in records.items() for f in fields(rec)
                 if f.metadata["causality"] == "parameter"}

@@ -14,10 +14,13 @@ checked against its record, ``Controller.T`` / ``Trajectory.T`` also set the mac
 and a ``start.*`` value sets the plant's initial angles and the trajectory's r_t0 (as a
 scenario's ``[start]``). Outputs: :data:`OUTPUTS`.
 
-Failures are logged through the FMI logger with the one line ``deburr simulate`` prints
-(pythonfmu passes messages on with debug logging on: ``fmpy simulate --debug-logging``);
-the slave never raises into pythonfmu (an escaping exception is fmi2Fatal and loses the
-message, docs/pythonfmu.md), it refuses every later step instead.
+Failures are logged through the FMI logger with the one line ``deburr simulate`` prints,
+whatever the host's loggingOn (:class:`HostLogger`: pythonfmu 0.7.0 passes messages on only
+with it). A value refused is logged at fmi2ExitInitializationMode, where the whole parameter
+set is known; the slave never raises into pythonfmu (an escaping exception is fmi2Fatal,
+docs/pythonfmu.md), and pythonfmu's ExitInitializationMode can return nothing else, so the
+refusal's status is the first fmi2DoStep's fmi2Discard (pythonfmu's strongest short of
+fmi2Fatal, with fmi2Terminated set), as for every later step.
 
 The SSP is extracted once per process (per content, :func:`_unpacked`): instantiating the
 FMU again, or a fresh extraction of it, loads the inner FMUs' binaries from the same folders.
@@ -25,13 +28,15 @@ FMU again, or a fresh extraction of it, loads the inner FMUs' binaries from the 
 from __future__ import annotations
 
 import atexit
+import ctypes
 import dataclasses
 import hashlib
-import math
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
+import pythonfmu
 from pythonfmu import (Fmi2Slave, Fmi2Causality, Fmi2Variability, Real, String,
                        DefaultExperiment)
 from pythonfmu.enums import Fmi2Status
@@ -201,6 +206,56 @@ def _unpacked(ssp: Path) -> tuple[Unpacked, Path]:
     return _UNPACKED[key]
 
 
+#: the host's fmi2CallbackLogger: (componentEnvironment, instanceName, status, category, message)
+_FMI2_LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
+                                ctypes.c_char_p, ctypes.c_char_p)
+
+
+class HostLogger:
+    """The host's FMI logger, called directly: pythonfmu 0.7.0 passes a message on only while
+    the host has logging on (``PyLogger::log`` in pythonfmu-export/src/pythonfmu/Logger.hpp
+    tests ``debugLogging_``, set from fmi2Instantiate's loggingOn), so without it an error
+    would reach no host. :meth:`of` finds the logger behind the ``logger`` argument pythonfmu
+    gives the slave (the address of its ``Fmi2Logger``, fmi2.cpp), or None where that object
+    is not laid out as pythonfmu 0.7.0's Linux binary lays it out."""
+
+    #: offsets in pythonfmu 0.7.0's Fmi2Logger (libstdc++, x86_64): after the vtable pointer
+    #: and the flag, the instance name (std::string: data pointer, length), the categories
+    #: (std::vector) and the host's fmi2CallbackFunctions pointer
+    NAME, LENGTH, CALLBACKS = 16, 24, 72
+    #: in fmi2CallbackFunctions: logger, allocateMemory, freeMemory, stepFinished, then
+    #: componentEnvironment
+    ENVIRONMENT = 32
+
+    def __init__(self, function: int, environment: int, instance_name: str):
+        self._call = _FMI2_LOGGER(function)
+        self._environment = environment
+        self._name = instance_name.encode()
+
+    @classmethod
+    def of(cls, address, instance_name: str) -> "HostLogger | None":
+        """The host's logger behind pythonfmu's logger object at ``address`` (an int), after
+        checking that the object holds this instance's name where pythonfmu 0.7.0 keeps it."""
+        if not isinstance(address, int) or address == 0 or pythonfmu.__version__ != "0.7.0" \
+                or not sys.platform.startswith("linux") or ctypes.sizeof(ctypes.c_void_p) != 8:
+            return None
+        word = lambda a: ctypes.c_uint64.from_address(a).value      # noqa: E731
+        name = instance_name.encode()
+        if word(address + cls.LENGTH) != len(name) or \
+                ctypes.string_at(word(address + cls.NAME), len(name)) != name:
+            return None
+        callbacks = word(address + cls.CALLBACKS)
+        function = word(callbacks) if callbacks else 0
+        if not function:
+            return None
+        return cls(function, word(callbacks + cls.ENVIRONMENT), instance_name)
+
+    def __call__(self, status: Fmi2Status, category: str, message: str) -> None:
+        # the message is a format string for the host (FMI 2.0, fmi2CallbackLogger)
+        self._call(self._environment, self._name, int(status), category.encode(),
+                   message.replace("%", "%%").encode())
+
+
 class DeburringSystem(Fmi2Slave):
     """The deburring cell (plant, process, trajectory, controller FMUs and the deburr master) as one co-simulation FMU."""
 
@@ -208,6 +263,8 @@ class DeburringSystem(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        #: errors go to the host whatever its loggingOn (HostLogger; None: through pythonfmu)
+        self._host_logger = HostLogger.of(kwargs.get("logger"), self.instance_name)
         copies.report_many_copies(self)
         self.fmi_units, self.fmi_feedthrough, self.fmi_bounds = {}, {}, {}
         self.master = None
@@ -236,6 +293,15 @@ class DeburringSystem(Fmi2Slave):
                 name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
                 description=f"{comp}.{var}", getter=lambda n=name: float(self.out[n])),
                 nested=False)
+
+    def log(self, msg: str, status: Fmi2Status = Fmi2Status.ok, category: str | None = None,
+            debug=None):
+        """pythonfmu's ``log``, but an error (or worse) goes to the host's logger directly
+        (:class:`HostLogger`), so that it reaches the host whatever its loggingOn says."""
+        if status >= Fmi2Status.error and self._host_logger is not None:
+            self._host_logger(status, category or f"logStatus{status.name.capitalize()}", msg)
+        else:
+            super().log(msg, status, category)
 
     def _get(self, name):
         v = self.values[name]
@@ -313,13 +379,14 @@ class DeburringSystem(Fmi2Slave):
             self._fail(exc)
 
     def _fail(self, exc: BaseException):
-        """Log the failure as ``deburr simulate`` prints it; refuse every later step."""
+        """Log the failure as ``deburr simulate`` prints it; refuse every later step. The
+        outputs keep the values of the last communication point reached (the host's
+        fmi2LastSuccessfulTime; none at all when initialization failed)."""
         if isinstance(exc, (MasterError, SystemFileError, ParameterError)):
             self._failure = f"deburr: error: {exc}"
         else:
             self._failure = f"deburr: internal error: {type(exc).__name__}: {exc}"
         self.log(self._failure, Fmi2Status.error)
-        self.out = dict.fromkeys(self.out, math.nan)     # no result beyond the failure
         self._close()
 
     def _publish(self):

@@ -157,23 +157,69 @@ def test_the_start_pose_is_the_scenario_loaders():
 
 
 # ---------------------------------------------------------------- failures
-def _logged(dist_system, start_values):
+def _logged(dist_system, start_values, logging_on=False):
+    """A short run with ``start_values``, the host's loggingOn as given; its result and the
+    messages of status discard or worse (status, message)."""
     messages = []
 
     def logger(env, instance, status, category, message):
         messages.append((status, message.decode()))
     res = simulate_fmu(str(dist_system / "DeburringSystem.fmu"), stop_time=0.05,
-                       start_values=start_values, logger=logger, debug_logging=True)
+                       start_values=start_values, logger=logger, debug_logging=logging_on)
     return res, [(st, m) for st, m in messages if st >= 2]     # not the copies warning
 
 
-def test_an_invalid_parameter_is_logged_with_the_records_words(dist_system):
-    res, messages = _logged(dist_system, {"Controller.lambda_d": -1.0})
-    assert messages[0] == (3, "deburr: error: Controller.lambda_d: parameter lambda_d = -1.0 N "
-                              "is out of range: it must be >= 0.0 (desired contact normal force "
-                              "lambda_d of eq. 33)")
-    assert messages[1][1] == "cannot step at t = 0.0 s: " + messages[0][1]
-    assert np.isnan(res["lambda"][-1])
+LAMBDA_D = ("deburr: error: Controller.lambda_d: parameter lambda_d = -1.0 N is out of range: "
+            "it must be >= 0.0 (desired contact normal force lambda_d of eq. 33)")
+
+
+@pytest.mark.parametrize("logging_on", [False, True])
+def test_an_invalid_parameter_is_refused_with_the_records_words(dist_system, logging_on):
+    """The value, its unit and its valid range reach the host's logger once, as an error,
+    whether logging is on or not; the run stops before its first step, and no output is
+    NaN."""
+    res, messages = _logged(dist_system, {"Controller.lambda_d": -1.0}, logging_on)
+    assert messages == [(3, LAMBDA_D), (3, "cannot step at t = 0.0 s: " + LAMBDA_D)]
+    assert list(res["time"]) == [0.0, 0.0]           # fmpy stops at the discarded step
+    for name in res.dtype.names:
+        assert np.all(np.isfinite(res[name])), name
+
+
+def test_an_invalid_parameter_is_refused_at_initialization(dist_system, tmp_path):
+    """Through fmpy's FMU2Slave, logging off: the error is logged by
+    fmi2ExitInitializationMode, and the first fmi2DoStep returns fmi2Discard with
+    fmi2Terminated set (pythonfmu 0.7.0 returns nothing stronger short of fmi2Fatal)."""
+    from fmpy import calloc, extract, free, read_model_description
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
+                           fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard,
+                           fmi2Terminated)
+    fmu = dist_system / "DeburringSystem.fmu"
+    md = read_model_description(str(fmu))
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    messages = []
+
+    def logger(env, instance, status, category, message):
+        messages.append((status, message.decode()))
+    cb = fmi2CallbackFunctions()
+    cb.logger = fmi2CallbackLoggerTYPE(logger)
+    cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+    cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+    s = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(fmu), str(tmp_path / "x")),
+                  modelIdentifier=md.coSimulation.modelIdentifier, instanceName="system")
+    s.instantiate(callbacks=cb, loggingOn=False)
+    s.setReal([vr["Controller.lambda_d"]], [-1.0])
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    assert messages == []
+    s.exitInitializationMode()
+    assert messages == [(3, LAMBDA_D)]
+    with pytest.raises(FMICallException) as refused:
+        s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0 / 300.0)
+    assert refused.value.status == fmi2Discard and s.getBooleanStatus(fmi2Terminated)
+    assert np.all(np.isfinite(s.getReal([vr[n] for n in ("lambda", "f_t", "tau[1]")])))
+    s.terminate()
+    s.freeInstance()
 
 
 def test_a_run_failure_is_logged_as_deburr_simulate_prints_it(dist_system, tmp_path):

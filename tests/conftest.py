@@ -1,7 +1,9 @@
 """Shared fixtures: the FMUs and system files built once per test run."""
 from __future__ import annotations
 
+import subprocess
 import sys
+from importlib.metadata import version
 from pathlib import Path
 
 import pytest
@@ -26,6 +28,20 @@ def dist_system(dist) -> Path:
     from orchestration import system
     system.build_system(dist)
     return dist
+
+
+@pytest.fixture(scope="session")
+def plain_python(tmp_path_factory) -> Path:
+    """The Python of a fresh environment with only this environment's fmpy, numpy and
+    scipy: our package is not installed there."""
+    import venv
+    where = tmp_path_factory.mktemp("plainenv")
+    venv.EnvBuilder(with_pip=True, clear=True).create(where)
+    py = where / "bin" / "python"
+    plain = [f"{p}=={version(p)}" for p in ("fmpy", "numpy", "scipy")]
+    subprocess.run([str(py), "-m", "pip", "install", "-q", *plain], check=True, timeout=900,
+                   capture_output=True)
+    return py
 
 
 # pythonfmu 0.7.0 leaves the interpreter's teardown fragile: a faulty FMU that raised

@@ -1,5 +1,5 @@
 """Every FMU runs in a fresh Python environment that has only fmpy, numpy and scipy (the
-versions of this one): our package is not installed there, the FMUs carry all their code,
+versions of this one, ``plain_python`` in tests/conftest.py): our package is not installed there, the FMUs carry all their code,
 and each gives there what it gives here, bit for bit. The system FMU runs there through
 fmpy's command line (``fmpy simulate``) and its API (``fmpy.simulate_fmu``)."""
 from __future__ import annotations
@@ -7,15 +7,11 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import venv
-from importlib.metadata import version
 
 import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-#: what the plain environment has: this environment's fmpy, numpy and scipy
-PLAIN = [f"{p}=={version(p)}" for p in ("fmpy", "numpy", "scipy")]
 T = 1.0 / 300.0
 #: FMU -> (stop time, step size, start values) of each run
 RUNS = {"Plant": (0.01, 1e-3, {"tau[1]": 0.1}),
@@ -39,15 +35,6 @@ for name, (stop, h, start) in runs.items():
     np.save(f"{out}/{name}.npy", r)
     print(name, "ok", len(r))
 '''
-
-
-@pytest.fixture(scope="session")
-def plain_python(tmp_path_factory):
-    where = tmp_path_factory.mktemp("plainenv")
-    venv.EnvBuilder(with_pip=True, clear=True).create(where)
-    py = where / "bin" / "python"
-    subprocess.run([str(py), "-m", "pip", "install", "-q", *PLAIN], check=True, timeout=900)
-    return py
 
 
 def _run_all(python, folder, out, cwd, package: bool):

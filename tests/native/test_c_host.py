@@ -15,6 +15,7 @@ fmi2DoStep, get outputs, free, dlclose, exit).
 """
 from __future__ import annotations
 
+import re
 import subprocess
 import sys
 
@@ -226,3 +227,54 @@ def test_the_namespace_over_release_measured(guard_builds, tmp_path):
     plain, both = counts["plain"], counts["both"]
     assert plain[:2] == [1, 0]
     assert both == [both[0] - k for k in range(4)] and both[0] > build.NAMESPACE_REFS
+
+
+#: what a C host may print after its last FMI call when pythonfmu's finalization at exit
+#: crashes it: glibc's abort message (the test below)
+_TEARDOWN = re.compile(r"(free\(\)|malloc\(\)|double free|corrupted)[^\n]*\n?")
+
+
+def test_the_system_fmu_passes_the_checkers_calls_without_our_package(
+        checker, dist_system, unpacked, libpython, plain_python, paper_python_run):
+    """DeburringSystem.fmu under the FMU Compliance Checker's calls (tests/native/checker.c)
+    over its default experiment at its step (``fmuCheck -h 0.0033333333333333335``; at the
+    checker's default step, 12 s / 500, the FMU refuses the first step: not a multiple of
+    T), logging on, libpython preloaded and PYTHONPATH to the plain environment's
+    site-packages (fmpy, numpy, scipy; not our package): every call returns fmi2OK, nothing
+    is logged as an error or worse, the library is closed, and the outputs at 12 s are the
+    master's on the paper scenario bit for bit.
+
+    At exit, after the library is closed, the host then crashes in most runs (SIGSEGV or
+    glibc's abort, in a free() during Py_Finalize): pythonfmu 0.7.0 finalizes the
+    interpreter from its own thread (PyState::Worker in pythonfmu-export/src/pythonfmu/
+    PyState.hpp), the fragile teardown PythonFMU#228 reports; the exit guard removes the
+    double release of its state (docs/pythonfmu.md) but not this. Measured: 13 of 16 runs;
+    none of 16 with PYTHONMALLOC=malloc. The checks themselves are what is asserted."""
+    from orchestration.system_slave import OUTPUTS
+    fmu = dist_system / "DeburringSystem.fmu"
+    md = read_model_description(str(fmu))
+    by = {t: [] for t in ("Real", "Integer", "Boolean", "String")}
+    for v in md.modelVariables:
+        by[v.type].append(v)
+    purelib = subprocess.run([str(plain_python), "-I", "-c",
+                              "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                             capture_output=True, text=True, check=True).stdout.strip()
+    env = {**libpython, "PYTHONPATH": purelib}
+    folder = unpacked(fmu)
+    stop, h = float(md.defaultExperiment.stopTime), float(md.defaultExperiment.stepSize)
+    args = [str(checker), str(folder / "binaries" / "linux64" / "DeburringSystem.so"),
+            (folder / "resources").as_uri(), md.guid, repr(stop), repr(h)]
+    for t, vs in by.items():
+        args += [f"--{t.lower()}", ",".join(str(v.valueReference) for v in vs) or "-"]
+    p = subprocess.run(args, capture_output=True, text=True, env=env, cwd=folder, timeout=600)
+    checks, unloaded, after = p.stderr.partition("checker: library unloaded\n")
+    assert unloaded, f"exit {p.returncode}: {p.stderr[-3000:]}"    # every call: fmi2OK
+    assert not re.search(r"\((3|4)\): ", checks), checks[-3000:]
+    assert p.returncode in (0, -11, -6), p.stderr[-3000:]
+    assert _TEARDOWN.sub("", after).strip() == "", after    # a crash, if any, at exit only
+    values = [float(x) for x in p.stdout.split(",")]
+    assert values[0] == stop == 12.0
+    got = dict(zip((v.name for v in by["Real"]), values[1:]))
+    _, ref = paper_python_run
+    for name, (comp, var) in OUTPUTS.items():
+        assert got[name] == ref[f"{comp}.{var}"][-1], name

@@ -19,8 +19,6 @@ from __future__ import annotations
 
 import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -28,9 +26,7 @@ from fmpy import read_model_description
 
 from native_drive import write_table
 from native_host import run_host
-from orchestration import native
 
-HERE = Path(__file__).resolve().parent
 ROLES = ("Process", "Trajectory", "Plant", "Controller")
 #: the checker's defaults for an FMU without a DefaultExperiment
 STOP, N_STEPS = 1.0, 500
@@ -47,20 +43,6 @@ INPUTS = {
 }
 MEMCHECK = ("--error-exitcode=99", "--leak-check=full", "--errors-for-leak-kinds=definite",
             "-q")
-
-
-@pytest.fixture(scope="module")
-def checker(tmp_path_factory):
-    """tests/native/checker.c, compiled with the system C compiler."""
-    cc = native.find_c_compiler()
-    if cc is None or not sys.platform.startswith("linux"):
-        pytest.skip("needs a C compiler on Linux")
-    exe = tmp_path_factory.mktemp("checker") / "checker"
-    p = subprocess.run([*cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror",
-                        "-I", str(native.fmi2_headers()), str(HERE / "checker.c"), "-o", str(exe),
-                        "-ldl"], capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr
-    return exe
 
 
 @pytest.fixture(scope="module")

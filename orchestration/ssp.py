@@ -3,6 +3,8 @@
 :func:`write_ssp` writes one from a :class:`SystemSpec`; :func:`read_ssp` reads one back
 (our own or another tool's, within the subset used here: one system of FMU components,
 inline parameter bindings, connections, DefaultExperiment, our master annotation).
+Every component's inline ParameterSet is named :data:`PARAMETER_SET`; the reader applies
+every set it finds, whatever its name.
 
 Master settings are stored as an annotation of type ``org.deburr.master`` on the
 DefaultExperiment (elements of the namespace :data:`MASTER_NS`): the co-simulation
@@ -31,6 +33,9 @@ NS = {
 for _p, _u in NS.items():
     ET.register_namespace(_p, _u)
 MASTER_ANNOTATION = "org.deburr.master"
+#: the name of every component's ParameterSet: one name for the whole system, as hosts that
+#: apply one named set at initialization need (ecos: ``init(parameter_set=PARAMETER_SET)``)
+PARAMETER_SET = "parameters"
 #: the namespace of the master annotation's elements (version 1 of its content)
 MASTER_NS = NS["deburr"]
 
@@ -77,7 +82,7 @@ def _bindings(pbs, c: ComponentSpec) -> None:
     """Inline parameter values of one component (ssd:ParameterBinding/ssv:ParameterSet)."""
     pb = ET.SubElement(pbs, _q("ssd", "ParameterBinding"))
     pv = ET.SubElement(pb, _q("ssd", "ParameterValues"))
-    ps = ET.SubElement(pv, _q("ssv", "ParameterSet"), version="1.0", name=f"{c.name}-parameters")
+    ps = ET.SubElement(pv, _q("ssv", "ParameterSet"), version="1.0", name=PARAMETER_SET)
     params = ET.SubElement(ps, _q("ssv", "Parameters"))
     for k, v in c.parameters.items():
         p = ET.SubElement(params, _q("ssv", "Parameter"), name=k)

@@ -1,6 +1,6 @@
 """The cell in other hosts: the sampled controller at any communication step (in-process),
 the paper scenario under Jacobi coupling (our master's jacobi mode, composed by
-``bench/inprocess.py`` bit for bit, and libcosim at whole-nanosecond steps), the
+``bench/inprocess.py`` bit for bit, libcosim at whole-nanosecond steps, and ecos), the
 controller's one-sample compute delay, and a step that cannot be taken stopping libcosim
 with an error.
 
@@ -21,7 +21,7 @@ from bench import inprocess as ip
 from fmus.controller import model as cm
 from fmus.controller.slave import Controller
 from fmus.process import model as prm
-from orchestration import expect, interop, report, ssp as S, system
+from orchestration import ecos, expect, interop, report, run, ssp as S, system
 from orchestration.scenario import load
 
 T = 1.0 / 300.0
@@ -370,3 +370,74 @@ def test_a_step_that_cannot_be_taken_stops_libcosim_with_an_error(dist, tmp_path
     with pytest.raises(interop.LibcosimStepError, match="input dr_t = nan is not finite"):
         interop.run_libcosim(ssp, 0.1, h, [("Trajectory", "r_td")],
                              force=(("Trajectory", "dr_t", math.nan),))
+
+
+# ------------------------------------------------------------------ ecos
+
+def test_ecos_runs_the_jacobi_ssp_with_the_paper_expectations(dist_system, tmp_path):
+    """DeburringSystemJacobi.ssp in ecos (a C++ Jacobi-type host) at the SSP's own step, T
+    (every FMU's step size hint: ecos steps each every base step), its ParameterSet applied
+    by name: the whole 12 s meet every [expect] criterion of the paper scenario, from ecos's
+    own outputs; and they are our master's jacobi run of the same SSP to 1e-9 of each
+    signal's largest magnitude (ecos hands the FMUs communication points accumulated by
+    addition, ours are t0 + k T)."""
+    ssp = dist_system / "DeburringSystemJacobi.ssp"
+    assert ecos.ecos_steps(ssp, T) == ecos.step_size_hints(ssp) == dict.fromkeys(
+        system.COMPONENTS, T)
+    res = ecos.run_ecos(ssp, 12.0)
+    np.testing.assert_array_equal(res["time"], np.arange(3601) * T)
+    sc = load(system.JACOBI_SCENARIO)
+    assert _failed_expectations(sc, res) == []
+    rec, _, _ = run.run_one(sc, ssp, tmp_path / "master.csv")
+    ours = rec.result()
+    np.testing.assert_array_equal(ours["time"], res["time"])
+    common = [n for n in res.dtype.names if n in ours.dtype.names and n != "time"]
+    assert len(common) > 60
+    for n in common:
+        scale = max(np.max(np.abs(ours[n])), 1e-300)
+        assert np.max(np.abs(res[n] - ours[n])) <= 1e-9 * scale, n
+
+
+def test_ecos_applies_the_standard_ssps_parameters(dist_system, tmp_path):
+    """DeburringSystem.ssp in ecos: init(parameter_set=PARAMETER_SET) applies every value
+    the SSP binds, in every component (K_p = 200, not the FMU's default); with no set named,
+    ecos applies none, and a name no component's set carries is an error of the runner."""
+    from fmus.controller.params import ControllerParams
+    ssp = dist_system / "DeburringSystem.ssp"
+    spec = S.read_ssp(ssp, tmp_path / "std")
+    bound = tuple((c.name, k) for c in spec.components for k in c.parameters)
+    assert len({c for c, _ in bound}) == 4
+    res = ecos.run_ecos(ssp, 0.1, also=bound)
+    for c, k in bound:
+        assert res[f"{c}.{k}"][0] == spec.component(c).parameters[k], (c, k)
+    assert res["Controller.K_p"][0] == 200.0 != ControllerParams().K_p
+    plain = ecos.run_ecos(ssp, 0.1, parameter_set=None, also=(("Controller", "K_p"),))
+    assert plain["Controller.K_p"][0] == ControllerParams().K_p
+    with pytest.raises(ecos.EcosError, match=r"applied the ParameterSet 'Controller-parameters'"
+                                             r" .* to 0 of the 4 components"):
+        ecos.run_ecos(ssp, 0.1, parameter_set="Controller-parameters")
+
+
+def test_ecos_runner_refuses_a_base_step_that_changes_an_fmus_step(dist_system):
+    """ecos steps an FMU every ceil(hint / base step) base steps: one ulp below T doubles
+    every FMU's step, which the runner refuses before ecos runs."""
+    ssp = dist_system / "DeburringSystemJacobi.ssp"
+    h = math.nextafter(T, 0.0)
+    assert ecos.ecos_steps(ssp, h) == dict.fromkeys(system.COMPONENTS, 2 * h)
+    with pytest.raises(ecos.EcosError, match=r"ecos steps Plant every .* not at its step size "
+                                             r"hint 0\.0033333333333333335 s"):
+        ecos.run_ecos(ssp, 0.1, base_step=h)
+
+
+def test_the_system_fmus_refusal_reaches_ecos(dist_system, tmp_path):
+    """DeburringSystem.fmu as the one component of an SSP binding Controller.lambda_d = -1:
+    ecos instantiates with logging off, and still logs the FMU's error, which stops the
+    runner with the FMU's words."""
+    spec = S.SystemSpec(name="Cell", components=[S.ComponentSpec(
+        name="Cell", source="resources/DeburringSystem.fmu",
+        parameters={"Controller.lambda_d": -1.0})], connections=[], macro_step=T,
+        stop_time=0.1)
+    path = S.write_ssp(spec, {"Cell": dist_system / "DeburringSystem.fmu"}, tmp_path / "c.ssp")
+    with pytest.raises(ecos.EcosError, match=r"fmi2Error deburr: error: Controller\.lambda_d: "
+                                             r"parameter lambda_d = -1\.0 N is out of range"):
+        ecos.run_ecos(path, 0.1)

@@ -33,6 +33,16 @@ def test_fmpy_reads_our_ssp_against_the_schema(dist_system, name):
         assert values == ours.component(e.name).parameters
 
 
+@pytest.mark.parametrize("name", SSPS + ("DeburringSystemJacobi.ssp", "DeburringSystemSensed.ssp"))
+def test_every_parameter_set_carries_the_one_shared_name(dist_system, name):
+    """One name for every component's ParameterSet: a host that applies one named set at
+    initialization (ecos, tests/test_hosts.py) applies all of them."""
+    text = zipfile.ZipFile(dist_system / name).read("SystemStructure.ssd").decode()
+    names = re.findall(r'<ssv:ParameterSet [^>]*name="([^"]*)"', text)
+    assert len(names) == text.count("<ssd:ParameterBinding>") >= 4
+    assert set(names) == {S.PARAMETER_SET}
+
+
 def test_what_we_write_we_read_back(dist_system, tmp_path):
     spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "a")
     spec.algorithm, spec.macro_step, spec.output_divisor = "jacobi", 0.004, 3

@@ -128,6 +128,10 @@ def run_ecos(ssp_path, stop_time: float, base_step: float | None = None,
                                + os.environ.get("PYTHONPATH", "").split(os.pathsep))})
         log = "\n".join(x for x in (p.stdout.strip(), p.stderr.strip()) if x)
         errors = [line for line in log.splitlines() if any(m in line for m in _ERROR_MARKS)]
+        if p.returncode < 0:
+            raise EcosError(f"ecos crashed running {ssp_path} (signal {-p.returncode}; a Python "
+                            f"FMU whose imports fail in {sys.executable}, e.g. without scipy, "
+                            f"crashes ecos): {log[-3000:]}")
         if p.returncode != 0 or not out.exists():
             raise EcosError(f"ecos run of {ssp_path} failed (exit {p.returncode}): {log[-3000:]}")
         if errors:

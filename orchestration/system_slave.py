@@ -14,10 +14,13 @@ checked against its record, ``Controller.T`` / ``Trajectory.T`` also set the mac
 and a ``start.*`` value sets the plant's initial angles and the trajectory's r_t0 (as a
 scenario's ``[start]``). Outputs: :data:`OUTPUTS`.
 
-Failures are logged through the FMI logger with the one line ``deburr simulate`` prints
-(pythonfmu passes messages on with debug logging on: ``fmpy simulate --debug-logging``);
-the slave never raises into pythonfmu (an escaping exception is fmi2Fatal and loses the
-message, docs/pythonfmu.md), it refuses every later step instead.
+Failures are logged through the FMI logger with the one line ``deburr simulate`` prints,
+whatever the host's loggingOn (:class:`HostLogger`: pythonfmu 0.7.0 passes messages on only
+with it). A value refused is logged at fmi2ExitInitializationMode, where the whole parameter
+set is known; the slave never raises into pythonfmu (an escaping exception is fmi2Fatal,
+docs/pythonfmu.md), and pythonfmu's ExitInitializationMode can return nothing else, so the
+refusal's status is the first fmi2DoStep's fmi2Discard (pythonfmu's strongest short of
+fmi2Fatal, with fmi2Terminated set), as for every later step.
 
 The SSP is extracted once per process (per content, :func:`_unpacked`): instantiating the
 FMU again, or a fresh extraction of it, loads the inner FMUs' binaries from the same folders.
@@ -25,17 +28,31 @@ FMU again, or a fresh extraction of it, loads the inner FMUs' binaries from the 
 from __future__ import annotations
 
 import atexit
+import ctypes
 import dataclasses
 import hashlib
-import importlib
-import math
 import shutil
+import sys
 import tempfile
 from pathlib import Path
 
+import pythonfmu
 from pythonfmu import (Fmi2Slave, Fmi2Causality, Fmi2Variability, Real, String,
                        DefaultExperiment)
 from pythonfmu.enums import Fmi2Status
+
+# Inside the FMU these name its own copy of fmus (the build rewrites them to the private
+# package _deburr_system_fmus: pythonfmu FMUs share sys.modules, orchestration/bundle.py).
+# All are imported now: a host may delete the folder this FMU was extracted to after its
+# first run, and a later instantiation would not find a module imported only then.
+from fmus import copies
+from fmus.controller import kinematics
+from fmus.controller.params import ControllerParams
+from fmus.params import check_value
+from fmus.plant.params import PlantFmuParams
+from fmus.process import edge
+from fmus.process.model import ProcessParams
+from fmus.trajectory.model import TrajectoryParams
 
 from .archive import SystemFileError, Unpacked
 from .instance import Logger
@@ -45,26 +62,9 @@ from .wiring import load_models
 
 SSP_NAME = "DeburringSystem.ssp"
 
-#: The parameter records, the start pose's kinematics and the loaded-copies check are the
-#: fmus package's: the source tree's, or inside the FMU the copy build_system_fmu bundles
-#: under a private name (pythonfmu FMUs share sys.modules, orchestration/bundle.py).
-FMUS_PACKAGE = "fmus" if __package__ == "orchestration" else f"{__package__}_fmus"
-#: the modules of fmus this slave imports (build_system_fmu bundles their import closure)
-FMUS_MODULES = ("params", "copies", "plant.params", "process.model", "process.edge",
-                "trajectory.model", "controller.params", "controller.kinematics")
-# all imported now: a host may delete the folder this FMU was extracted to after its first
-# run, and a later instantiation would not find a module imported only then
-_MODULES = {m: importlib.import_module(f"{FMUS_PACKAGE}.{m}") for m in FMUS_MODULES}
-
-
-def _fmus(module: str):
-    return _MODULES[module]
-
-
-#: component -> (module of fmus, record class): the record of each component's parameters
-RECORDS = {"Plant": ("plant.params", "PlantFmuParams"), "Process": ("process.model", "ProcessParams"),
-           "Trajectory": ("trajectory.model", "TrajectoryParams"),
-           "Controller": ("controller.params", "ControllerParams")}
+#: component -> the record of its parameters
+RECORDS = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams,
+           "Controller": ControllerParams}
 
 #: the tool's start on the edge (a scenario's [start]): key -> (unit, description)
 START = {
@@ -130,8 +130,8 @@ def exposed_parameters() -> list[Exposed]:
     """Every parameter of the system FMU, from the parameter records (:data:`RECORDS`) and
     :data:`START`, in that order."""
     out = []
-    for comp, (module, cls) in RECORDS.items():
-        for f in dataclasses.fields(getattr(_fmus(module), cls)):
+    for comp, record in RECORDS.items():
+        for f in dataclasses.fields(record):
             m = f.metadata
             if "doc" not in m or m.get("causality", "parameter") != "parameter":
                 continue
@@ -153,7 +153,7 @@ def _checked(e: Exposed, value):
     if e.field is None:
         return float(value)
     try:
-        _fmus("params").check_value(e.field, value)
+        check_value(e.field, value)
     except ValueError as exc:
         raise ParameterError(f"{e.name}: {exc}") from None
     default = e.field.default
@@ -169,12 +169,11 @@ def start_pose(process: dict, plant: dict, start: dict) -> dict[str, dict[str, f
     does (orchestration/scenario.py ``apply_start``): the plant's initial joint angles by
     rigid inverse kinematics of the edge point, the trajectory's r_t0. ``process`` and
     ``plant``: the components' parameter values (over their records' defaults)."""
-    edge, kin = _fmus("process.edge"), _fmus("controller.kinematics")
     elbow = start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ParameterError(f"start.elbow = {elbow!r} must be 1 or -1")
-    pp = dataclasses.replace(getattr(_fmus("process.model"), "ProcessParams")(), **process)
-    arm = dataclasses.replace(getattr(_fmus("plant.params"), "PlantFmuParams")(), **plant)
+    pp = dataclasses.replace(ProcessParams(), **process)
+    arm = dataclasses.replace(PlantFmuParams(), **plant)
     try:
         e = edge.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
     except ValueError as exc:
@@ -182,7 +181,7 @@ def start_pose(process: dict, plant: dict, start: dict) -> dict[str, dict[str, f
     r_t, r_n = start.get("r_t", 0.0), start.get("r_n", 0.0)
     x = edge.point(e, r_n, r_t)
     try:
-        q = kin.inverse_kinematics(arm.l1, arm.l2, x, int(elbow))
+        q = kinematics.inverse_kinematics(arm.l1, arm.l2, x, int(elbow))
     except ValueError:
         raise ParameterError(f"start: the edge point ({x[0]:.4g}, {x[1]:.4g}) m (r_t = {r_t} m) "
                              f"is out of reach of the arm (l1 + l2 = {arm.l1 + arm.l2:.4g} m)") from None
@@ -207,6 +206,56 @@ def _unpacked(ssp: Path) -> tuple[Unpacked, Path]:
     return _UNPACKED[key]
 
 
+#: the host's fmi2CallbackLogger: (componentEnvironment, instanceName, status, category, message)
+_FMI2_LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
+                                ctypes.c_char_p, ctypes.c_char_p)
+
+
+class HostLogger:
+    """The host's FMI logger, called directly: pythonfmu 0.7.0 passes a message on only while
+    the host has logging on (``PyLogger::log`` in pythonfmu-export/src/pythonfmu/Logger.hpp
+    tests ``debugLogging_``, set from fmi2Instantiate's loggingOn), so without it an error
+    would reach no host. :meth:`of` finds the logger behind the ``logger`` argument pythonfmu
+    gives the slave (the address of its ``Fmi2Logger``, fmi2.cpp), or None where that object
+    is not laid out as pythonfmu 0.7.0's Linux binary lays it out."""
+
+    #: offsets in pythonfmu 0.7.0's Fmi2Logger (libstdc++, x86_64): after the vtable pointer
+    #: and the flag, the instance name (std::string: data pointer, length), the categories
+    #: (std::vector) and the host's fmi2CallbackFunctions pointer
+    NAME, LENGTH, CALLBACKS = 16, 24, 72
+    #: in fmi2CallbackFunctions: logger, allocateMemory, freeMemory, stepFinished, then
+    #: componentEnvironment
+    ENVIRONMENT = 32
+
+    def __init__(self, function: int, environment: int, instance_name: str):
+        self._call = _FMI2_LOGGER(function)
+        self._environment = environment
+        self._name = instance_name.encode()
+
+    @classmethod
+    def of(cls, address, instance_name: str) -> "HostLogger | None":
+        """The host's logger behind pythonfmu's logger object at ``address`` (an int), after
+        checking that the object holds this instance's name where pythonfmu 0.7.0 keeps it."""
+        if not isinstance(address, int) or address == 0 or pythonfmu.__version__ != "0.7.0" \
+                or not sys.platform.startswith("linux") or ctypes.sizeof(ctypes.c_void_p) != 8:
+            return None
+        word = lambda a: ctypes.c_uint64.from_address(a).value      # noqa: E731
+        name = instance_name.encode()
+        if word(address + cls.LENGTH) != len(name) or \
+                ctypes.string_at(word(address + cls.NAME), len(name)) != name:
+            return None
+        callbacks = word(address + cls.CALLBACKS)
+        function = word(callbacks) if callbacks else 0
+        if not function:
+            return None
+        return cls(function, word(callbacks + cls.ENVIRONMENT), instance_name)
+
+    def __call__(self, status: Fmi2Status, category: str, message: str) -> None:
+        # the message is a format string for the host (FMI 2.0, fmi2CallbackLogger)
+        self._call(self._environment, self._name, int(status), category.encode(),
+                   message.replace("%", "%%").encode())
+
+
 class DeburringSystem(Fmi2Slave):
     """The deburring cell (plant, process, trajectory, controller FMUs and the deburr master) as one co-simulation FMU."""
 
@@ -214,7 +263,9 @@ class DeburringSystem(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        _fmus("copies").report_many_copies(self)
+        #: errors go to the host whatever its loggingOn (HostLogger; None: through pythonfmu)
+        self._host_logger = HostLogger.of(kwargs.get("logger"), self.instance_name)
+        copies.report_many_copies(self)
         self.fmi_units, self.fmi_feedthrough, self.fmi_bounds = {}, {}, {}
         self.master = None
         self._failure: str | None = None
@@ -242,6 +293,15 @@ class DeburringSystem(Fmi2Slave):
                 name, causality=Fmi2Causality.output, variability=Fmi2Variability.continuous,
                 description=f"{comp}.{var}", getter=lambda n=name: float(self.out[n])),
                 nested=False)
+
+    def log(self, msg: str, status: Fmi2Status = Fmi2Status.ok, category: str | None = None,
+            debug=None):
+        """pythonfmu's ``log``, but an error (or worse) goes to the host's logger directly
+        (:class:`HostLogger`), so that it reaches the host whatever its loggingOn says."""
+        if status >= Fmi2Status.error and self._host_logger is not None:
+            self._host_logger(status, category or f"logStatus{status.name.capitalize()}", msg)
+        else:
+            super().log(msg, status, category)
 
     def _get(self, name):
         v = self.values[name]
@@ -319,13 +379,14 @@ class DeburringSystem(Fmi2Slave):
             self._fail(exc)
 
     def _fail(self, exc: BaseException):
-        """Log the failure as ``deburr simulate`` prints it; refuse every later step."""
+        """Log the failure as ``deburr simulate`` prints it; refuse every later step. The
+        outputs keep the values of the last communication point reached (the host's
+        fmi2LastSuccessfulTime; none at all when initialization failed)."""
         if isinstance(exc, (MasterError, SystemFileError, ParameterError)):
             self._failure = f"deburr: error: {exc}"
         else:
             self._failure = f"deburr: internal error: {type(exc).__name__}: {exc}"
         self.log(self._failure, Fmi2Status.error)
-        self.out = dict.fromkeys(self.out, math.nan)     # no result beyond the failure
         self._close()
 
     def _publish(self):

@@ -2,7 +2,8 @@
 once per test session (cached), its figures as docs/hosts.md states them.
 
 A host runs a file as its users run it: our master (`run_one`, as `deburr simulate` does)
-under Gauss-Seidel and under Jacobi coupling, libcosim at round(1e9/300) ns, and
+under Gauss-Seidel and under Jacobi coupling, libcosim at round(1e9/300) ns, ecos at the
+SSP's own step (`orchestration/ecos.py`: its one ParameterSet by name), and
 `fmpy.simulate_fmu` on the system FMU. The figures are the paper scenario's summary
 (`orchestration/report.py`) of the host's own outputs and its `[expect]` criteria; a run
 that an FMU stops is a row naming the FMU, the time and the cause.
@@ -52,13 +53,16 @@ PLAN = (
     ("deburr simulate, Gauss-Seidel", "DeburringSystem.ssp"),
     ("deburr simulate, Jacobi", "DeburringSystem.ssp"),
     ("libcosim", "DeburringSystem.ssp"),
+    ("ecos", "DeburringSystem.ssp"),
     ("fmpy simulate", "DeburringSystem.fmu"),
     ("deburr simulate, Gauss-Seidel", "DeburringSystemNative.ssp"),
     ("deburr simulate, Jacobi", "DeburringSystemNative.ssp"),
     ("libcosim", "DeburringSystemNative.ssp"),
+    ("ecos", "DeburringSystemNative.ssp"),
     ("deburr simulate, Gauss-Seidel", "DeburringSystemSensed.ssp"),
     ("deburr simulate, Jacobi", "DeburringSystemSensed.ssp"),
     ("libcosim", "DeburringSystemSensed.ssp"),
+    ("ecos", "DeburringSystemSensed.ssp"),
 )
 
 
@@ -90,6 +94,14 @@ def _libcosim(dist: Path, file: str):
         raise Refused(str(exc)) from None
 
 
+def _ecos(dist: Path, file: str):
+    from orchestration import ecos
+    try:
+        return ecos.run_ecos(dist / file, scenario().stop_time)
+    except ecos.EcosError as exc:
+        raise Refused(str(exc)) from None
+
+
 def _fmpy_system_fmu(dist: Path, file: str):
     """The system FMU through fmpy.simulate_fmu, its outputs under the components' names
     (orchestration/system_slave.py OUTPUTS; in_contact is the process's r_n > 0)."""
@@ -110,6 +122,7 @@ def _fmpy_system_fmu(dist: Path, file: str):
 RUNNERS = {"deburr simulate, Gauss-Seidel": (lambda d, f: _ours(d, f, "gauss-seidel"), "T"),
            "deburr simulate, Jacobi": (lambda d, f: _ours(d, f, "jacobi"), "T"),
            "libcosim": (_libcosim, "3333333 ns"),
+           "ecos": (_ecos, "T"),
            "fmpy simulate": (_fmpy_system_fmu, "T")}
 
 
@@ -123,8 +136,8 @@ def summary(res) -> dict:
 def failed_expectations(res) -> list[str]:
     """The paper scenario's [expect] criteria of the full run that ``res`` does not meet."""
     sc = scenario()
-    outcomes = [o for o in expect.check(sc, {"full": {**summary(res), "status": "ok"}})
-                if o.text().split()[1].startswith("full.")]
+    outcomes = expect.check(sc, {"full": {**summary(res), "status": "ok"}})
+    assert len(outcomes) == len(sc.expect["full"]) == 6, [o.text() for o in outcomes]
     return [o.text() for o in outcomes if not o.ok]
 
 

@@ -387,22 +387,21 @@ def test_a_step_that_cannot_be_taken_stops_libcosim_with_an_error(dist, tmp_path
 
 # ------------------------------------------------------------------ ecos
 
-def test_ecos_runs_the_jacobi_ssp_with_the_paper_expectations(dist_system, tmp_path):
-    """DeburringSystemJacobi.ssp in ecos (a C++ Jacobi-type host) at the SSP's own step, T
-    (every FMU's step size hint: ecos steps each every base step), its ParameterSet applied
-    by name: the whole 12 s meet every [expect] criterion of the paper scenario, from ecos's
-    own outputs; and they are our master's jacobi run of the same SSP to 1e-9 of each
+def test_ecos_runs_the_standard_ssp_with_the_paper_expectations(dist_system):
+    """DeburringSystem.ssp in ecos (a C++ Jacobi-type host) at the SSP's own step, T (every
+    FMU's step size hint: ecos steps each every base step), its ParameterSet applied by
+    name: the whole 12 s meet every [expect] criterion of the paper scenario, from ecos's
+    own outputs; and they are our master's jacobi run of the same file to 1e-9 of each
     signal's largest magnitude (ecos hands the FMUs communication points accumulated by
-    addition, ours are t0 + k T)."""
-    ssp = dist_system / "DeburringSystemJacobi.ssp"
+    addition, ours are t0 + k T). docs/hosts.md's runs."""
+    ssp = dist_system / "DeburringSystem.ssp"
     assert ecos.ecos_steps(ssp, T) == ecos.step_size_hints(ssp) == dict.fromkeys(
         system.COMPONENTS, T)
-    res = ecos.run_ecos(ssp, 12.0)
+    res = hostruns.run(dist_system, "ecos", "DeburringSystem.ssp")
+    assert not isinstance(res, hostruns.Refused), str(res)
     np.testing.assert_array_equal(res["time"], np.arange(3601) * T)
-    sc = load(system.JACOBI_SCENARIO)
-    assert _failed_expectations(sc, res) == []
-    rec, _, _ = run.run_one(sc, ssp, tmp_path / "master.csv")
-    ours = rec.result()
+    assert _failed_expectations(load(system.PAPER_SCENARIO), res) == []
+    ours = hostruns.run(dist_system, "deburr simulate, Jacobi", "DeburringSystem.ssp")
     np.testing.assert_array_equal(ours["time"], res["time"])
     common = [n for n in res.dtype.names if n in ours.dtype.names and n != "time"]
     assert len(common) > 60
@@ -434,7 +433,7 @@ def test_ecos_applies_the_standard_ssps_parameters(dist_system, tmp_path):
 def test_ecos_runner_refuses_a_base_step_that_changes_an_fmus_step(dist_system):
     """ecos steps an FMU every ceil(hint / base step) base steps: one ulp below T doubles
     every FMU's step, which the runner refuses before ecos runs."""
-    ssp = dist_system / "DeburringSystemJacobi.ssp"
+    ssp = dist_system / "DeburringSystem.ssp"
     h = math.nextafter(T, 0.0)
     assert ecos.ecos_steps(ssp, h) == dict.fromkeys(system.COMPONENTS, 2 * h)
     with pytest.raises(ecos.EcosError, match=r"ecos steps Plant every .* not at its step size "

@@ -3,7 +3,7 @@
 * ``approach_contact_damping`` (the tool starts 2 mm off the edge; figures over t >= 1 s):
   with the fast controller, K_dn = 40 N s/m lowers the impact peak from 7.0 to 5.9 N and
   leaves the force error as it is (RMS 0.038 vs 0.037 N); without it, K_dn is what keeps
-  the tool on the edge (RMS force error 1.14 N and the tool leaving the edge, vs 0.099 N
+  the tool on the edge (RMS force error 1.02 N and the tool leaving the edge, vs 0.100 N
   and in contact throughout).
 * ``paper_experiment`` (the paper's experiment case) and ``arc_edge`` (curved coordinates)
   run the same way as the paper's simulation case: its targets hold (RMS(lambda -
@@ -55,7 +55,7 @@ def test_normal_damping_lowers_the_impact_and_keeps_the_tool_on_the_edge(runs):
     assert not v["full"]["tool_left_edge"] and not v["normal_damping"]["tool_left_edge"]
     # without it: K_dn = 40 N s/m keeps the tool on the edge
     assert round(v["fast_off"]["rms_lambda_error"], 2) == 1.02 and v["fast_off"]["tool_left_edge"]
-    assert round(v["fast_off_normal_damping"]["rms_lambda_error"], 3) == 0.099
+    assert round(v["fast_off_normal_damping"]["rms_lambda_error"], 3) == 0.100
     assert not v["fast_off_normal_damping"]["tool_left_edge"]
     # "in contact throughout" the figures' window, t >= 1 s
     for k in ("full", "normal_damping", "fast_off_normal_damping"):

@@ -10,8 +10,8 @@ Jacobi-type), over the scenario's 12 s.
 * At a tenth of that step (Jacobi coupling: the trajectory's inputs a step old, their age
   from their stamp t_s, fmus/trajectory/readme.md): the native SSP meets every one of the
   paper's figures.
-* The cell for Jacobi-type hosts (scenarios/paper_jacobi.toml, the force Jacobian) all in C
-  at round(1e9/300) ns: every one of the paper's figures."""
+* The shipped native cell, DeburringSystemNative.ssp (the stamps and the force Jacobian), all
+  in C at round(1e9/300) ns: every one of the paper's figures."""
 from __future__ import annotations
 
 import zipfile
@@ -95,25 +95,25 @@ def test_native_at_a_tenth_of_T_in_libcosim_gives_the_paper_figures(dist, tmp_pa
     assert len(outcomes) == 6 and all(o.ok for o in outcomes), [o.line() for o in outcomes]
 
 
-def test_the_native_jacobi_cell_at_round_1e9_over_300_ns_gives_the_paper_figures(dist, tmp_path):
-    """The cell for Jacobi-type hosts (scenarios/paper_jacobi.toml: every FMU at T,
-    Plant.force_jacobian = 1 with the process's force Jacobians connected, Trajectory.input_age
-    = T) with the C twin of every role, in libcosim at step_size = round(1e9/300) ns: every
-    one of the paper's figures over the 12 s."""
-    sc = load(system.JACOBI_SCENARIO)
-    spec = system.spec_from_scenario(sc)
+def test_the_native_cell_at_round_1e9_over_300_ns_gives_the_paper_figures(dist_system):
+    """DeburringSystemNative.ssp as shipped (every FMU at T, Plant.force_jacobian = 1 and
+    Trajectory.stamped = 1 with the stamps and the force Jacobians connected), the C twin of
+    every role, in libcosim at step_size = round(1e9/300) ns: every one of the paper's
+    figures over the 12 s (docs/hosts.md's run)."""
+    import hostruns
+    path = dist_system / "DeburringSystemNative.ssp"
+    if not path.exists():
+        pytest.skip("DeburringSystemNative.ssp was not built (no C compiler)")
+    spec = S.read_ssp(path, dist_system / "x_native_libcosim")
     assert {c.step_divisor for c in spec.components} == {1}
     assert set(system.JACOBIAN_CONNECTIONS) <= set(spec.connections)
-    fmus = {c: dist / "fmus" / f for c, f in system.NATIVE_COMPONENTS.items()}
-    for f in fmus.values():
-        if not f.exists():
-            pytest.skip(f"{f.name} was not built (no C compiler)")
-    spec.connectors, spec.units = system._connectors(fmus)
-    path = S.write_ssp(spec, fmus, tmp_path / "native_jacobi.ssp")
+    fmus = {c: dist_system / "fmus" / f for c, f in system.NATIVE_COMPONENTS.items()}
     with zipfile.ZipFile(path) as z:                       # the C twins are what it packs
         assert all(z.read(c.source) == fmus[c.name].read_bytes() for c in spec.components)
-    c = interop.run_libcosim(path, STOP, round(1e9 * T) * 1e-9, _columns(dist))
+    c = hostruns.run(dist_system, "libcosim", "DeburringSystemNative.ssp")
+    assert not isinstance(c, hostruns.Refused), str(c)
     assert c["time"][-1] == pytest.approx(STOP)
+    sc = load(system.PAPER_SCENARIO)
     outcomes = expect.check(sc, {"full": {**figures(sc, c), "status": "ok"}})
     print("\n".join(printed(sc, c)))
     assert len(outcomes) == 6 and all(o.ok for o in outcomes), [o.line() for o in outcomes]

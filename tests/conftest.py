@@ -1,6 +1,7 @@
 """Shared fixtures: the FMUs and system files built once per test run."""
 from __future__ import annotations
 
+import itertools
 import sys
 from pathlib import Path
 
@@ -26,6 +27,33 @@ def dist_system(dist) -> Path:
     from orchestration import system
     system.build_system(dist)
     return dist
+
+
+@pytest.fixture(scope="session")
+def gate_fmu(tmp_path_factory):
+    """(the Gate FMU, the root of its channels' folders), built once (tests/gates.py)."""
+    from gates import build_gate_fmu
+    root = tmp_path_factory.mktemp("gate_channels")
+    return build_gate_fmu(tmp_path_factory.mktemp("gate_fmu"), root), root
+
+
+_CHANNELS = itertools.count(1)
+
+
+@pytest.fixture
+def gate(gate_fmu):
+    """``gate()``: a new closed gate (:class:`gates.Gate`) with a channel of its own. Every
+    gate of the test is opened when it ends, so that no run stays held after it (a study's
+    case runners outlive a test)."""
+    from gates import Gate
+    made = []
+
+    def make():
+        made.append(Gate(gate_fmu[1], next(_CHANNELS)))
+        return made[-1]
+    yield make
+    for g in made:
+        g.open()
 
 
 # pythonfmu 0.7.0 leaves the interpreter's teardown fragile: a faulty FMU that raised

@@ -6,43 +6,43 @@ from __future__ import annotations
 import json
 import os
 import signal
-import time
 from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from fault_helpers import assert_all_freed, cli_subprocess, write_scenario
+from fault_helpers import assert_all_freed, cli_subprocess, write_scenario, write_system
 from faulty_fmus import lifecycle
 
 CELL = ["Plant", "Process", "Trajectory", "Controller"]
 
 
-def _wait_for_rows(csv: Path, proc, rows: int, timeout: float = 60.0):
-    """Wait until the streamed CSV holds at least ``rows`` rows (it is flushed every 200)."""
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < timeout:
-        if proc.poll() is not None:
-            raise AssertionError(f"finished early: {proc.communicate()}")
-        if csv.exists() and csv.read_text().count("\n") > rows:
-            return
-        time.sleep(0.05)
-    raise AssertionError("no rows appeared")
+def _held_run(gate, proc):
+    """Wait until the gate holds the run of ``proc``, the ``deburr simulate`` process."""
+    (pid,) = gate.wait_held(1, proc)
+    assert pid == proc.pid
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
-def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, sig):
+def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, gate, gate_fmu, sig):
+    """The real cell, held at t = 1 s by a gate: the signal reaches the run inside a step;
+    the run stops at the next micro step once the step returns."""
     from orchestration.system import PAPER_SCENARIO
+    from gates import gated_system
+    g = gate()
+    ssp = gated_system(dist_system / "DeburringSystem.ssp", tmp_path / "gated.ssp",
+                       gate_fmu[0], g.params(at=1.0), tmp_path / "ssp")
+    sc = tmp_path / "gated.toml"
+    sc.write_text(f'system = "{ssp}"\n' + PAPER_SCENARIO.read_text())
     out = tmp_path / "out"
-    proc = cli_subprocess("simulate", PAPER_SCENARIO, "--dist", dist_system, "--out", out,
+    proc = cli_subprocess("simulate", sc, "--dist", dist_system, "--out", out,
                           "--quiet", "--no-ablations", "--stop-time", "60")
     csv = out / "paper_simulation.csv"
-    _wait_for_rows(csv, proc, 200)
-    t_sent = time.monotonic()
+    _held_run(g, proc)
     proc.send_signal(sig)
-    stdout, stderr = proc.communicate(timeout=30)
-    assert time.monotonic() - t_sent < 10
+    g.open()
+    stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr
     assert "Traceback" not in stderr
     name = signal.Signals(sig).name
@@ -52,29 +52,37 @@ def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, sig):
     js = json.loads((out / "paper_simulation.json").read_text())["variants"]["full"]
     assert js["status"] == "interrupted" and js["category"] == "interrupted"
     res = read_csv(str(csv))                                  # every row complete and readable
-    assert len(res) == js["rows"] >= 200
-    assert res["time"][-1] == js["last_time"] and 0 < js["time"] < 60
     T = 0.0033333333333333335
     from orchestration.scenario import load
     N = load(PAPER_SCENARIO).coupling_divisor       # rows at t = m h on the grid h = T / N
     assert np.array_equal(res["time"], np.arange(len(res)) * N * (T / N))
-    assert sorted(js["instances"]) == sorted(CELL)
+    # every row up to the gate's step at t = 1 s (300 T), and the run stopped at the
+    # next micro step: the signal was honoured at once, not at the stop time
+    assert len(res) == js["rows"] == 301 and res["time"][-1] == js["last_time"]
+    assert js["time"] == (300 * N + 1) * (T / N)
+    assert sorted(js["instances"]) == sorted(CELL + ["Gate"])
     for comp, events in js["instances"].items():
         assert events == ["instantiated", "terminated", "freed"], (comp, events)
 
 
-def test_interrupted_run_of_fault_fmus_frees_them(tmp_path, chain):
-    """The FMUs' own account: each one was terminated after the interruption."""
-    from faulty_fmus import MODES
+def test_interrupted_run_of_fault_fmus_frees_them(tmp_path, fault_fmus, gate, gate_fmu):
+    """The FMUs' own account: each one was terminated after the interruption (the run held
+    by a gate at t = 30 s when the signal comes)."""
     log = tmp_path / "life.log"
-    ssp = chain(mode=0)
-    sc = write_scenario(tmp_path / "slow.toml", system=ssp, stop_time=1e5)
+    g = gate()
+    ssp = write_system(tmp_path / "chain.ssp", {**fault_fmus, "Gate": gate_fmu[0]},
+                       {"Src": {"u": 1.0}, "Sink": {}, "Gate": g.params(at=30.0)},
+                       [("Src", "y", "Sink", "u")])
+    sc = write_scenario(tmp_path / "slow.toml", system=ssp, stop_time=100.0)
     proc = cli_subprocess("simulate", sc, "--out", tmp_path / "out", "--quiet",
                           env={"DEBURR_FAULT_LOG": str(log)})
-    _wait_for_rows(tmp_path / "out" / "slow.csv", proc, 200)
+    _held_run(g, proc)
     proc.send_signal(signal.SIGTERM)
-    _, stderr = proc.communicate(timeout=30)
+    g.open()
+    _, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130 and "interrupted by SIGTERM" in stderr
+    res = read_csv(str(tmp_path / "out" / "slow.csv"))
+    assert len(res) == 301                               # t = 0, 0.1, ... 30 s: to the gate
     life = lifecycle(log)
     for comp in ("Src", "Sink"):
         assert life[comp] == ["instantiated", "initialized", "terminated"], life

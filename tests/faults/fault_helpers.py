@@ -3,9 +3,13 @@ name no other test folder uses; ``conftest`` is not importable by name when seve
 test folders have one)."""
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
 import subprocess
 import sys
+import threading
+import time
 from pathlib import Path
 
 from orchestration import ssp as S
@@ -69,3 +73,46 @@ def assert_all_freed(calls, expect=None):
     if expect is not None:
         assert sorted(done) == sorted(expect)
     return done
+
+
+def expire_step_timeout() -> float:
+    """Let the master's step timeout, armed for the call running now, run out at once: its
+    timer (``ITIMER_REAL``) expires in 1 ms, as it would at the end of its interval. Returns
+    the time the timer had left; with none armed it is left alone (0.0 returned: a SIGALRM
+    without the master's handler would end the process)."""
+    left = signal.getitimer(signal.ITIMER_REAL)[0]
+    if left > 0:
+        signal.setitimer(signal.ITIMER_REAL, 1e-3)
+    return left
+
+
+@contextlib.contextmanager
+def step_timeout_runs_out_when(ready, limit: float = 120.0):
+    """Inside, a thread waits until ``ready()`` (the run is known to hang in a step) and then
+    lets the step timeout run out (:func:`expire_step_timeout`). A test of the timeout so
+    gives a step timeout far above anything the run does before the hang, yet does not wait
+    it out. Yields a list that receives the time the timer had left then (> 0: a timer was
+    armed for the step, for at most the step timeout)."""
+    left: list[float] = []
+    stop = threading.Event()
+
+    def watch():
+        deadline = time.monotonic() + limit
+        while not stop.is_set() and time.monotonic() < deadline:
+            if ready():
+                left.append(expire_step_timeout())
+                return
+            stop.wait(0.01)
+
+    th = threading.Thread(target=watch, daemon=True)
+    th.start()
+    try:
+        yield left
+    finally:
+        stop.set()
+        th.join()
+
+
+def logged(log: Path, line: str):
+    """``ready()`` of :func:`step_timeout_runs_out_when`: ``line`` is in the file ``log``."""
+    return lambda: log.exists() and line in log.read_text().splitlines()

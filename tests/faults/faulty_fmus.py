@@ -15,7 +15,11 @@ The first-order state ``x`` follows ``u`` (x' = u - x, explicit Euler on the ste
 Each instance writes its life cycle (``<instance> instantiated|initialized|terminated``) to
 the file named by the environment variable ``DEBURR_FAULT_LOG``, so a test sees whether the
 master terminated it, independently of the master's own account (pythonfmu calls no Python
-code when an instance is freed: the fmi_calls fixture sees fmi2FreeInstance in fmpy).
+code when an instance is freed: the fmi_calls fixture sees fmi2FreeInstance in fmpy). An
+instance that starts to hang (modes ``hang``, a busy loop, and ``hang_sleep``) writes
+``<instance> hanging`` first: the test then knows the run hangs in that step. A hang that
+nothing stops ends after :data:`HANG_LIMIT` seconds with an exception, so that a broken test
+fails instead of holding the test run for ever.
 """
 from __future__ import annotations
 
@@ -27,6 +31,8 @@ from pathlib import Path
 #: fault modes of the Fault FMUs
 MODES = {"ok": 0, "raise": 1, "discard": 2, "nan": 3, "inf": 4, "hang": 5, "init_raise": 6,
          "error": 7, "hang_sleep": 8}
+#: seconds after which a hanging Fault FMU gives up (far beyond any step timeout tested)
+HANG_LIMIT = 120.0
 
 _TEMPLATE = '''"""Faulty test FMU {cls} (deburr fault tests; not shipped)."""
 import math
@@ -37,6 +43,7 @@ from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Real, Integer
 from pythonfmu.enums import Fmi2Status
 
 MARK = {mark!r}
+HANG_LIMIT = {hang_limit!r}
 
 
 class {cls}(Fmi2Slave):
@@ -91,11 +98,14 @@ class {cls}(Fmi2Slave):
             if self.mode == 7:
                 self.log(f"injected fault: error at t = {{t!r}}", Fmi2Status.error)
                 return False
-            if self.mode == 5:
-                while True:
-                    pass
-            if self.mode == 8:
-                time.sleep(3600)
+            if self.mode in (5, 8):
+                self._event("hanging")
+                deadline = time.monotonic() + HANG_LIMIT
+                while time.monotonic() < deadline:
+                    if self.mode == 8:
+                        time.sleep(HANG_LIMIT)
+                raise RuntimeError(f"injected hang at t = {{t!r}}: nothing stopped it in "
+                                   f"{{HANG_LIMIT:g}} s")
         self.x += h * (self.u - self.x)
         self.y = self.k * self.x
         if self.mode == 3 and t >= self.fail_at - 1e-12:
@@ -126,7 +136,8 @@ def build_fault_fmu(dest: Path, cls: str, module: str | None = None, feedthrough
         shutil.rmtree(stage)
     stage.mkdir(parents=True)
     script = stage / f"{module}.py"
-    script.write_text(_TEMPLATE.format(cls=cls, feedthrough=feedthrough, mark=mark))
+    script.write_text(_TEMPLATE.format(cls=cls, feedthrough=feedthrough, mark=mark,
+                                   hang_limit=HANG_LIMIT))
     out = FmuBuilder.build_FMU(script, dest=dest / f"{cls}.fmu")
     for m in [m for m in sys.modules if m == module]:
         del sys.modules[m]

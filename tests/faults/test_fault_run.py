@@ -5,9 +5,12 @@ every row up to the failure; the JSON records the failure; every instance is ter
 (unless it returned fmi2Fatal) and freed."""
 from __future__ import annotations
 
+import ctypes
 import json
+import os
 import shutil
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -17,7 +20,8 @@ from fmpy.util import read_csv
 
 from orchestration import master as M, ssp as S
 
-from fault_helpers import assert_all_freed, write_scenario, write_system
+from fault_helpers import (assert_all_freed, expire_step_timeout, logged,
+                           step_timeout_runs_out_when, write_scenario, write_system)
 from faulty_fmus import MODES, lifecycle
 
 
@@ -32,14 +36,12 @@ def fault_log(tmp_path, monkeypatch):
 def simulate(cli, tmp_path, ssp, *args, stop_time=1.0, body=""):
     sc = write_scenario(tmp_path / "case.toml", body, system=ssp, stop_time=stop_time)
     out = tmp_path / "out"
-    t0 = time.monotonic()
     code, stdout, err = cli("simulate", sc, "--out", out, "--quiet", *args)
-    wall = time.monotonic() - t0
     csv = out / "case.csv"
     res = read_csv(str(csv)) if csv.exists() else None
     js = json.loads((out / "case.json").read_text())["variants"]["full"] \
         if (out / "case.json").exists() else None
-    return code, err, res, js, wall
+    return code, err, res, js
 
 
 def check_failure(js, res, component, t, category, rows):
@@ -56,7 +58,7 @@ def check_failure(js, res, component, t, category, rows):
 
 
 def test_fmu_that_raises(tmp_path, cli, chain, fmi_calls, fault_log):
-    code, err, res, js, _ = simulate(cli, tmp_path, chain(mode=MODES["raise"], fail_at=0.5))
+    code, err, res, js = simulate(cli, tmp_path, chain(mode=MODES["raise"], fail_at=0.5))
     assert code == 4
     assert err == ("deburr: error: Src failed in doStep at t = 0.5 s (fmi2Fatal): "
                    "RuntimeError('injected fault: the model raised at t = 0.5')\n")
@@ -72,7 +74,7 @@ def test_fmu_that_raises(tmp_path, cli, chain, fmi_calls, fault_log):
 
 
 def test_fmu_that_returns_discard(tmp_path, cli, chain, fmi_calls, fault_log):
-    code, err, res, js, _ = simulate(cli, tmp_path, chain(mode=MODES["discard"], fail_at=0.3))
+    code, err, res, js = simulate(cli, tmp_path, chain(mode=MODES["discard"], fail_at=0.3))
     assert code == 4
     assert err == ("deburr: error: Src failed in doStep at t = 0.3 s (fmi2Discard): "
                    "injected fault: step from t = 0.30000000000000004 discarded\n")
@@ -89,7 +91,7 @@ def test_a_failure_reads_the_same_without_the_call_spy(tmp_path, cli, chain, mod
                                                      message):
     """Without the spy on fmpy's calls (fmi_calls), the stepping loop's status checks give
     the same error, exit code and failure record as with it (the tests above)."""
-    code, err, res, js, _ = simulate(cli, tmp_path, chain(mode=MODES[mode], fail_at=at))
+    code, err, res, js = simulate(cli, tmp_path, chain(mode=MODES[mode], fail_at=at))
     assert code == 4
     assert err == f"deburr: error: Src failed in doStep at t = {at} s ({status}): {message}\n"
     check_failure(js, res, "Src", at, "fmu-status", rows=round(at / 0.1) + 1)
@@ -122,7 +124,7 @@ def test_fmu_that_returns_error(tmp_path, cli, fault_fmus, fmi_calls):
     ssp = write_system(tmp_path / "native.ssp", fault_fmus,
                        {"Native": {"u": 1.0, "fail_at": 0.7}, "Sink": {}},
                        [("Native", "y", "Sink", "u")])
-    code, err, res, js, _ = simulate(cli, tmp_path, ssp)
+    code, err, res, js = simulate(cli, tmp_path, ssp)
     assert code == 4
     assert err == ("deburr: error: Native failed in doStep at t = 0.7 s (fmi2Error): "
                    "native fault: doStep at t = 0.70000000000000007 returns fmi2Error\n")
@@ -133,7 +135,7 @@ def test_fmu_that_returns_error(tmp_path, cli, fault_fmus, fmi_calls):
 
 @pytest.mark.parametrize("mode,value", [("nan", "nan"), ("inf", "inf")])
 def test_fmu_that_returns_a_non_finite_output(tmp_path, cli, chain, fmi_calls, mode, value):
-    code, err, res, js, _ = simulate(cli, tmp_path, chain(mode=MODES[mode], fail_at=0.5))
+    code, err, res, js = simulate(cli, tmp_path, chain(mode=MODES[mode], fail_at=0.5))
     assert code == 4
     # the step from 0.5 produced it; the master sees it at 0.6, before recording that row
     assert err == f"deburr: error: Src returned a non-finite output at t = 0.6 s: y = {value}\n"
@@ -143,7 +145,7 @@ def test_fmu_that_returns_a_non_finite_output(tmp_path, cli, chain, fmi_calls, m
 
 
 def test_fmu_that_raises_in_initialization(tmp_path, cli, chain, fmi_calls):
-    code, err, res, js, _ = simulate(cli, tmp_path, chain(mode=MODES["init_raise"]))
+    code, err, res, js = simulate(cli, tmp_path, chain(mode=MODES["init_raise"]))
     assert code == 4
     assert err == ("deburr: error: Src failed in exitInitializationMode at t = 0 s (fmi2Fatal): "
                    "RuntimeError('injected fault in exitInitializationMode')\n")
@@ -151,41 +153,77 @@ def test_fmu_that_raises_in_initialization(tmp_path, cli, chain, fmi_calls):
     assert_all_freed(fmi_calls, expect=["Src", "Sink"])
 
 
+#: the step timeout of the tests below: far above anything a run does before its hang (loading
+#: and initializing the FMUs, the steps before), on any machine; the tests do not wait it out,
+#: they let it run out once the run hangs (step_timeout_runs_out_when)
+STEP_TIMEOUT = 75.0
+
+
+@pytest.mark.parametrize("hang", ["busy_loop", "sleep"])
+def test_the_step_timer_stops_python_code_after_its_interval(hang):
+    """The timer itself (aborts.Alarm): armed for 0.2 s, it stops a busy loop and a sleep in
+    Python code with StepTimeout, not before its interval, and leaves no timer and no
+    handler of its own behind."""
+    import signal
+    from orchestration.aborts import Alarm, StepTimeout, take_pending
+    before = signal.getsignal(signal.SIGALRM)
+    with Alarm(0.2) as alarm:
+        t0 = time.monotonic()
+        with pytest.raises(StepTimeout) as exc:
+            alarm.arm()
+            deadline = t0 + 120.0                   # a broken timer fails, it does not hang
+            while time.monotonic() < deadline:
+                if hang == "sleep":
+                    time.sleep(120.0)
+        elapsed = time.monotonic() - t0
+    take_pending()
+    assert exc.value.seconds == 0.2 and elapsed >= 0.2
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+    assert signal.getsignal(signal.SIGALRM) is before
+
+
 @pytest.mark.parametrize("mode", ["hang", "hang_sleep"], ids=["busy_loop", "sleep"])
-def test_fmu_that_hangs_is_stopped_by_the_step_timeout(tmp_path, cli, chain, fmi_calls, mode):
-    code, err, res, js, wall = simulate(cli, tmp_path, chain(mode=MODES[mode], fail_at=0.4),
-                                        "--step-timeout", "0.5")
+def test_fmu_that_hangs_is_stopped_by_the_step_timeout(tmp_path, cli, chain, fmi_calls, mode,
+                                                       fault_log):
+    with step_timeout_runs_out_when(logged(fault_log, "Src hanging")) as left:
+        code, err, res, js = simulate(cli, tmp_path, chain(mode=MODES[mode], fail_at=0.4),
+                                      "--step-timeout", f"{STEP_TIMEOUT:g}")
     assert code == 4
-    assert err == ("deburr: error: Src did not finish doStep within the step timeout of 0.5 s "
+    assert 0 < left[0] <= STEP_TIMEOUT              # the step was timed, by --step-timeout
+    assert err == ("deburr: error: Src did not finish doStep within the step timeout of 75 s "
                    "at t = 0.4 s: stopped\n")
     check_failure(js, res, "Src", 0.4, "timeout", rows=5)
-    assert wall < 5.0
     assert_all_freed(fmi_calls, expect=["Src", "Sink"])
 
 
-def test_step_timeout_from_the_scenario(tmp_path, cli, chain):
-    code, err, res, js, wall = simulate(cli, tmp_path, chain(mode=MODES["hang"], fail_at=0.2),
-                                        body="[master]\nstep_timeout = 0.3")
-    assert code == 4 and "within the step timeout of 0.3 s at t = 0.2 s" in err
+def test_step_timeout_from_the_scenario(tmp_path, cli, chain, fault_log):
+    with step_timeout_runs_out_when(logged(fault_log, "Src hanging")) as left:
+        code, err, res, js = simulate(cli, tmp_path, chain(mode=MODES["hang"], fail_at=0.2),
+                                      body="[master]\nstep_timeout = 90.0")
+    assert 0 < left[0] <= 90.0
+    assert code == 4 and "within the step timeout of 90 s at t = 0.2 s" in err
     assert js["category"] == "timeout" and len(res) == 3
 
 
-def test_step_timeout_leaves_no_alarm_behind(tmp_path, cli, chain):
+def test_step_timeout_leaves_no_alarm_behind(tmp_path, cli, chain, fault_log):
     """After a run (failed or not) the timer is off and SIGALRM has its old handler."""
     import signal
     before = signal.getsignal(signal.SIGALRM)
-    simulate(cli, tmp_path, chain(mode=MODES["hang"], fail_at=0.1), "--step-timeout", "0.2")
+    with step_timeout_runs_out_when(logged(fault_log, "Src hanging")) as left:
+        code, *_ = simulate(cli, tmp_path, chain(mode=MODES["hang"], fail_at=0.1),
+                            "--step-timeout", f"{STEP_TIMEOUT:g}")
+    assert code == 4 and left[0] > 0
     assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
     assert signal.getsignal(signal.SIGALRM) is before
     again = tmp_path / "again"
     again.mkdir()
-    code, err, res, js, _ = simulate(cli, again, chain("ok"), stop_time=0.5)
+    code, err, res, js = simulate(cli, again, chain("ok"), stop_time=0.5)
     assert code == 0 and js["status"] == "ok" and len(res) == 6
 
 
 def test_a_healthy_run_of_the_small_system(tmp_path, cli, chain, fmi_calls, fault_log):
     """The positive control of the cases above: the same system without a fault."""
-    code, err, res, js, _ = simulate(cli, tmp_path, chain())
+    code, err, res, js = simulate(cli, tmp_path, chain())
     assert code == 0, err
     assert js["status"] == "ok" and js["rows"] == 11 and len(res) == 11
     x = 1.0 - 0.9 ** np.arange(11)                     # explicit Euler of x' = 1 - x, h = 0.1
@@ -268,15 +306,16 @@ def test_faulty_component_swapped_into_the_real_system(tmp_path, cli, dist_syste
 def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_system,
                                                             fmi_calls, monkeypatch):
     """The real plant made to hang in its integrator (its model module, loaded into this
-    process by the FMU, patched to sleep from t = 0.2 s on): the timeout fires inside the
-    FMU's Python code, the slave turns it into a refused step (never fmi2Fatal), the master
-    reports the timeout, and every instance is terminated and freed. The limit (5 s) is far
-    above an initialization call (the controller's design) on a slow machine and far below
-    the hang (30 s)."""
+    process by the FMU, patched to wait from t = 0.2 s on until the timeout stops it): the
+    timeout fires inside the FMU's Python code, the slave turns it into a refused step (never
+    fmi2Fatal), the master reports the timeout, and every instance is terminated and freed.
+    The step timeout (75 s) is far above an initialization call (the controller's design) on
+    any machine; it runs out once the plant hangs."""
     from orchestration.system import PAPER_SCENARIO
     from orchestration.scenario import load
     N = load(PAPER_SCENARIO).coupling_divisor
     orig_run = M.Master.run
+    hanging = threading.Event()
 
     def run(self, *a, **k):
         mod = sys.modules["_deburr_plant.plant.model"]
@@ -285,16 +324,23 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
         def step(*args, **kw):
             calls[0] += 1
             if calls[0] > 60 * N:           # 60 N plant steps of T / N: t = 0.2 s
-                time.sleep(30)
+                hanging.set()
+                deadline = time.monotonic() + 120.0
+                while time.monotonic() < deadline:
+                    time.sleep(0.01)
+                raise AssertionError("the step timeout did not stop the hanging plant")
             return orig_step(*args, **kw)
         monkeypatch.setattr(mod, "step_list", step)
         return orig_run(self, *a, **k)
     monkeypatch.setattr(M.Master, "run", run)
     out = tmp_path / "out"
-    code, _, err = cli("simulate", PAPER_SCENARIO, "--dist", dist_system, "--out", out, "--quiet",
-                       "--no-ablations", "--stop-time", "0.5", "--step-timeout", "5")
+    with step_timeout_runs_out_when(hanging.is_set) as left:
+        code, _, err = cli("simulate", PAPER_SCENARIO, "--dist", dist_system, "--out", out,
+                           "--quiet", "--no-ablations", "--stop-time", "0.5",
+                           "--step-timeout", f"{STEP_TIMEOUT:g}")
     assert code == 4, err
-    assert err == ("deburr: error: Plant did not finish doStep within the step timeout of 5 s "
+    assert 0 < left[0] <= STEP_TIMEOUT
+    assert err == ("deburr: error: Plant did not finish doStep within the step timeout of 75 s "
                    "at t = 0.2 s: stopped\n")
     js = json.loads((out / "paper_simulation.json").read_text())["variants"]["full"]
     assert js["category"] == "timeout" and js["component"] == "Plant" and js["rows"] == 61
@@ -305,14 +351,35 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
 
 def test_timeout_during_initialization_keeps_the_working_folder(tmp_path, cli, dist_system,
                                                                 monkeypatch):
-    """A timeout shorter than loading an FMU: reported as such, and the process is still in
-    its working folder (fmpy changes into the binary's folder while loading it)."""
+    """A timeout that runs out while an FMU's binary is loaded: reported as such, and the
+    process is still in its working folder (fmpy changes into the binary's folder while
+    loading it). The first binary's loading waits, inside that folder, until the timeout
+    stops it."""
+    from fmpy import fmi1
     from orchestration.system import PAPER_SCENARIO
     monkeypatch.chdir(tmp_path)
+    loads = []
+
+    class HeldLoader:
+        """fmpy's ctypes loader, whose first load waits in the binary's folder."""
+
+        def LoadLibrary(self, path):
+            if not loads:
+                loads.append((os.getcwd(), expire_step_timeout()))
+                deadline = time.monotonic() + 120.0
+                while time.monotonic() < deadline:
+                    time.sleep(0.01)
+                raise AssertionError("the step timeout did not stop the loading")
+            return ctypes.cdll.LoadLibrary(path)
+    monkeypatch.setattr(fmi1, "cdll", HeldLoader())
     code, _, err = cli("simulate", PAPER_SCENARIO, "--dist", dist_system, "--out", "out",
-                       "--quiet", "--no-ablations", "--stop-time", "0.5", "--step-timeout", "0.0002")
+                       "--quiet", "--no-ablations", "--stop-time", "0.5",
+                       "--step-timeout", f"{STEP_TIMEOUT:g}")
     assert code == 4, err
-    assert "did not finish" in err and "within the step timeout of 0.0002 s at t = 0 s" in err
+    (cwd, left), = loads
+    assert Path(cwd).parent.name == "binaries"         # held inside the loading
+    assert 0 < left <= STEP_TIMEOUT                    # and timed by --step-timeout
+    assert "did not finish" in err and "within the step timeout of 75 s at t = 0 s" in err
     assert Path.cwd() == tmp_path
     js = json.loads((tmp_path / "out" / "paper_simulation.json").read_text())["variants"]["full"]
     assert js["category"] == "timeout" and js["rows"] == 0

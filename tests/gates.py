@@ -10,12 +10,13 @@ output ``passed`` (Integer: 1 once it has let the run pass) and two parameters:
   in processes started by Dask workers, find the folder of the test that started them;
 * ``at`` (s): at its first step with t >= at it holds the run.
 
-Holding a run: it creates the file ``arrived-<pid>-*`` in its folder (``pid``: the process
-running the FMU, e.g. a study's case runner), then waits, polling every 10 ms, until the
-folder holds a file ``open`` or it takes a ticket (deletes one file ``ticket-*``: each ticket
-lets one run pass). Then it renames its arrival file ``passed-<pid>-*`` and steps on. A gate
-left closed for :data:`HOLD_LIMIT` seconds refuses the step (fmi2Error) with a message saying
-so: a broken test fails loudly instead of holding a run for ever.
+A run passes if the folder holds a file ``open`` or if it takes a ticket (deletes one file
+``ticket-*``: each ticket lets one run pass). Otherwise the gate holds it: it creates the file
+``held-<pid>-*`` in its folder (``pid``: the process running the FMU, e.g. a study's case
+runner) and polls every 10 ms until the run may pass. Each run that passed leaves a file
+``passed-<pid>-*`` (a held one: its ``held-`` file renamed). A gate left closed for
+:data:`HOLD_LIMIT` seconds refuses the step (fmi2Error) with a message saying so: a broken
+test fails loudly instead of holding a run for ever.
 
 :class:`Gate` is the test's side; :func:`gated_system` adds a gate to a system file.
 """
@@ -33,7 +34,7 @@ HOLD_LIMIT = 120.0
 #: name of the gate's slave module: unique, as every FMU module in a process must be
 MODULE = "deburr_test_gate"
 
-_TEMPLATE = '''"""Gate test FMU (deburr tests; not shipped): holds a run at t >= at until released."""
+_TEMPLATE = '''"""Gate test FMU (deburr tests; not shipped): holds the run at t >= at."""
 import os
 import tempfile
 import time
@@ -78,16 +79,20 @@ class Gate(Fmi2Slave):
         if self.passed or t < self.at - 1e-12:
             return True
         folder = os.path.join(ROOT, str(self.channel))
-        fd, arrived = tempfile.mkstemp(prefix=f"arrived-{{os.getpid()}}-", dir=folder)
-        os.close(fd)
-        deadline = time.monotonic() + HOLD_LIMIT
-        while not self._may_pass(folder):
-            if time.monotonic() > deadline:
-                self.log(f"gate {{self.channel}} held the run at t = {{t!r}} s for "
-                         f"{{HOLD_LIMIT:g}} s: the test never released it", Fmi2Status.error)
-                return False
-            time.sleep(0.01)
-        os.replace(arrived, os.path.join(folder, "passed-" + os.path.basename(arrived)[8:]))
+        if self._may_pass(folder):
+            os.close(tempfile.mkstemp(prefix=f"passed-{{os.getpid()}}-", dir=folder)[0])
+        else:
+            fd, held = tempfile.mkstemp(prefix=f"held-{{os.getpid()}}-", dir=folder)
+            os.close(fd)
+            deadline = time.monotonic() + HOLD_LIMIT
+            while not self._may_pass(folder):
+                if time.monotonic() > deadline:
+                    self.log(f"gate {{self.channel}} held the run at t = {{t!r}} s for "
+                             f"{{HOLD_LIMIT:g}} s: the test never released it",
+                             Fmi2Status.error)
+                    return False
+                time.sleep(0.01)
+            os.replace(held, os.path.join(folder, "passed-" + os.path.basename(held)[5:]))
         self.passed = 1
         return True
 
@@ -126,7 +131,7 @@ class Gate:
 
     def held(self) -> list[int]:
         """The processes whose run the gate holds now (one pid per run held)."""
-        return [int(p.name.split("-")[1]) for p in sorted(self.folder.glob("arrived-*"))]
+        return [int(p.name.split("-")[1]) for p in sorted(self.folder.glob("held-*"))]
 
     def passed(self) -> int:
         """How many runs the gate has let pass."""

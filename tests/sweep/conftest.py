@@ -1,14 +1,21 @@
-"""A real LocalCluster of two worker processes (one thread each) for the study tests, and a
-base scenario: the paper's, with its figures taken from t = 0.1 s so that short runs have
-them."""
+"""A real LocalCluster of two worker processes (one thread each) for the study tests, a base
+scenario: the paper's, with its figures taken from t = 0.1 s so that short runs have them,
+and the same scenario on the cell with a gate (tests/gates.py), whose cases a test holds
+while it kills their process or interrupts the study.
+
+``DEBURR_TEST_SYSTEM=DeburringSystemNative.ssp`` runs these studies on the all-native cell
+(many times faster cases: the tests hold at any speed of a case)."""
 from __future__ import annotations
 
 import logging
+import os
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
+#: the system file of the base scenario, in dist/
+SYSTEM = os.environ.get("DEBURR_TEST_SYSTEM", "")
 
 
 @pytest.fixture(scope="module")
@@ -20,18 +27,39 @@ def cluster():
         yield c
 
 
-@pytest.fixture
-def base(tmp_path) -> Path:
+def _paper(system: str = "") -> str:
     text = (ROOT / "scenarios" / "paper_simulation.toml").read_text()
     text = text.replace("t_from = 2.0", "t_from = 0.1").replace(
         "skip_after_change = 0.5", "skip_after_change = 0.05")
     assert "t_from = 0.1" in text
+    return (f'system = "{system}"\n' if system else "") + text
+
+
+@pytest.fixture
+def base(tmp_path) -> Path:
     p = tmp_path / "base.toml"
-    p.write_text(text)
+    p.write_text(_paper(SYSTEM))
     return p
 
 
-def write_study(folder: Path, body: str, name: str = "study.toml") -> Path:
+@pytest.fixture
+def gated(tmp_path, dist_system, gate_fmu):
+    """``gated(gate, at)``: a file ``gated_<channel>.toml``, the base scenario on its cell with
+    the gate ``gate`` holding each case at its first step with t >= ``at``."""
+    from gates import gated_system
+
+    def make(gate, at: float) -> Path:
+        ssp = gated_system(dist_system / (SYSTEM or "DeburringSystem.ssp"),
+                           tmp_path / f"gated_{gate.channel}.ssp", gate_fmu[0],
+                           gate.params(at), tmp_path / f"ssp_{gate.channel}")
+        p = tmp_path / f"gated_{gate.channel}.toml"
+        p.write_text(_paper(str(ssp)))
+        return p
+    return make
+
+
+def write_study(folder: Path, body: str, name: str = "study.toml",
+                scenario: str = "base.toml") -> Path:
     p = folder / name
-    p.write_text('scenario = "base.toml"\n' + body)
+    p.write_text(f'scenario = "{scenario}"\n' + body)
     return p

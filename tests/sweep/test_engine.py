@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import threading
-import time
 
 import psutil
 import pytest
@@ -55,7 +55,8 @@ def test_figures_equal_deburr_simulate(tmp_path, base, dist_system, cluster, cap
     capsys.readouterr()
 
 
-def test_failing_and_overrunning_cases_are_rows(tmp_path, base, dist_system, cluster):
+def test_failing_and_overrunning_cases_are_rows(tmp_path, base, gated, gate, dist_system,
+                                                 cluster):
     # Plant.h_max = T: one RK4 step per coupling step T diverges (the plant reports it)
     p = write_study(tmp_path, f'stop_time = 0.25\n[grid]\n"Plant.h_max" = [{T / 2!r}, {T!r}]\n'
                               '"Controller.K_p" = [100, 200]\n')
@@ -67,77 +68,80 @@ def test_failing_and_overrunning_cases_are_rows(tmp_path, base, dist_system, clu
     assert all("diverged" in r["message"] or "non-finite" in r["message"] for r in rows[2:])
     assert all(r["rms_lambda_error"] == "" for r in rows[2:])
     assert all(float(r["rms_lambda_error"]) > 0 for r in rows[:2])
-    # a case overrunning the case timeout: its process is stopped, the row says so
-    p = write_study(tmp_path, 'stop_time = 5.0\ncase_timeout = 0.5\n[grid]\n'
-                              '"Controller.K_p" = [100]\n', name="slow.toml")
-    t0 = time.monotonic()
+    # a case overrunning the case timeout: held by a gate that never opens, it cannot
+    # finish; its process is stopped, the row says so
+    g = gate()
+    p = write_study(tmp_path, 'stop_time = 1.0\ncase_timeout = 0.5\n[grid]\n'
+                              '"Controller.K_p" = [100]\n', name="slow.toml",
+                    scenario=gated(g, at=0.1).name)
     assert command.run_study(p, tmp_path / "slow", dist_system,
                              scheduler=cluster.scheduler_address, quiet=True) == 0
-    assert time.monotonic() - t0 < 20
     (r,) = R.read_table(tmp_path / "slow" / "study.csv")
     assert (r["status"], r["category"]) == ("failed", "timeout"), r
     assert "case timeout of 0.5 s" in r["message"]
+    assert g.passed() == 0
 
 
-def _busy_runners():
-    """Runner processes running a case (writing a case's CSV)."""
-    found = []
-    for pr in psutil.Process().children(recursive=True):
-        try:
-            if "orchestration.sweep.runner" in " ".join(pr.cmdline()) and \
-                    any("deburr_case_" in f.path for f in pr.open_files()):
-                found.append(pr)
-        except psutil.Error:
-            pass
-    return found
+def _act_when_held(gate, act, done):
+    """Once ``gate`` holds a case: ``act(pid of the process running it)``, then open the
+    gate (every other case runs through). ``done`` receives the pid acted on."""
+    try:
+        (pid, *_) = gate.wait_held(1)
+        done.append(act(pid))
+    finally:
+        gate.open()
 
 
-def _kill_when_running(pick, stop_after, result):
-    """Kill -9 the process ``pick()`` returns as soon as it exists (a case is running)."""
-    deadline = time.monotonic() + stop_after
-    while time.monotonic() < deadline:
-        victim = pick()
-        if victim is not None:
-            os.kill(victim, 9)
-            result.append(victim)
-            return
-        time.sleep(0.05)
-
-
-def test_crashed_case_process_and_killed_worker(tmp_path, base, dist_system, cluster):
+def test_crashed_case_process_and_killed_worker(tmp_path, gated, gate, dist_system, cluster):
     """A case process killed mid-case is a row ``crashed`` (its worker lives on); a worker
-    killed mid-case costs a retry of its case, not the study."""
-    p = write_study(tmp_path, 'stop_time = 1.5\n[grid]\n"Controller.K_p" = [100, 200, 300, 400]\n')
-    def runner_pid():
-        rs = _busy_runners()
-        return rs[0].pid if rs else None
+    killed mid-case costs a retry of its case, not the study. The cases are held by a gate:
+    the kill comes while the case is known to run."""
+    def kill_runner(pid):
+        os.kill(pid, signal.SIGKILL)
+        return pid
 
+    g = gate()
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_p" = [100, 200, 300, 400]\n',
+                    scenario=gated(g, at=0.1).name)
     killed: list = []
-    th = threading.Thread(target=_kill_when_running, args=(runner_pid, 60, killed))
+    th = threading.Thread(target=_act_when_held, args=(g, kill_runner, killed))
     th.start()
     out = tmp_path / "crash"
-    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
-                             quiet=True) == 0
-    th.join()
+    try:
+        assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                                 quiet=True) == 0
+    finally:
+        th.join()
     rows = R.read_table(out / "study.csv")
     assert killed
     statuses = sorted(r["status"] for r in rows)
     assert statuses.count("crashed") == 1 and statuses.count("ok") == 3, rows
     (crash,) = [r for r in rows if r["status"] == "crashed"]
     assert "signal SIGKILL" in crash["message"]
+    assert _records(out)[crash["case"]]["pid"] == killed[0]
+    assert g.passed() == 3
 
     # now kill the worker process running a case: the scheduler retries the case elsewhere
-    def worker_pid():
-        rs = _busy_runners()
-        return rs[0].ppid() if rs else None
+    def kill_worker(pid):
+        runner = psutil.Process(pid)
+        assert "orchestration.sweep.runner" in " ".join(runner.cmdline())
+        os.kill(runner.ppid(), signal.SIGKILL)
+        return pid
 
+    g = gate()
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_p" = [100, 200, 300, 400]\n',
+                    scenario=gated(g, at=0.1).name)
     killed.clear()
-    th = threading.Thread(target=_kill_when_running, args=(worker_pid, 60, killed))
+    th = threading.Thread(target=_act_when_held, args=(g, kill_worker, killed))
     th.start()
     out = tmp_path / "kill"
-    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
-                             quiet=True) == 0
-    th.join()
+    try:
+        assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                                 quiet=True) == 0
+    finally:
+        th.join()
     assert killed
     rows = R.read_table(out / "study.csv")
     assert [r["status"] for r in rows] == ["ok"] * 4, rows
+    # the held case was run again by another process (the held one lost its worker)
+    assert killed[0] not in {rec["pid"] for rec in _records(out).values()}

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import itertools
+import os
 import sys
 from pathlib import Path
 
@@ -27,6 +28,19 @@ def dist_system(dist) -> Path:
     from orchestration import system
     system.build_system(dist)
     return dist
+
+
+#: the system file (in dist/) of the tests that hold, kill or interrupt runs of the cell
+#: (studies, interruptions): DeburringSystem.ssp, or the one named by the environment
+#: variable DEBURR_TEST_SYSTEM, e.g. DeburringSystemNative.ssp (the all-native cell, whose
+#: runs are many times faster: these tests hold at any speed of a run)
+CELL_SYSTEM = os.environ.get("DEBURR_TEST_SYSTEM") or "DeburringSystem.ssp"
+
+
+@pytest.fixture(scope="session")
+def cell_system() -> str:
+    """:data:`CELL_SYSTEM` (conftest modules are not importable by name)."""
+    return CELL_SYSTEM
 
 
 @pytest.fixture(scope="session")

@@ -25,13 +25,14 @@ def _held_run(gate, proc):
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
-def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, gate, gate_fmu, sig):
+def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, cell_system, gate,
+                                                gate_fmu, sig):
     """The real cell, held at t = 1 s by a gate: the signal reaches the run inside a step;
     the run stops at the next micro step once the step returns."""
     from orchestration.system import PAPER_SCENARIO
     from gates import gated_system
     g = gate()
-    ssp = gated_system(dist_system / "DeburringSystem.ssp", tmp_path / "gated.ssp",
+    ssp = gated_system(dist_system / cell_system, tmp_path / "gated.ssp",
                        gate_fmu[0], g.params(at=1.0), tmp_path / "ssp")
     sc = tmp_path / "gated.toml"
     sc.write_text(f'system = "{ssp}"\n' + PAPER_SCENARIO.read_text())

@@ -19,6 +19,19 @@ from .conftest import write_study
 DASK = Path(sys.executable).with_name("dask")
 
 
+def _scheduler_address(path: Path, proc, limit: float = 120.0) -> str:
+    """The address in the scheduler file, once the scheduler has written it whole (it opens
+    the file, then writes it: a read in between sees it empty or cut)."""
+    deadline = time.monotonic() + limit
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, "the scheduler ended"
+        try:
+            return json.loads(path.read_text())["address"]
+        except (OSError, ValueError, KeyError):
+            time.sleep(0.1)
+    raise AssertionError(f"no scheduler address in {path} after {limit:g} s")
+
+
 @pytest.mark.skipif(not DASK.exists() and shutil.which("dask") is None, reason="no dask CLI")
 def test_study_on_dask_scheduler_and_workers(tmp_path, base, dist_system):
     dask = str(DASK if DASK.exists() else shutil.which("dask"))
@@ -27,10 +40,7 @@ def test_study_on_dask_scheduler_and_workers(tmp_path, base, dist_system):
                                "--no-dashboard", "--scheduler-file", str(sched_file)],
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     try:
-        deadline = time.monotonic() + 60
-        while not sched_file.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        address = json.loads(sched_file.read_text())["address"]
+        address = _scheduler_address(sched_file, procs[0])
         assert address.startswith("tcp://127.0.0.1:")
         for _ in range(2):
             procs.append(subprocess.Popen(

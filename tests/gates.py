@@ -3,20 +3,21 @@ pass, so that a test acts on a run (kills its process, interrupts it, lets a tim
 while the run is known to be inside a step, whatever the speed of the machine.
 
 The Gate FMU (pythonfmu, built into a temporary folder, never shipped) has no input, one
-output ``passed`` (Integer: 1 once it has let the run pass) and two parameters:
+output ``passed`` (Integer: 1 once it has let the run pass) and three parameters:
 
 * ``channel`` (Integer): its folder is ``<root>/<channel>``, ``root`` being fixed when the FMU
   is built. A parameter rather than an environment variable, so that the runs of a study,
   in processes started by Dask workers, find the folder of the test that started them;
-* ``at`` (s): at its first step with t >= at it holds the run.
+* ``at`` (s): at its first step with t >= at it holds the run;
+* ``limit`` (s, default :data:`HOLD_LIMIT`): how long it holds a run at most.
 
 A run passes if the folder holds a file ``open`` or if it takes a ticket (deletes one file
 ``ticket-*``: each ticket lets one run pass). Otherwise the gate holds it: it creates the file
 ``held-<pid>-*`` in its folder (``pid``: the process running the FMU, e.g. a study's case
 runner) and polls every 10 ms until the run may pass. Each run that passed leaves a file
 ``passed-<pid>-*`` (a held one: its ``held-`` file renamed). A gate left closed for
-:data:`HOLD_LIMIT` seconds refuses the step (fmi2Error) with a message saying so: a broken
-test fails loudly instead of holding a run for ever.
+``limit`` seconds refuses the step (fmi2Discard) with a message saying so: a broken test fails
+loudly instead of holding a run for ever.
 
 :class:`Gate` is the test's side; :func:`gated_system` adds a gate to a system file.
 """
@@ -29,7 +30,7 @@ import tempfile
 import time
 from pathlib import Path
 
-#: seconds a gate holds a run at most (far beyond any test's action on a held run)
+#: seconds a gate holds a run at most by default (far beyond any test's action on a held run)
 HOLD_LIMIT = 120.0
 #: name of the gate's slave module: unique, as every FMU module in a process must be
 MODULE = "deburr_test_gate"
@@ -55,10 +56,13 @@ class Gate(Fmi2Slave):
         super().__init__(**kwargs)
         self.channel = 0
         self.at = 0.0
+        self.limit = HOLD_LIMIT
         self.passed = 0
         self.register_variable(Integer("channel", causality=Fmi2Causality.parameter,
                                        variability=Fmi2Variability.fixed))
         self.register_variable(Real("at", causality=Fmi2Causality.parameter,
+                                    variability=Fmi2Variability.fixed))
+        self.register_variable(Real("limit", causality=Fmi2Causality.parameter,
                                     variability=Fmi2Variability.fixed))
         self.register_variable(Integer("passed", causality=Fmi2Causality.output,
                                        variability=Fmi2Variability.discrete))
@@ -84,11 +88,11 @@ class Gate(Fmi2Slave):
         else:
             fd, held = tempfile.mkstemp(prefix=f"held-{{os.getpid()}}-", dir=folder)
             os.close(fd)
-            deadline = time.monotonic() + HOLD_LIMIT
+            deadline = time.monotonic() + self.limit
             while not self._may_pass(folder):
                 if time.monotonic() > deadline:
                     self.log(f"gate {{self.channel}} held the run at t = {{t!r}} s for "
-                             f"{{HOLD_LIMIT:g}} s: the test never released it",
+                             f"{{self.limit:g}} s: the test never released it",
                              Fmi2Status.error)
                     return False
                 time.sleep(0.01)
@@ -125,9 +129,10 @@ class Gate:
         self.folder = Path(root) / str(channel)
         self.folder.mkdir(parents=True)
 
-    def params(self, at: float) -> dict:
-        """The Gate component's parameter values: hold at the first step with t >= ``at``."""
-        return {"channel": self.channel, "at": float(at)}
+    def params(self, at: float, limit: float = HOLD_LIMIT) -> dict:
+        """The Gate component's parameter values: hold at the first step with t >= ``at``,
+        for ``limit`` seconds at most."""
+        return {"channel": self.channel, "at": float(at), "limit": float(limit)}
 
     def held(self) -> list[int]:
         """The processes whose run the gate holds now (one pid per run held)."""

@@ -26,6 +26,8 @@ ratios come from the same minutes of this (noisy) machine.
 6. Peak resident memory of a 10 s and a long run (``--long-stop-time``).
 7. ``deburr simulate`` end to end (``bench/endtoend.py``): the command's wall time over its
    run's and over its stepping loop's, and a 0.1 s run's wall time over the full one's.
+8. Stopping a run (``bench/stopping.py``): the wall time from Ctrl-C to the end of
+   ``deburr simulate``, its results flushed and its FMUs freed.
 """
 from __future__ import annotations
 
@@ -46,7 +48,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from bench import endtoend  # noqa: E402 - after the path above
+from bench import endtoend, stopping  # noqa: E402 - after the path above
 
 BENCH = ROOT / "bench"
 SCENARIO = ROOT / "scenarios" / "paper_simulation.toml"
@@ -235,7 +237,7 @@ def main(argv=None) -> int:
                     help="a smoke run: 2 s simulated, 1 repetition, sweep 1,10, long run 20 s")
     ap.add_argument("--skip", default="",
                     help="comma-separated sections to skip: peer, accuracy, memory, profile, "
-                         "endtoend")
+                         "endtoend, stopping")
     a = ap.parse_args(argv)
     if a.quick:
         a.stop_time, a.reps, a.long_stop_time, a.short_stop_time = 2.0, 1, 20.0, 2.0
@@ -415,10 +417,17 @@ def main(argv=None) -> int:
             results["end_to_end"] = endtoend.measure(
                 Path(ssps["paper"]).parent, a.reps, stop_time=stop, prefix=run.prefix)
 
+        def stopping_section():
+            # -- 8. Ctrl-C to exit
+            print("deburr simulate interrupted ...", file=sys.stderr)
+            results["stopping"] = stopping.measure(Path(ssps["paper"]).parent, a.reps,
+                                                   prefix=run.prefix)
+
         section("check", check)
         section("timed", timed)
         for name, fn in (("profile", profile), ("accuracy", accuracy_section),
-                         ("memory", memory), ("endtoend", end_to_end)):
+                         ("memory", memory), ("endtoend", end_to_end),
+                         ("stopping", stopping_section)):
             if name not in skip:
                 section(name, fn)
     finally:
@@ -537,6 +546,11 @@ def targets(r: dict) -> list[dict]:
         add(f"deburr simulate, {e['short_stop_time_s']:g} s run / full run: wall", "(measured)",
             f"{x['short_over_long']:.2f}; {x['short']['wall_s']:.2f} s / {x['long']['wall_s']:.2f} s",
             None)
+    st = r.get("stopping")
+    if st and st["interrupt_to_exit_s"] is not None:
+        add("deburr simulate: Ctrl-C to exit (results flushed, FMUs freed)", "(measured)",
+            f"{st['interrupt_to_exit_s']:.3f} s"
+            + ("" if st["all_exit_130"] else ", not every run exited 130"), None)
     m = r.get("memory")
     if m:
         add(f"peak RSS, {m['long']['stop_time_s']:g} s run / {m['short']['stop_time_s']:g} s run",

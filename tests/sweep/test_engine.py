@@ -1,6 +1,8 @@
 """Studies run on a real LocalCluster of two worker processes: the figures equal those of
 ``deburr simulate``; a failing case, a case overrunning its timeout, a crashed case process
-and a killed worker are rows (or retries), not the end of the study."""
+and a killed worker are rows (or retries), not the end of the study. A case that overruns
+or is killed is held by a gate (tests/gates.py) first: it runs when the test acts on it,
+however fast the machine."""
 from __future__ import annotations
 
 import json

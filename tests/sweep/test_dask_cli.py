@@ -48,8 +48,10 @@ def test_study_on_dask_scheduler_and_workers(tmp_path, base, dist_system):
                  "--host", "127.0.0.1", "--no-dashboard"],
                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         import distributed
-        with distributed.Client(address, timeout="30s") as c:
-            c.wait_for_workers(2, timeout=60)
+        # bounds on starting two worker processes (seconds on a quiet machine): hang
+        # detectors, far above what a slow or loaded machine takes
+        with distributed.Client(address, timeout="120s") as c:
+            c.wait_for_workers(2, timeout=300)
         p = write_study(tmp_path, 'stop_time = 0.2\n[zip]\n"Controller.K_p" = [100, 200, 300]\n'
                                   '"Controller.K_r" = [10.0, 20.0, 30.0]\n')
         out = tmp_path / "out"

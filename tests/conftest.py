@@ -1,6 +1,8 @@
 """Shared fixtures: the FMUs and system files built once per test run."""
 from __future__ import annotations
 
+import itertools
+import os
 import subprocess
 import sys
 from importlib.metadata import version
@@ -42,6 +44,46 @@ def plain_python(tmp_path_factory) -> Path:
     subprocess.run([str(py), "-m", "pip", "install", "-q", *plain], check=True, timeout=900,
                    capture_output=True)
     return py
+
+
+#: the system file (in dist/) of the tests that hold, kill or interrupt runs of the cell
+#: (studies, interruptions): DeburringSystem.ssp, or the one named by the environment
+#: variable DEBURR_TEST_SYSTEM, e.g. DeburringSystemNative.ssp (the all-native cell, whose
+#: runs are many times faster: these tests hold at any speed of a run)
+CELL_SYSTEM = os.environ.get("DEBURR_TEST_SYSTEM") or "DeburringSystem.ssp"
+
+
+@pytest.fixture(scope="session")
+def cell_system() -> str:
+    """:data:`CELL_SYSTEM` (conftest modules are not importable by name)."""
+    return CELL_SYSTEM
+
+
+@pytest.fixture(scope="session")
+def gate_fmu(tmp_path_factory):
+    """(the Gate FMU, the root of its channels' folders), built once (tests/gates.py)."""
+    from gates import build_gate_fmu
+    root = tmp_path_factory.mktemp("gate_channels")
+    return build_gate_fmu(tmp_path_factory.mktemp("gate_fmu"), root), root
+
+
+_CHANNELS = itertools.count(1)
+
+
+@pytest.fixture
+def gate(gate_fmu):
+    """``gate()``: a new closed gate (:class:`gates.Gate`) with a channel of its own. Every
+    gate of the test is opened when it ends, so that no run stays held after it (a study's
+    case runners outlive a test)."""
+    from gates import Gate
+    made = []
+
+    def make():
+        made.append(Gate(gate_fmu[1], next(_CHANNELS)))
+        return made[-1]
+    yield make
+    for g in made:
+        g.open()
 
 
 # pythonfmu 0.7.0 leaves the interpreter's teardown fragile: a faulty FMU that raised

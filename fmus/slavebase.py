@@ -171,9 +171,14 @@ class DeburrSlave(Fmi2Slave):
             self._real_vr[var.value_reference] = (0, f.name, None)
 
     def add_real(self, name: str, causality: str, unit: str, doc: str, size: int | None = None,
-                 start: float = 0.0, discrete: bool = False, feedthrough: bool | None = None):
+                 start=0.0, discrete: bool = False, feedthrough: bool | None = None):
         """Declare a Real input / output / calculatedParameter, scalar or ``name[1..size]``.
-        ``feedthrough`` (outputs): depends directly on the inputs (default FEEDTHROUGH)."""
+        ``start``: a float, or for an array one float per element; ``feedthrough``
+        (outputs): depends directly on the inputs (default FEEDTHROUGH)."""
+        starts = [float(v) for v in start] if isinstance(start, (tuple, list)) else \
+            [float(start)] * (size or 1)
+        if len(starts) != (size or 1):
+            raise ValueError(f"{name}: {len(starts)} start values for {size or 1} elements")
         store = self.c
         if causality == "calculatedParameter":
             variability, initial = Fmi2Variability.fixed, Fmi2Initial.calculated
@@ -185,11 +190,11 @@ class DeburrSlave(Fmi2Slave):
                 (self.yv, self._yslot)
             j0 = len(flat)
             slots[name] = (j0, size)
-            flat.extend([float(start)] * (size or 1))
+            flat.extend(starts)
         elif size is None:
-            store[name] = float(start)
+            store[name] = starts[0]
         else:
-            store[name] = np.full(size, float(start))
+            store[name] = np.array(starts)
         names = [(name, None)] if size is None else \
             [(f"{name}[{i + 1}]", i) for i in range(size)]
         for fmi_name, i in names:
@@ -211,7 +216,7 @@ class DeburrSlave(Fmi2Slave):
             var = Real(fmi_name, causality=_CAUSALITY[causality], variability=variability,
                        initial=initial, description=doc, getter=getter, setter=setter)
             if causality == "input":
-                var.start = float(start)
+                var.start = self.uv[i]        # its start value, set in uv above
             self.register_variable(var, nested=False)
             self._real_vr[var.value_reference] = (_KIND[causality], name, i)
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from ..sampledslave import SampledSlave
 from ..slavebase import ModelError
+from ..startpose import INPUTS as _STARTS
 from . import model
 
 #: the plant reports modal coordinates without a unit (m.kg^1/2); keep the interface equal
@@ -42,7 +43,8 @@ class Controller(SampledSlave):
                                                   "loop over the workspace (< 1: stable)")):
             self.add_real(name, "calculatedParameter", "1", doc)
         for name, size, unit, doc in model.INPUTS:
-            self.add_real(name, "input", _UNIT.get(name, unit), doc, size=size, discrete=True)
+            self.add_real(name, "input", _UNIT.get(name, unit), doc, size=size, discrete=True,
+                          start=_STARTS["Controller"][name])    # fmus/startpose.py
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", _UNIT.get(name, unit or "1"), doc, size=size,
                           discrete=True)

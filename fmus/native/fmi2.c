@@ -139,7 +139,7 @@ static void defaults(Instance *c)
 {
     int i;
     for (i = 0; i < N_PARAMS; i++) c->p[i] = MODEL_PARAMS[i].start;
-    for (i = 0; i < N_INPUTS; i++) c->u[i] = 0.0;
+    for (i = 0; i < N_INPUTS; i++) c->u[i] = MODEL_INPUT_START[i];
     for (i = 0; i < N_OUTPUTS; i++) c->y[i] = 0.0;
     memset(&c->x, 0, sizeof c->x);
     c->time = 0.0;

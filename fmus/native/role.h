@@ -68,6 +68,9 @@ extern const char *const MODEL_STRING_NAMES[N_STRINGS];
 extern const char *const MODEL_CALCULATED_NAMES[N_CALCULATED];
 void model_calculated(const ModelSetup *m, double c[N_CALCULATED]);
 #endif
+/* the Real inputs' start values (the modelDescription's), from VR_INPUT0: a fresh instance
+ * and fmi2Reset start there */
+extern const double MODEL_INPUT_START[N_INPUTS];
 /* the outputs' names as the Python FMU's messages give them, from VR_OUTPUT0 */
 extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
 

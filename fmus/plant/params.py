@@ -4,14 +4,15 @@ units, valid ranges
 and the source of every default; the two named parameter sets ``LAB_ARM`` and
 ``REFERENCE_DE_LUCA``; ``validate``.
 
-Only the standard library and ``fmus.params``: the scenario parser reads these records
-without loading numpy or scipy.
+Only the standard library, ``fmus.params`` and ``fmus.startpose``: the scenario parser
+reads these records without loading numpy or scipy.
 """
 from __future__ import annotations
 
 import dataclasses
 
 from ..params import param, check
+from ..startpose import Q_R as _Q_R0
 
 # The defaults of the record are LAB_ARM, the default lab arm of the deburring scenarios.
 # No published two-link flexible arm with reach >= 1.1 m and a complete parameter set was
@@ -37,6 +38,8 @@ _FRICTION = ("motor-side friction chosen (the cited drive table gives none): Cou
 _GAUGES = ("chosen: the two gauges of a link straddle the curvature node of its second mode "
            "(fmus/plant/readme.md, strain gauges: condition numbers)")
 _GEO = "chosen: l1 = l2 = 0.6 m, reach 1.2 m (edges x1 = 0.85 and 0.96 m reachable bent)"
+_START = ("the paper scenario's start: tool on the 0.85 m edge at r_t = -0.08 m, elbow up, "
+          "by rigid inverse kinematics (fmus/startpose.py)")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,10 +73,9 @@ class PlantParams:
                        source="chosen: 0.5 kg cylinder of radius 28 mm", lo=0.0)
     zeta: float = param(0.01, "1", "modal viscous damping ratio of every flexible mode",
                         source="chosen: typical of bolted aluminium strips (0.5-2 %)", lo=0.0)
-    q_r0_1: float = param(-0.8411, "rad", "initial angle of joint 1",
-                          source="chosen: tip at (0.80, 0.00) m, 5 cm before the 0.85 m edge")
-    q_r0_2: float = param(1.6821, "rad", "initial angle of joint 2 (relative to link 1's tip)",
-                          source="chosen: tip at (0.80, 0.00) m, elbow up")
+    q_r0_1: float = param(_Q_R0[0], "rad", "initial angle of joint 1", source=_START)
+    q_r0_2: float = param(_Q_R0[1], "rad", "initial angle of joint 2 (relative to link 1's tip)",
+                          source=_START)
     thick1: float = param(_H1, "m", "thickness of link 1 in the bending plane (for strain)",
                           source="chosen geometry (10 mm)", lo=0.0, lo_open=True)
     thick2: float = param(_H2, "m", "thickness of link 2 in the bending plane (for strain)",

@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ..slavebase import DeburrSlave, ModelError
+from ..startpose import INPUTS as _STARTS
 from . import model
 from .params import PlantFmuParams
 
@@ -31,12 +32,14 @@ class Plant(DeburrSlave):
         self.add_real("mode_freq", "calculatedParameter", "Hz",
                       "clamped-mass mode frequencies: link 1 mode 1, link 1 mode 2, link 2 mode 1, "
                       "link 2 mode 2", size=4)
-        self.add_real("tau", "input", "N.m", "joint torques", size=2)
-        self.add_real("F_tip", "input", "N", "force on the tool tip, world frame", size=2)
+        start = _STARTS["Plant"]          # the cell's start pose (fmus/startpose.py)
+        self.add_real("tau", "input", "N.m", "joint torques", size=2, start=start["tau"])
+        self.add_real("F_tip", "input", "N", "force on the tool tip, world frame", size=2,
+                      start=start["F_tip"])
         self.add_real("dF_dx", "input", "N/m", "Jacobian dF_tip/dx_tip, row-major 2x2, world "
-                      "frame (used with force_jacobian = 1)", size=4)
+                      "frame (used with force_jacobian = 1)", size=4, start=start["dF_dx"])
         self.add_real("dF_dv", "input", "N.s/m", "Jacobian dF_tip/dv_tip, row-major 2x2, world "
-                      "frame (used with force_jacobian = 1)", size=4)
+                      "frame (used with force_jacobian = 1)", size=4, start=start["dF_dv"])
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", unit, doc, size=size)
         # where the outputs live in yv (declaration order above)

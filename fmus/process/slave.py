@@ -6,6 +6,7 @@ from __future__ import annotations
 from pythonfmu import Fmi2Causality, Fmi2Variability, String
 
 from ..slavebase import DeburrSlave
+from ..startpose import INPUTS as _STARTS
 from . import model
 
 
@@ -28,8 +29,11 @@ class Process(DeburrSlave):
             setter=lambda v: self._set_param("burr_table", v)))
         self.fmi_units["burr_table"] = ""
         self._in = [n.split("[")[0] for n, _, _ in model.INPUTS]
-        self.add_real("x_tip", "input", "m", "tool tip position in the world frame", size=2)
-        self.add_real("v_tip", "input", "m/s", "tool tip velocity in the world frame", size=2)
+        start = _STARTS["Process"]        # the cell's start pose (fmus/startpose.py)
+        self.add_real("x_tip", "input", "m", "tool tip position in the world frame", size=2,
+                      start=start["x_tip"])
+        self.add_real("v_tip", "input", "m/s", "tool tip velocity in the world frame", size=2,
+                      start=start["v_tip"])
         arrays = {"F_tip": (2, "force of the process on the tool, world frame (normal and "
                                "cutting parts)"),
                   "dF_dx": (4, "Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's "

@@ -9,6 +9,7 @@ the controller takes at the same instant), held until the next sample."""
 from __future__ import annotations
 
 from ..sampledslave import SampledSlave
+from ..startpose import INPUTS as _STARTS
 from . import model
 
 
@@ -21,7 +22,8 @@ class Sensors(SampledSlave):
         super().__init__(**kwargs)
         self.add_params(model.SensorsParams)
         for name, size, unit, doc in model.INPUTS:
-            self.add_real(name, "input", unit, doc, size=size, discrete=True)
+            self.add_real(name, "input", unit, doc, size=size, discrete=True,
+                          start=_STARTS["Sensors"][name])       # fmus/startpose.py
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", unit, doc, size=size, discrete=True)
         assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)

@@ -6,6 +6,7 @@ inputs set for that step, the hold is evaluated at the step's end (``fmus/sampli
 from __future__ import annotations
 
 from ..slavebase import DeburrSlave
+from ..startpose import INPUTS as _STARTS
 from . import model
 
 
@@ -18,7 +19,8 @@ class Trajectory(DeburrSlave):
         super().__init__(**kwargs)
         self.add_params(model.TrajectoryParams)
         for name, unit, doc in model.INPUTS:
-            self.add_real(name, "input", unit, doc, discrete=True)
+            self.add_real(name, "input", unit, doc, discrete=True,
+                          start=_STARTS["Trajectory"][name])    # fmus/startpose.py
         for name, unit, doc in model.OUTPUTS:
             # r_td, dr_td, ddr_td move between samples when stepped finer than T
             self.add_real(name, "output", unit, doc, discrete=name in ("r_tc", "v_c", "adapting"))

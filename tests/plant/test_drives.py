@@ -168,8 +168,10 @@ def test_the_plant_step_with_friction_follows_solve_ivp():
 
 def test_coulomb_friction_stops_a_joint_near_rest():
     """Friction alone brings a turning joint to (near) rest: the regularized Coulomb force
-    leaves a creep rate below dq_reg under a torque below f_c."""
-    rec = dataclasses.replace(LAB, friction=1)
+    leaves a creep rate below dq_reg under a torque below f_c. At the elbow angle this was
+    measured at (tip at (0.80, 0.00) m): joint 1's inertia, and so how soon it creeps,
+    depends on q_r0_2."""
+    rec = dataclasses.replace(LAB, friction=1, q_r0_1=-0.8411, q_r0_2=1.6821)
     arm = model.build(rec)
     x = model.initial_state(arm).tolist()
     x[6] = 0.02                                   # rad/s, as the paper scenario's rates

@@ -283,7 +283,8 @@ def test_outputs_and_defaults():
     arm = model.build()                       # LAB_ARM
     assert model.PlantParams() == model.LAB_ARM
     y = model.outputs(arm, model.initial_state(arm))
-    np.testing.assert_allclose(y["x_tip"], [0.80, 0.0], atol=1e-4)
+    # the start pose: the tool on the 0.85 m edge at r_t = -0.08 m (fmus/startpose.py)
+    np.testing.assert_allclose(y["x_tip"], [0.85, -0.08], rtol=0, atol=1e-15)
     assert set(y) == {"q_r", "dq_r", "q_f", "dq_f", "x_tip", "v_tip", "strain"}
     assert y["q_f"].shape == (4,) and y["strain"].shape == (2,)
     # both edges of the paper's scenarios are reachable with the elbow bent

@@ -147,6 +147,12 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
 const char *const MODEL_CALCULATED_NAMES[N_CALCULATED] = {
     "lyapunov_margin", "model_variation", "margin_ratio", "max_real_eig", "max_spectral_radius"};
 
+/* the inputs' start values, those of the modelDescription: the cell's start pose
+ * (fmus/startpose.py INPUTS["Controller"]) */
+const double MODEL_INPUT_START[N_INPUTS] = {
+    -0.8730586630652782, 1.5584349008718834, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0, 0.0, -0.07998333333333335, 0.0, 0.0};
+
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "tau", "tau", "tau_bar", "tau_bar", "tau_f", "tau_f",
     "theta_hat1", "theta_hat1", "theta_hat1", "theta_hat1", "theta_hat1", "theta_hat1",

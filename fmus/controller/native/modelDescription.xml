@@ -218,10 +218,10 @@
       <Real />
     </ScalarVariable>
     <ScalarVariable name="q_r[1]" valueReference="46" description="joint angles theta_1, theta_2 (encoders)" causality="input" variability="discrete">
-      <Real start="0.0" unit="rad" />
+      <Real start="-0.8730586630652782" unit="rad" />
     </ScalarVariable>
     <ScalarVariable name="q_r[2]" valueReference="47" description="joint angles theta_1, theta_2 (encoders)" causality="input" variability="discrete">
-      <Real start="0.0" unit="rad" />
+      <Real start="1.5584349008718834" unit="rad" />
     </ScalarVariable>
     <ScalarVariable name="dq_r[1]" valueReference="48" description="joint rates (encoders)" causality="input" variability="discrete">
       <Real start="0.0" unit="rad/s" />
@@ -260,7 +260,7 @@
       <Real start="0.0" unit="N" />
     </ScalarVariable>
     <ScalarVariable name="r_td" valueReference="60" description="desired tangential position" causality="input" variability="discrete">
-      <Real start="0.0" unit="m" />
+      <Real start="-0.07998333333333335" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="dr_td" valueReference="61" description="desired tangential velocity" causality="input" variability="discrete">
       <Real start="0.0" unit="m/s" />

@@ -70,10 +70,10 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      0.01, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
     {"q_r0_1", "rad",
      "initial angle of joint 1",
-     -0.8411, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+     -0.8730586630652782, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
     {"q_r0_2", "rad",
      "initial angle of joint 2 (relative to link 1's tip)",
-     1.6821, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+     1.5584349008718834, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
     {"thick1", "m",
      "thickness of link 1 in the bending plane (for strain)",
      0.01, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
@@ -139,11 +139,16 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
 };
 
+/* the inputs' start values, those of the modelDescription: the cell's start pose
+ * (fmus/startpose.py INPUTS["Plant"]) */
+const double MODEL_INPUT_START[N_INPUTS] = {
+    0.1621249999999998, -0.7583959275098768, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0};
+
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "q_r", "q_r", "dq_r", "dq_r", "q_f", "q_f", "q_f", "q_f", "dq_f", "dq_f", "dq_f", "dq_f",
     "x_tip", "x_tip", "v_tip", "v_tip", "strain", "strain", "tip_deflection",
-    "tip_deflection", "energy", "tau_applied", "tau_applied",
-    "tip_deflection", "energy", "eps", "eps", "eps", "eps",
+    "tip_deflection", "energy", "tau_applied", "tau_applied", "eps", "eps", "eps", "eps",
 };
 
 const char *const MODEL_CALCULATED_NAMES[N_CALCULATED] = {

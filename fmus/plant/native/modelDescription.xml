@@ -101,11 +101,11 @@
     <ScalarVariable name="zeta" valueReference="11" description="modal viscous damping ratio of every flexible mode [source: chosen: typical of bolted aluminium strips (0.5-2 %)]" causality="parameter" variability="fixed">
       <Real start="0.01" />
     </ScalarVariable>
-    <ScalarVariable name="q_r0_1" valueReference="12" description="initial angle of joint 1 [source: chosen: tip at (0.80, 0.00) m, 5 cm before the 0.85 m edge]" causality="parameter" variability="fixed">
-      <Real start="-0.8411" unit="rad" />
+    <ScalarVariable name="q_r0_1" valueReference="12" description="initial angle of joint 1 [source: the paper scenario's start: tool on the 0.85 m edge at r_t = -0.08 m, elbow up, by rigid inverse kinematics (fmus/startpose.py)]" causality="parameter" variability="fixed">
+      <Real start="-0.8730586630652782" unit="rad" />
     </ScalarVariable>
-    <ScalarVariable name="q_r0_2" valueReference="13" description="initial angle of joint 2 (relative to link 1's tip) [source: chosen: tip at (0.80, 0.00) m, elbow up]" causality="parameter" variability="fixed">
-      <Real start="1.6821" unit="rad" />
+    <ScalarVariable name="q_r0_2" valueReference="13" description="initial angle of joint 2 (relative to link 1's tip) [source: the paper scenario's start: tool on the 0.85 m edge at r_t = -0.08 m, elbow up, by rigid inverse kinematics (fmus/startpose.py)]" causality="parameter" variability="fixed">
+      <Real start="1.5584349008718834" unit="rad" />
     </ScalarVariable>
     <ScalarVariable name="thick1" valueReference="14" description="thickness of link 1 in the bending plane (for strain) [source: chosen geometry (10 mm)]" causality="parameter" variability="fixed">
       <Real start="0.01" unit="m" />
@@ -183,10 +183,10 @@
       <Real unit="Hz" />
     </ScalarVariable>
     <ScalarVariable name="tau[1]" valueReference="39" description="joint torques" causality="input" variability="continuous">
-      <Real start="0.0" unit="N.m" />
+      <Real start="0.1621249999999998" unit="N.m" />
     </ScalarVariable>
     <ScalarVariable name="tau[2]" valueReference="40" description="joint torques" causality="input" variability="continuous">
-      <Real start="0.0" unit="N.m" />
+      <Real start="-0.7583959275098768" unit="N.m" />
     </ScalarVariable>
     <ScalarVariable name="F_tip[1]" valueReference="41" description="force on the tool tip, world frame" causality="input" variability="continuous">
       <Real start="0.0" unit="N" />

@@ -626,6 +626,11 @@ int process_step(const ModelSetup *m, double *removed_volume, const double u[N_I
 
 const char *const MODEL_STRING_NAMES[N_STRINGS] = {"burr_table"};
 
+/* the inputs' start values, those of the modelDescription: the cell's start pose
+ * (fmus/startpose.py INPUTS["Process"]) */
+const double MODEL_INPUT_START[N_INPUTS] = {
+    0.8499999999999999, -0.08000000000000002, 0.0, 0.0};
+
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "F_tip", "F_tip", "lambda", "f_t", "r_n", "r_t", "dr_n", "dr_t", "burr_height",
     "chamfer_depth", "MRR", "removed_volume", "b1", "in_contact",

@@ -111,10 +111,10 @@
       <String start="" />
     </ScalarVariable>
     <ScalarVariable name="x_tip[1]" valueReference="23" description="tool tip position in the world frame" causality="input" variability="continuous">
-      <Real start="0.0" unit="m" />
+      <Real start="0.8499999999999999" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="x_tip[2]" valueReference="24" description="tool tip position in the world frame" causality="input" variability="continuous">
-      <Real start="0.0" unit="m" />
+      <Real start="-0.08000000000000002" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="v_tip[1]" valueReference="25" description="tool tip velocity in the world frame" causality="input" variability="continuous">
       <Real start="0.0" unit="m/s" />

@@ -212,6 +212,11 @@ int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_IN
 
 /* ------------------------------------------------------------------ the role (fmus/native/role.h) */
 
+/* the inputs' start values, those of the modelDescription: the cell's start pose
+ * (fmus/startpose.py INPUTS["Trajectory"]) */
+const double MODEL_INPUT_START[N_INPUTS] = {
+    -0.08000000000000002, 0.0, 0.0};
+
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "r_td", "dr_td", "ddr_td", "r_tc", "v_c", "adapting"};
 

@@ -66,7 +66,7 @@
       <Real start="0.0" unit="s" />
     </ScalarVariable>
     <ScalarVariable name="r_t" valueReference="10" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">
-      <Real start="0.0" unit="m" />
+      <Real start="-0.08000000000000002" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="dr_t" valueReference="11" description="measured tangential tool velocity (process output dr_t)" causality="input" variability="discrete">
       <Real start="0.0" unit="m/s" />

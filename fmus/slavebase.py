@@ -45,7 +45,7 @@ import json
 import math
 
 import numpy as np
-from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Real
+from pythonfmu import DefaultExperiment, Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Real
 from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
@@ -82,6 +82,16 @@ _CAUSALITY = {"input": Fmi2Causality.input, "output": Fmi2Causality.output,
               "parameter": Fmi2Causality.parameter,
               "calculatedParameter": Fmi2Causality.calculatedParameter,
               "local": Fmi2Causality.local}
+
+
+#: the paper scenario's controller period and coupling step T (s)
+PAPER_T = 1.0 / 300.0
+
+
+def alone(step_size: float = PAPER_T) -> DefaultExperiment:
+    """The DefaultExperiment of a component FMU: 1 s alone from the cell's start pose (its
+    defaults, fmus/startpose.py), stepped with ``step_size`` (a sampled FMU's period T)."""
+    return DefaultExperiment(start_time=0.0, stop_time=1.0, step_size=step_size)
 
 
 class ModelError(Exception):

@@ -37,9 +37,8 @@ def _single(dist, name, inputs, tmp):
     ("Trajectory", {"r_t": -0.08, "dr_t": 0.01, "f_t": 0.4, "T": T, "pe_amp": 1e-3},
      ["r_td", "dr_td", "ddr_td"]),                 # with constant inputs only Remark 1's
                                                    # exciting term r_td' moves
-    # the controller's default inputs (q_r = 0, the stretched arm) are a singular pose, and
-    # fmpy's grid k T equals libcosim's only for a T of whole nanoseconds. So a pose on the
-    # edge and T = 4 ms, the period
+    # inputs off the start pose, so that the law's outputs move, and T = 4 ms: fmpy's grid
+    # k T equals libcosim's only for a T of whole nanoseconds
     ("Controller", {"q_r[1]": -0.87, "q_r[2]": 1.9, "dq_r[1]": 0.01, "q_f[1]": 1e-4,
                     "lambda": 1.8, "f_t": 0.4, "r_td": -0.079, "dr_td": 0.01, "T": T},
      ["tau[1]", "tau[2]", "tau_f[1]", "theta_hat1[1]", "theta_hat2[1]"]),

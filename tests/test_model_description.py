@@ -21,8 +21,8 @@ def xml():
 
 def test_the_elements_follow_the_fmi_schema_order(xml):
     tags = [c.tag for c in xml]
-    assert tags == ["CoSimulation", "UnitDefinitions", "LogCategories", "ModelVariables",
-                    "ModelStructure"]
+    assert tags == ["CoSimulation", "UnitDefinitions", "LogCategories", "DefaultExperiment",
+                    "ModelVariables", "ModelStructure"]
     assert [c.tag for c in xml.find("ModelStructure")] == ["Outputs", "InitialUnknowns"]
     assert xml.find("CoSimulation").get("canGetAndSetFMUstate") == "true"
 

@@ -15,7 +15,7 @@ T/10 (libcosim with one base step), steps nanoseconds or an ulp off the grid."""
 from __future__ import annotations
 
 from ..sampledslave import SampledSlave
-from ..slavebase import ModelError
+from ..slavebase import ModelError, alone
 from ..startpose import INPUTS as _STARTS
 from . import model
 
@@ -26,6 +26,7 @@ _UNIT = {"q_f": "1", "dq_f": "1", "theta_hat1": "1", "theta_hat2": "1"}
 class Controller(SampledSlave):
     """Composite adaptive hybrid force/position controller of the flexible arm, slow + fast subsystem (Lin & Fu eq. 25-42)."""
 
+    default_experiment = alone(model.ControllerParams().T)
     STATE_ATTRS = ("state",) + SampledSlave.CLOCK_ATTRS   # tau_k is held over the period
 
     def __init__(self, **kwargs):

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..slavebase import DeburrSlave, ModelError
+from ..slavebase import DeburrSlave, ModelError, alone
 from ..startpose import INPUTS as _STARTS
 from . import model
 from .params import PlantFmuParams
@@ -15,6 +15,7 @@ from .params import PlantFmuParams
 class Plant(DeburrSlave):
     """Two-link planar flexible manipulator, assumed modes, Lagrangian closed form (Lin & Fu eq. 6-12; De Luca & Siciliano 1991)."""
 
+    default_experiment = alone()      # stepped as the paper scenario couples it
     STATE_ATTRS = ("x", "tau_held")
     #: the outputs are computed on read after a step (a step only advances x), in three
     #: groups: the tip signals, read at every coupling step; the joint and modal

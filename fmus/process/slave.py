@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pythonfmu import Fmi2Causality, Fmi2Variability, String
 
-from ..slavebase import DeburrSlave
+from ..slavebase import DeburrSlave, alone
 from ..startpose import INPUTS as _STARTS
 from . import model
 
@@ -13,6 +13,7 @@ from . import model
 class Process(DeburrSlave):
     """Deburring process: edge in curved coordinates, compliant contact, burr-dependent cutting force (Lin & Fu eq. 1-3)."""
 
+    default_experiment = alone()      # stepped as the paper scenario couples it
     FEEDTHROUGH = True
     STATE_ATTRS = ("state",)
 

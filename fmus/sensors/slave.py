@@ -9,6 +9,7 @@ the controller takes at the same instant), held until the next sample."""
 from __future__ import annotations
 
 from ..sampledslave import SampledSlave
+from ..slavebase import alone
 from ..startpose import INPUTS as _STARTS
 from . import model
 
@@ -16,6 +17,7 @@ from . import model
 class Sensors(SampledSlave):
     """Measurement chain of the deburring cell: strain gauges to modal coordinates, joint encoders behind the gears, force sensor; sampled at T."""
 
+    default_experiment = alone(model.SensorsParams().T)
     STATE_ATTRS = ("state_vec",) + SampledSlave.CLOCK_ATTRS
 
     def __init__(self, **kwargs):

@@ -5,7 +5,7 @@ Any communication step: the samples at t0 + kT that fall in a step are taken wit
 inputs set for that step, the hold is evaluated at the step's end (``fmus/sampling.py``)."""
 from __future__ import annotations
 
-from ..slavebase import DeburrSlave
+from ..slavebase import DeburrSlave, alone
 from ..startpose import INPUTS as _STARTS
 from . import model
 
@@ -13,6 +13,7 @@ from . import model
 class Trajectory(DeburrSlave):
     """On-line cutting trajectory modification (Lin & Fu eq. 4-5, Remark 1), sampled at T."""
 
+    default_experiment = alone(model.TrajectoryParams().T)
     STATE_ATTRS = ("state_vec",)
 
     def __init__(self, **kwargs):

@@ -12,9 +12,9 @@ and under valgrind's memcheck: no invalid read or write, no definitely lost bloc
 * The plain host (tests/native/host.c): two instances side by side over 300 steps of
   T = 1/300 s, with ramped inputs (the process also reading a burr table file).
 
-The inputs put each model in motion: the tool on the edge, torques on the arm, a regular
-arm configuration for the controller (its default q_r = 0 is the stretched, singular arm,
-which the controller refuses as its Python twin does)."""
+The inputs put each model in motion: the tool on the edge, torques on the arm, the
+controller's arm off its start pose (tests/native/test_alone.py runs each FMU at its
+defaults)."""
 from __future__ import annotations
 
 import shutil

@@ -78,6 +78,7 @@
     <Category name="logStatusFatal" description="Log messages with fmi2Fatal status." />
     <Category name="logAll" description="Log all messages." />
   </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0033333333333333335" />
   <ModelVariables>
     <ScalarVariable name="T" valueReference="0" description="sample period of the control law [source: paper section 4: 300 Hz]" causality="parameter" variability="fixed">
       <Real start="0.0033333333333333335" unit="s" />

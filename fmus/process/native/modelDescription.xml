@@ -40,6 +40,7 @@
     <Category name="logStatusFatal" description="Log messages with fmi2Fatal status." />
     <Category name="logAll" description="Log all messages." />
   </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0033333333333333335" />
   <ModelVariables>
     <ScalarVariable name="edge_kind" valueReference="0" description="edge shape: 0 straight edge x1 = L, 1 circular arc [source: paper section 4 (straight edge); arc added here]" causality="parameter" variability="fixed">
       <Real start="0.0" />

@@ -34,6 +34,7 @@
     <Category name="logStatusFatal" description="Log messages with fmi2Fatal status." />
     <Category name="logAll" description="Log all messages." />
   </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0033333333333333335" />
   <ModelVariables>
     <ScalarVariable name="f_td" valueReference="0" description="desired tangential cutting force [source: paper section 4 (simulation): f_td = 0.5 N]" causality="parameter" variability="fixed">
       <Real start="0.5" unit="N" />

@@ -56,6 +56,21 @@ def c_host(tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def checker(tmp_path_factory) -> Path:
+    """tests/native/checker.c (the FMU Compliance Checker's calls), compiled with the system
+    C compiler."""
+    cc = build.find_c_compiler()
+    if cc is None or not sys.platform.startswith("linux"):
+        pytest.skip("needs a C compiler on Linux")
+    exe = tmp_path_factory.mktemp("checker") / "checker"
+    p = subprocess.run([*cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror",
+                        "-I", str(build.fmi2_headers()), str(HERE / "checker.c"), "-o", str(exe),
+                        "-ldl"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return exe
+
+
+@pytest.fixture(scope="session")
 def unpacked(tmp_path_factory):
     where = tmp_path_factory.mktemp("unpacked")
     return lambda fmu: unpack(fmu, where)

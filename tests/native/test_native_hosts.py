@@ -4,23 +4,20 @@ and under valgrind's memcheck: no invalid read or write, no definitely lost bloc
 
 * The FMU Compliance Checker's calls (tests/native/checker.c): instantiate, every get and
   set function with a zero-length array, the setup without a stop time, initialization,
-  every variable of every type got in initialization mode and after each step, the steps
-  to the default stop time (the checker's: 1 s, the FMI Library's default where the model
-  description has no DefaultExperiment, in 500 steps, the time accumulated), terminate,
+  every variable of every type got in initialization mode and after each step, 1 s in 500
+  steps (the FMI Library's defaults, a step off the FMUs' T; the time accumulated), terminate,
   free, dlclose. Beyond the checker: the FMU state got, serialized and deserialized half
   way, set after the stop time and stepped on from again, which gives the same values.
 * The plain host (tests/native/host.c): two instances side by side over 300 steps of
   T = 1/300 s, with ramped inputs (the process also reading a burr table file).
 
 The inputs put each model in motion: the tool on the edge, torques on the arm, the
-controller's arm off its start pose (tests/native/test_alone.py runs each FMU at its
-defaults)."""
+controller's arm off its start pose (tests/native/test_alone_at_defaults.py runs each FMU at
+its defaults and its DefaultExperiment)."""
 from __future__ import annotations
 
 import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -28,11 +25,9 @@ from fmpy import read_model_description
 
 from native_drive import write_table
 from native_host import run_host
-from orchestration import native
 
-HERE = Path(__file__).resolve().parent
 ROLES = ("Process", "Trajectory", "Plant", "Controller")
-#: the checker's defaults for an FMU without a DefaultExperiment
+#: the FMI Library checker's defaults (for an FMU without a DefaultExperiment)
 STOP, N_STEPS = 1.0, 500
 T = 1.0 / 300.0
 #: Real inputs a + b t per role (the checker holds a)
@@ -47,20 +42,6 @@ INPUTS = {
 }
 MEMCHECK = ("--error-exitcode=99", "--leak-check=full", "--errors-for-leak-kinds=definite",
             "-q")
-
-
-@pytest.fixture(scope="module")
-def checker(tmp_path_factory):
-    """tests/native/checker.c, compiled with the system C compiler."""
-    cc = native.find_c_compiler()
-    if cc is None or not sys.platform.startswith("linux"):
-        pytest.skip("needs a C compiler on Linux")
-    exe = tmp_path_factory.mktemp("checker") / "checker"
-    p = subprocess.run([*cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror",
-                        "-I", str(native.fmi2_headers()), str(HERE / "checker.c"), "-o", str(exe),
-                        "-ldl"], capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr
-    return exe
 
 
 @pytest.fixture(scope="module")

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 from typing import Any
 
 
@@ -41,21 +42,37 @@ def fields(record_or_cls) -> list[dataclasses.Field]:
     return [f for f in dataclasses.fields(record_or_cls) if "unit" in f.metadata]
 
 
+def plain(v) -> str:
+    """A number as Python prints a float or an int (``repr(float(x))``), numpy's scalars too
+    (whose repr is ``np.float64(0.5)``); anything else as its repr."""
+    if isinstance(v, numbers.Integral) and not isinstance(v, bool):
+        return repr(int(v))
+    if isinstance(v, numbers.Real) and not isinstance(v, bool):
+        return repr(float(v))
+    return repr(v)
+
+
+def plain_list(values) -> str:
+    """A sequence of numbers as Python prints a list of floats: ``[0.0, 1.5]``."""
+    return "[" + ", ".join(plain(float(v)) for v in values) + "]"
+
+
 def check_value(f: dataclasses.Field, v) -> None:
-    """Raise ``ValueError`` if ``v`` is not a valid value of the field ``f``."""
+    """Raise ``ValueError`` if ``v`` is not a valid value of the field ``f`` (the message
+    names it, its value and the valid range)."""
     m = f.metadata
     if isinstance(v, bool) or isinstance(f.default, str):
         return
     if not isinstance(v, (int, float)) or not math.isfinite(v):
-        raise ValueError(f"parameter {f.name} = {v!r} is not a finite number")
+        raise ValueError(f"parameter {f.name} = {plain(v)} is not a finite number")
     lo, hi = m.get("lo"), m.get("hi")
     if lo is not None and (v < lo or (m["lo_open"] and v == lo)):
         rel = ">" if m["lo_open"] else ">="
-        raise ValueError(f"parameter {f.name} = {v!r} {m['unit']} is out of range: "
+        raise ValueError(f"parameter {f.name} = {plain(v)} {m['unit']} is out of range: "
                          f"it must be {rel} {lo} ({m['doc']})")
     if hi is not None and (v > hi or (m["hi_open"] and v == hi)):
         rel = "<" if m["hi_open"] else "<="
-        raise ValueError(f"parameter {f.name} = {v!r} {m['unit']} is out of range: "
+        raise ValueError(f"parameter {f.name} = {plain(v)} {m['unit']} is out of range: "
                          f"it must be {rel} {hi} ({m['doc']})")
 
 

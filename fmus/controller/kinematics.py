@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from ..params import plain
 from ..process import edge as _edge
 
 
@@ -15,7 +16,8 @@ def inverse_kinematics(l1: float, l2: float, x, elbow: int = 1) -> np.ndarray:
     d2 = x[0] ** 2 + x[1] ** 2
     c2 = (d2 - l1 ** 2 - l2 ** 2) / (2 * l1 * l2)
     if not -1.0 <= c2 <= 1.0:
-        raise ValueError(f"point {tuple(x)} is out of reach of the arm (l1 = {l1}, l2 = {l2})")
+        raise ValueError(f"point ({plain(x[0])}, {plain(x[1])}) is out of reach of the arm "
+                         f"(l1 = {plain(l1)}, l2 = {plain(l2)})")
     q2 = elbow * math.acos(c2)
     q1 = math.atan2(x[1], x[0]) - math.atan2(l2 * math.sin(q2), l1 + l2 * math.cos(q2))
     return np.array([q1, q2])

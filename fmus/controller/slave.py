@@ -14,6 +14,7 @@ sample. So any communication step a host chooses works: ``doStep(t_k, T)`` (our 
 T/10 (libcosim with one base step), steps nanoseconds or an ulp off the grid."""
 from __future__ import annotations
 
+from ..params import plain_list
 from ..sampledslave import SampledSlave
 from ..slavebase import ModelError, alone
 from ..startpose import INPUTS as _STARTS
@@ -72,7 +73,7 @@ class Controller(SampledSlave):
 
     def _singular(self) -> ModelError:
         return ModelError(f"the arm is at a singular configuration (q_r = "
-                          f"{list(self.u['q_r'])} rad): J_rq_r is not invertible")
+                          f"{plain_list(self.u['q_r'])} rad): J_rq_r is not invertible")
 
     def evaluate(self):
         if not self._sample_due():

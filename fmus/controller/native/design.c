@@ -108,7 +108,7 @@ static int workspace_point(const double p[N_PARAMS], const EdgeGeometry *e, doub
         fmu_repr(x1, b, sizeof b);
         fmu_repr(l1, c, sizeof c);
         fmu_repr(l2, d, sizeof d);
-        fmu_say(msg, len, "point (np.float64(%s), np.float64(%s)) is out of reach of the arm "
+        fmu_say(msg, len, "point (%s, %s) is out of reach of the arm "
                 "(l1 = %s, l2 = %s)", a, b, c, d);
         return 1;
     }

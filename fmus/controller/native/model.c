@@ -225,7 +225,7 @@ static void singular(const double u[N_INPUTS], char *msg, size_t len)
     fmu_repr(u[0], a, sizeof a);
     fmu_repr(u[1], b, sizeof b);
     fmu_say(msg, len, "ModelError: the arm is at a singular configuration (q_r = "
-            "[np.float64(%s), np.float64(%s)] rad): J_rq_r is not invertible", a, b);
+            "[%s, %s] rad): J_rq_r is not invertible", a, b);
 }
 
 /* the message of law.no_sag_message */

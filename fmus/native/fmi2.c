@@ -12,8 +12,11 @@
  *   after an input was set, always for a feedthrough role (MODEL_FEEDTHROUGH), in
  *   initialization mode for every role;
  * - fmi2DoStep calls model_step with the inputs held over the step; a failed step or a
- *   non-finite output gives fmi2Discard with a log message; a step the role refuses
- *   (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error and the error state.
+ *   non-finite output gives fmi2Discard with a log message, after which the FMU reports
+ *   fmi2Terminated (it cannot go on from there); a step the role refuses
+ *   (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error and the error state;
+ * - errors and discards are always logged, whatever loggingOn says (as the Reference-FMUs
+ *   do: logErrors = true); loggingOn switches the other messages.
  *
  * Unlike the Python FMUs, parameters (variability fixed) cannot be set after
  * fmi2ExitInitializationMode (fmi2Error), as the standard says.
@@ -47,6 +50,7 @@ typedef struct {
     int configured;              /* setup is valid for p and s (slavebase: not _dirty) */
     int stale;                   /* an input was set since the outputs were evaluated */
     int in_init;                 /* before fmi2ExitInitializationMode */
+    int terminated;              /* a step was discarded: the FMU cannot go on */
     ModelSetup setup;
 } Instance;
 
@@ -66,7 +70,7 @@ static void vlog(const fmi2CallbackFunctions *cb, const char *name, int logging_
     char msg[2048], esc[4096];
     size_t i, k = 0;
     if (cb == NULL || cb->logger == NULL) return;
-    if (status == fmi2OK && !logging_on) return;
+    if (status < fmi2Discard && !logging_on) return;     /* errors and discards: always */
     vsnprintf(msg, sizeof msg, fmt, ap);
     /* the logger treats the message as a printf format: escape '%' */
     for (i = 0; msg[i] && k + 2 < sizeof esc; i++) {
@@ -145,6 +149,7 @@ static void defaults(Instance *c)
     c->time = 0.0;
     c->stale = 1;
     c->in_init = 1;
+    c->terminated = 0;
     unconfigure(c);
 }
 
@@ -489,7 +494,7 @@ typedef struct {
     double y[N_OUTPUTS];
     ModelState x;
     double time;
-    int configured, stale, in_init;
+    int configured, stale, in_init, terminated;
     ModelSetup setup;
 } Snapshot;
 
@@ -527,6 +532,7 @@ static int copy_strings(char *dst[N_STRING_SLOTS], char *const src[N_STRING_SLOT
         (dst)->time = (src)->time; \
         (dst)->stale = (src)->stale; \
         (dst)->in_init = (src)->in_init; \
+        (dst)->terminated = (src)->terminated; \
     } while (0)
 
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state)
@@ -583,7 +589,7 @@ fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state)
 #define STATE_MAGIC "deburr-" MODEL_IDENTIFIER "-state-1"
 typedef struct {
     char magic[48];
-    int mode, configured, stale, in_init;
+    int mode, configured, stale, in_init, terminated;
     double p[N_PARAMS];
     double u[N_INPUTS];
     double y[N_OUTPUTS];
@@ -625,6 +631,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byt
     hd.configured = s->configured;
     hd.stale = s->stale;
     hd.in_init = s->in_init;
+    hd.terminated = s->terminated;
     memcpy(hd.p, s->p, sizeof hd.p);
     memcpy(hd.u, s->u, sizeof hd.u);
     memcpy(hd.y, s->y, sizeof hd.y);
@@ -662,6 +669,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], s
     s->mode = (Mode)hd.mode;
     s->stale = hd.stale;
     s->in_init = hd.in_init;
+    s->terminated = hd.terminated;
     memcpy(s->p, hd.p, sizeof s->p);
     memcpy(s->u, hd.u, sizeof s->u);
     memcpy(s->y, hd.y, sizeof s->y);
@@ -738,6 +746,7 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
             fmu_repr(currentCommunicationPoint, t, sizeof t);   /* only for the message */
             logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
                   msg);
+            c->terminated = 1;
             return fmi2Discard;
         }
     }
@@ -746,7 +755,10 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
     if (rc) {
         fmu_repr(currentCommunicationPoint, t, sizeof t);
         logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t, msg);
-        if (rc != MODEL_STEP_REFUSED) return fmi2Discard;
+        if (rc != MODEL_STEP_REFUSED) {
+            c->terminated = 1;
+            return fmi2Discard;
+        }
         c->mode = M_ERROR;
         return fmi2Error;
     }
@@ -757,6 +769,7 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
             fmu_repr(c->time, t, sizeof t);
             logf_(c, fmi2Error, "%s '%s': output %s is not finite at t = %s s", MODEL_IDENTIFIER,
                   c->name, MODEL_OUTPUT_NAMES[i], t);
+            c->terminated = 1;
             return fmi2Discard;
         }
     return fmi2OK;
@@ -795,12 +808,13 @@ fmi2Status fmi2GetIntegerStatus(fmi2Component comp, const fmi2StatusKind s, fmi2
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Boolean *value)
 {
-    if (comp == NULL) return fmi2Error;
-    if (s == fmi2Terminated && value) {
-        *value = fmi2False;
+    Instance *c = (Instance *)comp;
+    if (c == NULL) return fmi2Error;
+    if (s == fmi2Terminated && value) {     /* after a discarded step (a host then stops) */
+        *value = c->terminated ? fmi2True : fmi2False;
         return fmi2OK;
     }
-    return fail((Instance *)comp, "fmi2GetBooleanStatus: only fmi2Terminated");
+    return fail(c, "fmi2GetBooleanStatus: only fmi2Terminated");
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component comp, const fmi2StatusKind s, fmi2String *value)

@@ -50,6 +50,7 @@ from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
 from .copies import report_many_copies
+from .hostlog import HostLogger
 from .modeldescription import describe
 
 #: handles that keep this FMU's own binary loaded (see pin_binary)
@@ -123,6 +124,10 @@ class DeburrSlave(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        # pythonfmu 0.7.0 drops a slave's messages unless loggingOn and its categories allow
+        # them (pythonfmu-export/src/pythonfmu/Logger.hpp, PyLogger::log): see log below
+        self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name,
+                                       _bundled_version(self.resources))
         pin_binary(self.resources, type(self).__name__)
         report_many_copies(self)
         self.fmi_units: dict[str, str] = {}
@@ -158,6 +163,17 @@ class DeburrSlave(Fmi2Slave):
         #: the last list of value references read / set and its plan
         self._last_get: tuple = (None, None)
         self._last_set: tuple = (None, None)
+
+    def log(self, msg: str, status: Fmi2Status = Fmi2Status.ok, category: str | None = None,
+            debug=None):
+        """pythonfmu's ``log``, but an error or a discard reaches the host whatever loggingOn
+        says (as the Reference-FMUs log errors): straight to the host's logger callback when
+        pythonfmu's own way would drop it (fmus/hostlog.py); the rest as pythonfmu does."""
+        log = self._host_log
+        if status >= Fmi2Status.discard and log is not None and not log.passes():
+            log.send(status, category or f"logStatus{status.name.capitalize()}", msg)
+            return
+        super().log(msg, status, category)
 
     # ------------------------------------------------------------------ declaration
     def add_params(self, record_cls, skip: tuple[str, ...] = ()):
@@ -539,6 +555,21 @@ class DeburrSlave(Fmi2Slave):
     @staticmethod
     def _fmu_state_from_bytes(state: bytes):
         return json.loads(state.decode("utf-8"))
+
+
+def _bundled_version(resources: str | None) -> str | None:
+    """The version of the pythonfmu an FMU was built with (its binary's): the one whose
+    Python side its resources/ carry, or None."""
+    import re
+    from pathlib import Path
+    if resources is None:
+        return None
+    try:
+        text = (Path(resources) / "pythonfmu" / "_version.py").read_text()
+    except OSError:
+        return None
+    m = re.search(r"__version__\s*=\s*[\"']([^\"']+)[\"']", text)
+    return m.group(1) if m else None
 
 
 def _all_finite(values: list) -> bool:

@@ -1,0 +1,73 @@
+"""The host's logger callback, for the messages a host must always get (errors, discards).
+
+pythonfmu 0.7.0 drops a slave's messages unless loggingOn and its categories allow them
+(pythonfmu-export/src/pythonfmu/Logger.hpp, ``PyLogger::log``). :class:`HostLogger` reads the
+callback the host gave ``fmi2Instantiate`` from pythonfmu's logger object (its address is the
+slave's ``logger`` argument): a vtable pointer, ``bool debugLogging_``, ``std::string
+instanceName_``, ``std::vector<std::string> categories_``, ``const fmi2CallbackFunctions *f_``,
+the layout of 0.7.0 on Linux (libstdc++); used only there and once the instance name read from
+it matches (docs/pythonfmu.md, errors reach the host).
+"""
+from __future__ import annotations
+
+import ctypes
+import platform
+import sys
+
+#: where the fields lie in pythonfmu 0.7.0's Fmi2Logger (bytes from its start)
+_DEBUG_LOGGING, _NAME, _CATEGORIES, _FUNCTIONS = 8, 16, 48, 72
+#: fmi2CallbackLogger(componentEnvironment, instanceName, status, category, message, ...)
+_CALLBACK = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
+                             ctypes.c_char_p, ctypes.c_char_p)
+#: the pythonfmu whose binary has that layout
+LAYOUT_VERSION = "0.7.0"
+
+
+def _word(address: int) -> int:
+    return ctypes.c_size_t.from_address(address).value
+
+
+class HostLogger:
+    """The host's logger callback and pythonfmu's gate in front of it, read at each message
+    (a host may call fmi2SetDebugLogging at any time)."""
+
+    def __init__(self, address: int, name: bytes, callback, environment: int):
+        self._address = address
+        self._name = name
+        self._callback = callback
+        self._environment = environment
+
+    @classmethod
+    def of(cls, address, instance_name: str, version: str) -> "HostLogger | None":
+        """The host logger behind pythonfmu's logger object at ``address`` (the slave's
+        ``logger`` argument), or None where its layout is not known to be pythonfmu
+        ``version``'s (another version or platform, or the slave made without a host)."""
+        if (version != LAYOUT_VERSION or not sys.platform.startswith("linux")
+                or platform.machine() not in ("x86_64", "aarch64")
+                or not isinstance(address, int) or address == 0):
+            return None
+        name = instance_name.encode("utf-8")
+        text, size = _word(address + _NAME), _word(address + _NAME + 8)
+        if size != len(name) or text == 0 or ctypes.string_at(text, size) != name:
+            return None
+        functions = _word(address + _FUNCTIONS)
+        if functions == 0:
+            return None
+        logger = _word(functions)                      # fmi2CallbackFunctions.logger
+        environment = _word(functions + 4 * ctypes.sizeof(ctypes.c_void_p))
+        if logger == 0:
+            return None
+        return cls(address, name, _CALLBACK(logger), environment)
+
+    def passes(self) -> bool:
+        """Whether pythonfmu's own way passes every message on: logging on, no category
+        chosen (then a message keeps its place among the others of the call)."""
+        a = self._address
+        return (ctypes.c_bool.from_address(a + _DEBUG_LOGGING).value
+                and _word(a + _CATEGORIES) == _word(a + _CATEGORIES + 8))
+
+    def send(self, status: int, category: str, message: str) -> None:
+        """Call the host's logger now. The message is a format string to the host (FMI 2.0):
+        each '%' doubled."""
+        self._callback(self._environment, self._name, int(status), category.encode("utf-8"),
+                       message.replace("%", "%%").encode("utf-8"))

@@ -19,8 +19,8 @@ _DEBUG_LOGGING, _NAME, _CATEGORIES, _FUNCTIONS = 8, 16, 48, 72
 #: fmi2CallbackLogger(componentEnvironment, instanceName, status, category, message, ...)
 _CALLBACK = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
                              ctypes.c_char_p, ctypes.c_char_p)
-#: the pythonfmu whose binary has that layout
-LAYOUT_VERSION = "0.7.0"
+#: the pythonfmu release whose binary has that layout
+LAYOUT_OF = "0.7.0"
 
 
 def _word(address: int) -> int:
@@ -38,11 +38,12 @@ class HostLogger:
         self._environment = environment
 
     @classmethod
-    def of(cls, address, instance_name: str, version: str) -> "HostLogger | None":
+    def of(cls, address, instance_name: str, pythonfmu: str | None) -> "HostLogger | None":
         """The host logger behind pythonfmu's logger object at ``address`` (the slave's
-        ``logger`` argument), or None where its layout is not known to be pythonfmu
-        ``version``'s (another version or platform, or the slave made without a host)."""
-        if (version != LAYOUT_VERSION or not sys.platform.startswith("linux")
+        ``logger`` argument), or None where its layout is not known to be that of the
+        pythonfmu release ``pythonfmu`` (another release or platform, or the slave made
+        without a host)."""
+        if (pythonfmu != LAYOUT_OF or not sys.platform.startswith("linux")
                 or platform.machine() not in ("x86_64", "aarch64")
                 or not isinstance(address, int) or address == 0):
             return None

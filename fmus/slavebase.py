@@ -127,7 +127,7 @@ class DeburrSlave(Fmi2Slave):
         # pythonfmu 0.7.0 drops a slave's messages unless loggingOn and its categories allow
         # them (pythonfmu-export/src/pythonfmu/Logger.hpp, PyLogger::log): see log below
         self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name,
-                                       _bundled_version(self.resources))
+                                       _built_with(self.resources))
         pin_binary(self.resources, type(self).__name__)
         report_many_copies(self)
         self.fmi_units: dict[str, str] = {}
@@ -557,9 +557,9 @@ class DeburrSlave(Fmi2Slave):
         return json.loads(state.decode("utf-8"))
 
 
-def _bundled_version(resources: str | None) -> str | None:
-    """The version of the pythonfmu an FMU was built with (its binary's): the one whose
-    Python side its resources/ carry, or None."""
+def _built_with(resources: str | None) -> str | None:
+    """The release of the pythonfmu an FMU was built with (its binary's: the one whose
+    Python side its resources/ carry, e.g. "0.7.0"), or None."""
     import re
     from pathlib import Path
     if resources is None:

@@ -13,6 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from . import fast
+from ..params import plain
 from .modes import Modes, clamped_mass_modes, gauss_legendre, n_gauss
 from .params import G_ACC, LAB_ARM, PlantParams, validate
 
@@ -108,7 +109,12 @@ def build_chain(l: Sequence[float], rho: Sequence[float], EI: Sequence[float],
             Jt += J_h[k] + m_h[k] * d ** 2 + rho[k] * ((d + l[k]) ** 3 - d ** 3) / 3.0
             d += l[k]
         Jt += m_p * d ** 2
-        modes.append(clamped_mass_modes(l[i], rho[i], EI[i], Mt, Jt, n_e))
+        try:
+            modes.append(clamped_mass_modes(l[i], rho[i], EI[i], Mt, Jt, n_e))
+        except ValueError as exc:
+            raise ValueError(f"the clamped-mass modes of link {i + 1} (l = {plain(l[i])} m, "
+                             f"rho = {plain(rho[i])} kg/m, EI = {plain(EI[i])} N.m2) were not "
+                             f"found: {exc}") from None
 
     phiL = np.array([md.eval(md.l) for md in modes])
     dphiL = np.array([md.eval(md.l, 1) for md in modes])

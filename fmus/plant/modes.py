@@ -19,6 +19,8 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
+from ..params import plain
+
 
 def frequency_function(lam, mbar: float, jbar: float):
     """Frequency equation of a clamped beam with a tip body, divided by cosh(lam).
@@ -39,10 +41,18 @@ def frequency_function(lam, mbar: float, jbar: float):
 
 def clamped_mass_roots(n: int, mbar: float, jbar: float, dlam: float = 2e-3) -> np.ndarray:
     """The first ``n`` roots b l of :func:`frequency_function`, by bracketing on a grid of
-    step ``dlam`` and brentq (xtol 1e-15)."""
+    step ``dlam`` and brentq (xtol 1e-15). ``ValueError`` where there are not ``n`` below
+    ``n pi``: a tip body lowers every root of the free cantilever, whose n-th lies below
+    n pi, so only a tip body or link out of the model's range (not finite mbar, jbar) gets
+    there; the search then stops instead of running on."""
     roots: list[float] = []
     lo = 1e-9
+    lam_max = n * math.pi
     while len(roots) < n:
+        if lo >= lam_max:
+            raise ValueError(f"its frequency equation has no {n} roots below b l = "
+                             f"{plain(lam_max)} (tip body M/(rho l) = {plain(mbar)}, "
+                             f"J/(rho l^3) = {plain(jbar)})")
         grid = np.arange(lo, lo + 20.0 + 1e-12, dlam)
         f = frequency_function(grid, mbar, jbar)
         idx = np.nonzero(np.sign(f[:-1]) * np.sign(f[1:]) <= 0)[0]

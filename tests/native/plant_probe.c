@@ -20,7 +20,8 @@ EXPORT int probe_n_constants(void) { return (int)(sizeof(PlantConstants) / sizeo
 EXPORT void probe_build(const double *p, double *k, double *roots, double *freq)
 {
     ModelSetup m;
-    plant_build(p, &m);
+    char msg[1024];
+    if (plant_build(p, &m, msg, sizeof msg)) return;    /* not built: the outputs untouched */
     memcpy(k, &m.c, sizeof m.c);
     memcpy(roots, m.root, sizeof m.root);
     memcpy(freq, m.mode_freq, sizeof m.mode_freq);

@@ -346,6 +346,7 @@ def _errors(fmu, name, params=None, t0=0.0, h=cd.T, u=None, after=None) -> list[
     ({"compute_delay": 2.0}, "compute_delay"),
     ({"elbow": 0.0}, "elbow"), ({"nom_EI1": float("nan")}, "nom_EI1"),
     ({"ws_r_t_lo": 0.2}, "ws_r_t_lo"), ({"L": 1.5}, "out of reach"), ({"nom_l1": 0.005}, "thick1"),
+    ({"nom_l2": 1e300}, "clamped-mass modes of link 1"),     # the search stops (docs: plant)
 ])
 def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
     msgs = {f.stem: _errors(f, "bad", bad)[0] for f in (py_fmu, c_fmu)}

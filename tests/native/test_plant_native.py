@@ -290,6 +290,17 @@ def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
         msgs["PlantNative"].split("invalid parameters: ")[1]
 
 
+def test_a_link_whose_modes_are_not_found_gives_the_same_message(py_fmu, c_fmu):
+    """A link or tip body far out of the model's range (in the records' ranges): its modes'
+    frequency equation has no two roots below 2 pi; the search stops there (it ran on for
+    ever) and both say so with the link's parameters."""
+    msgs = {f.stem: _errors(f, "bad", {"l2": 1e300})[0] for f in (py_fmu, c_fmu)}
+    assert "were not found: its frequency equation has no 2 roots below b l = " \
+        "6.283185307179586" in msgs["PlantNative"], msgs
+    assert msgs["Plant"].split("invalid parameters: ")[1] == \
+        msgs["PlantNative"].split("invalid parameters: ")[1]
+
+
 def test_diverging_state_gives_the_same_message(py_fmu, c_fmu):
     """A torque the explicit step cannot follow: both refuse the step with the same words."""
     msgs = {}

@@ -4,6 +4,8 @@ Every reference value is computed here, independently of the model: the textbook
 frequency equations are solved with brentq, and a Hermite finite-element beam is built
 from its element matrices.
 """
+import math
+
 import numpy as np
 import pytest
 from scipy.linalg import eigh
@@ -135,3 +137,14 @@ def test_reference_frequencies():
     available here to check them.)"""
     f = model.mode_frequencies(model.build(model.REFERENCE_DE_LUCA))
     np.testing.assert_allclose(f, [0.48, 1.80, 2.18, 15.91], atol=0.006)
+
+
+@pytest.mark.parametrize("mbar, jbar", [(math.inf, 0.0), (1e300, math.inf), (math.nan, 1.0)])
+def test_no_roots_where_the_tip_body_is_out_of_range_is_an_error(mbar, jbar):
+    """A tip body lowers every root of the free cantilever, whose n-th lies below n pi: with
+    none found there the search stops with a ValueError (it would run on for ever)."""
+    with pytest.raises(ValueError, match="has no 2 roots below b l = 6.28"):
+        model.clamped_mass_roots(2, mbar, jbar)
+    # the roots are below n pi whatever the (finite) tip body
+    for mb, jb in [(0.0, 0.0), (100.0, 0.0), (0.0, 100.0), (1e6, 1e6)]:
+        assert np.all(model.clamped_mass_roots(4, mb, jb) < np.arange(1, 5) * math.pi)

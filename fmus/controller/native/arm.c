@@ -11,6 +11,7 @@
 
 #include "arm.h"
 #include "modes.h"
+#include "role.h"
 
 /* no fused multiply-add, whatever the build flags (see model.c) */
 #if defined(__clang__)
@@ -82,13 +83,14 @@ static double brent(double xa, double xb, double mbar, double jbar, double xtol,
 }
 
 /* modes.py clamped_mass_roots: the first n roots, bracketed on a grid of step 2e-3
- * (numpy.arange: lo + i ((lo + step) - lo)) and refined by brent */
+ * (numpy.arange: lo + i ((lo + step) - lo)) and refined by brent; -1 where there are not n
+ * below n pi (a tip body or link out of the model's range) */
 static int roots(int n, double mbar, double jbar, double *out)
 {
     const double dlam = 2e-3;
     double lo = 1e-9;
-    int found = 0, batch;
-    for (batch = 0; batch < 1000 && found < n; batch++) {
+    int found = 0;
+    while (found < n && lo < n * PI) {
         double stop = lo + 20.0 + 1e-12, delta = (lo + dlam) - lo, fa, a, b, fb;
         long m = (long)ceil((stop - lo) / dlam), k;
         a = lo;
@@ -97,7 +99,9 @@ static int roots(int n, double mbar, double jbar, double *out)
             double r;
             b = lo + (double)(k + 1) * delta;
             fb = modes_frequency_function(b, mbar, jbar);
-            if (((fa > 0) - (fa < 0)) * ((fb > 0) - (fb < 0)) <= 0) {
+            /* numpy: the sign of nan is nan, and no bracket */
+            if (!isnan(fa) && !isnan(fb)
+                && ((fa > 0) - (fa < 0)) * ((fb > 0) - (fb < 0)) <= 0) {
                 r = fa == 0.0 ? a : brent(a, b, mbar, jbar, 1e-15, 4.0 * DBL_EPSILON, 200);
                 if (found == 0 || r - out[found - 1] > 1e-9) out[found++] = r;
             }
@@ -162,7 +166,7 @@ static int link_modes(double l, double rho, double EI, double Mt, double Jt, Lin
     double xg[MAX_GAUSS], wg[MAX_GAUSS], m[2] = {0.0, 0.0}, v[2], vl[2], dl[2];
     int j, i, ng;
     md->l = l;
-    if (roots(2, mbar, jbar, md->lam)) return -1;
+    if (roots(2, mbar, jbar, md->lam)) return -2;
     for (j = 0; j < 2; j++) {
         double lam = md->lam[j], mu = mbar * lam, e1 = exp(-lam), e2 = e1 * e1;
         double c = cos(lam), s = sin(lam);
@@ -219,11 +223,27 @@ int ctl_arm_build(const ArmRecord *p, NominalArm *a, char *msg, size_t len)
     Jt[0] += p->m_p * pow(0.0 + p->l2, 2.0);
     Mt[1] = p->m_p;
     Jt[1] = p->J_p + p->m_p * pow(0.0, 2.0);
-    for (i = 0; i < 2; i++)
-        if (link_modes(l[i], rho[i], EI[i], Mt[i], Jt[i], &md[i], a->omega[i])) {
+    for (i = 0; i < 2; i++) {
+        int rc = link_modes(l[i], rho[i], EI[i], Mt[i], Jt[i], &md[i], a->omega[i]);
+        if (rc == -2) {         /* arm.build's words */
+            char x[6][40];
+            fmu_repr(l[i], x[0], sizeof x[0]);
+            fmu_repr(rho[i], x[1], sizeof x[1]);
+            fmu_repr(EI[i], x[2], sizeof x[2]);
+            fmu_repr(2.0 * PI, x[3], sizeof x[3]);
+            fmu_repr(Mt[i] / (rho[i] * l[i]), x[4], sizeof x[4]);
+            fmu_repr(Jt[i] / (rho[i] * pow(l[i], 3.0)), x[5], sizeof x[5]);
+            fmu_say(msg, len, "the clamped-mass modes of link %d (l = %s m, rho = %s kg/m, "
+                    "EI = %s N.m2) were not found: its frequency equation has no 2 roots below "
+                    "b l = %s (tip body M/(rho l) = %s, J/(rho l^3) = %s)", i + 1, x[0], x[1],
+                    x[2], x[3], x[4], x[5]);
+            return -1;
+        }
+        if (rc) {
             snprintf(msg, len, "the clamped-mass modes of link %d were not found", i + 1);
             return -1;
         }
+    }
     for (i = 0; i < 2; i++) {
         double xg[MAX_GAUSS], wg[MAX_GAUSS], v[2];
         int ng = n_gauss(md[i].lam[1]) + 8, q;

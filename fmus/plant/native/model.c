@@ -145,6 +145,9 @@ const double MODEL_INPUT_START[N_INPUTS] = {
     0.1621249999999998, -0.7583959275098768, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     0.0};
 
+const char *const MODEL_INPUT_NAMES[N_INPUTS] = {
+    "tau[1]", "tau[2]", "F_tip[1]", "F_tip[2]", "dF_dx[1]", "dF_dx[2]", "dF_dx[3]", "dF_dx[4]", "dF_dv[1]", "dF_dv[2]", "dF_dv[3]", "dF_dv[4]"};
+
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "q_r", "q_r", "dq_r", "dq_r", "q_f", "q_f", "q_f", "q_f", "dq_f", "dq_f", "dq_f", "dq_f",
     "x_tip", "x_tip", "v_tip", "v_tip", "strain", "strain", "tip_deflection",
@@ -341,7 +344,7 @@ int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], 
     (void)s;
     ModelState x0;
     if (validate(p, msg, len)) return 1;
-    plant_build(p, m);
+    if (plant_build(p, m, msg, len)) return 1;
     if (initial_state(m, &x0)) {        /* model.initial_state's ValueError */
         char a[40], b[40];
         fmu_repr(p[VR_Q_R0_1], a, sizeof a);

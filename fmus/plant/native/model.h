@@ -71,9 +71,9 @@ struct ModelState {
 double plant_frequency_function(double lam, double mbar, double jbar);
 /* The first two roots b l of it (bracketed on a grid of step 0.002, refined by bisection
  * to adjacent doubles). */
-void plant_roots(double mbar, double jbar, double root[2]);
+int plant_roots(double mbar, double jbar, double root[2]);
 /* The arm of the parameters p (validated): the modes, the constants, mode_freq. */
-void plant_build(const double p[N_PARAMS], ModelSetup *m);
+int plant_build(const double p[N_PARAMS], ModelSetup *m, char *msg, size_t len);
 
 /* gauges.py gauge_constants from a link's mode coefficients (setup.c calls it with each
  * link's modes): gauge g of link i at x_g gets k1, k2 = phi_i1''(x_g), phi_i2''(x_g) */

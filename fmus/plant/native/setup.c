@@ -57,13 +57,15 @@ static double bisect(double a, double b, double fa, double fb, double mbar, doub
 }
 
 /* modes.clamped_mass_roots(2, mbar, jbar): sign changes on the grid lo + k dlam, the
- * grid taken 20 wide at a time, roots closer than 1e-9 to the previous one skipped */
-void plant_roots(double mbar, double jbar, double root[2])
+ * grid taken 20 wide at a time, roots closer than 1e-9 to the previous one skipped; -1
+ * where there are not 2 below 2 pi (a tip body or link out of the model's range) */
+int plant_roots(double mbar, double jbar, double root[2])
 {
     const double dlam = 2e-3;
     double lo = 1e-9;
     int n = 0;
     while (n < 2) {
+        if (lo >= 2.0 * PI) return -1;
         long long k, len = (long long)ceil((lo + 20.0 + 1e-12 - lo) / dlam);
         double a = lo, fa = plant_frequency_function(a, mbar, jbar), b = a, fb = fa;
         for (k = 1; k < len && n < 2; k++) {
@@ -79,6 +81,7 @@ void plant_roots(double mbar, double jbar, double root[2])
         }
         lo = b;
     }
+    return 0;
 }
 
 /* Gauss-Legendre points and weights of order n on [0, l] */
@@ -121,14 +124,28 @@ static int n_gauss(double lam_max)
     return n + 8 > MAX_GAUSS ? MAX_GAUSS - 8 : n;
 }
 
-/* modes.clamped_mass_modes(l, rho, EI, M_tip, J_tip, 2): unit generalized mass */
-static void clamped_mass_modes(double l, double rho, double EI, double M_tip, double J_tip,
-                               Modes *md, double xg[], double wg[])
+/* modes.clamped_mass_modes(l, rho, EI, M_tip, J_tip, 2): unit generalized mass; -1 with
+ * arm.build's message for link `link` where its modes are not found */
+static int clamped_mass_modes(int link, double l, double rho, double EI, double M_tip,
+                              double J_tip, Modes *md, double xg[], double wg[], char *msg,
+                              size_t len)
 {
     double mbar = M_tip / (rho * l), jbar = J_tip / (rho * pow(l, 3.0)), m[2], v[2], vl[2],
         dl[2];
     int j, k, ng;
-    plant_roots(mbar, jbar, md->lam);
+    if (plant_roots(mbar, jbar, md->lam)) {
+        char a[40], b[40], c[40], d[40], e[40], f[40];
+        fmu_repr(l, a, sizeof a);
+        fmu_repr(rho, b, sizeof b);
+        fmu_repr(EI, c, sizeof c);
+        fmu_repr(2.0 * PI, d, sizeof d);
+        fmu_repr(mbar, e, sizeof e);
+        fmu_repr(jbar, f, sizeof f);
+        fmu_say(msg, len, "the clamped-mass modes of link %d (l = %s m, rho = %s kg/m, EI = %s "
+                "N.m2) were not found: its frequency equation has no 2 roots below b l = %s "
+                "(tip body M/(rho l) = %s, J/(rho l^3) = %s)", link, a, b, c, d, e, f);
+        return -1;
+    }
     for (j = 0; j < 2; j++) {
         double lam = md->lam[j], mu = mbar * lam, e1 = exp(-lam), e2 = e1 * e1;
         double c = cos(lam), s = sin(lam);
@@ -158,6 +175,7 @@ static void clamped_mass_modes(double l, double rho, double EI, double M_tip, do
         md->S[j] *= kk;
         md->D[j] *= kk;
     }
+    return 0;
 }
 
 /* ------------------------------------------------------------------ the arm (arm.py) */
@@ -193,7 +211,7 @@ static void link_integrals(const Modes *md, double l, double rho, double EI, dou
         for (j = 0; j < 2; j++) K[i][j] *= EI;
 }
 
-void plant_build(const double p[N_PARAMS], ModelSetup *m)
+int plant_build(const double p[N_PARAMS], ModelSetup *m, char *msg, size_t len)
 {
     double xg[MAX_GAUSS], wg[MAX_GAUSS];
     const double l[2] = {p[VR_L1], p[VR_L2]}, rho[2] = {p[VR_RHO1], p[VR_RHO2]},
@@ -213,8 +231,10 @@ void plant_build(const double p[N_PARAMS], ModelSetup *m)
     d = l[1];
     Jt = J_p + (J_h2 + m_h2 * 0.0 + rho[1] * (pow(l[1], 3.0) - 0.0) / 3.0);
     Jt += m_p * (d * d);
-    clamped_mass_modes(l[0], rho[0], EI[0], Mt, Jt, &md[0], xg, wg);
-    clamped_mass_modes(l[1], rho[1], EI[1], m_p, J_p + m_p * 0.0, &md[1], xg, wg);
+    if (clamped_mass_modes(1, l[0], rho[0], EI[0], Mt, Jt, &md[0], xg, wg, msg, len)
+        || clamped_mass_modes(2, l[1], rho[1], EI[1], m_p, J_p + m_p * 0.0, &md[1], xg, wg,
+                              msg, len))
+        return 1;
     for (i = 0; i < 2; i++) {
         mode_eval(&md[i], l[i], 0, phiL[i]);
         mode_eval(&md[i], l[i], 1, dphiL[i]);
@@ -360,4 +380,5 @@ void plant_build(const double p[N_PARAMS], ModelSetup *m)
     for (i = 0; i < 2; i++)     /* the strain gauges (gauges.c) */
         plant_gauge_curvatures(md[i].beta, md[i].C1, md[i].C2, md[i].S, md[i].D, i, p,
                                &m->gauges);
+    return 0;
 }

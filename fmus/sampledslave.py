@@ -17,6 +17,7 @@ class SampledSlave(DeburrSlave):
 
     FEEDTHROUGH = True
     REEVALUATE_AFTER_STEP = False   # the sample is held over the period
+    STEP_CHECKS_INPUTS = True       # _take_samples: check_step
     #: the clock: the next sample to take (its instant t0 + k_next T), the communication
     #: point, and the size of the last communication step (T before the first)
     CLOCK_ATTRS = ("k_next", "t_now", "h_last")

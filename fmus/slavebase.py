@@ -121,6 +121,9 @@ class DeburrSlave(Fmi2Slave):
     #: hidden attributes every slave may have, saved too when present (the start time
     #: ``setup_experiment`` received)
     _COMMON_STATE_ATTRS: tuple[str, ...] = ("t0",)
+    #: the slave's step refuses an input that is not finite itself (a sampled law:
+    #: ``fmus/sampling.py`` check_step, in its words); the others' inputs are checked here
+    STEP_CHECKS_INPUTS = False
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -137,6 +140,8 @@ class DeburrSlave(Fmi2Slave):
         self.uv: list[float] = []
         #: input name -> (index of its first element in uv, size or None for a scalar)
         self._uslot: dict[str, tuple[int, int | None]] = {}
+        #: the FMI name of each element of uv (``tau[1]``, ...), for the messages
+        self._uv_names: list[str] = []
         #: every Real output, in the order of declaration (see the module docstring)
         self.yv: list[float] = []
         #: output name -> (index of its first element in yv, size or None for a scalar)
@@ -229,6 +234,7 @@ class DeburrSlave(Fmi2Slave):
                 self.fmi_feedthrough[fmi_name] = self.FEEDTHROUGH if feedthrough is None else feedthrough
             if causality == "input":
                 i = j0 + (i or 0)                 # its index in uv
+                self._uv_names.append(fmi_name)
                 getter = (lambda j=i: float(self.uv[j]))
                 setter = (lambda v, j=i: self._set_input(j, v))
             elif causality == "output":
@@ -301,10 +307,25 @@ class DeburrSlave(Fmi2Slave):
                 self._configure()
             if (evaluate and self._stale and self._failure is None
                     and (self.FEEDTHROUGH or self._in_init)):
+                bad = self._bad_input()
+                if bad:
+                    self._fail_instance(bad)
+                    return
                 self.evaluate()
                 self._stale = False
         except BaseException as exc:  # noqa: BLE001 - see the docstring
             self._fail_instance(f"{type(exc).__name__}: {exc}")
+
+    def _bad_input(self) -> str:
+        """The first input that is not a finite number, in words ("" if none): no output
+        is computed from it and no step taken."""
+        uv = self.uv
+        if math.isfinite(sum(uv)):
+            return ""
+        for name, v in zip(self._uv_names, uv):
+            if not math.isfinite(v):
+                return f"input {name} = {_params.plain(v)} is not a finite number"
+        return ""      # the sum overflowed: every input is finite
 
     def _mark_pending(self):
         """LAZY_OUTPUTS: every output group is to be evaluated on its next read."""
@@ -457,6 +478,9 @@ class DeburrSlave(Fmi2Slave):
     # ------------------------------------------------------------------ FMI hooks
     def exit_initialization_mode(self):
         self._refresh(evaluate=True)
+        bad = self._bad_input() if self._failure is None else ""
+        if bad:                         # a start value no output read has used
+            self._fail_instance(bad)
         self._in_init = False
         if self._failure is not None:   # said again, for hosts that read the log per call
             self.log(f"{type(self).__name__} '{self.instance_name}': initialization failed: "
@@ -473,8 +497,13 @@ class DeburrSlave(Fmi2Slave):
             self.log(f"{type(self).__name__} '{self.instance_name}' cannot step at t = "
                      f"{current_time!r} s: {self._failure}", Fmi2Status.error)
             return False
+        bad = self._bad_input()
+        if bad and not self.STEP_CHECKS_INPUTS:     # the strongest refusal pythonfmu allows
+            self.log(f"{type(self).__name__} '{self.instance_name}' cannot step at t = "
+                     f"{current_time!r} s: {bad}", Fmi2Status.error)
+            return False
         try:
-            if self._stale and self.FEEDTHROUGH:
+            if self._stale and self.FEEDTHROUGH and not bad:   # (else the step refuses it)
                 self.evaluate()
             if self.LAZY_OUTPUTS:
                 self._mark_pending()

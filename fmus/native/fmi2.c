@@ -15,6 +15,9 @@
  *   non-finite output gives fmi2Discard with a log message, after which the FMU reports
  *   fmi2Terminated (it cannot go on from there); a step the role refuses
  *   (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error and the error state;
+ * - an input that is not a finite number is refused (fmi2Error, its name and value logged)
+ *   wherever an output would be computed from it, at fmi2ExitInitializationMode and at
+ *   fmi2DoStep (a sampled role's model_step refuses it itself: MODEL_STEP_CHECKS_INPUTS);
  * - errors and discards are always logged, whatever loggingOn says (as the Reference-FMUs
  *   do: logErrors = true); loggingOn switches the other messages.
  *
@@ -190,6 +193,21 @@ static int configure(Instance *c)
     return 0;
 }
 
+/* slavebase._bad_input: the first input that is not a finite number, in words in msg;
+ * 0 if every input is finite */
+static int bad_input(const Instance *c, char *msg, size_t len)
+{
+    char v[40];
+    int i;
+    for (i = 0; i < N_INPUTS; i++)
+        if (!isfinite(c->u[i])) {
+            fmu_repr(c->u[i], v, sizeof v);
+            fmu_say(msg, len, "input %s = %s is not a finite number", MODEL_INPUT_NAMES[i], v);
+            return 1;
+        }
+    return 0;
+}
+
 /* slavebase._refresh: configure if parameters changed; with evaluate, the outputs from the
  * inputs if an input was set (a feedthrough role, or initialization mode) */
 static int refresh(Instance *c, int evaluate)
@@ -197,6 +215,10 @@ static int refresh(Instance *c, int evaluate)
     char msg[1024];
     if (configure(c)) return 1;
     if (evaluate && c->stale && (MODEL_FEEDTHROUGH || c->in_init)) {
+        if (bad_input(c, msg, sizeof msg)) {
+            fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
+            return 1;
+        }
         TELL_INIT(c);
         if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
             fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
@@ -298,9 +320,12 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component comp)
 fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
 {
     Instance *c = (Instance *)comp;
+    char msg[1024];
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2ExitInitializationMode", IN_MODES(M_INIT))) return fmi2Error;
     if (refresh(c, 1)) return fmi2Error;
+    if (bad_input(c, msg, sizeof msg))          /* a start value no output read has used */
+        return fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
     c->in_init = 0;
     c->mode = M_STEP;
     return fmi2OK;
@@ -734,13 +759,24 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
 {
     Instance *c = (Instance *)comp;
     char msg[1024], t[40];
-    int i, rc;
+    int i, rc, bad;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2DoStep", IN_MODES(M_STEP))) return fmi2Error;
     if (configure(c)) return fmi2Error;
-    /* a feedthrough role's outputs at the start of the step, as a host reading them sees */
-    if (MODEL_FEEDTHROUGH && c->stale) {
+    bad = bad_input(c, msg, sizeof msg);
+#ifndef MODEL_STEP_CHECKS_INPUTS
+    if (bad) {                                  /* the step cannot be taken at all */
+        fmu_repr(currentCommunicationPoint, t, sizeof t);
+        logf_(c, fmi2Error, "%s '%s' cannot step at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
+              msg);
+        c->mode = M_ERROR;
+        return fmi2Error;
+    }
+#endif
+    /* a feedthrough role's outputs at the start of the step, as a host reading them sees
+     * (not from an input that is not finite: model_step refuses the step) */
+    if (MODEL_FEEDTHROUGH && c->stale && !bad) {
         TELL_INIT(c);
         if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
             fmu_repr(currentCommunicationPoint, t, sizeof t);   /* only for the message */

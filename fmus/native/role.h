@@ -34,6 +34,9 @@
 #define VR_CALCULATED0 0     /* unused: no calculated parameter */
 #endif
 
+/* MODEL_STEP_CHECKS_INPUTS (config.h): model_step refuses an input that is not finite itself
+ * (fmu_check_step, in fmus/sampling.py's words); the layer checks the others' inputs */
+
 /* the outputs are evaluated again after a step (new state, inputs held) */
 #ifndef MODEL_REEVALUATE_AFTER_STEP
 #define MODEL_REEVALUATE_AFTER_STEP 1
@@ -71,6 +74,8 @@ void model_calculated(const ModelSetup *m, double c[N_CALCULATED]);
 /* the Real inputs' start values (the modelDescription's), from VR_INPUT0: a fresh instance
  * and fmi2Reset start there */
 extern const double MODEL_INPUT_START[N_INPUTS];
+/* the inputs' names as the Python FMU's messages give them ("tau[1]"), from VR_INPUT0 */
+extern const char *const MODEL_INPUT_NAMES[N_INPUTS];
 /* the outputs' names as the Python FMU's messages give them, from VR_OUTPUT0 */
 extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
 

@@ -15,6 +15,7 @@ class Trajectory(DeburrSlave):
 
     default_experiment = alone(model.TrajectoryParams().T)
     STATE_ATTRS = ("state_vec",)
+    STEP_CHECKS_INPUTS = True         # model.step: check_step
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)

@@ -92,13 +92,14 @@ def _nan_at(name):
      "cannot be taken"),
     (0.5, float("nan"), None, "StepError: communication step doStep(0.5, nan) cannot be taken"),
     (0.0, float("inf"), None, "StepError: communication step doStep(0.0, inf) cannot be taken"),
-    (0.0, cd.T, "ddr_td", "StepError: input ddr_td = nan is not finite at t = 0.0 s"),
-    (0.0, cd.T / 3, "f_t", "StepError: input f_t = nan is not finite at t = 0.0 s"),
+    (0.0, cd.T, "ddr_td", "': input ddr_td = nan is not a finite number"),
+    (0.0, cd.T / 3, "f_t", "': input f_t = nan is not a finite number"),
 ])
 def test_steps_that_cannot_be_taken_give_the_same_message(py_fmu, c_fmu, t0, h, after, what):
-    """A negative or non-finite step, a non-finite input: the same message from both; the
-    native FMU returns fmi2Error (the Python FMU fmi2Discard: pythonfmu 0.7.0 has no
-    fmi2Error for a step)."""
+    """A negative or non-finite step, a non-finite input: the same message from both (a
+    non-finite input already where the torque is read from it, before the step); the native
+    FMU returns fmi2Error (the Python FMU fmi2Discard: pythonfmu 0.7.0 has no fmi2Error for
+    a step)."""
     u = _good_inputs()
     after = None if after is None else _nan_at(after)
     msgs = {f.stem: _errors(f, "grid", t0=t0, h=h, u=u, after=after) for f in (py_fmu, c_fmu)}

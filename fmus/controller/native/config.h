@@ -81,4 +81,7 @@ enum { CALC_MARGIN = 0, CALC_VARIATION, CALC_RATIO, CALC_MAX_REAL, CALC_MAX_RHO 
 /* evaluate differs in initialization mode (a singular arm gives zero torque there) */
 #define MODEL_TRACKS_INIT 1
 
+/* model_step refuses an input that is not finite itself (fmus/sampling.py check_step) */
+#define MODEL_STEP_CHECKS_INPUTS 1
+
 #endif

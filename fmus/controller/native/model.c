@@ -209,13 +209,13 @@ static long long samples_end(const ModelSetup *m, const ModelState *x, double t,
 
 /* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
  * taken (t or h not finite, h < 0, an input not finite); the inputs as slave.py names them */
-static const char *const INPUT_NAMES[N_INPUTS] = {
+const char *const MODEL_INPUT_NAMES[N_INPUTS] = {
     "q_r[1]", "q_r[2]", "dq_r[1]", "dq_r[2]", "q_f[1]", "q_f[2]", "q_f[3]", "q_f[4]",
     "dq_f[1]", "dq_f[2]", "dq_f[3]", "dq_f[4]", "lambda", "f_t", "r_td", "dr_td", "ddr_td"};
 
 static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
 {
-    return fmu_check_step(t, h, u, INPUT_NAMES, N_INPUTS, msg, len);
+    return fmu_check_step(t, h, u, MODEL_INPUT_NAMES, N_INPUTS, msg, len);
 }
 
 /* the message of slave.py _singular */

@@ -631,6 +631,9 @@ const char *const MODEL_STRING_NAMES[N_STRINGS] = {"burr_table"};
 const double MODEL_INPUT_START[N_INPUTS] = {
     0.8499999999999999, -0.08000000000000002, 0.0, 0.0};
 
+const char *const MODEL_INPUT_NAMES[N_INPUTS] = {
+    "x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]"};
+
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "F_tip", "F_tip", "lambda", "f_t", "r_n", "r_t", "dr_n", "dr_t", "burr_height",
     "chamfer_depth", "MRR", "removed_volume", "b1", "in_contact",

@@ -31,4 +31,7 @@ enum { OUT_R_TD = 0, OUT_DR_TD, OUT_DDR_TD, OUT_R_TC, OUT_V_C, OUT_ADAPTING, N_O
  * that point */
 #define SAMPLE_TOL 1e-9
 
+/* model_step refuses an input that is not finite itself (fmus/sampling.py check_step) */
+#define MODEL_STEP_CHECKS_INPUTS 1
+
 #endif

@@ -97,11 +97,11 @@ static double sample_time(const double p[N_PARAMS], const ModelState *x, long lo
 
 /* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
  * taken (t or h not finite, h < 0, an input not finite) */
-static const char *const INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t"};
+const char *const MODEL_INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t"};
 
 static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
 {
-    return fmu_check_step(t, h, u, INPUT_NAMES, N_INPUTS, msg, len);
+    return fmu_check_step(t, h, u, MODEL_INPUT_NAMES, N_INPUTS, msg, len);
 }
 
 /* model.anchor: the tool position at the sample instant from r_t measured input_age

@@ -2,7 +2,7 @@
 initialization with a message naming it, its value and its valid range; never NaN outputs
 without an error. Through fmpy's public API, every field of every role's record: a value that
 is not finite (NaN, +inf, -inf in turn), and one just outside its range where it has one;
-every input's start value not finite. The C FMUs return fmi2Error from
+every input's start value NaN, +inf and -inf. The C FMUs return fmi2Error from
 fmi2ExitInitializationMode (fmpy raises); the Python FMUs log the error there (pythonfmu
 0.7.0 lets a slave return no error status but fmi2Discard from a step: docs/pythonfmu.md)
 and their first step is discarded, which ends fmpy's run at the start time."""
@@ -92,9 +92,10 @@ def _cases(name, md):
         for v, bound in _outside(f):
             yield {f.name: v}, (f"parameter {f.name} = {plain(v)} {f.metadata['unit']} is out "
                                 f"of range: {bound}")
-    for i, v in enumerate(x for x in md.modelVariables if x.causality == "input"):
-        bad = NOT_FINITE[i % 3]
-        yield {v.name: bad}, f"input {v.name} = {plain(bad)} is not a finite number"
+    for v in md.modelVariables:
+        if v.causality == "input":
+            for bad in NOT_FINITE:
+                yield {v.name: bad}, f"input {v.name} = {plain(bad)} is not a finite number"
 
 
 @pytest.mark.parametrize("name", FMUS)

@@ -70,7 +70,8 @@ class Process(DeburrSlave):
         self.setup = model.setup(self.params)
         self._sig_inputs = None
         self.state = model.initial_state(self.setup).tolist()
-        self.evaluate()
+        if not self._bad_input():     # (an input that is not finite: _refresh refuses it)
+            self.evaluate()
 
     def evaluate(self):
         self.yv[:] = model.outputs_of(self.state, self._signals())

@@ -45,11 +45,12 @@ import json
 import math
 
 import numpy as np
-from pythonfmu import Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Real
+from pythonfmu import DefaultExperiment, Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Real
 from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
 from .copies import report_many_copies
+from .hostlog import HostLogger, built_with
 from .modeldescription import describe
 
 #: handles that keep this FMU's own binary loaded (see pin_binary)
@@ -84,6 +85,16 @@ _CAUSALITY = {"input": Fmi2Causality.input, "output": Fmi2Causality.output,
               "local": Fmi2Causality.local}
 
 
+#: the paper scenario's controller period and coupling step T (s)
+PAPER_T = 1.0 / 300.0
+
+
+def alone(step_size: float = PAPER_T) -> DefaultExperiment:
+    """The DefaultExperiment of a component FMU: 1 s alone from the cell's start pose (its
+    defaults, fmus/startpose.py), stepped with ``step_size`` (a sampled FMU's period T)."""
+    return DefaultExperiment(start_time=0.0, stop_time=1.0, step_size=step_size)
+
+
 class ModelError(Exception):
     """A model-level failure with a message meant for the user."""
 
@@ -110,9 +121,16 @@ class DeburrSlave(Fmi2Slave):
     #: hidden attributes every slave may have, saved too when present (the start time
     #: ``setup_experiment`` received)
     _COMMON_STATE_ATTRS: tuple[str, ...] = ("t0",)
+    #: the slave's step refuses an input that is not finite itself (a sampled law:
+    #: ``fmus/sampling.py`` check_step, in its words); the others' inputs are checked here
+    STEP_CHECKS_INPUTS = False
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        # pythonfmu 0.7.0 drops a slave's messages unless loggingOn and its categories allow
+        # them (pythonfmu-export/src/pythonfmu/Logger.hpp, PyLogger::log): see log below
+        self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name,
+                                       built_with(self.resources))
         pin_binary(self.resources, type(self).__name__)
         report_many_copies(self)
         self.fmi_units: dict[str, str] = {}
@@ -122,6 +140,8 @@ class DeburrSlave(Fmi2Slave):
         self.uv: list[float] = []
         #: input name -> (index of its first element in uv, size or None for a scalar)
         self._uslot: dict[str, tuple[int, int | None]] = {}
+        #: the FMI name of each element of uv (``tau[1]``, ...), for the messages
+        self._uv_names: list[str] = []
         #: every Real output, in the order of declaration (see the module docstring)
         self.yv: list[float] = []
         #: output name -> (index of its first element in yv, size or None for a scalar)
@@ -149,6 +169,17 @@ class DeburrSlave(Fmi2Slave):
         self._last_get: tuple = (None, None)
         self._last_set: tuple = (None, None)
 
+    def log(self, msg: str, status: Fmi2Status = Fmi2Status.ok, category: str | None = None,
+            debug=None):
+        """pythonfmu's ``log``, but an error or a discard reaches the host whatever loggingOn
+        says (as the Reference-FMUs log errors): straight to the host's logger callback when
+        pythonfmu's own way would drop it (fmus/hostlog.py); the rest as pythonfmu does."""
+        log = self._host_log
+        if status >= Fmi2Status.discard and log is not None and not log.passes():
+            log.send(status, category or f"logStatus{status.name.capitalize()}", msg)
+            return
+        super().log(msg, status, category)
+
     # ------------------------------------------------------------------ declaration
     def add_params(self, record_cls, skip: tuple[str, ...] = ()):
         """Expose every field of a parameter record as an FMI parameter (fixed)."""
@@ -171,9 +202,14 @@ class DeburrSlave(Fmi2Slave):
             self._real_vr[var.value_reference] = (0, f.name, None)
 
     def add_real(self, name: str, causality: str, unit: str, doc: str, size: int | None = None,
-                 start: float = 0.0, discrete: bool = False, feedthrough: bool | None = None):
+                 start=0.0, discrete: bool = False, feedthrough: bool | None = None):
         """Declare a Real input / output / calculatedParameter, scalar or ``name[1..size]``.
-        ``feedthrough`` (outputs): depends directly on the inputs (default FEEDTHROUGH)."""
+        ``start``: a float, or for an array one float per element; ``feedthrough``
+        (outputs): depends directly on the inputs (default FEEDTHROUGH)."""
+        starts = [float(v) for v in start] if isinstance(start, (tuple, list)) else \
+            [float(start)] * (size or 1)
+        if len(starts) != (size or 1):
+            raise ValueError(f"{name}: {len(starts)} start values for {size or 1} elements")
         store = self.c
         if causality == "calculatedParameter":
             variability, initial = Fmi2Variability.fixed, Fmi2Initial.calculated
@@ -185,11 +221,11 @@ class DeburrSlave(Fmi2Slave):
                 (self.yv, self._yslot)
             j0 = len(flat)
             slots[name] = (j0, size)
-            flat.extend([float(start)] * (size or 1))
+            flat.extend(starts)
         elif size is None:
-            store[name] = float(start)
+            store[name] = starts[0]
         else:
-            store[name] = np.full(size, float(start))
+            store[name] = np.array(starts)
         names = [(name, None)] if size is None else \
             [(f"{name}[{i + 1}]", i) for i in range(size)]
         for fmi_name, i in names:
@@ -198,6 +234,7 @@ class DeburrSlave(Fmi2Slave):
                 self.fmi_feedthrough[fmi_name] = self.FEEDTHROUGH if feedthrough is None else feedthrough
             if causality == "input":
                 i = j0 + (i or 0)                 # its index in uv
+                self._uv_names.append(fmi_name)
                 getter = (lambda j=i: float(self.uv[j]))
                 setter = (lambda v, j=i: self._set_input(j, v))
             elif causality == "output":
@@ -211,7 +248,7 @@ class DeburrSlave(Fmi2Slave):
             var = Real(fmi_name, causality=_CAUSALITY[causality], variability=variability,
                        initial=initial, description=doc, getter=getter, setter=setter)
             if causality == "input":
-                var.start = float(start)
+                var.start = self.uv[i]        # its start value, set in uv above
             self.register_variable(var, nested=False)
             self._real_vr[var.value_reference] = (_KIND[causality], name, i)
 
@@ -270,10 +307,25 @@ class DeburrSlave(Fmi2Slave):
                 self._configure()
             if (evaluate and self._stale and self._failure is None
                     and (self.FEEDTHROUGH or self._in_init)):
+                bad = self._bad_input()
+                if bad:
+                    self._fail_instance(bad)
+                    return
                 self.evaluate()
                 self._stale = False
         except BaseException as exc:  # noqa: BLE001 - see the docstring
             self._fail_instance(f"{type(exc).__name__}: {exc}")
+
+    def _bad_input(self) -> str:
+        """The first input that is not a finite number, in words ("" if none): no output
+        is computed from it and no step taken."""
+        uv = self.uv
+        if math.isfinite(sum(uv)):
+            return ""
+        for name, v in zip(self._uv_names, uv):
+            if not math.isfinite(v):
+                return f"input {name} = {_params.plain(v)} is not a finite number"
+        return ""      # the sum overflowed: every input is finite
 
     def _mark_pending(self):
         """LAZY_OUTPUTS: every output group is to be evaluated on its next read."""
@@ -426,6 +478,9 @@ class DeburrSlave(Fmi2Slave):
     # ------------------------------------------------------------------ FMI hooks
     def exit_initialization_mode(self):
         self._refresh(evaluate=True)
+        bad = self._bad_input() if self._failure is None else ""
+        if bad:                         # a start value no output read has used
+            self._fail_instance(bad)
         self._in_init = False
         if self._failure is not None:   # said again, for hosts that read the log per call
             self.log(f"{type(self).__name__} '{self.instance_name}': initialization failed: "
@@ -442,8 +497,13 @@ class DeburrSlave(Fmi2Slave):
             self.log(f"{type(self).__name__} '{self.instance_name}' cannot step at t = "
                      f"{current_time!r} s: {self._failure}", Fmi2Status.error)
             return False
+        bad = self._bad_input()
+        if bad and not self.STEP_CHECKS_INPUTS:     # the strongest refusal pythonfmu allows
+            self.log(f"{type(self).__name__} '{self.instance_name}' cannot step at t = "
+                     f"{current_time!r} s: {bad}", Fmi2Status.error)
+            return False
         try:
-            if self._stale and self.FEEDTHROUGH:
+            if self._stale and self.FEEDTHROUGH and not bad:   # (else the step refuses it)
                 self.evaluate()
             if self.LAZY_OUTPUTS:
                 self._mark_pending()
@@ -526,9 +586,10 @@ class DeburrSlave(Fmi2Slave):
         return json.loads(state.decode("utf-8"))
 
 
+
+
 def _all_finite(values: list) -> bool:
     """True if every float of ``values`` is finite, else most likely False: the sum is
     NaN or +-Inf if one value is; a sum of finite values overflowing to Inf (|v| near
     1e308) also gives False, and the caller then checks each value exactly."""
     return math.isfinite(sum(values))
-

@@ -15,7 +15,7 @@ and a ``start.*`` value sets the plant's initial angles and the trajectory's r_t
 scenario's ``[start]``). Outputs: :data:`OUTPUTS`.
 
 Failures are logged through the FMI logger with the one line ``deburr simulate`` prints,
-whatever the host's loggingOn (:class:`HostLogger`: pythonfmu 0.7.0 passes messages on only
+whatever the host's loggingOn (``fmus/hostlog.py``: pythonfmu 0.7.0 passes messages on only
 with it). A value refused is logged at fmi2ExitInitializationMode, where the whole parameter
 set is known; the slave never raises into pythonfmu (an escaping exception is fmi2Fatal,
 docs/pythonfmu.md), and pythonfmu's ExitInitializationMode can return nothing else, so the
@@ -28,7 +28,6 @@ FMU again, or a fresh extraction of it, loads the inner FMUs' binaries from the 
 from __future__ import annotations
 
 import atexit
-import ctypes
 import dataclasses
 import hashlib
 import shutil
@@ -36,7 +35,6 @@ import sys
 import tempfile
 from pathlib import Path
 
-import pythonfmu
 from pythonfmu import (Fmi2Slave, Fmi2Causality, Fmi2Variability, Real, String,
                        DefaultExperiment)
 from pythonfmu.enums import Fmi2Status
@@ -46,6 +44,7 @@ from pythonfmu.enums import Fmi2Status
 # All are imported now: a host may delete the folder this FMU was extracted to after its
 # first run, and a later instantiation would not find a module imported only then.
 from fmus import copies
+from fmus.hostlog import HostLogger, built_with
 from fmus.controller import kinematics
 from fmus.controller.params import ControllerParams
 from fmus.params import check_value
@@ -206,56 +205,6 @@ def _unpacked(ssp: Path) -> tuple[Unpacked, Path]:
     return _UNPACKED[key]
 
 
-#: the host's fmi2CallbackLogger: (componentEnvironment, instanceName, status, category, message)
-_FMI2_LOGGER = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int,
-                                ctypes.c_char_p, ctypes.c_char_p)
-
-
-class HostLogger:
-    """The host's FMI logger, called directly: pythonfmu 0.7.0 passes a message on only while
-    the host has logging on (``PyLogger::log`` in pythonfmu-export/src/pythonfmu/Logger.hpp
-    tests ``debugLogging_``, set from fmi2Instantiate's loggingOn), so without it an error
-    would reach no host. :meth:`of` finds the logger behind the ``logger`` argument pythonfmu
-    gives the slave (the address of its ``Fmi2Logger``, fmi2.cpp), or None where that object
-    is not laid out as pythonfmu 0.7.0's Linux binary lays it out."""
-
-    #: offsets in pythonfmu 0.7.0's Fmi2Logger (libstdc++, x86_64): after the vtable pointer
-    #: and the flag, the instance name (std::string: data pointer, length), the categories
-    #: (std::vector) and the host's fmi2CallbackFunctions pointer
-    NAME, LENGTH, CALLBACKS = 16, 24, 72
-    #: in fmi2CallbackFunctions: logger, allocateMemory, freeMemory, stepFinished, then
-    #: componentEnvironment
-    ENVIRONMENT = 32
-
-    def __init__(self, function: int, environment: int, instance_name: str):
-        self._call = _FMI2_LOGGER(function)
-        self._environment = environment
-        self._name = instance_name.encode()
-
-    @classmethod
-    def of(cls, address, instance_name: str) -> "HostLogger | None":
-        """The host's logger behind pythonfmu's logger object at ``address`` (an int), after
-        checking that the object holds this instance's name where pythonfmu 0.7.0 keeps it."""
-        if not isinstance(address, int) or address == 0 or pythonfmu.__version__ != "0.7.0" \
-                or not sys.platform.startswith("linux") or ctypes.sizeof(ctypes.c_void_p) != 8:
-            return None
-        word = lambda a: ctypes.c_uint64.from_address(a).value      # noqa: E731
-        name = instance_name.encode()
-        if word(address + cls.LENGTH) != len(name) or \
-                ctypes.string_at(word(address + cls.NAME), len(name)) != name:
-            return None
-        callbacks = word(address + cls.CALLBACKS)
-        function = word(callbacks) if callbacks else 0
-        if not function:
-            return None
-        return cls(function, word(callbacks + cls.ENVIRONMENT), instance_name)
-
-    def __call__(self, status: Fmi2Status, category: str, message: str) -> None:
-        # the message is a format string for the host (FMI 2.0, fmi2CallbackLogger)
-        self._call(self._environment, self._name, int(status), category.encode(),
-                   message.replace("%", "%%").encode())
-
-
 class DeburringSystem(Fmi2Slave):
     """The deburring cell (plant, process, trajectory, controller FMUs and the deburr master) as one co-simulation FMU."""
 
@@ -263,8 +212,10 @@ class DeburringSystem(Fmi2Slave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        #: errors go to the host whatever its loggingOn (HostLogger; None: through pythonfmu)
-        self._host_logger = HostLogger.of(kwargs.get("logger"), self.instance_name)
+        #: errors go to the host whatever its loggingOn (fmus/hostlog.py; None: through
+        #: pythonfmu)
+        self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name,
+                                       built_with(self.resources))
         copies.report_many_copies(self)
         self.fmi_units, self.fmi_feedthrough, self.fmi_bounds = {}, {}, {}
         self.master = None
@@ -296,12 +247,14 @@ class DeburringSystem(Fmi2Slave):
 
     def log(self, msg: str, status: Fmi2Status = Fmi2Status.ok, category: str | None = None,
             debug=None):
-        """pythonfmu's ``log``, but an error (or worse) goes to the host's logger directly
-        (:class:`HostLogger`), so that it reaches the host whatever its loggingOn says."""
-        if status >= Fmi2Status.error and self._host_logger is not None:
-            self._host_logger(status, category or f"logStatus{status.name.capitalize()}", msg)
-        else:
-            super().log(msg, status, category)
+        """pythonfmu's ``log``, but an error or a discard reaches the host whatever loggingOn
+        says: straight to the host's logger callback when pythonfmu's own way would drop it
+        (fmus/hostlog.py, as the component slaves do); the rest as pythonfmu does."""
+        log = self._host_log
+        if status >= Fmi2Status.discard and log is not None and not log.passes():
+            log.send(status, category or f"logStatus{status.name.capitalize()}", msg)
+            return
+        super().log(msg, status, category)
 
     def _get(self, name):
         v = self.values[name]

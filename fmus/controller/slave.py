@@ -14,8 +14,10 @@ sample. So any communication step a host chooses works: ``doStep(t_k, T)`` (our 
 T/10 (libcosim with one base step), steps nanoseconds or an ulp off the grid."""
 from __future__ import annotations
 
+from ..params import plain_list
 from ..sampledslave import SampledSlave
-from ..slavebase import ModelError
+from ..slavebase import ModelError, alone
+from ..startpose import INPUTS as _STARTS
 from . import model
 
 #: the plant reports modal coordinates without a unit (m.kg^1/2); keep the interface equal
@@ -25,6 +27,7 @@ _UNIT = {"q_f": "1", "dq_f": "1", "theta_hat1": "1", "theta_hat2": "1"}
 class Controller(SampledSlave):
     """Composite adaptive hybrid force/position controller of the flexible arm, slow + fast subsystem (Lin & Fu eq. 25-42)."""
 
+    default_experiment = alone(model.ControllerParams().T)
     STATE_ATTRS = ("state",) + SampledSlave.CLOCK_ATTRS   # tau_k is held over the period
 
     def __init__(self, **kwargs):
@@ -42,7 +45,8 @@ class Controller(SampledSlave):
                                                   "loop over the workspace (< 1: stable)")):
             self.add_real(name, "calculatedParameter", "1", doc)
         for name, size, unit, doc in model.INPUTS:
-            self.add_real(name, "input", _UNIT.get(name, unit), doc, size=size, discrete=True)
+            self.add_real(name, "input", _UNIT.get(name, unit), doc, size=size, discrete=True,
+                          start=_STARTS["Controller"][name])    # fmus/startpose.py
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", _UNIT.get(name, unit or "1"), doc, size=size,
                           discrete=True)
@@ -69,7 +73,7 @@ class Controller(SampledSlave):
 
     def _singular(self) -> ModelError:
         return ModelError(f"the arm is at a singular configuration (q_r = "
-                          f"{list(self.u['q_r'])} rad): J_rq_r is not invertible")
+                          f"{plain_list(self.u['q_r'])} rad): J_rq_r is not invertible")
 
     def evaluate(self):
         if not self._sample_due():

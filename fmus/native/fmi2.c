@@ -12,8 +12,14 @@
  *   after an input was set, always for a feedthrough role (MODEL_FEEDTHROUGH), in
  *   initialization mode for every role;
  * - fmi2DoStep calls model_step with the inputs held over the step; a failed step or a
- *   non-finite output gives fmi2Discard with a log message; a step the role refuses
- *   (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error and the error state.
+ *   non-finite output gives fmi2Discard with a log message, after which the FMU reports
+ *   fmi2Terminated (it cannot go on from there); a step the role refuses
+ *   (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error and the error state;
+ * - an input that is not a finite number is refused (fmi2Error, its name and value logged)
+ *   wherever an output would be computed from it, at fmi2ExitInitializationMode and at
+ *   fmi2DoStep (a sampled role's model_step refuses it itself: MODEL_STEP_CHECKS_INPUTS);
+ * - errors and discards are always logged, whatever loggingOn says (as the Reference-FMUs
+ *   do: logErrors = true); loggingOn switches the other messages.
  *
  * Unlike the Python FMUs, parameters (variability fixed) cannot be set after
  * fmi2ExitInitializationMode (fmi2Error), as the standard says.
@@ -47,6 +53,7 @@ typedef struct {
     int configured;              /* setup is valid for p and s (slavebase: not _dirty) */
     int stale;                   /* an input was set since the outputs were evaluated */
     int in_init;                 /* before fmi2ExitInitializationMode */
+    int terminated;              /* a step was discarded: the FMU cannot go on */
     ModelSetup setup;
 } Instance;
 
@@ -66,7 +73,7 @@ static void vlog(const fmi2CallbackFunctions *cb, const char *name, int logging_
     char msg[2048], esc[4096];
     size_t i, k = 0;
     if (cb == NULL || cb->logger == NULL) return;
-    if (status == fmi2OK && !logging_on) return;
+    if (status < fmi2Discard && !logging_on) return;     /* errors and discards: always */
     vsnprintf(msg, sizeof msg, fmt, ap);
     /* the logger treats the message as a printf format: escape '%' */
     for (i = 0; msg[i] && k + 2 < sizeof esc; i++) {
@@ -139,12 +146,13 @@ static void defaults(Instance *c)
 {
     int i;
     for (i = 0; i < N_PARAMS; i++) c->p[i] = MODEL_PARAMS[i].start;
-    for (i = 0; i < N_INPUTS; i++) c->u[i] = 0.0;
+    for (i = 0; i < N_INPUTS; i++) c->u[i] = MODEL_INPUT_START[i];
     for (i = 0; i < N_OUTPUTS; i++) c->y[i] = 0.0;
     memset(&c->x, 0, sizeof c->x);
     c->time = 0.0;
     c->stale = 1;
     c->in_init = 1;
+    c->terminated = 0;
     unconfigure(c);
 }
 
@@ -185,6 +193,21 @@ static int configure(Instance *c)
     return 0;
 }
 
+/* slavebase._bad_input: the first input that is not a finite number, in words in msg;
+ * 0 if every input is finite */
+static int bad_input(const Instance *c, char *msg, size_t len)
+{
+    char v[40];
+    int i;
+    for (i = 0; i < N_INPUTS; i++)
+        if (!isfinite(c->u[i])) {
+            fmu_repr(c->u[i], v, sizeof v);
+            fmu_say(msg, len, "input %s = %s is not a finite number", MODEL_INPUT_NAMES[i], v);
+            return 1;
+        }
+    return 0;
+}
+
 /* slavebase._refresh: configure if parameters changed; with evaluate, the outputs from the
  * inputs if an input was set (a feedthrough role, or initialization mode) */
 static int refresh(Instance *c, int evaluate)
@@ -192,6 +215,10 @@ static int refresh(Instance *c, int evaluate)
     char msg[1024];
     if (configure(c)) return 1;
     if (evaluate && c->stale && (MODEL_FEEDTHROUGH || c->in_init)) {
+        if (bad_input(c, msg, sizeof msg)) {
+            fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
+            return 1;
+        }
         TELL_INIT(c);
         if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
             fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
@@ -296,9 +323,12 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component comp)
 fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
 {
     Instance *c = (Instance *)comp;
+    char msg[1024];
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2ExitInitializationMode", IN_MODES(M_INIT))) return fmi2Error;
     if (refresh(c, 1)) return fmi2Error;
+    if (bad_input(c, msg, sizeof msg))          /* a start value no output read has used */
+        return fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
     c->in_init = 0;
     c->mode = M_STEP;
     return fmi2OK;
@@ -509,7 +539,7 @@ typedef struct {
     double y[N_OUTPUTS];
     ModelState x;
     double time;
-    int configured, stale, in_init;
+    int configured, stale, in_init, terminated;
     ModelSetup setup;
 } Snapshot;
 
@@ -547,6 +577,7 @@ static int copy_strings(char *dst[N_STRING_SLOTS], char *const src[N_STRING_SLOT
         (dst)->time = (src)->time; \
         (dst)->stale = (src)->stale; \
         (dst)->in_init = (src)->in_init; \
+        (dst)->terminated = (src)->terminated; \
     } while (0)
 
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state)
@@ -603,7 +634,7 @@ fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state)
 #define STATE_MAGIC "deburr-" MODEL_IDENTIFIER "-state-1"
 typedef struct {
     char magic[48];
-    int mode, configured, stale, in_init;
+    int mode, configured, stale, in_init, terminated;
     double p[N_PARAMS];
     double u[N_INPUTS];
     double y[N_OUTPUTS];
@@ -645,6 +676,7 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byt
     hd.configured = s->configured;
     hd.stale = s->stale;
     hd.in_init = s->in_init;
+    hd.terminated = s->terminated;
     memcpy(hd.p, s->p, sizeof hd.p);
     memcpy(hd.u, s->u, sizeof hd.u);
     memcpy(hd.y, s->y, sizeof hd.y);
@@ -682,6 +714,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], s
     s->mode = (Mode)hd.mode;
     s->stale = hd.stale;
     s->in_init = hd.in_init;
+    s->terminated = hd.terminated;
     memcpy(s->p, hd.p, sizeof s->p);
     memcpy(s->u, hd.u, sizeof s->u);
     memcpy(s->y, hd.y, sizeof s->y);
@@ -746,18 +779,30 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
 {
     Instance *c = (Instance *)comp;
     char msg[1024], t[40];
-    int i, rc;
+    int i, rc, bad;
     (void)noSetFMUStatePriorToCurrentPoint;
     if (c == NULL) return fmi2Error;
     if (wrong_mode(c, "fmi2DoStep", IN_MODES(M_STEP))) return fmi2Error;
     if (configure(c)) return fmi2Error;
-    /* a feedthrough role's outputs at the start of the step, as a host reading them sees */
-    if (MODEL_FEEDTHROUGH && c->stale) {
+    bad = bad_input(c, msg, sizeof msg);
+#ifndef MODEL_STEP_CHECKS_INPUTS
+    if (bad) {                                  /* the step cannot be taken at all */
+        fmu_repr(currentCommunicationPoint, t, sizeof t);
+        logf_(c, fmi2Error, "%s '%s' cannot step at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
+              msg);
+        c->mode = M_ERROR;
+        return fmi2Error;
+    }
+#endif
+    /* a feedthrough role's outputs at the start of the step, as a host reading them sees
+     * (not from an input that is not finite: model_step refuses the step) */
+    if (MODEL_FEEDTHROUGH && c->stale && !bad) {
         TELL_INIT(c);
         if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
             fmu_repr(currentCommunicationPoint, t, sizeof t);   /* only for the message */
             logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
                   msg);
+            c->terminated = 1;
             return fmi2Discard;
         }
     }
@@ -766,7 +811,10 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
     if (rc) {
         fmu_repr(currentCommunicationPoint, t, sizeof t);
         logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t, msg);
-        if (rc != MODEL_STEP_REFUSED) return fmi2Discard;
+        if (rc != MODEL_STEP_REFUSED) {
+            c->terminated = 1;
+            return fmi2Discard;
+        }
         c->mode = M_ERROR;
         return fmi2Error;
     }
@@ -777,6 +825,7 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
             fmu_repr(c->time, t, sizeof t);
             logf_(c, fmi2Error, "%s '%s': output %s is not finite at t = %s s", MODEL_IDENTIFIER,
                   c->name, MODEL_OUTPUT_NAMES[i], t);
+            c->terminated = 1;
             return fmi2Discard;
         }
     return fmi2OK;
@@ -815,12 +864,13 @@ fmi2Status fmi2GetIntegerStatus(fmi2Component comp, const fmi2StatusKind s, fmi2
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Boolean *value)
 {
-    if (comp == NULL) return fmi2Error;
-    if (s == fmi2Terminated && value) {
-        *value = fmi2False;
+    Instance *c = (Instance *)comp;
+    if (c == NULL) return fmi2Error;
+    if (s == fmi2Terminated && value) {     /* after a discarded step (a host then stops) */
+        *value = c->terminated ? fmi2True : fmi2False;
         return fmi2OK;
     }
-    return fail((Instance *)comp, "fmi2GetBooleanStatus: only fmi2Terminated");
+    return fail(c, "fmi2GetBooleanStatus: only fmi2Terminated");
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component comp, const fmi2StatusKind s, fmi2String *value)

@@ -6,7 +6,8 @@ import math
 
 import numpy as np
 
-from ..slavebase import DeburrSlave, ModelError
+from ..slavebase import DeburrSlave, ModelError, alone
+from ..startpose import INPUTS as _STARTS
 from . import model
 from .params import PlantFmuParams
 
@@ -14,6 +15,7 @@ from .params import PlantFmuParams
 class Plant(DeburrSlave):
     """Two-link planar flexible manipulator, assumed modes, Lagrangian closed form (Lin & Fu eq. 6-12; De Luca & Siciliano 1991)."""
 
+    default_experiment = alone()      # stepped as the paper scenario couples it
     STATE_ATTRS = ("x", "tau_held", "t_x", "x_prev", "t_prev")
     #: the outputs are computed on read after a step (a step only advances x), in three
     #: groups: the tip signals, read at every coupling step; the joint and modal
@@ -31,12 +33,14 @@ class Plant(DeburrSlave):
         self.add_real("mode_freq", "calculatedParameter", "Hz",
                       "clamped-mass mode frequencies: link 1 mode 1, link 1 mode 2, link 2 mode 1, "
                       "link 2 mode 2", size=4)
-        self.add_real("tau", "input", "N.m", "joint torques", size=2)
-        self.add_real("F_tip", "input", "N", "force on the tool tip, world frame", size=2)
+        start = _STARTS["Plant"]          # the cell's start pose (fmus/startpose.py)
+        self.add_real("tau", "input", "N.m", "joint torques", size=2, start=start["tau"])
+        self.add_real("F_tip", "input", "N", "force on the tool tip, world frame", size=2,
+                      start=start["F_tip"])
         self.add_real("dF_dx", "input", "N/m", "Jacobian dF_tip/dx_tip, row-major 2x2, world "
-                      "frame (used with force_jacobian = 1)", size=4)
+                      "frame (used with force_jacobian = 1)", size=4, start=start["dF_dx"])
         self.add_real("dF_dv", "input", "N.s/m", "Jacobian dF_tip/dv_tip, row-major 2x2, world "
-                      "frame (used with force_jacobian = 1)", size=4)
+                      "frame (used with force_jacobian = 1)", size=4, start=start["dF_dv"])
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", unit, doc, size=size)
         # the time stamps (declared last, after the model's variables): the time of the
@@ -46,7 +50,7 @@ class Plant(DeburrSlave):
                       discrete=True)
         self.add_real("t_s", "input", "s", "time of the tool state F_tip, dF_dx, dF_dv were "
                       "computed from (the process's t_s; used with force_jacobian = 1)",
-                      discrete=True)
+                      discrete=True, start=start["t_s"])
         # where the outputs live in yv (declaration order above)
         self._sl = {n: self.out_slice(n) for n in ("q_r", "dq_r", "q_f", "dq_f", "strain",
                                                    "tip_deflection", "energy")}

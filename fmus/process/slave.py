@@ -5,13 +5,15 @@ from __future__ import annotations
 
 from pythonfmu import Fmi2Causality, Fmi2Variability, String
 
-from ..slavebase import DeburrSlave
+from ..slavebase import DeburrSlave, alone
+from ..startpose import INPUTS as _STARTS
 from . import model
 
 
 class Process(DeburrSlave):
     """Deburring process: edge in curved coordinates, compliant contact, burr-dependent cutting force (Lin & Fu eq. 1-3)."""
 
+    default_experiment = alone()      # stepped as the paper scenario couples it
     FEEDTHROUGH = True
     STATE_ATTRS = ("state",)
 
@@ -28,8 +30,11 @@ class Process(DeburrSlave):
             setter=lambda v: self._set_param("burr_table", v)))
         self.fmi_units["burr_table"] = ""
         self._in = [n.split("[")[0] for n, _, _ in model.INPUTS]
-        self.add_real("x_tip", "input", "m", "tool tip position in the world frame", size=2)
-        self.add_real("v_tip", "input", "m/s", "tool tip velocity in the world frame", size=2)
+        start = _STARTS["Process"]        # the cell's start pose (fmus/startpose.py)
+        self.add_real("x_tip", "input", "m", "tool tip position in the world frame", size=2,
+                      start=start["x_tip"])
+        self.add_real("v_tip", "input", "m/s", "tool tip velocity in the world frame", size=2,
+                      start=start["v_tip"])
         arrays = {"F_tip": (2, "force of the process on the tool, world frame (normal and "
                                "cutting parts)"),
                   "dF_dx": (4, "Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's "
@@ -47,7 +52,7 @@ class Process(DeburrSlave):
         # the time stamp of the tool state, passed through (declared last, after the
         # model's variables): the outputs' own time in any host's coupling order
         self.add_real("t_x", "input", "s", "time of the tool state x_tip, v_tip (the plant's "
-                      "t_x)", discrete=True)
+                      "t_x)", discrete=True, start=start["t_x"])
         self.add_real("t_s", "output", "s", "time of the tool state every other output is "
                       "computed from: the input t_x (for a plant's force_jacobian and the "
                       "trajectory's stamped inputs)", discrete=True, feedthrough=True)
@@ -75,7 +80,8 @@ class Process(DeburrSlave):
         self.setup = model.setup(self.params)
         self._sig_inputs = None
         self.state = model.initial_state(self.setup).tolist()
-        self.evaluate()
+        if not self._bad_input():     # (an input that is not finite: _refresh refuses it)
+            self.evaluate()
 
     def evaluate(self):
         self.yv[:-1] = model.outputs_of(self.state, self._signals())

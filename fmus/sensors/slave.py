@@ -9,6 +9,8 @@ the controller takes at the same instant), held until the next sample."""
 from __future__ import annotations
 
 from ..sampledslave import SampledSlave
+from ..slavebase import alone
+from ..startpose import INPUTS as _STARTS
 from ..sampling import SAMPLE_TOL, StepError, sample_time, samples_in
 from . import model
 
@@ -16,19 +18,22 @@ from . import model
 class Sensors(SampledSlave):
     """Measurement chain of the deburring cell: strain gauges to modal coordinates, joint encoders behind the gears, force sensor; sampled at T."""
 
+    default_experiment = alone(model.SensorsParams().T)
     STATE_ATTRS = ("state_vec",) + SampledSlave.CLOCK_ATTRS
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.add_params(model.SensorsParams)
         for name, size, unit, doc in model.INPUTS:
-            self.add_real(name, "input", unit, doc, size=size, discrete=True)
+            self.add_real(name, "input", unit, doc, size=size, discrete=True,
+                          start=_STARTS["Sensors"][name])       # fmus/startpose.py
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", unit, doc, size=size, discrete=True)
         assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)
         # the stamp of the force signals (declared last, after the model's variables)
         self.add_real("t_s", "input", "s", "time of the tool state lambda_true, f_t_true "
-                      "describe (the process's t_s; used with stamped = 1)", discrete=True)
+                      "describe (the process's t_s; used with stamped = 1)", discrete=True,
+                      start=_STARTS["Sensors"]["t_s"])
         self._i_ts = self.in_slice("t_s").start
         self.state = model.initial_state()
         self._start_clock(model.SensorsParams().T, model.INPUTS)

@@ -5,20 +5,24 @@ Any communication step: the samples at t0 + kT that fall in a step are taken wit
 inputs set for that step, the hold is evaluated at the step's end (``fmus/sampling.py``)."""
 from __future__ import annotations
 
-from ..slavebase import DeburrSlave
+from ..slavebase import DeburrSlave, alone
+from ..startpose import INPUTS as _STARTS
 from . import model
 
 
 class Trajectory(DeburrSlave):
     """On-line cutting trajectory modification (Lin & Fu eq. 4-5, Remark 1), sampled at T."""
 
+    default_experiment = alone(model.TrajectoryParams().T)
     STATE_ATTRS = ("state_vec",)
+    STEP_CHECKS_INPUTS = True         # model.step: check_step
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.add_params(model.TrajectoryParams)
         for name, unit, doc in model.INPUTS:
-            self.add_real(name, "input", unit, doc, discrete=True)
+            self.add_real(name, "input", unit, doc, discrete=True,
+                          start=_STARTS["Trajectory"][name])    # fmus/startpose.py
         for name, unit, doc in model.OUTPUTS:
             # r_td, dr_td, ddr_td move between samples when stepped finer than T
             self.add_real(name, "output", unit, doc, discrete=name in ("r_tc", "v_c", "adapting"))

@@ -4,17 +4,16 @@ and under valgrind's memcheck: no invalid read or write, no definitely lost bloc
 
 * The FMU Compliance Checker's calls (tests/native/checker.c): instantiate, every get and
   set function with a zero-length array, the setup without a stop time, initialization,
-  every variable of every type got in initialization mode and after each step, the steps
-  to the default stop time (the checker's: 1 s, the FMI Library's default where the model
-  description has no DefaultExperiment, in 500 steps, the time accumulated), terminate,
+  every variable of every type got in initialization mode and after each step, 1 s in 500
+  steps (the FMI Library's defaults, a step off the FMUs' T; the time accumulated), terminate,
   free, dlclose. Beyond the checker: the FMU state got, serialized and deserialized half
   way, set after the stop time and stepped on from again, which gives the same values.
 * The plain host (tests/native/host.c): two instances side by side over 300 steps of
   T = 1/300 s, with ramped inputs (the process also reading a burr table file).
 
-The inputs put each model in motion: the tool on the edge, torques on the arm, a regular
-arm configuration for the controller (its default q_r = 0 is the stretched, singular arm,
-which the controller refuses as its Python twin does)."""
+The inputs put each model in motion: the tool on the edge, torques on the arm, the
+controller's arm off its start pose (tests/native/test_alone_at_defaults.py runs each FMU at
+its defaults and its DefaultExperiment)."""
 from __future__ import annotations
 
 import shutil
@@ -28,7 +27,7 @@ from native_drive import write_table
 from native_host import run_host
 
 ROLES = ("Process", "Trajectory", "Plant", "Controller")
-#: the checker's defaults for an FMU without a DefaultExperiment
+#: the FMI Library checker's defaults (for an FMU without a DefaultExperiment)
 STOP, N_STEPS = 1.0, 500
 T = 1.0 / 300.0
 #: Real inputs a + b t per role (the checker holds a)

@@ -147,6 +147,12 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
 const char *const MODEL_CALCULATED_NAMES[N_CALCULATED] = {
     "lyapunov_margin", "model_variation", "margin_ratio", "max_real_eig", "max_spectral_radius"};
 
+/* the inputs' start values, those of the modelDescription: the cell's start pose
+ * (fmus/startpose.py INPUTS["Controller"]) */
+const double MODEL_INPUT_START[N_INPUTS] = {
+    -0.8730586630652782, 1.5584349008718834, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0, 0.0, -0.07998333333333335, 0.0, 0.0};
+
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "tau", "tau", "tau_bar", "tau_bar", "tau_f", "tau_f",
     "theta_hat1", "theta_hat1", "theta_hat1", "theta_hat1", "theta_hat1", "theta_hat1",
@@ -203,13 +209,13 @@ static long long samples_end(const ModelSetup *m, const ModelState *x, double t,
 
 /* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
  * taken (t or h not finite, h < 0, an input not finite); the inputs as slave.py names them */
-static const char *const INPUT_NAMES[N_INPUTS] = {
+const char *const MODEL_INPUT_NAMES[N_INPUTS] = {
     "q_r[1]", "q_r[2]", "dq_r[1]", "dq_r[2]", "q_f[1]", "q_f[2]", "q_f[3]", "q_f[4]",
     "dq_f[1]", "dq_f[2]", "dq_f[3]", "dq_f[4]", "lambda", "f_t", "r_td", "dr_td", "ddr_td"};
 
 static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
 {
-    return fmu_check_step(t, h, u, INPUT_NAMES, N_INPUTS, msg, len);
+    return fmu_check_step(t, h, u, MODEL_INPUT_NAMES, N_INPUTS, msg, len);
 }
 
 /* the message of slave.py _singular */
@@ -219,7 +225,7 @@ static void singular(const double u[N_INPUTS], char *msg, size_t len)
     fmu_repr(u[0], a, sizeof a);
     fmu_repr(u[1], b, sizeof b);
     fmu_say(msg, len, "ModelError: the arm is at a singular configuration (q_r = "
-            "[np.float64(%s), np.float64(%s)] rad): J_rq_r is not invertible", a, b);
+            "[%s, %s] rad): J_rq_r is not invertible", a, b);
 }
 
 /* the message of law.no_sag_message */

@@ -71,10 +71,10 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      0.01, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
     {"q_r0_1", "rad",
      "initial angle of joint 1",
-     -0.8411, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+     -0.8730586630652782, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
     {"q_r0_2", "rad",
      "initial angle of joint 2 (relative to link 1's tip)",
-     1.6821, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+     1.5584349008718834, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
     {"thick1", "m",
      "thickness of link 1 in the bending plane (for strain)",
      0.01, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
@@ -140,6 +140,16 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      "dF_dx, dF_dv, and its time t_s); 0: F_tip held",
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
 };
+
+/* the inputs' start values, those of the modelDescription: the cell's start pose
+ * (fmus/startpose.py INPUTS["Plant"]) */
+const double MODEL_INPUT_START[N_INPUTS] = {
+    0.1621249999999998, -0.7583959275098768, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    0.0, 0.0};
+
+const char *const MODEL_INPUT_NAMES[N_INPUTS] = {
+    "tau[1]", "tau[2]", "F_tip[1]", "F_tip[2]", "dF_dx[1]", "dF_dx[2]", "dF_dx[3]", "dF_dx[4]",
+    "dF_dv[1]", "dF_dv[2]", "dF_dv[3]", "dF_dv[4]", "t_s"};
 
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "q_r", "q_r", "dq_r", "dq_r", "q_f", "q_f", "q_f", "q_f", "dq_f", "dq_f", "dq_f", "dq_f",
@@ -340,7 +350,7 @@ int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], 
     (void)s;
     ModelState x0;
     if (validate(p, msg, len)) return 1;
-    plant_build(p, m);
+    if (plant_build(p, m, msg, len)) return 1;
     if (initial_state(m, &x0)) {        /* model.initial_state's ValueError */
         char a[40], b[40];
         fmu_repr(p[VR_Q_R0_1], a, sizeof a);

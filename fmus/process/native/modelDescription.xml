@@ -43,6 +43,7 @@
     <Category name="logStatusFatal" description="Log messages with fmi2Fatal status." />
     <Category name="logAll" description="Log all messages." />
   </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0033333333333333335" />
   <ModelVariables>
     <ScalarVariable name="edge_kind" valueReference="0" description="edge shape: 0 straight edge x1 = L, 1 circular arc [source: paper section 4 (straight edge); arc added here]" causality="parameter" variability="fixed">
       <Real start="0.0" />
@@ -114,10 +115,10 @@
       <String start="" />
     </ScalarVariable>
     <ScalarVariable name="x_tip[1]" valueReference="23" description="tool tip position in the world frame" causality="input" variability="continuous">
-      <Real start="0.0" unit="m" />
+      <Real start="0.8499999999999999" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="x_tip[2]" valueReference="24" description="tool tip position in the world frame" causality="input" variability="continuous">
-      <Real start="0.0" unit="m" />
+      <Real start="-0.08000000000000002" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="v_tip[1]" valueReference="25" description="tool tip velocity in the world frame" causality="input" variability="continuous">
       <Real start="0.0" unit="m/s" />

@@ -111,11 +111,11 @@ static double sample_time(const double p[N_PARAMS], const ModelState *x, long lo
 
 /* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
  * taken (t or h not finite, h < 0, an input not finite) */
-static const char *const INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t", "t_s"};
+const char *const MODEL_INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t", "t_s"};
 
 static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
 {
-    return fmu_check_step(t, h, u, INPUT_NAMES, N_INPUTS, msg, len);
+    return fmu_check_step(t, h, u, MODEL_INPUT_NAMES, N_INPUTS, msg, len);
 }
 
 int trajectory_stamped_age(const double p[N_PARAMS], double t_k, double t_s, double *age,
@@ -261,6 +261,11 @@ int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_IN
 }
 
 /* ------------------------------------------------------------------ the role (fmus/native/role.h) */
+
+/* the inputs' start values, those of the modelDescription: the cell's start pose
+ * (fmus/startpose.py INPUTS["Trajectory"]) */
+const double MODEL_INPUT_START[N_INPUTS] = {
+    -0.08000000000000002, 0.0, 0.0, 0.0};
 
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "r_td", "dr_td", "ddr_td", "r_tc", "v_c", "adapting"};

@@ -34,6 +34,7 @@
     <Category name="logStatusFatal" description="Log messages with fmi2Fatal status." />
     <Category name="logAll" description="Log all messages." />
   </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0033333333333333335" />
   <ModelVariables>
     <ScalarVariable name="f_td" valueReference="0" description="desired tangential cutting force [source: paper section 4 (simulation): f_td = 0.5 N]" causality="parameter" variability="fixed">
       <Real start="0.5" unit="N" />
@@ -69,7 +70,7 @@
       <Real start="0.0" />
     </ScalarVariable>
     <ScalarVariable name="r_t" valueReference="11" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">
-      <Real start="0.0" unit="m" />
+      <Real start="-0.08000000000000002" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="dr_t" valueReference="12" description="measured tangential tool velocity (process output dr_t)" causality="input" variability="discrete">
       <Real start="0.0" unit="m/s" />

@@ -145,7 +145,7 @@ def _refusal(message: str) -> str:
     """The FMU, the time and the cause of a refused run, from the host's message: "stopped
     by Sensors at t = 0.003333 s: a Jacobi-type host" (the cause: the FMU's own words in
     brackets, else its first clause)."""
-    m = re.search(r"(\w+) '\w+' failed at t = ([0-9.e+-]+) s: \w+: ([^:;,(]*)(?:.*?\((a [^)]*)\))?",
+    m = re.search(r"(\w+) '[^']*' failed at t = ([0-9.e+-]+) s: \w+: ([^:;,(]*)(?:.*?\((a [^)]*)\))?",
                   message)
     if m is None:
         return "stopped: " + message.splitlines()[0][:120]

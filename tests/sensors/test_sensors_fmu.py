@@ -76,7 +76,7 @@ def test_stamped_refuses_force_signals_older_than_the_sample(fmu):
                           dtype=[("time", float), ("t_s", float)])
         return simulate_fmu(str(fmu), stop_time=0.1, step_size=T, output_interval=T,
                             start_values={**START, "stamped": stamped}, input=signal,
-                            logger=logger, debug_logging=True,
+                            logger=logger,      # loggingOn false: errors still arrive
                             output=["lambda", "q_r[1]", "dq_f[1]"])
 
     base = run(0, T)

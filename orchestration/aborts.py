@@ -21,6 +21,8 @@ import contextlib
 import signal
 import threading
 
+from .exitcodes import Exit
+
 
 class Abort(BaseException):
     """Raised by a signal handler wherever the main thread runs, inside an FMU's Python code
@@ -37,7 +39,7 @@ class StepTimeout(Abort):
 
 class Interrupted(Abort):
     """Ctrl-C or SIGTERM: stop, keep the results so far, free the FMUs."""
-    exit_code = 130
+    exit_code = Exit.INTERRUPT
 
 
 #: the abort a signal handler raised or requested, until the master has seen it

@@ -11,13 +11,15 @@ import tempfile
 import zipfile
 from pathlib import Path
 
+from .exitcodes import Exit
+
 #: refuse SSP/FMU archives that would unpack to more than this (zip bombs)
 MAX_UNPACKED = 2 * 1024 ** 3
 
 
 class SystemFileError(Exception):
     """An SSP/FMU file that cannot be used; the message names the file and the reason."""
-    exit_code = 2
+    exit_code = Exit.INPUT
 
 
 def unsafe_entries(archive: Path) -> list[str]:

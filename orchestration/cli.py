@@ -24,12 +24,15 @@ import os
 import sys
 from pathlib import Path
 
+from .exitcodes import Exit
+
 # Each command imports the modules it uses when it runs: `deburr --help` and a refused
 # scenario load no FMI layer, no physics and no plotting.
 
-EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INVALID, EXIT_SIMULATION, EXIT_OUTPUT, EXIT_INTERRUPT = \
-    0, 1, 2, 3, 4, 5, 130
-EXIT_EXPECT = 6
+EXIT_OK, EXIT_INTERNAL, EXIT_INPUT, EXIT_INVALID, EXIT_SIMULATION, EXIT_OUTPUT, EXIT_INTERRUPT = (
+    Exit.OK, Exit.INTERNAL, Exit.INPUT, Exit.INVALID, Exit.SIMULATION, Exit.OUTPUT,
+    Exit.INTERRUPT)
+EXIT_EXPECT = Exit.EXPECT
 
 
 class CliError(Exception):

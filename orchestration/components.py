@@ -23,6 +23,7 @@ from fmus.trajectory.model import TrajectoryParams
 from fmus.units import UNITS, UnitError
 
 from .archive import SystemFileError
+from .exitcodes import Exit
 from .ssp import SystemSpec
 
 #: the roles of the standard system a file may take (Sensors: of the sensed cell)
@@ -35,7 +36,7 @@ SCALE = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "ms": ("s", 1e-
 
 class ComponentError(Exception):
     """A swap that cannot be made (unknown role, missing file, bad value); bad input."""
-    exit_code = 2
+    exit_code = Exit.INPUT
 
 
 def _fmu_path(where: str, role, value, base: Path) -> tuple[str, Path]:

@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from .exitcodes import Exit
 from .suggest import did_you_mean
 
 #: the figures a criterion can bound: name -> (unit, meaning); the scalars of
@@ -42,7 +43,7 @@ BOUNDS = ("min", "max", "relative_to")
 
 class ExpectationFailed(Exception):
     """A criterion of ``[expect]`` is not met: exit code 6."""
-    exit_code = 6
+    exit_code = Exit.EXPECT
 
     def __init__(self, outcomes):
         bad = [o for o in outcomes if not o.ok]

@@ -10,7 +10,8 @@ from typing import Callable, NamedTuple
 from fmpy import calloc, free
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
-                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
+                       fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard, fmi2Error,
+                       fmi2Fatal, fmi2Warning)
 
 from .wiring import ModelInfo
 
@@ -33,7 +34,8 @@ _FMPY_CALL = FMU2Slave._call
 _FMPY_FNS = {n: getattr(FMU2Slave, n) for n in ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep")}
 
 #: FMI 2.0 status names above fmi2OK
-STATUS = {1: "fmi2Warning", 2: "fmi2Discard", 3: "fmi2Error", 4: "fmi2Fatal"}
+STATUS = {fmi2Warning: "fmi2Warning", fmi2Discard: "fmi2Discard", fmi2Error: "fmi2Error",
+          fmi2Fatal: "fmi2Fatal"}
 
 
 class Logger:
@@ -67,8 +69,9 @@ class Logger:
         """The most telling recent message of an instance: its own error text rather than
         the generic line pythonfmu adds after a Python exception."""
         mine = [(st, msg) for inst, st, msg in self.messages if inst == instance]
-        for pick in (lambda st, msg: st >= 2 and not msg.startswith("Fatal py exception"),
-                     lambda st, msg: st >= 2, lambda st, msg: True):
+        for pick in (lambda st, msg: st >= fmi2Discard
+                     and not msg.startswith("Fatal py exception"),
+                     lambda st, msg: st >= fmi2Discard, lambda st, msg: True):
             for st, msg in reversed(mine):
                 if pick(st, msg):
                     return _clean(msg)
@@ -232,7 +235,7 @@ class Instance:
             self.events.append("terminated")
         except Exception as exc:  # noqa: BLE001 - free anyway
             self.events.append(f"terminate failed: {exc}")
-            if getattr(exc, "status", None) == 4:
+            if getattr(exc, "status", None) == fmi2Fatal:
                 self.events.append("not freed: fmi2Terminate returned fmi2Fatal")
                 _LOADED.append(self.fmu)
                 return

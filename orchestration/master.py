@@ -29,9 +29,12 @@ import shutil
 import tempfile
 from pathlib import Path
 
+from fmpy.fmi2 import fmi2Error, fmi2Fatal, fmi2Warning
+
 from . import pymodules
 from .aborts import PENDING, Abort, Alarm, StepTimeout, shield, stepping, take_pending
 from .archive import SystemFileError, Unpacked
+from .exitcodes import Exit
 from .instance import STATUS, Instance, Logger, status_error
 from .plan import Plans, exchanges
 from .ssp import SystemSpec
@@ -41,7 +44,7 @@ from .wiring import check_system, load_models, recorded_columns
 class MasterError(Exception):
     """The simulation failed; ``component`` and ``time`` say where and when, ``kind`` how
     (``"status"``, ``"non-finite"``, ``"timeout"``)."""
-    exit_code = 4
+    exit_code = Exit.SIMULATION
 
     def __init__(self, message, component=None, time=None, kind="status"):
         super().__init__(message)
@@ -52,7 +55,7 @@ class MasterError(Exception):
 
 class StateError(Exception):
     """A saved master state that does not fit this system (bad input)."""
-    exit_code = 2
+    exit_code = Exit.INPUT
 
 
 class Master:
@@ -134,7 +137,7 @@ class Master:
         pending = take_pending()
         status = getattr(exc, "status", None)
         inst = self.instances.get(cname)
-        if inst is not None and status == 4:
+        if inst is not None and status == fmi2Fatal:
             inst.fatal = True
         if isinstance(pending, StepTimeout):
             raise MasterError(f"{cname} did not finish {what} within the step timeout of "
@@ -171,7 +174,7 @@ class Master:
                 alarm.disarm()
         # our pythonfmu slaves never raise (an escaping exception corrupts pythonfmu's
         # reference counts): they report an initialization failure at error level
-        errors = [m for inst, st, m in self.logger.messages[n0:] if inst == cname and st >= 3]
+        errors = [m for inst, st, m in self.logger.messages[n0:] if inst == cname and st >= fmi2Error]
         if errors:
             raise MasterError(f"{cname} failed in {what} at t = {t:.9g} s: {errors[0]}", cname, t)
         return out
@@ -251,7 +254,7 @@ class Master:
                     continue
                 try:
                     status = fn(component, a.c_vrs, a.c_n, a.buf)
-                    if status > 1:
+                    if status > fmi2Warning:
                         raise status_error("fmi2GetReal", status)
                 except Exception as exc:  # noqa: BLE001
                     self._fail(a.src, "getReal", exc, t)
@@ -266,7 +269,7 @@ class Master:
             elif a.dirty:
                 try:
                     status = fn(component, a.c_vrs, a.c_n, a.buf)
-                    if status > 1:
+                    if status > fmi2Warning:
                         raise status_error("fmi2SetReal", status)
                 except Exception as exc:  # noqa: BLE001
                     self._fail(a.dst, "setReal", exc, t)
@@ -343,7 +346,7 @@ class Master:
             changes[name] += 1
             try:
                 status = fn(component, real(t), h, no_prior)
-                if status > 1:
+                if status > fmi2Warning:
                     raise status_error("fmi2DoStep", status)
             except Exception as exc:  # noqa: BLE001
                 self._fail(name, "doStep", exc, t)

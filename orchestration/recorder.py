@@ -23,10 +23,12 @@ import struct
 import time
 from pathlib import Path
 
+from .exitcodes import Exit
+
 
 class OutputError(Exception):
     """The results cannot be written (folder not writable, disk full); exit code 5."""
-    exit_code = 5
+    exit_code = Exit.OUTPUT
 
 
 class CsvRecorder:

@@ -58,6 +58,7 @@ from fmus.sensors.params import SensorsParams
 
 from .components import SCALE as _SCALE
 from .components import parse_table
+from .exitcodes import Exit
 from .expect import Criterion, check_relative, parse_criteria
 from .suggest import did_you_mean
 
@@ -126,7 +127,7 @@ SWAPPED = type("Swapped", (), {})
 
 class ScenarioError(Exception):
     """The scenario file is not usable; the message names the key."""
-    exit_code = 2
+    exit_code = Exit.INPUT
 
 
 @dataclass

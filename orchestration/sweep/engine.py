@@ -23,11 +23,12 @@ from pathlib import Path
 
 import distributed
 
+from ..exitcodes import Exit
 from .runner import Reply, Request, Runner
 
 class EngineError(Exception):
     """The cluster cannot be used (address, certificates); the message says why."""
-    exit_code = 2
+    exit_code = Exit.INPUT
 
 
 #: the runner of this worker process (tasks run one at a time: one thread per worker)

@@ -43,6 +43,7 @@ from __future__ import annotations
 
 import json
 import math
+from enum import IntEnum
 
 import numpy as np
 from pythonfmu import DefaultExperiment, Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Real
@@ -76,8 +77,17 @@ def pin_binary(resources: str | None, model_name: str) -> None:
     except OSError:   # not loaded from there (e.g. the build instantiating the class)
         pass
 
-#: kinds of the Real variables in DeburrSlave._real_vr (index into the stores p, u, y, c)
-_KIND = {"input": 1, "output": 2, "calculatedParameter": 3}
+class Kind(IntEnum):
+    """The kind of a Real variable in DeburrSlave._real_vr: its index into the stores
+    (p, uv, yv, c) of get_real and set_real."""
+    PARAMETER = 0
+    INPUT = 1
+    OUTPUT = 2
+    CALCULATED = 3
+
+
+_PARAMETER, _INPUT, _OUTPUT, _CALCULATED = Kind
+_KIND = {"input": _INPUT, "output": _OUTPUT, "calculatedParameter": _CALCULATED}
 
 _CAUSALITY = {"input": Fmi2Causality.input, "output": Fmi2Causality.output,
               "parameter": Fmi2Causality.parameter,
@@ -158,9 +168,9 @@ class DeburrSlave(Fmi2Slave):
         self._pending: set = set()
         self._lazy_all: frozenset | None = None
         # value reference -> (kind, name, index) of the Real variables declared here, for
-        # the batched get_real / set_real below (kind: 0 parameter, 1 input, 2 output,
-        # 3 calculated parameter; index: the array element, for an input or an output its
-        # index in uv or yv); other variables take pythonfmu's generic path
+        # the batched get_real / set_real below (kind: a Kind; index: the array element, for
+        # an input or an output its index in uv or yv); other variables take pythonfmu's
+        # generic path
         self._real_vr: dict[int, tuple[int, str, int | None]] = {}
         #: get_real / set_real plans per tuple of value references (see _real_plan)
         self._get_plans: dict[tuple, object] = {}
@@ -199,7 +209,7 @@ class DeburrSlave(Fmi2Slave):
                 getter=(lambda n=f.name: float(self.p[n])),
                 setter=(lambda v, n=f.name: self._set_param(n, v)))
             self.register_variable(var)
-            self._real_vr[var.value_reference] = (0, f.name, None)
+            self._real_vr[var.value_reference] = (_PARAMETER, f.name, None)
 
     def add_real(self, name: str, causality: str, unit: str, doc: str, size: int | None = None,
                  start=0.0, discrete: bool = False, feedthrough: bool | None = None):
@@ -360,8 +370,7 @@ class DeburrSlave(Fmi2Slave):
         """How to read or write the Real variables ``key`` (value references) in one pass:
         (segments, kinds, lazy groups) or None for a variable not declared here. A segment
         (kind, name, i0, i1) is a scalar (i0 None) or the slice [i0:i1] of an array; for
-        inputs and outputs (kinds 1, 2) always a slice of uv or yv, consecutive ones in one
-        segment."""
+        inputs and outputs always a slice of uv or yv, consecutive ones in one segment."""
         tab = self._real_vr
         segs, kinds, groups = [], set(), {}
         for vr in key:
@@ -370,9 +379,9 @@ class DeburrSlave(Fmi2Slave):
                 return None
             kind, name, i = e
             kinds.add(kind)
-            if kind == 2:
+            if kind == _OUTPUT:
                 groups.setdefault(self.LAZY_GROUPS.get(name))    # in order of first read
-            if kind in (1, 2):
+            if kind in (_INPUT, _OUTPUT):
                 name = None                                        # one list: uv or yv
             last = segs[-1] if segs else None
             if (i is not None and last is not None and last[0] == kind and last[1] == name
@@ -399,20 +408,20 @@ class DeburrSlave(Fmi2Slave):
         if plan is False:         # a variable not declared through add_real / add_params
             return super().get_real(vrs)
         segs, kinds, groups = plan
-        if self._dirty or (self._stale and 2 in kinds):
-            self._refresh(evaluate=2 in kinds)
-        if self._pending and 2 in kinds:
+        if self._dirty or (self._stale and _OUTPUT in kinds):
+            self._refresh(evaluate=_OUTPUT in kinds)
+        if self._pending and _OUTPUT in kinds:
             for g in groups:
                 if g in self._pending:
                     self._evaluate_group(g)
-        if len(segs) == 1 and segs[0][0] == 2:      # consecutive outputs: one slice
+        if len(segs) == 1 and segs[0][0] == _OUTPUT:    # consecutive outputs: one slice
             _, _, i0, i1 = segs[0]
             return self.yv[i0:i1]
         stores = (self.p, None, None, self.c)
         out = []
         flat = (None, self.uv, self.yv)
         for kind, name, i0, i1 in segs:
-            if kind == 1 or kind == 2:
+            if kind == _INPUT or kind == _OUTPUT:
                 out += flat[kind][i0:i1]
                 continue
             v = stores[kind][name]
@@ -432,7 +441,7 @@ class DeburrSlave(Fmi2Slave):
             plan = self._set_plans.get(key)
             if plan is None:
                 plan = self._real_plan(key)
-                if plan is not None and not plan[1] <= {0, 1}:
+                if plan is not None and not plan[1] <= {_PARAMETER, _INPUT}:
                     plan = None               # not settable: pythonfmu's path says so
                 plan = self._set_plans[key] = plan or False
             self._last_set = (list(vrs), plan)
@@ -441,7 +450,7 @@ class DeburrSlave(Fmi2Slave):
         if len(values) != len(vrs):
             raise ValueError(f"{len(values)} values for {len(vrs)} value references")
         segs, kinds, _ = plan
-        if len(segs) == 1 and segs[0][0] == 1:      # consecutive inputs: one slice
+        if len(segs) == 1 and segs[0][0] == _INPUT:     # consecutive inputs: one slice
             _, _, i0, i1 = segs[0]
             self.uv[i0:i1] = map(float, values)
             self._stale = True
@@ -449,14 +458,14 @@ class DeburrSlave(Fmi2Slave):
         j = 0
         uv = self.uv
         for kind, name, i0, i1 in segs:
-            if kind == 0:                   # parameters are scalars
+            if kind == _PARAMETER:          # parameters are scalars
                 self._set_param(name, values[j])
                 j += 1
             else:                           # inputs: a slice of uv
                 n = i1 - i0
                 uv[i0:i1] = map(float, values[j:j + n])
                 j += n
-        if 1 in kinds:
+        if _INPUT in kinds:
             self._stale = True
 
     def _configure(self):

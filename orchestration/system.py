@@ -107,10 +107,12 @@ def spec_from_scenario(sc, name: str = "DeburringSystem",
                                             **sc.parameters.get(c, {})},
                                 step_divisor=div if c in ("Plant", "Process") else 1)
              for c, f in (components or COMPONENTS).items()]
-    jacobian = sc.parameters.get("Plant", {}).get("force_jacobian", 0) != 0
-    stamped = sc.parameters.get("Trajectory", {}).get("stamped", 0) != 0
-    sensed = {**(parameters or {}).get("Sensors", {}),
-              **sc.parameters.get("Sensors", {})}.get("stamped", 0) != 0
+    bound = {c.name: c.parameters for c in comps}
+
+    def on(component, switch):
+        return bound.get(component, {}).get(switch, 0) != 0
+    jacobian, stamped = on("Plant", "force_jacobian"), on("Trajectory", "stamped")
+    sensed = on("Sensors", "stamped")
     return _ssp.SystemSpec(name=name, components=comps,
                            connections=list(dict.fromkeys(
                                list(CONNECTIONS if connections is None else connections)

@@ -127,8 +127,8 @@ RUNNERS = {"deburr simulate, Gauss-Seidel": (lambda d, f: _ours(d, f, "gauss-sei
 
 
 def summary(res) -> dict:
-    P = scenario().parameters
     sc = scenario()
+    P = sc.parameters
     return report.summarize(res, P["Controller"]["lambda_d"], P["Trajectory"]["f_td"],
                             P["Trajectory"]["b3"], **sc.summary)
 

@@ -18,11 +18,11 @@ SSPS = ("DeburringSystem.ssp", "DeburringSystemNative.ssp")
 
 
 @pytest.mark.parametrize("name", SSPS)
-def test_fmpy_reads_our_ssp_against_the_schema(dist_system, name):
+def test_fmpy_reads_our_ssp_against_the_schema(dist_system, name, tmp_path):
     path = dist_system / name
     assert ssp_schema_problems(path) == []
     ssd = fmpy_read_ssd(str(path), validate=True)      # raises on a schema error
-    ours = S.read_ssp(path, dist_system / f"x_{name}")
+    ours = S.read_ssp(path, tmp_path / "ssp")    # not into dist: validate --dist reads it
     assert [e.name for e in ssd.system.elements] == [c.name for c in ours.components]
     fmpy_conns = {(c.startElement, c.startConnector, c.endElement, c.endConnector)
                   for c in ssd.system.connections}

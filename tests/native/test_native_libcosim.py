@@ -95,7 +95,8 @@ def test_native_at_a_tenth_of_T_in_libcosim_gives_the_paper_figures(dist, tmp_pa
     assert len(outcomes) == 6 and all(o.ok for o in outcomes), [o.line() for o in outcomes]
 
 
-def test_the_native_cell_at_round_1e9_over_300_ns_gives_the_paper_figures(dist_system):
+def test_the_native_cell_at_round_1e9_over_300_ns_gives_the_paper_figures(dist_system,
+                                                                          tmp_path):
     """DeburringSystemNative.ssp as shipped (every FMU at T, Plant.force_jacobian = 1 and
     Trajectory.stamped = 1 with the stamps and the force Jacobians connected), the C twin of
     every role, in libcosim at step_size = round(1e9/300) ns: every one of the paper's
@@ -104,7 +105,7 @@ def test_the_native_cell_at_round_1e9_over_300_ns_gives_the_paper_figures(dist_s
     path = dist_system / "DeburringSystemNative.ssp"
     if not path.exists():
         pytest.skip("DeburringSystemNative.ssp was not built (no C compiler)")
-    spec = S.read_ssp(path, dist_system / "x_native_libcosim")
+    spec = S.read_ssp(path, tmp_path / "ssp")
     assert {c.step_divisor for c in spec.components} == {1}
     assert set(system.JACOBIAN_CONNECTIONS) <= set(spec.connections)
     fmus = {c: dist_system / "fmus" / f for c, f in system.NATIVE_COMPONENTS.items()}

@@ -18,20 +18,15 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fmus.controller.params import ControllerParams
-from fmus.trajectory.model import TrajectoryParams
 from fmus.units import UNITS, UnitError
 
 from .archive import SystemFileError
 from .exitcodes import Exit
 from .ssp import SystemSpec
+from .wiring import SCALE, check_system, read_model, unit_warnings
 
 #: the roles of the standard system a file may take (Sensors: of the sensed cell)
 ROLES = ("Plant", "Process", "Trajectory", "Controller", "Sensors")
-#: scaled units a scenario value may carry: unit -> (the FMU's unit, factor)
-SCALE = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "ms": ("s", 1e-3),
-         "deg": ("rad", math.pi / 180.0), "g": ("kg", 1e-3), "mN": ("N", 1e-3),
-         "kN": ("N", 1e3), "mm/s": ("m/s", 1e-3), "kHz": ("Hz", 1e3)}
 
 
 class ComponentError(Exception):
@@ -123,7 +118,6 @@ def fit(spec: SystemSpec, params: dict[str, dict[str, object]], swaps: dict[str,
     each swapped FMU has; the others are listed in :attr:`Fitted.not_applied` (with
     ``strict``: a :class:`ComponentError`)."""
     # lazy: parsing a scenario's swaps loads no FMI layer; a run needs it anyway
-    from .wiring import read_model, unit_warnings
     out = Fitted()
     names = [c.name for c in spec.components]
     models = {}
@@ -162,18 +156,12 @@ def fit(spec: SystemSpec, params: dict[str, dict[str, object]], swaps: dict[str,
     return out
 
 
-#: the task's figures the summary needs, with our records' defaults
-_TASK = {"Controller.lambda_d": ControllerParams.lambda_d, "Trajectory.f_td": TrajectoryParams.f_td,
-         "Trajectory.b3": TrajectoryParams.b3}
-
-
 def place(spec: SystemSpec, fmus: dict[str, Path], swaps: dict[str, Path],
           strict: bool = False) -> dict[str, Path]:
     """The files of a system to write with the FMUs ``swaps`` in their roles: ``fmus``
     (component -> our FMU) with the swaps, the spec's sources ``resources/<component>.fmu``
     and its bindings fitted (:func:`fit`, warnings on stderr); the system checked first."""
     # lazy: parsing a scenario's swaps loads no FMI layer
-    from .wiring import check_system, read_model
     missing = [str(f) for c, f in fmus.items() if c not in swaps and not f.exists()]
     if missing:
         raise ComponentError(f"{', '.join(missing)} not found: run `deburr build` first")
@@ -194,20 +182,6 @@ def place(spec: SystemSpec, fmus: dict[str, Path], swaps: dict[str, Path],
     out = {c.name: Path(c.source) for c in spec.components}
     for c in spec.components:
         c.source = f"resources/{c.name}.fmu"
-    return out
-
-
-def cell_figures(master, settings: dict[str, dict[str, object]]) -> dict[str, float]:
-    """The task's figures (desired normal force, desired cutting force, b3): each the FMU's
-    value if it has that parameter, else the value set for it, else our record's default."""
-    out = {}
-    for key, default in _TASK.items():
-        comp, name = key.split(".")
-        if name in master.models[comp].vars:
-            out[key] = master.get_parameter(comp, name)
-        else:
-            v = settings.get(comp, {}).get(name, default)
-            out[key] = float(v["value"] if isinstance(v, dict) else v)
     return out
 
 

@@ -9,6 +9,9 @@ import math
 
 import numpy as np
 
+from fmus.controller.params import ControllerParams
+from fmus.trajectory.model import TrajectoryParams
+
 #: the default start of the figures' window, s ([summary] t_from)
 DEFAULT_T_FROM = 2.0
 
@@ -96,4 +99,23 @@ def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFA
     errs = [abs(s["feed_error_rel"]) for s in out["sections"]]
     out["n_sections"] = len(out["sections"])
     out["max_feed_error_rel"] = max(errs) if errs else float("nan")
+    return out
+
+
+#: the task's figures the summary needs, with our records' defaults
+_TASK = {"Controller.lambda_d": ControllerParams.lambda_d, "Trajectory.f_td": TrajectoryParams.f_td,
+         "Trajectory.b3": TrajectoryParams.b3}
+
+
+def cell_figures(master, settings: dict[str, dict[str, object]]) -> dict[str, float]:
+    """The task's figures (desired normal force, desired cutting force, b3): each the FMU's
+    value if it has that parameter, else the value set for it, else our record's default."""
+    out = {}
+    for key, default in _TASK.items():
+        comp, name = key.split(".")
+        if name in master.models[comp].vars:
+            out[key] = master.get_parameter(comp, name)
+        else:
+            v = settings.get(comp, {}).get(name, default)
+            out[key] = float(v["value"] if isinstance(v, dict) else v)
     return out

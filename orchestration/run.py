@@ -195,7 +195,7 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
             rec.close()
             figures = {}
             if all(c in m.instances for c in CELL):
-                figures = _components.cell_figures(m, asked)
+                figures = report.cell_figures(m, asked)
             if save_state is not None:
                 blob = m.get_state()
                 try:

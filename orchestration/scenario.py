@@ -56,7 +56,7 @@ from fmus.process.model import ProcessParams
 from fmus.trajectory.model import TrajectoryParams
 from fmus.sensors.params import SensorsParams
 
-from .components import SCALE as _SCALE
+from .wiring import SCALE as _SCALE
 from .components import parse_table
 from .exitcodes import Exit
 from .expect import Criterion, check_relative, parse_criteria

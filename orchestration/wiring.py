@@ -6,14 +6,19 @@ connection edges output -> input, ModelStructure dependencies input -> output)."
 from __future__ import annotations
 
 import graphlib
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from fmpy import read_model_description
 
 from .archive import SystemFileError, check_zip
-from .components import SCALE
 from .ssp import ComponentSpec, SystemSpec
+
+#: scaled units a scenario value may carry: unit -> (the FMU's unit, factor)
+SCALE = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "ms": ("s", 1e-3),
+         "deg": ("rad", math.pi / 180.0), "g": ("kg", 1e-3), "mN": ("N", 1e-3),
+         "kN": ("N", 1e3), "mm/s": ("m/s", 1e-3), "kHz": ("Hz", 1e3)}
 
 
 @dataclass

@@ -3,7 +3,7 @@ pinned to one core): ``python -m bench.child '<json task>'``. Prints one JSON li
 
 Tasks (``kind``):
 
-* ``cosim``: the scenario through ``orchestration.run.run_one`` (our master, the four
+* ``cosim``: the scenario through ``orchestration.simulate.run.run_one`` (our master, the four
   FMUs, the results streamed to CSV): wall time of the whole run and of the stepping
   loop (``Master.run``), peak resident memory; optionally the recorded signals.
 * ``profile``: the same run with timers around every FMI call (per FMU) and the master's
@@ -37,7 +37,7 @@ def _peak_rss_mib() -> float:
 
 
 def _scenario(a):
-    from orchestration.scenario import load
+    from orchestration.scenario.scenario import load
     sc = load(Path(a["scenario"]))
     if a.get("stop_time"):
         sc.stop_time = float(a["stop_time"])
@@ -50,7 +50,7 @@ def _scenario(a):
 
 def _time_master_run():
     """Wrap Master.run to time the stepping loop (this process only)."""
-    from orchestration import master as M
+    from orchestration.master import master as M
     box = {}
     orig = M.Master.run
 
@@ -65,7 +65,7 @@ def _time_master_run():
 
 
 def task_cosim(a):
-    from orchestration import run
+    from orchestration.simulate import run
     sc = _scenario(a)
     box = _time_master_run()
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
@@ -87,7 +87,7 @@ def task_cosim(a):
                    "tau1": res["Controller.tau[1]"], "tau2": res["Controller.tau[2]"]}
             np.savez(a["signals"], **sig)
             # the paper scenario's figures of this run (README; tests/test_paper_scenario.py)
-            from orchestration import report
+            from orchestration.analysis import figures as report
             P = sc.parameters
             s = report.summarize(res, P["Controller"]["lambda_d"], P["Trajectory"]["f_td"],
                                  P["Trajectory"]["b3"], **sc.summary)
@@ -106,9 +106,10 @@ def task_profile(a):
     import io
     import math
     import pstats
-    from orchestration import master as M, run
-    from orchestration.recorder import recorder_for
-    from orchestration.ssp import read_ssp
+    from orchestration.master import master as M
+    from orchestration.simulate import run
+    from orchestration.master.recorder import recorder_for
+    from orchestration.ssp.ssd import read_ssp
     sc = _scenario(a)
     pc = time.perf_counter
     acc: dict = {}
@@ -207,8 +208,8 @@ def task_profile(a):
 
 def _columns(ssp: str) -> list[str]:
     """The co-simulation's recorded columns (``master.recorded_columns``)."""
-    from orchestration.wiring import load_models, recorded_columns
-    from orchestration.ssp import read_ssp
+    from orchestration.ssp.wiring import load_models, recorded_columns
+    from orchestration.ssp.ssd import read_ssp
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
         spec = read_ssp(Path(ssp), Path(tmp) / "ssp")
         return [f"{c}.{n}" for c, n, _ in recorded_columns(spec, load_models(spec))]
@@ -249,8 +250,8 @@ def task_ours_ssp(a):
     """Our master on an SSP file as it is (its own step sizes), no recording. With
     ``fmu_time``: timers around every FMI call of the stepping loop, and their sum (the
     time inside the FMUs, which any master pays)."""
-    from orchestration import master as M
-    from orchestration.ssp import read_ssp
+    from orchestration.master import master as M
+    from orchestration.ssp.ssd import read_ssp
     inside = [0.0]
 
     def timed(fn):
@@ -307,7 +308,7 @@ def task_libcosim(a):
     t2 = time.perf_counter()
     obs = CosimObserver.create_last_value()       # after the loop: it costs nothing there
     ex.add_observer(obs)
-    from orchestration.wiring import read_model
+    from orchestration.ssp.wiring import read_model
     # the Process role's FMU (Process.fmu or its C twin ProcessNative.fmu)
     info = read_model(min((Path(tmp) / "resources").glob("Process*.fmu")))
     probe = obs.last_real_values(ex.slave_index_from_instance_name("Process"),
@@ -325,8 +326,9 @@ def task_fmi_floor(a):
     pays for FMI whatever the models and the master do."""
     import ctypes
     import timeit
-    from orchestration import master as M, run
-    from orchestration.ssp import read_ssp
+    from orchestration.master import master as M
+    from orchestration.simulate import run
+    from orchestration.ssp.ssd import read_ssp
     sc = _scenario(a)
     sc.stop_time = 0.1
     out = {}
@@ -382,7 +384,7 @@ def _empty_calls(tmp: Path, fmu):
     functions typed as fmpy types ``fmu``'s."""
     import ctypes
     import subprocess
-    from orchestration.native import find_c_compiler
+    from orchestration.build.native import find_c_compiler
     (tmp / "empty.c").write_text(_EMPTY_C)
     subprocess.run(find_c_compiler() + ["-O2", "-shared", "-fPIC", "-o", str(tmp / "empty.so"),
                                         str(tmp / "empty.c")], check=True)
@@ -403,8 +405,8 @@ def task_overhead(a):
     computed at initialization stays in the buffers). The empty loop's time per call is
     the master's own cost, the call itself included; the difference of the two loops is
     the time inside the FMUs. The calls are counted in a third run."""
-    from orchestration import master as M
-    from orchestration.ssp import read_ssp
+    from orchestration.master import master as M
+    from orchestration.ssp.ssd import read_ssp
     pc = time.perf_counter
     counts: dict = {}
 

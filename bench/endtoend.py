@@ -3,7 +3,7 @@
     python -m bench.endtoend [--dist DIST] [--reps 5] [--cpu N] [--tree LABEL=DIR ...]
 
 Runs the real command line in fresh processes,
-``python -m orchestration.cli simulate scenarios/paper_simulation.toml --no-ablations --quiet``,
+``python -m orchestration.cli.main simulate scenarios/paper_simulation.toml --no-ablations --quiet``,
 at the scenario's stop time (or ``--stop-time``) and at ``--short-stop-time`` (0.1 s), the
 repetitions interleaved, and gives two ratios (medians):
 
@@ -36,7 +36,7 @@ def run_cli(tree: Path, dist: Path, out: Path, stop_time: float | None,
             prefix: list[str] = ()) -> dict:
     """One ``deburr simulate`` of the paper scenario (the command line of ``tree``) in a
     fresh process: its wall time and the JSON's timings of the run."""
-    cmd = list(prefix) + [sys.executable, "-m", "orchestration.cli", "simulate", str(SCENARIO),
+    cmd = list(prefix) + [sys.executable, "-m", "orchestration.cli.main", "simulate", str(SCENARIO),
                           "--no-ablations", "--quiet", "--out", str(out), "--dist", str(dist)]
     if stop_time is not None:
         cmd += ["--stop-time", repr(stop_time)]

@@ -1,6 +1,6 @@
 """The deburring cell composed in-process, without FMI: the same model functions the four
 FMU slaves call, the same step sizes and integrators, the same Gauss-Seidel order as the
-master (``orchestration/master.py``), in one Python loop.
+master (``orchestration/master/master.py``), in one Python loop.
 
 This is what a user would write as "the whole cell as one script". It is the yardstick
 of the co-simulation's overhead (``bench/run.py``: co-simulation / in-process) and, run
@@ -60,14 +60,14 @@ def _record(cls, values: dict):
 
 
 def cell_from_scenario(sc, coupling_divisor: int | None = None) -> Cell:
-    """The cell of a loaded scenario (``orchestration.scenario.load``), with the same
+    """The cell of a loaded scenario (``orchestration.scenario.scenario.load``), with the same
     parameter values the master gives the FMUs (SSP bindings = the scenario's values)."""
     from fmus.plant import model as plant_model
     from fmus.plant.slave import PlantFmuParams
     from fmus.process import model as process_model
     from fmus.trajectory import model as traj_model
     from fmus.controller import model as ctl_model
-    from orchestration.system import DEFAULT_COUPLING_DIVISOR
+    from orchestration.ssp.cell import DEFAULT_COUPLING_DIVISOR
     P = sc.parameters
     pp = _record(PlantFmuParams, P.get("Plant", {}))
     plant_rec = plant_model.PlantParams(**{f.name: getattr(pp, f.name)
@@ -123,7 +123,7 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
 
     ``csv`` (a path) with ``columns`` (the co-simulation's recorded columns, "Comp.name[i]"):
     also write every one of those outputs at every sample through the master's recorder
-    (``orchestration.recorder.CsvRecorder``), the same file the co-simulation writes.
+    (``orchestration.master.recorder.CsvRecorder``), the same file the co-simulation writes.
 
     ``algorithm``: ``"gauss-seidel"`` (the master's default) or ``"jacobi"`` (the module's
     docstring says what each input takes)."""
@@ -183,7 +183,7 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
                            "x_tip2")}
     writer = specs = None
     if csv is not None:
-        from orchestration.recorder import CsvRecorder
+        from orchestration.master.recorder import CsvRecorder
         writer = CsvRecorder(Path(csv), list(columns))
         specs = _columns_index(columns)
     for m in range(n_total + 1):

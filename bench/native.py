@@ -9,7 +9,7 @@ the native ones, and the native cell at T = 4 ms, coupling 0.4 ms (whole nanosec
 libcosim). Every timed run is a fresh process (``bench/child.py``) pinned to one core
 (``--cpu``, default 0), the repetitions of all compared runs interleaved, medians reported.
 
-1. The paper scenario through ``orchestration.run.run_one`` (our master, results streamed
+1. The paper scenario through ``orchestration.simulate.run.run_one`` (our master, results streamed
    to CSV, and to ``.npy``), all-native against all-Python; and the same pair without
    recording.
 2. libcosimpy / ours on the native 4 ms SSP, no recording in either.
@@ -45,8 +45,9 @@ ALL_NATIVE = {"Plant": "PlantNative.fmu", "Process": "ProcessNative.fmu",
 
 def ssps(dist: Path, out: Path) -> dict[str, str]:
     """The SSP files of the comparison, from the FMUs in ``dist/fmus``."""
-    from orchestration import system
-    missing = [f for f in list(ALL_NATIVE.values()) + list(system.COMPONENTS.values())
+    from orchestration.ssp import cell
+    from orchestration.build import systemfiles as system
+    missing = [f for f in list(ALL_NATIVE.values()) + list(cell.COMPONENTS.values())
                if not (dist / "fmus" / f).exists()]
     if missing:
         raise SystemExit(f"bench.native: {', '.join(missing)} not in {dist / 'fmus'}: run "
@@ -195,7 +196,7 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="0.4 s simulated, 1 repetition")
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "native_results.json")
     a = ap.parse_args(argv)
-    from orchestration.scenario import load
+    from orchestration.scenario.scenario import load
     stop = 0.4 if a.quick else (a.stop_time or load(SCENARIO).stop_time)
     reps = 1 if a.quick else a.reps
     run = Runner(a.cpu)

@@ -10,7 +10,7 @@ pinned to one core with ``taskset`` (when available); timings are medians over
 ratios come from the same minutes of this (noisy) machine.
 
 1. Real-time factor of ``scenarios/paper_simulation.toml`` through our master with the
-   four FMUs (``orchestration.run.run_one``, results streamed to CSV), as the scenario is
+   four FMUs (``orchestration.simulate.run.run_one``, results streamed to CSV), as the scenario is
    (coupling step T, Plant.h_max = T/2) and at an alternative setting (``--alt-divisor``,
    ``--alt-h-max``; default T/10 and the Plant's own h_max: ten times finer coupling).
 2. The same cell composed in-process without FMI (``bench/inprocess.py``), the ratio
@@ -107,7 +107,8 @@ def _rms(x) -> float:
 def build(dist: Path) -> dict:
     """The four FMUs and the two SSP files (the paper scenario's; the peer comparison's at
     T = 4 ms, coupling T/10) from the current code."""
-    from orchestration import build as B, system
+    from orchestration.build import fmus as B
+    from orchestration.build import systemfiles as system
     B.build_all(dist, native=False)
     paper = system.build_ssp(dist)
     return {"paper": str(paper), "peer": str(peer_ssp(dist, dist))}
@@ -117,13 +118,15 @@ def peer_ssp(dist: Path, out: Path, components: dict[str, str] | None = None,
              name: str = "DeburringSystem4ms") -> Path:
     """The paper scenario's SSP at T = 4 ms, coupling T/10, from the FMUs in dist/fmus
     (``components``: role -> FMU file there, default the Python FMUs)."""
-    from orchestration import ssp as S, system
-    from orchestration.scenario import load
+    from orchestration.build import systemfiles as system
+    from orchestration.ssp import cell
+    from orchestration.ssp import ssd as S
+    from orchestration.scenario.scenario import load
     sc = load(SCENARIO)
     for c in ("Controller", "Trajectory"):
         sc.parameters[c]["T"] = PEER_T
     sc.coupling_divisor = PEER_DIV
-    components = components or system.COMPONENTS
+    components = components or cell.COMPONENTS
     spec = system.spec_from_scenario(sc, name=name, components=components)
     fmus = {c: dist / "fmus" / f for c, f in components.items()}
     spec.connectors, spec.units = system._connectors(fmus)
@@ -247,8 +250,8 @@ def main(argv=None) -> int:
     run = Runner(cpu)
 
     import numpy as np
-    from orchestration.scenario import load
-    from orchestration.system import DEFAULT_COUPLING_DIVISOR
+    from orchestration.scenario.scenario import load
+    from orchestration.ssp.cell import DEFAULT_COUPLING_DIVISOR
     sc = load(SCENARIO)
     T = float(sc.parameters["Controller"]["T"])
     lambda_d = float(sc.parameters["Controller"]["lambda_d"])

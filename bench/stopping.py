@@ -3,7 +3,7 @@
 
     python -m bench.stopping [--dist DIST] [--reps 5] [--cpu N]
 
-Runs ``python -m orchestration.cli simulate scenarios/paper_simulation.toml --no-ablations
+Runs ``python -m orchestration.cli.main simulate scenarios/paper_simulation.toml --no-ablations
 --quiet --stop-time 60`` in fresh processes, sends SIGINT once the results file holds rows
 (the run is then stepping), and takes the median of the wall time from the signal to the
 process's end (``interrupt_to_exit_s``). The tests check what such a
@@ -32,7 +32,7 @@ STOP_TIME = 60.0
 def interrupt_once(dist: Path, out: Path, prefix: list[str] = ()) -> dict:
     """One interrupted run: the seconds from SIGINT to the end of the process, the exit
     status and the simulated time the run stopped at (None: it ended before the signal)."""
-    cmd = list(prefix) + [sys.executable, "-m", "orchestration.cli", "simulate", str(SCENARIO),
+    cmd = list(prefix) + [sys.executable, "-m", "orchestration.cli.main", "simulate", str(SCENARIO),
                           "--no-ablations", "--quiet", "--out", str(out), "--dist", str(dist),
                           "--stop-time", repr(STOP_TIME)]
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),

@@ -8,7 +8,7 @@
    from the first submission to the last result (the cluster's start apart): cases per
    minute, and the ratio 2 workers / 1.
 2. Per-case overhead: the same cases one after another in this process
-   (``orchestration.run.run_one`` and the summary, as a case computes them) against the
+   (``orchestration.simulate.run.run_one`` and the summary, as a case computes them) against the
    1-worker study: the ratio of their wall times; the start of a runner process.
 3. Memory over many short cases (``--short-cases`` of 0.1 s on 1 worker): resident memory
    and memory maps of the client, the worker and its case runner after every 50 cases; the
@@ -35,8 +35,10 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from orchestration import report, run, scenario  # noqa: E402
-from orchestration.archive import Unpacked  # noqa: E402
+from orchestration.analysis import figures as report  # noqa: E402
+from orchestration.simulate import run
+from orchestration.scenario import scenario
+from orchestration.ssp.archive import Unpacked  # noqa: E402
 from orchestration.sweep import engine  # noqa: E402
 from orchestration.sweep.runner import CASES_PER_PROCESS, Runner  # noqa: E402
 

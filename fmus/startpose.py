@@ -6,7 +6,7 @@ up, the arm at rest and undeflected (no gravity), every FMU at its record's defa
 plant's initial joint angles are the rigid inverse kinematics of that edge point
 (:func:`fmus.controller.kinematics.inverse_kinematics`, as a scenario's ``[start]`` computes
 them); every other value is what the upstream FMU outputs there at t = 0, as the master's
-initial exchange gives it (the connections of the standard cell, ``orchestration/system.py``;
+initial exchange gives it (the connections of the standard cell, ``orchestration/build/systemfiles.py``;
 the Plant's force Jacobians as the Jacobian cell connects them; the Sensors as the sensed
 cell does). So each FMU alone at its defaults is at this pose, and the FMUs' defaults agree
 with each other.

@@ -18,7 +18,7 @@ if str(ROOT) not in sys.path:
 @pytest.fixture(scope="session")
 def dist(tmp_path_factory) -> Path:
     """A ``dist`` folder with the four FMUs (built by the real build)."""
-    from orchestration import build
+    from orchestration.build import fmus as build
     d = tmp_path_factory.mktemp("dist")
     build.build_all(d)
     return d
@@ -27,7 +27,7 @@ def dist(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def dist_system(dist) -> Path:
     """``dist`` plus DeburringSystem.ssp and DeburringSystem.fmu."""
-    from orchestration import system
+    from orchestration.build import systemfiles as system
     system.build_system(dist)
     return dist
 
@@ -88,7 +88,7 @@ def gate(gate_fmu):
 
 # pythonfmu 0.7.0 leaves the interpreter's teardown fragile: a faulty FMU that raised
 # (its fatal path releases objects twice, tests/faults) or its binary's own state release
-# at exit (orchestration/build.py, EXIT_GUARD) can abort the process *after* the last test
+# at exit (orchestration/build/fmus.py, EXIT_GUARD) can abort the process *after* the last test
 # ("corrupted double-linked list"), turning a green run red at random. The test process
 # therefore ends without the interpreter's teardown, with pytest's own exit status, once
 # everything is reported (the benchmark's child processes end the same way).

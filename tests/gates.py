@@ -102,7 +102,7 @@ class Gate(Fmi2Slave):
 
 
 # pythonfmu 0.7.0 releases one reference to this namespace per instantiation that it does
-# not own (orchestration/build.py, NAMESPACE_REFS): keep it alive.
+# not own (orchestration/build/fmus.py, NAMESPACE_REFS): keep it alive.
 _NAMESPACE_GUARD = [globals()] * 100_000
 '''
 
@@ -172,7 +172,7 @@ def gated_system(ssp: Path, out: Path, gate_fmu: Path, params: dict, work: Path)
     """``out``: the system file ``ssp`` with a component ``Gate`` (the Gate FMU with the
     parameter values ``params``, see :meth:`Gate.params`) added; it has no inputs and nothing
     reads its output, so the other components run as in ``ssp``. ``work``: a scratch folder."""
-    from orchestration import ssp as S
+    from orchestration.ssp import ssd as S
     spec = S.read_ssp(ssp, work)
     fmus = {c.name: spec.path / c.source for c in spec.components}
     spec.components.append(S.ComponentSpec(name="Gate", source="resources/Gate.fmu",

@@ -3,9 +3,9 @@ once per test session (cached), its figures as docs/hosts.md states them.
 
 A host runs a file as its users run it: our master (`run_one`, as `deburr simulate` does)
 under Gauss-Seidel and under Jacobi coupling, libcosim at round(1e9/300) ns, ecos at the
-SSP's own step (`orchestration/ecos.py`: its one ParameterSet by name), and
+SSP's own step (`orchestration/hosts/ecos.py`: its one ParameterSet by name), and
 `fmpy.simulate_fmu` on the system FMU. The figures are the paper scenario's summary
-(`orchestration/report.py`) of the host's own outputs and its `[expect]` criteria; a run
+(`orchestration/analysis/figures.py`) of the host's own outputs and its `[expect]` criteria; a run
 that an FMU stops is a row naming the FMU, the time and the cause.
 
 ``python -m tests.hostruns DIST`` rewrites the table of docs/hosts.md from a build in DIST;
@@ -21,8 +21,11 @@ from pathlib import Path
 
 from fmpy.util import read_csv
 
-from orchestration import expect, interop, report, system
-from orchestration.scenario import load
+from orchestration.scenario import expect
+from orchestration.hosts import libcosim as interop
+from orchestration.analysis import figures as report
+from orchestration.ssp import cell
+from orchestration.scenario.scenario import load
 
 ROOT = Path(__file__).resolve().parent.parent
 HOSTS_MD = ROOT / "docs" / "hosts.md"
@@ -71,11 +74,11 @@ class Refused(Exception):
 
 
 def scenario():
-    return load(system.PAPER_SCENARIO)
+    return load(cell.PAPER_SCENARIO)
 
 
 def _ours(dist: Path, file: str, algorithm: str):
-    from orchestration.run import run_one
+    from orchestration.simulate.run import run_one
     sc = scenario()
     with tempfile.TemporaryDirectory(prefix="deburr_hostrun_") as tmp:
         csv = Path(tmp) / "run.csv"
@@ -95,7 +98,7 @@ def _libcosim(dist: Path, file: str):
 
 
 def _ecos(dist: Path, file: str):
-    from orchestration import ecos
+    from orchestration.hosts import ecos
     try:
         return ecos.run_ecos(dist / file, scenario().stop_time)
     except ecos.EcosError as exc:
@@ -104,10 +107,10 @@ def _ecos(dist: Path, file: str):
 
 def _fmpy_system_fmu(dist: Path, file: str):
     """The system FMU through fmpy.simulate_fmu, its outputs under the components' names
-    (orchestration/system_slave.py OUTPUTS; in_contact is the process's r_n > 0)."""
+    (orchestration/master/system_slave.py OUTPUTS; in_contact is the process's r_n > 0)."""
     import numpy as np
     from fmpy import simulate_fmu
-    from orchestration.system_slave import OUTPUTS
+    from orchestration.master.system_slave import OUTPUTS
     res = simulate_fmu(str(dist / file), stop_time=scenario().stop_time, step_size=T,
                        output_interval=T, output=list(OUTPUTS))
     cols = {"time": res["time"]}

@@ -2,7 +2,7 @@
 
 The whole build (the four FMUs, the C process FMU, both SSPs and the system FMU) runs twice
 into two folders; every artifact must be byte-identical. The guid of each pythonfmu FMU is
-recomputed here from the FMU's entries (the definition in orchestration/reproducible.py),
+recomputed here from the FMU's entries (the definition in orchestration/build/reproducible.py),
 and every stamp (zip entries, generationDateAndTime) is the last commit's time.
 """
 from __future__ import annotations
@@ -18,8 +18,9 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import build, system
-from orchestration.reproducible import FALLBACK_EPOCH, source_epoch, write_zip
+from orchestration.build import fmus as build
+from orchestration.build import systemfiles as system
+from orchestration.build.reproducible import FALLBACK_EPOCH, source_epoch, write_zip
 
 ROOT = Path(__file__).resolve().parent.parent
 ARTIFACTS = ("fmus/Plant.fmu", "fmus/Process.fmu", "fmus/Trajectory.fmu", "fmus/Controller.fmu",

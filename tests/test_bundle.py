@@ -1,6 +1,6 @@
 """What each FMU bundles of our code: exactly the modules its slave imports.
 
-The closure the build derives (orchestration/bundle.py) is checked on a package tree made
+The closure the build derives (orchestration/build/bundle.py) is checked on a package tree made
 here, where every kind of import and a module added later are known, and each built FMU's
 resources are checked against the closure ``modulefinder`` finds independently.
 """
@@ -14,9 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import build
-from orchestration.bundle import (BundleError, Package, carried_imports, import_closure,
-                                  stage_packages)
+from orchestration.build import fmus as build
+from orchestration.build.bundle import (BundleError, Package, carried_imports, import_closure, stage_packages)
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -123,7 +122,7 @@ def test_an_absolute_import_of_another_carried_package_is_followed_and_rewritten
 
 @pytest.mark.parametrize("line, what", [
     ("import lib.units\n", r"'import lib\.units' binds the name lib"),
-    ("from orchestration.ssp import read_ssp\n", r"imports the package orchestration, which "
+    ("from orchestration.ssp.ssd import read_ssp\n", r"imports the package orchestration, which "
                                                    r"this FMU does not carry"),
     ("import importlib\nm = importlib.import_module('lib.units')\n", "a dynamic import"),
     ("m = __import__('lib')\n", "a dynamic import"),
@@ -177,10 +176,10 @@ def test_each_fmu_bundles_exactly_the_import_closure_of_its_slave(dist, tmp_path
 
 def test_the_system_fmu_bundles_exactly_the_import_closure_of_its_slave(dist_system, tmp_path):
     py, other = _bundled(dist_system / "DeburringSystem.fmu", "_deburr_system")
-    assert py == _modulefinder_closure(tmp_path, "orchestration.system_slave")
+    assert py == _modulefinder_closure(tmp_path, "orchestration.master.system_slave")
     assert {"system_slave.py", "master.py", "ssp.py", "components.py"} <= py and other == set()
     py, other = _bundled(dist_system / "DeburringSystem.fmu", "_deburr_system_fmus")
-    closure = _modulefinder_closure(tmp_path, "orchestration.system_slave", "fmus")
+    closure = _modulefinder_closure(tmp_path, "orchestration.master.system_slave", "fmus")
     assert py == closure
     assert {"units.py", "params.py", "controller/params.py", "trajectory/model.py"} <= py
     subpackages = {n.rsplit("/", 1)[0] for n in closure if "/" in n}

@@ -2,8 +2,8 @@
 own messages, a list of problems is a header and a line each."""
 from __future__ import annotations
 
-from orchestration.cli import built_files, main
-from orchestration.system import PAPER_SCENARIO
+from orchestration.cli.main import built_files, main
+from orchestration.ssp.cell import PAPER_SCENARIO
 
 
 def _run(capsys, *argv):

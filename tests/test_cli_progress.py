@@ -1,7 +1,7 @@
 """The progress of a run: a bar in place on a terminal, a line every 10 % elsewhere."""
 import io
 
-from orchestration.progress import progress
+from orchestration.simulate.progress import progress
 
 
 class _Tty(io.StringIO):
@@ -46,7 +46,7 @@ class _Clock:
 
 
 def test_pacer_sleeps_to_real_time_and_counts_overruns():
-    from orchestration.progress import Pacer
+    from orchestration.simulate.progress import Pacer
     # 10 macro steps of 0.1 s at real time: 0.02 s of work each, the 6th takes 0.25 s
     cost = [0.02] * 10
     cost[5] = 0.25
@@ -77,8 +77,8 @@ def test_pacer_sleeps_to_real_time_and_counts_overruns():
 def test_pace_runs_the_scenario_at_real_time(tmp_path, dist_system, capsys):
     import json
 
-    from orchestration.cli import main
-    from orchestration.system import PAPER_SCENARIO
+    from orchestration.cli.main import main
+    from orchestration.ssp.cell import PAPER_SCENARIO
     code = main(["simulate", str(PAPER_SCENARIO), "--dist", str(dist_system), "--out",
                  str(tmp_path), "--quiet", "--no-ablations", "--stop-time", "0.4",
                  "--pace", "2"])

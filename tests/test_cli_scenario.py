@@ -6,9 +6,9 @@ import shutil
 
 import pytest
 
-from orchestration.cli import main
-from orchestration.scenario import ScenarioError, load
-from orchestration.system import PAPER_SCENARIO
+from orchestration.cli.main import main
+from orchestration.scenario.scenario import ScenarioError, load
+from orchestration.ssp.cell import PAPER_SCENARIO
 
 
 def _run(capsys, *argv):

@@ -1,7 +1,7 @@
 """docs/interfaces.md is what the built FMUs declare."""
 from pathlib import Path
 
-from orchestration import docs
+from orchestration.validate import docs
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -8,9 +8,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from orchestration import expect, report
-from orchestration.scenario import ScenarioError, parse
-from orchestration.system import PAPER_SCENARIO
+from orchestration.scenario import expect
+from orchestration.analysis import figures as report
+from orchestration.scenario.scenario import ScenarioError, parse
+from orchestration.ssp.cell import PAPER_SCENARIO
 
 
 def _scenario(text_expect: str, ablations: str = ""):
@@ -93,7 +94,7 @@ def _failing_scenario(tmp_path):
 
 
 def test_a_failed_criterion_exits_6_with_a_junit_failure(tmp_path, dist_system, capsys):
-    from orchestration.cli import main
+    from orchestration.cli.main import main
     junit = tmp_path / "report" / "junit.xml"
     code = main(["simulate", str(_failing_scenario(tmp_path)), "--dist", str(dist_system),
                  "--out", str(tmp_path / "out"), "--quiet", "--junit", str(junit)])
@@ -115,7 +116,7 @@ def test_a_failed_criterion_exits_6_with_a_junit_failure(tmp_path, dist_system, 
 
 def test_a_shortened_run_does_not_check_the_criteria(tmp_path, dist_system, capsys):
     """--stop-time before the scenario's: a quick look, not the run the criteria are about."""
-    from orchestration.cli import main
+    from orchestration.cli.main import main
     sc = _failing_scenario(tmp_path)
     sc.write_text(sc.read_text().replace("stop_time = 0.3\n", "stop_time = 12.0\n"))
     code = main(["simulate", str(sc), "--dist", str(dist_system), "--out", str(tmp_path / "o"),

@@ -36,7 +36,7 @@ def test_every_real_has_a_description_and_the_interface_units(dist, name):
 
 @pytest.mark.parametrize("name", FMUS)
 def test_every_python_file_has_the_bytecode_of_its_source(dist, name):
-    """The pycs the build adds (orchestration/build.py, bytecode) are checked-hash pycs of
+    """The pycs the build adds (orchestration/build/fmus.py, bytecode) are checked-hash pycs of
     this interpreter for exactly the sources beside them: Python would use them, and an
     edited source would be compiled again rather than run stale."""
     import importlib.util
@@ -180,7 +180,7 @@ def test_plant_fmu_refuses_bad_parameter(dist):
     from fmpy import read_model_description, extract
     from fmpy.fmi2 import FMU2Slave
     from fmpy.fmi1 import FMICallException
-    from orchestration.instance import Logger
+    from orchestration.master.instance import Logger
     path = str(dist / "fmus" / "Plant.fmu")
     md = read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}

@@ -8,7 +8,7 @@ delay, and a step that cannot be taken stopping libcosim with an error.
 Figures as ``tests/test_paper_scenario.py`` targets them: RMS(f_t - f_td) <= 10 % of f_td,
 the feed within 10 % of (f_td - b3) / b1, RMS(lambda - lambda_d) <= 2 % of lambda_d; over
 the whole 12 s, the paper scenario's own [expect] criteria on the summary the master
-writes (``orchestration/report.py``, ``orchestration/expect.py``)."""
+writes (``orchestration/analysis/figures.py``, ``orchestration/scenario/expect.py``)."""
 from __future__ import annotations
 
 import math
@@ -23,8 +23,15 @@ from bench import inprocess as ip
 from fmus.controller import model as cm
 from fmus.controller.slave import Controller
 from fmus.process import model as prm
-from orchestration import ecos, expect, interop, report, run, ssp as S, system
-from orchestration.scenario import load
+from orchestration.hosts import ecos
+from orchestration.scenario import expect
+from orchestration.hosts import libcosim as interop
+from orchestration.analysis import figures as report
+from orchestration.simulate import run
+from orchestration.ssp import ssd as S
+from orchestration.ssp import cell
+from orchestration.build import systemfiles as system
+from orchestration.scenario.scenario import load
 
 T = 1.0 / 300.0
 F_TD, LAMBDA_D = 0.5, 2.0
@@ -171,7 +178,7 @@ def _unstamped(sc, input_age: float = 0.0):
 
 
 def _jacobi(divisor, input_age, stop, t_from=1.0):
-    sc = _unstamped(load(system.PAPER_SCENARIO), input_age)
+    sc = _unstamped(load(cell.PAPER_SCENARIO), input_age)
     res = ip.simulate(ip.cell_from_scenario(sc, coupling_divisor=divisor), stop,
                       algorithm="jacobi")
     return _figures(sc, res["time"], res["r_t"], res["f_t"], res["lambda"], t_from, stop)
@@ -196,14 +203,14 @@ def test_jacobi_at_coupling_T_over_10_the_whole_paper_scenario_with_input_age():
     fig = _jacobi(10, T / 10, 12.0, t_from=2.0)
     _assert_paper_figures(fig, [20.0, 40.0, 80.0])
     # and the feeds Gauss-Seidel gives (0.4, 1.9, 1.5 % above (f_td - b3) / b1), to 1 %
-    sc = _unstamped(load(system.PAPER_SCENARIO))
+    sc = _unstamped(load(cell.PAPER_SCENARIO))
     res = ip.simulate(ip.cell_from_scenario(sc, coupling_divisor=10), 12.0)
     gs = _figures(sc, res["time"], res["r_t"], res["f_t"], res["lambda"], 2.0, 12.0)
     for b1, err in fig["feeds"].items():
         assert abs(err - gs["feeds"][b1]) <= 0.01, (fig, gs)
 
 
-#: what the master's summary (orchestration/report.py summarize) reads
+#: what the master's summary (orchestration/analysis/figures.py summarize) reads
 SUMMARY_COLUMNS = [f"Process.{n}" for n in ("lambda", "f_t", "r_t", "dr_t", "b1", "in_contact")] \
     + ["Trajectory.r_td", "Plant.tip_deflection[1]", "Plant.tip_deflection[2]",
        "Controller.tau[1]", "Controller.tau[2]"]
@@ -229,7 +236,7 @@ def _paper_run(tmp_path, stop=12.0, algorithm="gauss-seidel", divisor=1, unstamp
     """The paper scenario in-process (the master's result bit for bit) with parameters set
     as ``Component__field=value`` (``unstamped``: on the cell without the stamps); its
     scenario and its recorded summary columns."""
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     if unstamped:
         _unstamped(sc)
     for key, v in params.items():
@@ -262,7 +269,7 @@ def test_the_paper_scenario_meets_its_expectations_in_either_coupling_order(tmp_
     about the step's start. Without the stamps the Jacobi run halves the feed."""
     sc, res = _paper_run(tmp_path, algorithm="jacobi")
     assert _failed_expectations(sc, res) == []
-    jac = load(system.JACOBI_SCENARIO)
+    jac = load(cell.JACOBI_SCENARIO)
     assert (jac.algorithm, jac.coupling_divisor) == ("jacobi", 1)
     _, gs = _paper_run(tmp_path)
     assert _failed_expectations(sc, gs) == []
@@ -286,12 +293,12 @@ def _cell_ssp(dist, tmp, divisor, input_age, sampled_divisor=None):
     """The paper cell without the stamps as an SSP whose plant and process communicate every
     T / divisor and whose trajectory and controller every T / sampled_divisor (default:
     divisor; libcosim's step size hints), with Trajectory.input_age bound."""
-    sc = _unstamped(load(system.PAPER_SCENARIO), input_age)
+    sc = _unstamped(load(cell.PAPER_SCENARIO), input_age)
     spec = system.spec_from_scenario(sc)
     for c in spec.components:
         c.step_divisor = divisor if c.name in ("Plant", "Process") or sampled_divisor is None \
             else sampled_divisor
-    fmus = {c: dist / "fmus" / f for c, f in system.COMPONENTS.items()}
+    fmus = {c: dist / "fmus" / f for c, f in cell.COMPONENTS.items()}
     spec.connectors, spec.units = system._connectors(fmus)
     return sc, S.write_ssp(spec, fmus, tmp / f"cell_{divisor}.ssp")
 
@@ -333,9 +340,9 @@ def test_libcosim_runs_the_standard_ssp_with_the_paper_expectations(dist_system,
     pytest.importorskip("libcosimpy")
     lc = hostruns.run(dist_system, "libcosim", "DeburringSystem.ssp")   # docs/hosts.md's run
     assert not isinstance(lc, hostruns.Refused), str(lc)
-    assert _failed_expectations(load(system.PAPER_SCENARIO), lc) == []
+    assert _failed_expectations(load(cell.PAPER_SCENARIO), lc) == []
     spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "standard")
-    assert {c for c in system.COUPLING_CONNECTIONS if c[2] != "Sensors"} <= set(spec.connections)
+    assert {c for c in cell.COUPLING_CONNECTIONS if c[2] != "Sensors"} <= set(spec.connections)
     _, path = _cell_ssp(dist_system, tmp_path, 1, round(1e9 * T) * 1e-9)
     with pytest.raises(interop.LibcosimStepError, match=r"Plant 'Plant' failed at t = 7\.2"):
         _libcosim_run(path, 3333333e-9, 1)
@@ -357,7 +364,7 @@ def test_libcosim_with_plant_and_process_at_T_over_2_meets_the_paper_expectation
 def test_the_jacobi_scenario_is_the_paper_scenario_but_for_the_algorithm():
     """scenarios/paper_jacobi.toml differs from paper_simulation.toml only in its name, its
     description and the master's algorithm: the same system file and parameters."""
-    a, b = load(system.PAPER_SCENARIO), load(system.JACOBI_SCENARIO)
+    a, b = load(cell.PAPER_SCENARIO), load(cell.JACOBI_SCENARIO)
     assert (a.algorithm, b.algorithm) == ("gauss-seidel", "jacobi")
     assert b.system == a.system and b.parameters == a.parameters
     for key in ("stop_time", "start", "summary", "expect", "ablations", "output_divisor",
@@ -400,11 +407,11 @@ def test_ecos_runs_the_standard_ssp_with_the_paper_expectations(dist_system):
     runs."""
     ssp = dist_system / "DeburringSystem.ssp"
     assert ecos.ecos_steps(ssp, T) == ecos.step_size_hints(ssp) == dict.fromkeys(
-        system.COMPONENTS, T)
+        cell.COMPONENTS, T)
     res = hostruns.run(dist_system, "ecos", "DeburringSystem.ssp")
     assert not isinstance(res, hostruns.Refused), str(res)
     np.testing.assert_array_equal(res["time"], np.arange(3601) * T)
-    assert _failed_expectations(load(system.PAPER_SCENARIO), res) == []
+    assert _failed_expectations(load(cell.PAPER_SCENARIO), res) == []
     ours = hostruns.run(dist_system, "deburr simulate, Jacobi", "DeburringSystem.ssp")
     np.testing.assert_array_equal(ours["time"], res["time"])
     common = [n for n in res.dtype.names if n in ours.dtype.names and n != "time"]
@@ -443,7 +450,7 @@ def test_ecos_runner_refuses_a_base_step_that_changes_an_fmus_step(dist_system):
     every FMU's step, which the runner refuses before ecos runs."""
     ssp = dist_system / "DeburringSystem.ssp"
     h = math.nextafter(T, 0.0)
-    assert ecos.ecos_steps(ssp, h) == dict.fromkeys(system.COMPONENTS, 2 * h)
+    assert ecos.ecos_steps(ssp, h) == dict.fromkeys(cell.COMPONENTS, 2 * h)
     with pytest.raises(ecos.EcosError, match=r"ecos steps Plant every .* not at its step size "
                                              r"hint 0\.0033333333333333335 s"):
         ecos.run_ecos(ssp, 0.1, base_step=h)

@@ -1,4 +1,4 @@
-"""The stepping loop calls the FMU library's own functions (orchestration/instance.py
+"""The stepping loop calls the FMU library's own functions (orchestration/master/instance.py
 ``Instance.calls``) where nothing watches fmpy's calls, and fmpy's where something does:
 both give the same run, bit for bit."""
 from __future__ import annotations
@@ -10,14 +10,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestration import master as M, run, system
-from orchestration.recorder import MemoryRecorder
-from orchestration.scenario import load
-from orchestration.ssp import read_ssp
+from orchestration.master import master as M
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.master.recorder import MemoryRecorder
+from orchestration.scenario.scenario import load
+from orchestration.ssp.ssd import read_ssp
 
 
 def _run(ssp: Path, watch: bool):
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     with tempfile.TemporaryDirectory() as tmp:
         spec = read_ssp(ssp, Path(tmp))
         run._apply_master_settings(spec, sc)

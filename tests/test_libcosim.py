@@ -16,9 +16,13 @@ pytest.importorskip("libcosimpy")
 
 from fmpy import simulate_fmu  # noqa: E402
 
-from orchestration import interop, master as M, ssp as S, system  # noqa: E402
-from orchestration.recorder import MemoryRecorder  # noqa: E402
-from orchestration.scenario import load  # noqa: E402
+from orchestration.hosts import libcosim as interop  # noqa: E402
+from orchestration.master import master as M
+from orchestration.ssp import ssd as S
+from orchestration.ssp import cell
+from orchestration.build import systemfiles as system
+from orchestration.master.recorder import MemoryRecorder  # noqa: E402
+from orchestration.scenario.scenario import load  # noqa: E402
 
 T, DIV = 0.004, 10
 
@@ -59,12 +63,12 @@ def test_each_fmu_alone_agrees_with_fmpy(dist, tmp_path, name, inputs, outputs):
 
 @pytest.fixture(scope="module")
 def cell_ssp(dist, tmp_path_factory):
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     for c in ("Controller", "Trajectory"):
         sc.parameters[c]["T"] = T
     sc.coupling_divisor = DIV
     spec = system.spec_from_scenario(sc)
-    fmus = {c: dist / "fmus" / f for c, f in system.COMPONENTS.items()}
+    fmus = {c: dist / "fmus" / f for c, f in cell.COMPONENTS.items()}
     spec.connectors, spec.units = system._connectors(fmus)
     return S.write_ssp(spec, fmus, tmp_path_factory.mktemp("cell") / "cell.ssp")
 

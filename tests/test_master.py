@@ -9,9 +9,13 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration import master as M, ssp as S, system, wiring as W
-from orchestration.recorder import CsvRecorder
-from orchestration.scenario import load
+from orchestration.master import master as M
+from orchestration.ssp import ssd as S
+from orchestration.ssp import cell
+from orchestration.build import systemfiles as system
+from orchestration.ssp import wiring as W
+from orchestration.master.recorder import CsvRecorder
+from orchestration.scenario.scenario import load
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +74,7 @@ def test_the_coupling_signals_are_connected_and_recorded_only_where_a_cell_uses_
     the trajectory's inputs unconnected (their start 0, unused) and records none of them;
     the standard cell connects and records them; a plant switched on with its coupling
     inputs unconnected is refused, as a trajectory with its stamp unconnected."""
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     sc.parameters["Plant"]["force_jacobian"] = 0
     sc.parameters["Trajectory"]["stamped"] = 0
     bare = system.spec_from_scenario(sc)
@@ -107,8 +111,8 @@ def test_algebraic_loop_is_found(spec):
 
 
 def test_master_grid_is_exact_and_results_read_by_fmpy(spec, tmp_path):
-    sc = load(system.PAPER_SCENARIO)
-    from orchestration.run import _apply_master_settings
+    sc = load(cell.PAPER_SCENARIO)
+    from orchestration.simulate.run import _apply_master_settings
     s = copy.deepcopy(spec)
     _apply_master_settings(s, sc)
     with M.Master(s, overrides=sc.parameters) as m:
@@ -129,13 +133,13 @@ def test_master_grid_is_exact_and_results_read_by_fmpy(spec, tmp_path):
 
 
 def test_jacobi_runs_and_differs_by_the_coupling_delay_only(spec):
-    sc = load(system.PAPER_SCENARIO)
-    from orchestration.run import _apply_master_settings
+    sc = load(cell.PAPER_SCENARIO)
+    from orchestration.simulate.run import _apply_master_settings
     out = {}
     for alg in ("gauss-seidel", "jacobi"):
         s = copy.deepcopy(spec)
         _apply_master_settings(s, sc)
-        from orchestration.recorder import MemoryRecorder
+        from orchestration.master.recorder import MemoryRecorder
         with M.Master(s, overrides=sc.parameters, algorithm=alg) as m:
             m.initialize()
             rec = MemoryRecorder([f"{c}.{n}" for c, n, _ in m.columns])
@@ -154,10 +158,10 @@ def test_initial_outputs_are_exchanged_before_the_first_step(spec):
     f_t at t0 only if those were exchanged into it (its unset inputs start at 0)."""
     from bench.inprocess import cell_from_scenario
     from fmus.trajectory import model as tm
-    from orchestration.recorder import MemoryRecorder
-    from orchestration.run import _apply_master_settings
-    from orchestration.scenario import apply_start
-    sc = load(system.PAPER_SCENARIO)
+    from orchestration.master.recorder import MemoryRecorder
+    from orchestration.simulate.run import _apply_master_settings
+    from orchestration.scenario.scenario import apply_start
+    sc = load(cell.PAPER_SCENARIO)
     sc.start["r_t"] = -0.06
     apply_start(sc)
     sc.parameters["Trajectory"]["r_t0"] = 0.05

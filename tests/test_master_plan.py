@@ -6,7 +6,8 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-from orchestration import plan as P, wiring as W
+from orchestration.master import plan as P
+from orchestration.ssp import wiring as W
 
 
 def _var(name, vr, causality, depends=None):

@@ -12,19 +12,20 @@ from fmpy.util import read_csv
 
 from bench import inprocess as ip, reference as rf
 from fmus.process import model as prm
-from orchestration import run, system
-from orchestration.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.scenario.scenario import load
 
 
 @pytest.fixture(scope="module")
 def scenario():
-    return load(system.PAPER_SCENARIO)
+    return load(cell.PAPER_SCENARIO)
 
 
 @pytest.fixture(scope="module")
 def out(dist_system, tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    assert run.run_scenario(load(system.PAPER_SCENARIO), out, dist_system, progress=False,
+    assert run.run_scenario(load(cell.PAPER_SCENARIO), out, dist_system, progress=False,
                             junit=out / "junit.xml") == 0
     return out
 

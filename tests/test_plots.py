@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestration import plots
-from orchestration.plots import envelope
+from orchestration.analysis import plots
+from orchestration.analysis.plots import envelope
 
 
 def _signal(n=100_000, seed=3):
@@ -128,14 +128,14 @@ def test_the_variants_figure_labels_its_references():
 
 
 @pytest.mark.parametrize("code, absent", [
-    ("import orchestration.run", ["matplotlib"]),
+    ("import orchestration.simulate.run", ["matplotlib"]),
     # checking a scenario (its records, ranges and start pose) loads no model and no FMI layer
-    ("from pathlib import Path\nfrom orchestration.scenario import load\n"
+    ("from pathlib import Path\nfrom orchestration.scenario.scenario import load\n"
      "load(Path('scenarios/paper_simulation.toml'))",
      ["scipy", "fmus.plant.model", "fmus.controller.design", "pythonfmu", "fmpy",
       "matplotlib"]),
     ("import sys; sys.argv = ['deburr', '--help']\n"
-     "from orchestration.cli import main\ntry:\n    main()\nexcept SystemExit:\n    pass",
+     "from orchestration.cli.main import main\ntry:\n    main()\nexcept SystemExit:\n    pass",
      ["numpy", "scipy", "fmpy", "matplotlib"]),
 ])
 def test_what_is_not_imported(code, absent):

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestration.ssp import read_ssp
-from orchestration.wiring import load_models, recorded_columns
+from orchestration.ssp.ssd import read_ssp
+from orchestration.ssp.wiring import load_models, recorded_columns
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ import math
 import numpy as np
 from fmpy.util import read_csv
 
-from orchestration.recorder import CsvRecorder
+from orchestration.master.recorder import CsvRecorder
 
 AWKWARD = [0.1, -0.0, 2.0, 1e-310, -1.7976931348623157e308, 5e-324, 1 / 3, math.pi * 1e17,
            float("inf"), -float("inf"), float("nan"), 123456789.123456789]

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration.recorder import CsvRecorder, NpyRecorder, OutputError, recorder_for
+from orchestration.master.recorder import CsvRecorder, NpyRecorder, OutputError, recorder_for
 
 from test_recorder import AWKWARD
 
@@ -59,7 +59,7 @@ def test_a_killed_run_keeps_a_loadable_file_of_the_flushed_rows(tmp_path):
     path = tmp_path / "k.npy"
     code = textwrap.dedent(f"""
         import os
-        from orchestration.recorder import NpyRecorder
+        from orchestration.master.recorder import NpyRecorder
         rec = NpyRecorder({str(path)!r}, ["x", "y"], flush_every=200)
         for i in range(450):
             rec.sample(i * 0.25, [i / 3.0, -i * 1e-300])

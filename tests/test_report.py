@@ -1,4 +1,4 @@
-"""The summary figures (orchestration/report.py) on synthetic signals whose answers are known
+"""The summary figures (orchestration/analysis/figures.py) on synthetic signals whose answers are known
 in closed form: the RMS of a sinusoid over whole periods is A / sqrt(2), the mean of a ramp
 over a window is its value at the window's mid-time, a centred moving average leaves a
 straight line unchanged and removes a sinusoid with whole periods in the window."""
@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from orchestration import report
+from orchestration.analysis import figures as report
 
 DT = 1.0 / 300.0                  # the paper scenario's sample period
 N_ROWS = 1200                     # 4 s

@@ -1,12 +1,13 @@
 """docs/scenarios.md is the reference of every key the parser knows, and only of those: the
-parser's keys come from its own table (orchestration/scenario.py KEYS, TABLES) and the
-figures of [expect] from orchestration/expect.py FIGURES."""
+parser's keys come from its own table (orchestration/scenario/scenario.py KEYS, TABLES) and the
+figures of [expect] from orchestration/scenario/expect.py FIGURES."""
 from __future__ import annotations
 
 import re
 from pathlib import Path
 
-from orchestration import expect, scenario
+from orchestration.scenario import expect
+from orchestration.scenario import scenario
 
 DOC = Path(__file__).resolve().parent.parent / "docs" / "scenarios.md"
 

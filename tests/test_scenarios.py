@@ -18,9 +18,9 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration import run
-from orchestration.scenario import load
-from orchestration.system import SCENARIOS
+from orchestration.simulate import run
+from orchestration.scenario.scenario import load
+from orchestration.ssp.cell import SCENARIOS
 from test_paper_scenario import profile_feeds
 
 

@@ -9,10 +9,10 @@ import zipfile
 import pytest
 from fmpy.ssp.ssd import read_ssd as fmpy_read_ssd
 
-from orchestration import cli
-from orchestration import ssp as S
-from orchestration.checks import ssd_schema_problems, ssp_schema_problems, validate_ssp
-from orchestration.system import COUPLING_CONNECTIONS, CONNECTIONS
+from orchestration.cli import main as cli
+from orchestration.ssp import ssd as S
+from orchestration.validate.checks import ssd_schema_problems, ssp_schema_problems, validate_ssp
+from orchestration.ssp.cell import COUPLING_CONNECTIONS, CONNECTIONS
 
 SSPS = ("DeburringSystem.ssp", "DeburringSystemNative.ssp")
 

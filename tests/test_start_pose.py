@@ -18,15 +18,15 @@ from fmus.process.slave import Process
 from fmus.sensors.slave import Sensors
 from fmus.trajectory.model import TrajectoryParams
 from fmus.trajectory.slave import Trajectory
-from orchestration import system
-from orchestration.scenario import load
+from orchestration.ssp import cell
+from orchestration.scenario.scenario import load
 
 SLAVES = {"Plant": Plant, "Process": Process, "Trajectory": Trajectory,
           "Controller": Controller, "Sensors": Sensors}
 
 
 def test_the_start_is_the_paper_scenarios():
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     assert sc.start == startpose.START
     # the scenario's start sets the plant's angles the defaults already have
     assert sc.parameters["Plant"]["q_r0_1"] == PlantFmuParams().q_r0_1
@@ -53,8 +53,8 @@ def _exchanged():
     s = {n: cls(instance_name=n) for n, cls in SLAVES.items()}
     for x in s.values():
         x.setup_experiment(0.0, None, None)
-    conns = (list(system.CONNECTIONS) + list(system.JACOBIAN_CONNECTIONS)
-             + [c for c in system.SENSED_CONNECTIONS if c[2] == "Sensors"])
+    conns = (list(cell.CONNECTIONS) + list(cell.JACOBIAN_CONNECTIONS)
+             + [c for c in cell.SENSED_CONNECTIONS if c[2] == "Sensors"])
     assert {c[2] for c in conns} == set(SLAVES)
     vr = {n: {**_names(x, "output"), **_names(x, "input")} for n, x in s.items()}
     for _ in range(len(s) + 2):

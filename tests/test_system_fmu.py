@@ -11,8 +11,9 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
-from orchestration import run, system
-from orchestration.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.scenario.scenario import load
 
 STOP = 0.5
 
@@ -22,12 +23,12 @@ def test_system_fmu_validates(dist_system):
 
 
 def test_ssp_check_reports_no_problem(dist_system):
-    from orchestration.checks import validate_ssp
+    from orchestration.validate.checks import validate_ssp
     assert validate_ssp(dist_system / "DeburringSystem.ssp") == []
 
 
 def test_system_fmu_equals_the_master(dist_system, tmp_path):
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     sc.stop_time = STOP
     rec, _, _ = run.run_one(sc, dist_system / "DeburringSystem.ssp", tmp_path / "m.csv")
     ref = rec.result()
@@ -36,7 +37,7 @@ def test_system_fmu_equals_the_master(dist_system, tmp_path):
                        output_interval=T)
     assert len(res) == len(ref)
     np.testing.assert_array_equal(res["time"], ref["time"])
-    from orchestration.system_slave import OUTPUTS
+    from orchestration.master.system_slave import OUTPUTS
     for name, (comp, var) in OUTPUTS.items():
         np.testing.assert_array_equal(res[name], ref[f"{comp}.{var}"], err_msg=name)
     assert res["lambda"].max() > 1.0
@@ -62,9 +63,9 @@ def _variables(dist_system):
 
 def test_every_scenario_parameter_is_exposed_from_its_record(dist_system):
     from fmus.params import fields
-    from orchestration.scenario import START_KEYS, component_records
-    from orchestration.system import COMPONENTS
-    from orchestration.system_slave import RECORDS
+    from orchestration.scenario.scenario import START_KEYS, component_records
+    from orchestration.ssp.cell import COMPONENTS
+    from orchestration.master.system_slave import RECORDS
     # the system FMU wraps DeburringSystem.ssp: the records of its components
     records = {c: r for c, r in component_records().items() if c in COMPONENTS}
     assert RECORDS == records
@@ -83,7 +84,7 @@ def test_every_scenario_parameter_is_exposed_from_its_record(dist_system):
 
 
 def test_defaults_are_the_ssp_values(dist_system, tmp_path):
-    from orchestration.ssp import read_ssp
+    from orchestration.ssp.ssd import read_ssp
     spec = read_ssp(dist_system / "DeburringSystem.ssp", tmp_path)
     params = _variables(dist_system)
     for c in spec.components:
@@ -95,7 +96,7 @@ def test_defaults_are_the_ssp_values(dist_system, tmp_path):
 
 def _cli_run(dist_system, tmp_path, scenario, *sets, stop=0.2):
     from fmpy.util import read_csv
-    from orchestration import cli
+    from orchestration.cli import main as cli
     out = tmp_path / "cli"
     args = ["simulate", str(scenario), "--dist", str(dist_system), "--out", str(out),
             "--no-ablations", "--quiet", "--stop-time", str(stop)]
@@ -111,14 +112,14 @@ def _fmu_run(dist_system, start_values, stop=0.2, T=1.0 / 300.0):
 
 
 def _assert_same(res, ref):
-    from orchestration.system_slave import OUTPUTS
+    from orchestration.master.system_slave import OUTPUTS
     np.testing.assert_array_equal(res["time"], ref["time"])
     for name, (comp, var) in OUTPUTS.items():
         np.testing.assert_array_equal(res[name], ref[f"{comp}.{var}"], err_msg=name)
 
 
 def test_a_gain_set_on_the_fmu_acts_as_deburr_simulate_set(dist_system, tmp_path):
-    ref = _cli_run(dist_system, tmp_path, system.PAPER_SCENARIO, "Controller.K_p=100")
+    ref = _cli_run(dist_system, tmp_path, cell.PAPER_SCENARIO, "Controller.K_p=100")
     res = _fmu_run(dist_system, {"Controller.K_p": 100.0})
     _assert_same(res, ref)
     plain = _fmu_run(dist_system, {})
@@ -126,7 +127,7 @@ def test_a_gain_set_on_the_fmu_acts_as_deburr_simulate_set(dist_system, tmp_path
 
 
 def test_a_sample_period_set_on_the_fmu_acts_as_deburr_simulate_set(dist_system, tmp_path):
-    ref = _cli_run(dist_system, tmp_path, system.PAPER_SCENARIO, "Controller.T=0.005",
+    ref = _cli_run(dist_system, tmp_path, cell.PAPER_SCENARIO, "Controller.T=0.005",
                    "Trajectory.T=0.005", stop=0.1)
     res = _fmu_run(dist_system, {"Controller.T": 0.005, "Trajectory.T": 0.005}, stop=0.1, T=0.005)
     assert len(res) == 21
@@ -134,7 +135,7 @@ def test_a_sample_period_set_on_the_fmu_acts_as_deburr_simulate_set(dist_system,
 
 
 def test_a_start_pose_set_on_the_fmu_acts_as_a_scenario_start(dist_system, tmp_path):
-    text = system.PAPER_SCENARIO.read_text()
+    text = cell.PAPER_SCENARIO.read_text()
     assert "r_t = -0.08" in text
     scenario = tmp_path / "start.toml"
     scenario.write_text(text.replace("r_t = -0.08", "r_t = -0.05"))
@@ -145,9 +146,9 @@ def test_a_start_pose_set_on_the_fmu_acts_as_a_scenario_start(dist_system, tmp_p
 
 
 def test_the_start_pose_is_the_scenario_loaders():
-    from orchestration.scenario import apply_start, load
-    from orchestration.system_slave import start_pose
-    sc = load(system.PAPER_SCENARIO)
+    from orchestration.scenario.scenario import apply_start, load
+    from orchestration.master.system_slave import start_pose
+    sc = load(cell.PAPER_SCENARIO)
     for start in ({"r_t": 0.03, "r_n": 0.002, "elbow": -1}, {"r_t": -0.08, "r_n": 0.0, "elbow": 1}):
         sc.start = dict(start)
         apply_start(sc)
@@ -223,8 +224,8 @@ def test_an_invalid_parameter_is_refused_at_initialization(dist_system, tmp_path
 
 
 def test_a_run_failure_is_logged_as_deburr_simulate_prints_it(dist_system, tmp_path):
-    p = subprocess.run([sys.executable, "-m", "orchestration.cli", "simulate",
-                        str(system.PAPER_SCENARIO), "--dist", str(dist_system), "--out",
+    p = subprocess.run([sys.executable, "-m", "orchestration.cli.main", "simulate",
+                        str(cell.PAPER_SCENARIO), "--dist", str(dist_system), "--out",
                         str(tmp_path / "o"), "--no-ablations", "--quiet", "--stop-time", "0.05",
                         "--set", "Plant.thick1=0.7"], capture_output=True, text=True, timeout=600)
     assert p.returncode == 4

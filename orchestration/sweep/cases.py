@@ -13,8 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import scenario as scen
-from ..scenario import Scenario, ScenarioError
+from ..scenario import scenario as scen
+from ..scenario.scenario import Scenario, ScenarioError
 from .study import Study, StudyError
 
 

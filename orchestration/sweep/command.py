@@ -16,9 +16,9 @@ import sys
 import time
 from pathlib import Path
 
-from .. import scenario as scen
-from ..aborts import Interrupted
-from ..archive import SystemFileError
+from ..scenario import scenario as scen
+from ..master.aborts import Interrupted
+from ..ssp.archive import SystemFileError
 from . import cases as C
 from . import results as R
 from . import study as S
@@ -61,8 +61,8 @@ def run_study(study_path: Path, out: Path, dist: Path, workers: int | None = Non
     if workers is not None and workers < 1:
         raise S.StudyError(f"--workers {workers}: must be >= 1")
     text_hash = hashlib.sha256(Path(study_path).read_bytes()).hexdigest()
-    # orchestration.run (the master, fmpy): once the study and its cases are checked
-    from ..run import check_output_dir
+    # orchestration.simulate.run (the master, fmpy): once the study and its cases are checked
+    from ..simulate.run import check_output_dir
     check_output_dir(out)
     _check_same_study(out, st, text_hash, resume)
     records = R.read_done(out, cases)

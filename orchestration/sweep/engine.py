@@ -23,7 +23,7 @@ from pathlib import Path
 
 import distributed
 
-from ..exitcodes import Exit
+from ..errors import Exit
 from .runner import Reply, Request, Runner
 
 class EngineError(Exception):

@@ -15,7 +15,7 @@ import os
 from pathlib import Path
 
 from ..jsonsafe import jsonsafe
-from ..recorder import OutputError
+from ..master.recorder import OutputError
 from .cases import Case, settings
 from .runner import Reply
 from .study import Study
@@ -25,7 +25,7 @@ DONE = ("ok", "failed", "interrupted", "crashed")
 
 
 def figures(summary: dict) -> dict:
-    """The scalar figures of a case: those of orchestration/report.py's summary, and
+    """The scalar figures of a case: those of orchestration/analysis/figures.py's summary, and
     ``feed_error_rel_max`` (the largest |relative feed error| of the burr sections),
     ``max_abs_tau_1`` / ``max_abs_tau_2`` (the largest joint torques after t_from)."""
     out = {k: v for k, v in summary.items() if isinstance(v, (int, float, bool)) or v is None}

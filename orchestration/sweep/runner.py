@@ -1,12 +1,12 @@
 """Running cases: :func:`run_case` computes one case as ``deburr simulate`` computes the
-scenario (:func:`orchestration.run.run_one`, then :func:`orchestration.report.summarize`);
+scenario (:func:`orchestration.simulate.run.run_one`, then :func:`orchestration.analysis.figures.summarize`);
 :class:`Runner` keeps a process that runs cases one after another in its main thread.
 
 Why a process of its own: a Dask task runs in a worker thread, where the master's per-step
 timeout (SIGALRM) cannot fire; an FMU that crashes would take the worker with it; and every
 pythonfmu binary a process loads stays mapped. The runner process runs each case in its
 main thread (the step timeout works), loads the FMUs from one content-addressed extraction
-(:class:`orchestration.archive.CachedUnpacked`: each binary mapped once), and is replaced
+(:class:`orchestration.ssp.archive.CachedUnpacked`: each binary mapped once), and is replaced
 when it dies (the case is a row with status ``crashed``), when a case overruns the study's
 case timeout (it is killed: ``failed``, category ``timeout``) and after
 :data:`CASES_PER_PROCESS` cases (a bound on anything a model keeps per run).
@@ -41,7 +41,7 @@ _LEN = struct.Struct("<Q")
 
 @dataclass
 class Request:
-    scenario: object                # orchestration.scenario.Scenario of the case
+    scenario: object                # orchestration.scenario.scenario.Scenario of the case
     ssp: str                        # the system file on this machine
     keep_csv: bool = False
 
@@ -51,8 +51,8 @@ class Reply:
     status: str                     # "ok", "failed" (the simulation failed), "crashed"
     category: str | None = None     # of a failure: fmu-status, non-finite, timeout, output, ...
     message: str = ""
-    summary: dict = field(default_factory=dict)   # orchestration.report.summarize's figures
-    failure: dict = field(default_factory=dict)   # orchestration.run's failure record
+    summary: dict = field(default_factory=dict)   # orchestration.analysis.figures.summarize's figures
+    failure: dict = field(default_factory=dict)   # orchestration.simulate.run's failure record
     rows: int = 0
     last_time: float | None = None
     wall_time_s: float = 0.0
@@ -64,8 +64,9 @@ class Reply:
 def run_case(req: Request, unpacked) -> Reply:
     """One case, in this process: the figures ``deburr simulate`` writes for the scenario."""
     # the master and the FMI layer: loaded by the runner process only, not by the client
-    from .. import report, run
-    from ..master import MasterError
+    from ..analysis import figures as report
+    from ..simulate import run
+    from ..master.master import MasterError
     sc = req.scenario
     timeout = sc.step_timeout if sc.step_timeout is not None else run.DEFAULT_STEP_TIMEOUT
     with tempfile.TemporaryDirectory(prefix="deburr_case_") as tmp:
@@ -122,8 +123,9 @@ def main(argv=None) -> int:
     signal.signal(signal.SIGINT, signal.SIG_IGN)     # the client stops the study
     threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
     # the master, the FMI layer and the figures, before the first case's clock starts
-    from .. import report, run  # noqa: F401
-    from ..archive import CachedUnpacked
+    from ..analysis import figures as report  # noqa: F401
+    from ..simulate import run
+    from ..ssp.archive import CachedUnpacked
     unpacked = CachedUnpacked(Path(argv[0]))
     _send(replies, READY)
     requests = sys.stdin.buffer
@@ -242,5 +244,5 @@ class Runner:
 if __name__ == "__main__":
     # run as the module of its own name, so that its replies pickle as
     # orchestration.sweep.runner.Reply, not __main__.Reply
-    from orchestration.sweep import runner
+    from . import runner
     sys.exit(runner.main())

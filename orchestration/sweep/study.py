@@ -26,7 +26,7 @@
 The cases are the product of the grid, the zip rows and the random draws (each draw is
 combined with every grid point, so that grid points are compared on the same draws).
 Keys are ``Component.parameter`` as for ``deburr simulate --set``; the values are checked
-(type, unit, range) by the scenario checks of :mod:`orchestration.scenario`.
+(type, unit, range) by the scenario checks of :mod:`orchestration.scenario.scenario`.
 """
 from __future__ import annotations
 
@@ -34,12 +34,12 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..scenario import ScenarioError, read_toml
+from ..scenario.scenario import ScenarioError, read_toml
 
 TOP_KEYS = {"name", "description", "scenario", "stop_time", "figures", "keep_csv",
             "case_timeout", "step_timeout", "grid", "zip", "random"}
 DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "choice": ("values",)}
-#: figures a study may collect (orchestration/report.py's summary, and the derived scalars
+#: figures a study may collect (orchestration/analysis/figures.py's summary, and the derived scalars
 #: of :func:`orchestration.sweep.results.figures`)
 FIGURES = ("rms_lambda_error", "rms_lambda_error_rel", "rms_f_t_error", "rms_f_t_error_rel",
            "rms_r_t_error", "rms_tip_deflection", "rms_tip_vibration",

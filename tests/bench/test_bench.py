@@ -10,17 +10,19 @@ import numpy as np
 import pytest
 
 from bench import inprocess as ip, reference as rf
-from orchestration import master as M, run, system
-from orchestration.recorder import MemoryRecorder
-from orchestration.scenario import load
-from orchestration.ssp import read_ssp
+from orchestration.master import master as M
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.master.recorder import MemoryRecorder
+from orchestration.scenario.scenario import load
+from orchestration.ssp.ssd import read_ssp
 
 STOP = 0.2
 
 
 @pytest.fixture(scope="module")
 def scenario():
-    return load(system.PAPER_SCENARIO)
+    return load(cell.PAPER_SCENARIO)
 
 
 def test_inprocess_composition_equals_the_cosimulation(dist_system, scenario):
@@ -54,7 +56,7 @@ def test_cosimulation_converges_to_the_reference(scenario):
 def _files(dist_system, scenario, tmp_path, algorithm="gauss-seidel", divisor=None):
     """The co-simulation's and the in-process composition's CSV of every output at every
     sample (``divisor``: plant <-> process communication steps per T)."""
-    from orchestration.recorder import CsvRecorder
+    from orchestration.master.recorder import CsvRecorder
     spec = read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "ssp")
     run._apply_master_settings(spec, scenario)
     if divisor is not None:
@@ -99,7 +101,7 @@ def test_the_native_bench_counts_the_masters_calls(dist):
     cost on the all-native cell (bench/child.py ``overhead``: the loop as it is and with
     every FMI call going to an empty C function): 4 getReal, 4 setReal and 4 doStep per
     controller sample, the plant and process coupled every T."""
-    from orchestration.native import find_c_compiler
+    from orchestration.build.native import find_c_compiler
     if find_c_compiler() is None:
         pytest.skip("no C compiler for the native FMUs and the empty FMU")
     from bench import child, native

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration.cli import main
-from orchestration.system import PAPER_SCENARIO, SCENARIOS
+from orchestration.cli.main import main
+from orchestration.ssp.cell import PAPER_SCENARIO, SCENARIOS
 
 VERTICAL = SCENARIOS / "paper_vertical.toml"
 

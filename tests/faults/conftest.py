@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import ssp as S
-from orchestration.cli import main
+from orchestration.ssp import ssd as S
+from orchestration.cli.main import main
 
 from faulty_fmus import build_fault_fmu, build_native_fmu
 from fault_helpers import assert_all_freed, cli_subprocess, write_scenario, write_system  # noqa: F401

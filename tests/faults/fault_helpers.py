@@ -12,7 +12,7 @@ import threading
 import time
 from pathlib import Path
 
-from orchestration import ssp as S
+from orchestration.ssp import ssd as S
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -40,11 +40,11 @@ def write_scenario(path: Path, body: str = "", system: Path | None = None,
 
 
 def cli_subprocess(*argv, env=None, **kw):
-    """``python -m orchestration.cli ARGS`` as a child process (Popen)."""
+    """``python -m orchestration.cli.main ARGS`` as a child process (Popen)."""
     e = dict(os.environ)
     e["PYTHONPATH"] = str(ROOT) + os.pathsep + e.get("PYTHONPATH", "")
     e.update(env or {})
-    return subprocess.Popen([sys.executable, "-m", "orchestration.cli", *map(str, argv)],
+    return subprocess.Popen([sys.executable, "-m", "orchestration.cli.main", *map(str, argv)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env=e, cwd=kw.get("cwd"))
 

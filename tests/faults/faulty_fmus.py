@@ -120,7 +120,7 @@ class {cls}(Fmi2Slave):
 
 
 # pythonfmu 0.7.0 releases one reference to this namespace per instantiation that it does
-# not own (orchestration/build.py, NAMESPACE_REFS): keep it alive.
+# not own (orchestration/build/fmus.py, NAMESPACE_REFS): keep it alive.
 _NAMESPACE_GUARD = [globals()] * 100_000
 '''
 

@@ -29,7 +29,7 @@ def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, cell_syst
                                                 gate_fmu, sig):
     """The real cell, held at t = 1 s by a gate: the signal reaches the run inside a step;
     the run stops at the next micro step once the step returns."""
-    from orchestration.system import PAPER_SCENARIO
+    from orchestration.ssp.cell import PAPER_SCENARIO
     from gates import gated_system
     g = gate()
     ssp = gated_system(dist_system / cell_system, tmp_path / "gated.ssp",
@@ -54,7 +54,7 @@ def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, cell_syst
     assert js["status"] == "interrupted" and js["category"] == "interrupted"
     res = read_csv(str(csv))                                  # every row complete and readable
     T = 0.0033333333333333335
-    from orchestration.scenario import load
+    from orchestration.scenario.scenario import load
     N = load(PAPER_SCENARIO).coupling_divisor       # rows at t = m h on the grid h = T / N
     assert np.array_equal(res["time"], np.arange(len(res)) * N * (T / N))
     # every row up to the gate's step at t = 1 s (300 T), and the run stopped at the
@@ -91,7 +91,7 @@ def test_interrupted_run_of_fault_fmus_frees_them(tmp_path, fault_fmus, gate, ga
 
 def test_keyboard_interrupt_in_process(tmp_path, cli, chain, fmi_calls, monkeypatch):
     """Ctrl-C as the interpreter delivers it (a signal to this process) mid-run."""
-    from orchestration import recorder
+    from orchestration.master import recorder
     sent = []
     orig = recorder.CsvRecorder.sample
 
@@ -161,7 +161,7 @@ def test_output_folder_read_only(tmp_path, cli, chain, fmi_calls, kind):
 def test_not_enough_free_space_is_refused_before_the_run(tmp_path, cli, chain, monkeypatch,
                                                          fmi_calls):
     import shutil
-    from orchestration import run
+    from orchestration.simulate import run
     monkeypatch.setattr(run.shutil, "disk_usage",
                         lambda p: shutil._ntuple_diskusage(10 ** 9, 10 ** 9 - 5000, 5000))
     sc = write_scenario(tmp_path / "o.toml", system=chain(), stop_time=1000.0)
@@ -208,7 +208,7 @@ def test_disk_full_when_writing_the_summary(tmp_path, cli, chain):
 def test_disk_full_after_some_rows_keeps_them(tmp_path, cli, chain, monkeypatch):
     """A disk that fills up after 400 rows (simulated in the recorder's file): the rows
     flushed before stay readable on disk."""
-    from orchestration import recorder
+    from orchestration.master import recorder
     orig_open = open
 
     class FillingFile:

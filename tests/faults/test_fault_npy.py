@@ -38,7 +38,7 @@ def test_a_failed_run_keeps_its_rows_in_the_npy_file(tmp_path, cli, chain, how):
 def test_disk_full_keeps_the_flushed_rows_in_the_npy_file(tmp_path, cli, chain, monkeypatch):
     """A disk that fills up after 300 writes into the results file (the header, 200 rows,
     the header again at the flush, then 98 rows): the 200 flushed rows stay loadable."""
-    from orchestration import recorder
+    from orchestration.master import recorder
     orig_open = open
 
     class FillingFile:
@@ -75,14 +75,14 @@ def test_an_unknown_format_is_refused(tmp_path, cli, chain):
 def test_save_state_and_resume_continue_the_npy_file(tmp_path, cli, dist_system):
     """A run to 0.2 s saved and resumed to 0.4 s writes the .npy of one run to 0.4 s, byte
     for byte (the row at the resume point once)."""
-    from orchestration import system
+    from orchestration.ssp import cell
     args = ["--dist", dist_system, "--quiet", "--format", "npy"]
     whole, part, state = tmp_path / "whole", tmp_path / "part", tmp_path / "t02.state"
-    assert cli("simulate", system.PAPER_SCENARIO, "--out", whole, "--no-ablations",
+    assert cli("simulate", cell.PAPER_SCENARIO, "--out", whole, "--no-ablations",
                "--stop-time", "0.4", *args)[0] == 0
-    assert cli("simulate", system.PAPER_SCENARIO, "--out", part, "--stop-time", "0.2",
+    assert cli("simulate", cell.PAPER_SCENARIO, "--out", part, "--stop-time", "0.2",
                "--save-state", state, *args)[0] == 0
-    assert cli("simulate", system.PAPER_SCENARIO, "--out", part, "--stop-time", "0.4",
+    assert cli("simulate", cell.PAPER_SCENARIO, "--out", part, "--stop-time", "0.4",
                "--resume", state, *args)[0] == 0
     a = (whole / "paper_simulation.npy").read_bytes()
     assert a == (part / "paper_simulation.npy").read_bytes()

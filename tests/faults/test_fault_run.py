@@ -18,7 +18,8 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration import master as M, ssp as S
+from orchestration.master import master as M
+from orchestration.ssp import ssd as S
 
 from fault_helpers import (assert_all_freed, expire_step_timeout, logged,
                            step_timeout_runs_out_when, write_scenario, write_system)
@@ -165,7 +166,7 @@ def test_the_step_timer_stops_python_code_after_its_interval(hang):
     Python code with StepTimeout, not before its interval, and leaves no timer and no
     handler of its own behind."""
     import signal
-    from orchestration.aborts import Alarm, StepTimeout, take_pending
+    from orchestration.master.aborts import Alarm, StepTimeout, take_pending
     before = signal.getsignal(signal.SIGALRM)
     with Alarm(0.2) as alarm:
         t0 = time.monotonic()
@@ -237,7 +238,7 @@ def test_a_healthy_run_of_the_small_system(tmp_path, cli, chain, fmi_calls, faul
 def test_real_plant_that_goes_unstable(tmp_path, cli, dist_system, fmi_calls):
     """The real cell with the plant's integrator made unstable (one RK4 step per 3.3 ms,
     FACTS: the joint-2 pole near -8.6e3 1/s): the plant's own guard reports it."""
-    from orchestration.system import PAPER_SCENARIO
+    from orchestration.ssp.cell import PAPER_SCENARIO
     sc = tmp_path / "unstable.toml"
     sc.write_text(PAPER_SCENARIO.read_text().replace("coupling_divisor = 10", "coupling_divisor = 1"))
     out = tmp_path / "out"
@@ -258,7 +259,7 @@ def test_real_plant_that_goes_unstable(tmp_path, cli, dist_system, fmi_calls):
 def faulty_trajectory(tmp_path_factory):
     """The real Trajectory FMU with a fault injected (its step raises from t >= 0.2 s), built
     from the real slave by subclassing it; same interface, so it takes the real one's place."""
-    from orchestration import build
+    from orchestration.build import fmus as build
     d = tmp_path_factory.mktemp("faulty_trajectory")
     stage = d / "stage"
     build.stage("trajectory", stage).unlink()          # the faulty script below instead
@@ -278,8 +279,8 @@ def faulty_trajectory(tmp_path_factory):
 
 def test_faulty_component_swapped_into_the_real_system(tmp_path, cli, dist_system,
                                                        faulty_trajectory, fmi_calls):
-    from orchestration import ssp as S
-    from orchestration.system import PAPER_SCENARIO
+    from orchestration.ssp import ssd as S
+    from orchestration.ssp.cell import PAPER_SCENARIO
     spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "x")
     fmus = {c.name: spec.path / c.source for c in spec.components}
     fmus["Trajectory"] = faulty_trajectory
@@ -290,7 +291,7 @@ def test_faulty_component_swapped_into_the_real_system(tmp_path, cli, dist_syste
     code, _, err = cli("simulate", sc, "--dist", dist_system, "--out", out, "--quiet",
                        "--no-ablations", "--stop-time", "0.5")
     assert code == 4, err
-    from orchestration.scenario import load
+    from orchestration.scenario.scenario import load
     N = load(PAPER_SCENARIO).coupling_divisor
     t = 60 * N * (0.0033333333333333335 / N)    # the master's grid: t0 + m h_micro
     assert err == (f"deburr: error: Trajectory failed in doStep at t = {t:.9g} s (fmi2Discard): "
@@ -311,8 +312,8 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
     fmi2Fatal), the master reports the timeout, and every instance is terminated and freed.
     The step timeout (75 s) is far above an initialization call (the controller's design) on
     any machine; it runs out once the plant hangs."""
-    from orchestration.system import PAPER_SCENARIO
-    from orchestration.scenario import load
+    from orchestration.ssp.cell import PAPER_SCENARIO
+    from orchestration.scenario.scenario import load
     N = load(PAPER_SCENARIO).coupling_divisor
     orig_run = M.Master.run
     hanging = threading.Event()
@@ -356,7 +357,7 @@ def test_timeout_during_initialization_keeps_the_working_folder(tmp_path, cli, d
     loading it). The first binary's loading waits, inside that folder, until the timeout
     stops it."""
     from fmpy import fmi1
-    from orchestration.system import PAPER_SCENARIO
+    from orchestration.ssp.cell import PAPER_SCENARIO
     monkeypatch.chdir(tmp_path)
     loads = []
 

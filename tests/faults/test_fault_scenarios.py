@@ -92,7 +92,7 @@ def test_scenario_that_is_not_text(tmp_path, cli, dist_system):
     ("Plant.l1=fast", "--set Plant.l1 = 'fast' has the wrong type: expected a number in m"),
 ], ids=["unknown_component", "unknown_parameter", "no_value", "out_of_range", "wrong_type"])
 def test_bad_override_is_refused(tmp_path, cli, dist_system, setting, expect):
-    from orchestration.system import PAPER_SCENARIO
+    from orchestration.ssp.cell import PAPER_SCENARIO
     code, _, err = cli("simulate", PAPER_SCENARIO, "--dist", dist_system, "--out", tmp_path / "o",
                        "--set", setting)
     assert code == 2 and expect in err, err
@@ -105,13 +105,13 @@ def test_bad_override_is_refused(tmp_path, cli, dist_system, setting, expect):
     (["--step-timeout", "-3"], "--step-timeout -3.0: must be >= 0 s"),
 ], ids=["stop_time_negative", "stop_time_inf", "step_timeout_negative"])
 def test_bad_command_line_values(tmp_path, cli, dist_system, args, expect):
-    from orchestration.system import PAPER_SCENARIO
+    from orchestration.ssp.cell import PAPER_SCENARIO
     code, _, err = cli("simulate", PAPER_SCENARIO, "--dist", dist_system, "--out", tmp_path / "o", *args)
     assert code == 2 and expect in err, err
 
 
 def test_usage_error_exits_2_without_traceback(capsys):
-    from orchestration.cli import main
+    from orchestration.cli.main import main
     with pytest.raises(SystemExit) as exc:
         main(["simulate"])
     assert exc.value.code == 2
@@ -128,8 +128,8 @@ def test_sample_periods_that_differ(tmp_path, cli, dist_system):
 
 def test_debug_shows_the_traceback(tmp_path, dist_system):
     """--debug: the exception propagates (the traceback is for developers)."""
-    from orchestration.cli import main
-    from orchestration.scenario import ScenarioError
+    from orchestration.cli.main import main
+    from orchestration.scenario.scenario import ScenarioError
     sc = write_scenario(tmp_path / "bad.toml", "[Plant]\nl1 = 0.0")
     with pytest.raises(ScenarioError, match="l1 = 0.0 m is out of range"):
         main(["--debug", "simulate", str(sc), "--dist", str(dist_system), "--out", str(tmp_path / "o")])

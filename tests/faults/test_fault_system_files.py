@@ -11,7 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import archive as A, ssp as S
+from orchestration.ssp import archive as A
+from orchestration.ssp import ssd as S
 
 from fault_helpers import write_scenario, write_system
 from faulty_fmus import MODES

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 from fault_helpers import write_scenario, write_system
-from orchestration.system import PAPER_SCENARIO
+from orchestration.ssp.cell import PAPER_SCENARIO
 
 
 def test_an_ablation_that_does_not_fit_the_system_is_refused_before_anything_runs(

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from orchestration import expect, report, run
+from orchestration.scenario import expect
+from orchestration.analysis import figures as report
+from orchestration.simulate import run
 
 #: the largest |native - Python| of a recorded column over its largest |Python| allowed
 #: (measured on the paper cell with its coupling stamps: 2.5e-11 in our master in

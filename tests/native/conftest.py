@@ -10,8 +10,10 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import build, run, system
-from orchestration.scenario import load
+from orchestration.build import fmus as build
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.scenario.scenario import load
 
 from native_host import unpack
 
@@ -31,7 +33,7 @@ def native_fmu(dist) -> Path:
 def paper_python_run(dist_system, tmp_path_factory):
     """The paper scenario's 12 s in the Python cell, once for every test that compares a
     native twin with it: (scenario, recorded result)."""
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     csv = tmp_path_factory.mktemp("paper_python") / "paper_simulation.csv"
     rec, _, _ = run.run_one(sc, dist_system / sc.system, csv)
     return sc, rec.result()

@@ -14,7 +14,7 @@ from fmpy import extract, read_model_description
 
 from fmus.controller import fast, kinematics, law
 from native_drive import slave
-from orchestration import native
+from orchestration.build import native
 
 HERE = Path(__file__).resolve().parent
 FOLDER = native.role_folder("controller")

@@ -9,7 +9,7 @@ import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from orchestration.instance import Logger
+from orchestration.master.instance import Logger
 
 INPUTS = ("x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]", "t_x")
 

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from orchestration import native
+from orchestration.build import native
 
 HERE = Path(__file__).resolve().parent
 SOURCES = ("model.c", "dynamics.c", "setup.c", "gauges.c")
@@ -104,7 +104,7 @@ class Probe:
 
 
 def compile_probe(where: Path) -> Path:
-    """The probe library, compiled as orchestration/native.py compiles the FMU."""
+    """The probe library, compiled as orchestration/build/native.py compiles the FMU."""
     cc = native.find_c_compiler()
     folder = native.role_folder("plant")
     lib = where / "plant_probe.so"

@@ -9,7 +9,7 @@ fmi2DoStep, get outputs, free, dlclose, exit).
 * Without the guards they do not: pythonfmu 0.7.0 releases its interpreter state twice
   at process exit, which aborts the host ("free(): corrupted unsorted chunks"). The plain
   pythonfmu script aborts; the namespace guard alone (NAMESPACE_REFS) does not help; the
-  exit guard (EXIT_GUARD, orchestration/build.py) removes the abort.
+  exit guard (EXIT_GUARD, orchestration/build/fmus.py) removes the abort.
 * The namespace over-release, measured in a Python host: the namespace's reference count
   falls by one per instantiation (plain script: 0 after the first).
 """
@@ -25,7 +25,7 @@ from fmpy import read_model_description
 
 from native_host import run_host, unpack
 from native_drive import INPUTS, rel_diff, run
-from orchestration import build
+from orchestration.build import fmus as build
 
 H = 1e-3
 N = 300
@@ -251,7 +251,7 @@ def test_the_system_fmu_passes_the_checkers_calls_without_our_package(
     PyState.hpp), the fragile teardown PythonFMU#228 reports; the exit guard removes the
     double release of its state (docs/pythonfmu.md) but not this. Measured: 13 of 16 runs;
     none of 16 with PYTHONMALLOC=malloc. The checks themselves are what is asserted."""
-    from orchestration.system_slave import OUTPUTS
+    from orchestration.master.system_slave import OUTPUTS
     fmu = dist_system / "DeburringSystem.fmu"
     md = read_model_description(str(fmu))
     by = {t: [] for t in ("Real", "Integer", "Boolean", "String")}

@@ -19,9 +19,11 @@ from fmus.controller.law import NoStaticSag
 from fmus.plant import model as arm_model
 from fmus.plant import statics
 from native_drive import slave
-from orchestration import run, system
-from orchestration.scenario import load
-from orchestration.system import SCENARIOS
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.build import systemfiles as system
+from orchestration.scenario.scenario import load
+from orchestration.ssp.cell import SCENARIOS
 from test_controller_native import lib  # noqa: F401 - the fixture: the compiled law hook
 
 VERTICAL = dict(nom_gravity=1, K_r=20.0, K_p=200.0)
@@ -137,7 +139,7 @@ def test_the_c_twins_hold_the_vertical_arm_as_the_python_cell(dist, plants, tmp_
     results = {}
     for name, roles in (("py", {}), ("c", {"Controller": c_fmu.name,
                                            "Plant": plants["PlantNative"].name})):
-        ssp = system.build_ssp(tmp_path, components={**system.COMPONENTS, **roles},
+        ssp = system.build_ssp(tmp_path, components={**cell.COMPONENTS, **roles},
                                name=f"Vertical_{name}")
         rec, _, _ = run.run_one(sc, ssp, tmp_path / f"{name}.csv")
         results[name] = rec.result()

@@ -33,8 +33,12 @@ from fmus.controller import model as ctl
 from fmus.plant import model as arm_model
 from native_drive import slave
 from native_host import run_host
-from orchestration import build, interface, run, system
-from orchestration.scenario import load
+from orchestration.build import fmus as build
+from orchestration.validate import interface
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.build import systemfiles as system
+from orchestration.scenario.scenario import load
 from test_native_sources import _rebuilt
 
 #: agreement of the C design with scipy's, and of the FMU outputs with the Python FMU's
@@ -182,7 +186,7 @@ def _assert_design_agrees(lib, p: ctl.ControllerParams):
 
 def _scenario_records():
     for name in SCENARIOS:
-        sc = load(system.PAPER_SCENARIO.parent / f"{name}.toml")
+        sc = load(cell.PAPER_SCENARIO.parent / f"{name}.toml")
         base = dict(sc.parameters.get("Controller", {}))
         yield name, base
         for ab, over in sc.ablations.items():
@@ -427,9 +431,9 @@ def test_closed_loop_paper_scenario(dist, c_fmu, paper_run, tmp_path):
     """The paper scenario's cell with ControllerNative for the controller (an SSP made here
     from the same FMUs): every recorded signal as in the Python cell to LOOP_RTOL."""
     shutil.copytree(dist / "fmus", tmp_path / "fmus")
-    ssp = system.build_ssp(tmp_path, components={**system.COMPONENTS,
+    ssp = system.build_ssp(tmp_path, components={**cell.COMPONENTS,
                                                  "Controller": c_fmu.name}, name="CNative")
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     rec, _, _ = run.run_one(sc, ssp, tmp_path / "c.csv")
     got, ref = rec.result(), paper_run[3]
     assert got.dtype.names == ref.dtype.names

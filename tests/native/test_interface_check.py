@@ -8,8 +8,8 @@ import zipfile
 
 import pytest
 
-from orchestration import interface
-from orchestration.cli import main
+from orchestration.validate import interface
+from orchestration.cli.main import main
 
 
 def altered(src, dest, edits):

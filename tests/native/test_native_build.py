@@ -1,4 +1,4 @@
-"""`deburr build` and the C compiler (orchestration/native.py, docs/design.md "Native
+"""`deburr build` and the C compiler (orchestration/build/native.py, docs/design.md "Native
 FMUs"): the compiler is ``$CC`` if set (a command with options), else the first of cc, gcc,
 clang on PATH. Without one the build says so in one line, builds everything that needs
 none (the Python FMUs, their SSPs, DeburringSystem.fmu) and exits 0; a CC that
@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from orchestration import native
+from orchestration.build import native
 
 ROOT = Path(__file__).resolve().parents[2]
 NATIVE = ["ProcessNative.fmu", "TrajectoryNative.fmu", "PlantNative.fmu", "ControllerNative.fmu"]
@@ -22,7 +22,7 @@ NATIVE = ["ProcessNative.fmu", "TrajectoryNative.fmu", "PlantNative.fmu", "Contr
 
 def _deburr(args, env, cwd):
     """`deburr ARGS` as a user runs it (this interpreter, the installed entry point)."""
-    return subprocess.run([sys.executable, "-c", "from orchestration.cli import entry; entry()",
+    return subprocess.run([sys.executable, "-c", "from orchestration.cli.main import entry; entry()",
                            *args], capture_output=True, text=True, env=env, cwd=cwd, timeout=600)
 
 

@@ -14,7 +14,7 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from native_drive import INPUTS, slave, straight_table
-from orchestration import interface
+from orchestration.validate import interface
 
 
 def test_fmpy_validate_reports_no_problem(native_fmu):

@@ -20,9 +20,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orchestration import expect, interop, ssp as S, system
-from orchestration.scenario import load
-from orchestration.wiring import read_model
+from orchestration.scenario import expect
+from orchestration.hosts import libcosim as interop
+from orchestration.ssp import ssd as S
+from orchestration.ssp import cell
+from orchestration.build import systemfiles as system
+from orchestration.scenario.scenario import load
+from orchestration.ssp.wiring import read_model
 from cell_figures import RTOL, columns_rel, figures, printed
 
 pytest.importorskip("libcosimpy")
@@ -34,7 +38,7 @@ STOP = 12.0
 def _columns(dist) -> list[tuple[str, str]]:
     """Every output of every component (the two implementations declare the same)."""
     out = []
-    for c, f in system.COMPONENTS.items():
+    for c, f in cell.COMPONENTS.items():
         info = read_model(dist / "fmus" / f)
         out += [(c, v.name) for v in info.vars.values() if v.causality == "output"]
     return out
@@ -44,7 +48,7 @@ def _cell(dist, tmp: Path, components: dict[str, str], divisor: int):
     """The paper scenario as an SSP whose every component communicates every T / divisor,
     Trajectory.input_age = that step when it is below T and the trajectory is not stamped
     (a stamped one takes the age from t_s); its scenario."""
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     h = round(1e9 * T / divisor) * 1e-9
     if divisor > 1 and not sc.parameters["Trajectory"].get("stamped", 0):
         sc.parameters["Trajectory"]["input_age"] = h
@@ -56,7 +60,7 @@ def _cell(dist, tmp: Path, components: dict[str, str], divisor: int):
         if not f.exists():
             pytest.skip(f"{f.name} was not built (no C compiler)")
     spec.connectors, spec.units = system._connectors(fmus)
-    name = "native" if components == system.NATIVE_COMPONENTS else "python"
+    name = "native" if components == cell.NATIVE_COMPONENTS else "python"
     return sc, S.write_ssp(spec, fmus, tmp / f"{name}_{divisor}.ssp"), h
 
 
@@ -69,7 +73,7 @@ def _run(dist, tmp, components, divisor):
 def at_T(dist, tmp_path_factory):
     tmp = tmp_path_factory.mktemp("libcosim_T")
     return {name: _run(dist, tmp, comps, 1) for name, comps in
-            (("native", system.NATIVE_COMPONENTS), ("python", system.COMPONENTS))}
+            (("native", cell.NATIVE_COMPONENTS), ("python", cell.COMPONENTS))}
 
 
 def test_native_equals_python_in_libcosim(at_T):
@@ -89,7 +93,7 @@ def test_native_meets_in_libcosim_what_python_meets(at_T):
 
 
 def test_native_at_a_tenth_of_T_in_libcosim_gives_the_paper_figures(dist, tmp_path):
-    sc, c = _run(dist, tmp_path, system.NATIVE_COMPONENTS, 10)
+    sc, c = _run(dist, tmp_path, cell.NATIVE_COMPONENTS, 10)
     outcomes = expect.check(sc, {"full": {**figures(sc, c), "status": "ok"}})
     print("\n".join(printed(sc, c)))
     assert len(outcomes) == 6 and all(o.ok for o in outcomes), [o.line() for o in outcomes]
@@ -107,14 +111,14 @@ def test_the_native_cell_at_round_1e9_over_300_ns_gives_the_paper_figures(dist_s
         pytest.skip("DeburringSystemNative.ssp was not built (no C compiler)")
     spec = S.read_ssp(path, tmp_path / "ssp")
     assert {c.step_divisor for c in spec.components} == {1}
-    assert set(system.JACOBIAN_CONNECTIONS) <= set(spec.connections)
-    fmus = {c: dist_system / "fmus" / f for c, f in system.NATIVE_COMPONENTS.items()}
+    assert set(cell.JACOBIAN_CONNECTIONS) <= set(spec.connections)
+    fmus = {c: dist_system / "fmus" / f for c, f in cell.NATIVE_COMPONENTS.items()}
     with zipfile.ZipFile(path) as z:                       # the C twins are what it packs
         assert all(z.read(c.source) == fmus[c.name].read_bytes() for c in spec.components)
     c = hostruns.run(dist_system, "libcosim", "DeburringSystemNative.ssp")
     assert not isinstance(c, hostruns.Refused), str(c)
     assert c["time"][-1] == pytest.approx(STOP)
-    sc = load(system.PAPER_SCENARIO)
+    sc = load(cell.PAPER_SCENARIO)
     outcomes = expect.check(sc, {"full": {**figures(sc, c), "status": "ok"}})
     print("\n".join(printed(sc, c)))
     assert len(outcomes) == 6 and all(o.ok for o in outcomes), [o.line() for o in outcomes]

@@ -22,12 +22,15 @@ import numpy as np
 import pytest
 
 from cell_figures import RTOL, columns_rel, figures, printed
-from orchestration import expect, run, system
-from orchestration.scenario import load
-from orchestration.ssp import read_ssp
-from orchestration.wiring import check_system
+from orchestration.scenario import expect
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.build import systemfiles as system
+from orchestration.scenario.scenario import load
+from orchestration.ssp.ssd import read_ssp
+from orchestration.ssp.wiring import check_system
 
-NATIVE_SCENARIO = system.SCENARIOS / "paper_native.toml"
+NATIVE_SCENARIO = cell.SCENARIOS / "paper_native.toml"
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +42,7 @@ def native_ssp(dist_system) -> Path:
 
 
 def test_the_scenarios_differ_only_in_the_system():
-    a, b = load(system.PAPER_SCENARIO), load(NATIVE_SCENARIO)
+    a, b = load(cell.PAPER_SCENARIO), load(NATIVE_SCENARIO)
     assert b.system == "DeburringSystemNative.ssp" and a.system == "DeburringSystem.ssp"
     same = {k: v for k, v in a.__dict__.items() if k not in ("name", "path", "description", "system")}
     assert same == {k: v for k, v in b.__dict__.items() if k in same}
@@ -88,7 +91,7 @@ def test_under_jacobi_the_native_cell_agrees_with_the_python_cell(native_ssp, di
     their stamps t_s say): every recorded column of the native cell within RTOL of the
     Python cell's, the same printed figures, every expectation met, and other figures than
     Gauss-Seidel's (the coupling order changes the run)."""
-    sc_py, sc = load(system.PAPER_SCENARIO), load(NATIVE_SCENARIO)
+    sc_py, sc = load(cell.PAPER_SCENARIO), load(NATIVE_SCENARIO)
     rec_py, _, alg_py = run.run_one(sc_py, dist_system / sc_py.system, tmp_path / "py.csv",
                                     algorithm="jacobi")
     rec, _, alg = run.run_one(sc, native_ssp, tmp_path / "native.csv", algorithm="jacobi")
@@ -111,7 +114,7 @@ def test_the_process_and_trajectory_twins_in_the_cell_bit_for_bit(dist_system, p
     """ProcessNative and TrajectoryNative swapped in (the Python plant and controller): the
     Python cell's 12 s, every column bit for bit."""
     sc, py = paper_python_run
-    comps = {**system.COMPONENTS, **{c: system.NATIVE_COMPONENTS[c] for c in ("Process",
+    comps = {**cell.COMPONENTS, **{c: cell.NATIVE_COMPONENTS[c] for c in ("Process",
                                                                                 "Trajectory")}}
     if not all((dist_system / "fmus" / f).exists() for f in comps.values()):
         pytest.skip("the native FMUs were not built (no C compiler)")
@@ -125,7 +128,7 @@ def test_the_process_and_trajectory_twins_in_the_cell_bit_for_bit(dist_system, p
 
 
 def test_deburr_simulate_runs_the_native_scenario(dist_system, native_ssp, tmp_path):
-    from orchestration.cli import main
+    from orchestration.cli.main import main
     out = tmp_path / "out"
     assert main(["simulate", str(NATIVE_SCENARIO), "--dist", str(dist_system), "--out", str(out),
                  "--stop-time", "1.0", "--no-ablations", "--quiet"]) == 0

@@ -27,8 +27,10 @@ from fmpy.validation import validate_fmu
 
 from native_drive import slave
 from native_host import run_host
-from orchestration import interface, run, system
-from orchestration.scenario import load
+from orchestration.validate import interface
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.scenario.scenario import load
 from fmus import params as record
 from fmus.plant import fast, integrators, model
 from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
@@ -101,7 +103,7 @@ def paper_inputs(paper_python_run):
 def paper_held_inputs(dist_system, tmp_path_factory):
     """The paper scenario's 12 s in the Python cell with the force held over each step
     (Plant.force_jacobian = 0): the plant's parameters, inputs (torques, force), outputs."""
-    sc = load(system.PAPER_SCENARIO, ["Plant.force_jacobian=0"])
+    sc = load(cell.PAPER_SCENARIO, ["Plant.force_jacobian=0"])
     csv = tmp_path_factory.mktemp("paper_held") / "paper_held.csv"
     rec, _, _ = run.run_one(sc, dist_system / sc.system, csv)
     return _plant_inputs(sc, rec.result(), INPUTS)

@@ -18,7 +18,7 @@ from fmpy.validation import validate_fmu
 
 from native_drive import slave
 from native_host import run_host
-from orchestration import interface
+from orchestration.validate import interface
 from trajectory_drive import INPUTS, OUTPUTS, STAMPED, T, drive, random_table, random_times
 
 

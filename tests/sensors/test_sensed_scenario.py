@@ -13,14 +13,17 @@ from pathlib import Path
 
 import numpy as np
 
-from orchestration import expect, report, run, system
-from orchestration.checks import ssp_schema_problems
-from orchestration.scenario import load
-from orchestration.ssp import read_ssp
-from orchestration.wiring import check_system
+from orchestration.scenario import expect
+from orchestration.analysis import figures as report
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.validate.checks import ssp_schema_problems
+from orchestration.scenario.scenario import load
+from orchestration.ssp.ssd import read_ssp
+from orchestration.ssp.wiring import check_system
 
-SENSED = system.SCENARIOS / "paper_experiment_sensed.toml"
-EXACT = system.SCENARIOS / "paper_experiment.toml"
+SENSED = cell.SCENARIOS / "paper_experiment_sensed.toml"
+EXACT = cell.SCENARIOS / "paper_experiment.toml"
 STOP = 0.5
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import zipfile
 
-from orchestration.archive import CachedUnpacked, content_hash
+from orchestration.ssp.archive import CachedUnpacked, content_hash
 
 
 def _zip(path, text):

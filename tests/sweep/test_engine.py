@@ -13,7 +13,7 @@ import threading
 import psutil
 import pytest
 
-from orchestration import cli
+from orchestration.cli import main as cli
 from orchestration.sweep import command
 from orchestration.sweep import results as R
 

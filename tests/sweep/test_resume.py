@@ -24,7 +24,7 @@ def test_interrupted_study_resumes_running_each_case_once(tmp_path, gated, gate,
     p = write_study(tmp_path, 'stop_time = 0.5\n[grid]\n'
                               '"Controller.K_p" = [100, 150, 200, 250, 300, 350]\n', scenario=sc)
     out = tmp_path / "out"
-    proc = subprocess.Popen([sys.executable, "-m", "orchestration.cli", "sweep", str(p),
+    proc = subprocess.Popen([sys.executable, "-m", "orchestration.cli.main", "sweep", str(p),
                              "--out", str(out), "--dist", str(dist_system), "--quiet",
                              "--scheduler", cluster.scheduler_address],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

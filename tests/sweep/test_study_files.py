@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from orchestration import cli
+from orchestration.cli import main as cli
 from orchestration.sweep import cases as C
 from orchestration.sweep import study as S
 

@@ -8,7 +8,7 @@ import subprocess
 
 import pytest
 
-from orchestration import cli
+from orchestration.cli import main as cli
 from orchestration.sweep import results as R
 
 from .conftest import write_study

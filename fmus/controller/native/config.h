@@ -1,7 +1,7 @@
 /* ControllerNative: declarations only (value references, sizes, identity).
  *
  * The value references are those of the Python Controller FMU (fmus/controller/slave.py as
- * built by orchestration/build.py), so the two modelDescriptions line up one to one; the
+ * built by orchestration/build/fmus.py), so the two modelDescriptions line up one to one; the
  * names, units and causalities are in modelDescription.xml beside this file.
  */
 #ifndef CONTROLLER_NATIVE_CONFIG_H

@@ -1,7 +1,7 @@
 /* PlantNative: declarations only (value references, sizes, identity).
  *
  * The value references are those of the Python Plant FMU (fmus/plant/slave.py as built by
- * orchestration/build.py), so the two modelDescriptions line up one to one; the names,
+ * orchestration/build/fmus.py), so the two modelDescriptions line up one to one; the names,
  * units and causalities are in modelDescription.xml beside this file.
  */
 #ifndef PLANT_NATIVE_CONFIG_H

@@ -1,7 +1,7 @@
 /* ProcessNative: declarations only (value references, sizes, identity).
  *
  * The value references are those of the Python Process FMU (fmus/process/slave.py as
- * built by orchestration/build.py), so the two modelDescriptions line up one to one;
+ * built by orchestration/build/fmus.py), so the two modelDescriptions line up one to one;
  * the names, units and causalities are in modelDescription.xml beside this file.
  */
 #ifndef PROCESS_NATIVE_CONFIG_H

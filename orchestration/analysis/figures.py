@@ -1,0 +1,121 @@
+"""Summary figures of a deburring run (the PNGs: orchestration/analysis/plots.py).
+
+All functions take the structured result array (``time`` plus ``Component.variable``
+columns, as fmpy's utilities use) and plain numbers; nothing here runs a simulation.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from fmus.controller.params import ControllerParams
+from fmus.trajectory.model import TrajectoryParams
+
+#: the default start of the figures' window, s ([summary] t_from)
+DEFAULT_T_FROM = 2.0
+
+
+def _rms(x) -> float:
+    x = np.asarray(x, float)
+    return float(np.sqrt(np.mean(x * x))) if x.size else float("nan")
+
+
+def section_changes(res) -> list[float]:
+    """Times at which the burr-size parameter b1 under the tool changes."""
+    b1 = res["Process.b1"]
+    idx = np.nonzero(np.diff(b1) != 0.0)[0] + 1
+    return [float(res["time"][i]) for i in idx]
+
+
+def vibration(res, window: float = 0.25) -> np.ndarray:
+    """|tip deflection - its centred moving average over ``window``|: the link vibration
+    about the quasi-static deflection (the window spans more than one period of the arm's
+    lowest mode, 4.9 Hz for the lab arm, so the average keeps the quasi-static part only).
+    The window has an odd number of samples, so that it is centred on one (an even count
+    would shift the average by half a sample). The last and first half windows are NaN."""
+    t = res["time"]
+    n = max(1, int(round(window / (t[1] - t[0])))) if len(t) > 1 else 1
+    n += 1 - n % 2
+    if n > len(t):     # shorter than the window: no quasi-static estimate, no figure
+        return np.full(len(t), np.nan)
+    out = []
+    for c in ("Plant.tip_deflection[1]", "Plant.tip_deflection[2]"):
+        x = res[c]
+        m = np.convolve(x, np.ones(n) / n, mode="same")
+        d = x - m
+        d[: n // 2] = np.nan
+        d[len(d) - n // 2:] = np.nan
+        out.append(d)
+    return np.hypot(*out)
+
+
+def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFAULT_T_FROM,
+              skip_after_change: float = 0.5) -> dict:
+    """The figures of the paper scenario, measured over t >= t_from."""
+    t = res["time"]
+    sel = t >= t_from
+    lam, f_t = res["Process.lambda"], res["Process.f_t"]
+    changes = section_changes(res)
+    keep_f = sel.copy()
+    for tc in changes:
+        keep_f &= ~((t >= tc) & (t < tc + skip_after_change))
+    e_r = res["Process.r_t"] - res["Trajectory.r_td"]
+    defl = np.hypot(res["Plant.tip_deflection[1]"], res["Plant.tip_deflection[2]"])
+    vib = vibration(res)
+    out = {
+        "t_from": t_from,
+        "lambda_d": lambda_d, "f_td": f_td, "b3": b3,
+        "rms_lambda_error": _rms(lam[sel] - lambda_d),
+        "rms_lambda_error_rel": _rms(lam[sel] - lambda_d) / lambda_d if lambda_d else float("nan"),
+        "tool_left_edge": bool(np.any(res["Process.in_contact"][sel] < 0.5)),
+        "rms_f_t_error": _rms(f_t[keep_f] - f_td),
+        "rms_f_t_error_rel": _rms(f_t[keep_f] - f_td) / f_td if f_td else float("nan"),
+        "rms_r_t_error": _rms(e_r[sel]),
+        "rms_tip_deflection": _rms(defl[sel]),
+        "rms_tip_vibration": _rms(vib[sel & np.isfinite(vib)]),
+        "rms_tip_vibration_whole_run": _rms(vib[np.isfinite(vib)]),
+        "max_abs_tau": [float(np.max(np.abs(res[f"Controller.tau[{i}]"][sel]))) if sel.any()
+                        else float("nan") for i in (1, 2)],
+        "section_changes": changes,
+        "sections": [],
+    }
+    # feed rate per burr section: mean dr_t while b1 is constant, after the transient
+    b1 = res["Process.b1"]
+    bounds = [t[0]] + changes + [t[-1] + 1.0]
+    for a, b in zip(bounds[:-1], bounds[1:]):
+        m = (t >= max(a + (skip_after_change if a > t[0] else 0.0), t_from)) & (t < b)
+        if np.count_nonzero(m) < 10:
+            continue
+        b1_s = float(np.median(b1[m]))
+        expected = (f_td - b3) / b1_s if b1_s > 0 else float("inf")
+        feed = float(np.mean(res["Process.dr_t"][m]))
+        out["sections"].append({
+            "t_start": float(a), "t_end": float(min(b, t[-1])), "b1": b1_s,
+            "mean_feed": feed, "expected_feed": expected,
+            "feed_error_rel": (feed - expected) / expected if math.isfinite(expected) else float("nan"),
+            "mean_f_t": float(np.mean(f_t[m])),
+        })
+    errs = [abs(s["feed_error_rel"]) for s in out["sections"]]
+    out["n_sections"] = len(out["sections"])
+    out["max_feed_error_rel"] = max(errs) if errs else float("nan")
+    return out
+
+
+#: the task's figures the summary needs, with our records' defaults
+_TASK = {"Controller.lambda_d": ControllerParams.lambda_d, "Trajectory.f_td": TrajectoryParams.f_td,
+         "Trajectory.b3": TrajectoryParams.b3}
+
+
+def cell_figures(master, settings: dict[str, dict[str, object]]) -> dict[str, float]:
+    """The task's figures (desired normal force, desired cutting force, b3): each the FMU's
+    value if it has that parameter, else the value set for it, else our record's default."""
+    out = {}
+    for key, default in _TASK.items():
+        comp, name = key.split(".")
+        if name in master.models[comp].vars:
+            out[key] = master.get_parameter(comp, name)
+        else:
+            v = settings.get(comp, {}).get(name, default)
+            out[key] = float(v["value"] if isinstance(v, dict) else v)
+    return out

@@ -1,0 +1,138 @@
+"""Build the native (C) FMUs: ``fmus/<role>/native/`` + the shared FMI layer
+``fmus/native/`` -> ``<Role>Native.fmu``.
+
+A native FMU is a source FMU: its modelDescription.xml (hand-written, beside the role's
+C files) lists the C files in ``SourceFiles``; the FMU carries them, every header of the
+role and of the shared layer, in ``sources/`` (flat, so any FMI tool compiles them with
+``-I sources``), the binary compiled here for this platform, and the role's readme. The
+binary needs no Python.
+
+The binary is reproducible: the same compiler, flags and sources give the same bytes. No
+path of this machine ends up in it: there is no debug information, and the source and
+header folders are mapped to relative names (``-ffile-prefix-map``) for ``__FILE__``.
+"""
+from __future__ import annotations
+
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+from ..errors import BuildError
+from .reproducible import write_zip
+
+ROOT = Path(__file__).resolve().parents[2]
+FMUS = ROOT / "fmus"
+#: the FMI layer every native role shares (fmi2.c, params.c, role.h)
+SHARED = FMUS / "native"
+
+#: role -> model identifier of its native FMU (the C files in fmus/<role>/native)
+NATIVE_ROLES: dict[str, str] = {"process": "ProcessNative", "trajectory": "TrajectoryNative",
+                               "plant": "PlantNative", "controller": "ControllerNative"}
+
+#: C99, no fused multiply-add: the same doubles as the Python model
+NATIVE_CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off",
+                 "-fvisibility=hidden", "-Wall", "-Wextra", "-pedantic")
+
+
+#: the compilers looked for on PATH, in this order, when CC is not set (cc: the system's
+#: default, as make's; then the two common names)
+COMPILERS = ("cc", "gcc", "clang")
+
+
+def find_c_compiler() -> list[str] | None:
+    """The C compiler command: ``$CC`` if set (a command with options, e.g. ``ccache gcc``;
+    None if its program is not found: an explicit choice is not replaced by another
+    compiler), else the first of :data:`COMPILERS` on PATH."""
+    cc = os.environ.get("CC", "").strip()
+    if cc:
+        cmd = shlex.split(cc)
+        return cmd if cmd and shutil.which(cmd[0]) else None
+    for name in COMPILERS:
+        if shutil.which(name):
+            return [shutil.which(name)]
+    return None
+
+
+def no_compiler_reason() -> str:
+    """Why :func:`find_c_compiler` found none, in a few words for a one-line message."""
+    cc = os.environ.get("CC", "").strip()
+    if cc:
+        return f"no C compiler (CC = {cc!r}: {shlex.split(cc)[0]!r} is not found)"
+    return f"no C compiler (CC is not set, and none of {', '.join(COMPILERS)} is on PATH)"
+
+
+def fmi2_headers() -> Path:
+    """The folder with the FMI 2.0 headers (fmi2Functions.h ...): the copy fmpy ships."""
+    import fmpy
+    return Path(fmpy.__file__).parent / "c-code"
+
+
+def role_folder(role: str) -> Path:
+    """``fmus/<role>/native``: config.h, model.c, model.h, modelDescription.xml, readme.md."""
+    return FMUS / role / "native"
+
+
+def source_path(role: str, name: str) -> Path:
+    """Where the file ``name`` of a native FMU's sources/ lives: the role's folder, else
+    the shared layer."""
+    own = role_folder(role) / name
+    return own if own.exists() else SHARED / name
+
+
+def build_role(role: str, dest: Path, cc: list[str] | None = None) -> Path:
+    """``dest/<Role>Native.fmu``: compile the role's C files with the shared layer (the
+    SourceFiles of its modelDescription) into the binary and pack the source FMU."""
+    import fmpy
+    if role not in NATIVE_ROLES:
+        raise BuildError(f"no native FMU for the role {role!r}; known: "
+                               f"{', '.join(NATIVE_ROLES)}")
+    name = NATIVE_ROLES[role]
+    folder = role_folder(role)
+    cc = cc or find_c_compiler()
+    if cc is None:
+        raise BuildError(f"{name}: {no_compiler_reason()}")
+    md = (folder / "modelDescription.xml").read_bytes()
+    sources = [f.get("name") for f in ET.fromstring(md).iter("File")]
+    headers = sorted({p.name for d in (folder, SHARED) for p in d.glob("*.h")})
+    lib = f"{name}{fmpy.sharedLibraryExtension}"
+    dest.mkdir(parents=True, exist_ok=True)
+    with tempfile.TemporaryDirectory(prefix=f"deburr_{role}_native_") as tmp:
+        so = Path(tmp) / lib
+        cmd = [*cc, *NATIVE_CFLAGS, f"-ffile-prefix-map={folder}=.",
+               f"-ffile-prefix-map={SHARED}=.", f"-ffile-prefix-map={fmi2_headers()}=fmi2",
+               "-I", str(fmi2_headers()), "-I", str(folder),
+               "-I", str(SHARED), *[str(source_path(role, s)) for s in sources],
+               "-o", str(so), "-lm"]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0 or not so.exists():
+            said = p.stderr.strip()
+            raise BuildError(f"compiling {name} failed (exit status {p.returncode}: "
+                             f"{shlex.join(cmd)})" + (f":\n{said}" if said else ""))
+        entries = {"modelDescription.xml": md,
+                   f"binaries/{fmpy.platform}/{lib}": so.read_bytes(),
+                   "documentation/readme.md": (folder / "readme.md").read_bytes()}
+    for f in sources + headers:
+        entries[f"sources/{f}"] = source_path(role, f).read_bytes()
+    return write_zip(dest / f"{name}.fmu", entries)
+
+
+def build_native(dest: Path, roles=None) -> list[Path]:
+    """The native FMUs of ``roles`` (default: every role that has one) if a C compiler is
+    found; else say so in one line (stderr) and build none: the Python FMUs do not need one."""
+    wanted = [r for r in NATIVE_ROLES if roles is None or r in roles]
+    if not wanted:
+        return []
+    cc = find_c_compiler()
+    if cc is None:
+        names = [NATIVE_ROLES[r] + ".fmu" for r in wanted]
+        if roles is None:
+            names.append("DeburringSystemNative.ssp")
+        print(f"deburr: note: {no_compiler_reason()}: {', '.join(names)} not built; the Python "
+              "FMUs need none", file=sys.stderr)
+        return []
+    return [build_role(r, dest, cc) for r in wanted]

@@ -1,0 +1,460 @@
+"""Scenario files (TOML): which system, how long, master settings, parameter values.
+
+::
+
+    name = "paper_simulation"            # optional, default: the file stem
+    description = "..."
+    system = "DeburringSystem.ssp"       # optional, relative to --dist (default)
+
+    [experiment]
+    stop_time = 12.0                     # s
+
+    [master]
+    algorithm = "gauss-seidel"           # or "jacobi"
+    coupling_divisor = 10                # plant <-> process steps per controller period T
+    output_divisor = 1                   # rows per T (1: one row per T)
+
+    [Plant]                              # any parameter of any component
+    zeta = 0.01
+    [Controller]
+    lambda_d = 2.0
+
+    [start]                              # the tool's start on the edge (sets the plant's
+    r_t = -0.08                          # initial joint angles by inverse kinematics and
+    r_n = 0.0                            # the trajectory's r_t0); elbow = +1 or -1
+    elbow = 1
+
+    [summary]                            # figures of the JSON summary (orchestration/analysis/figures.py)
+    t_from = 2.0
+
+    [ablations.fast_off]                 # variants run beside the scenario
+    "Controller.fast_enabled" = 0
+
+    [components]                         # another FMU in a role (orchestration/scenario/swaps.py)
+    Controller = "MyController.fmu"      # relative to the scenario file
+
+Every key is checked before anything runs: unknown keys, wrong types, unknown
+components or parameters and values outside a parameter's valid range are refused
+with a message naming the key. A value may carry its unit, ``L = {value = 850, unit = "mm"}``;
+a unit that is not the parameter's own (or a scaled form of it) is refused.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import NamedTuple
+
+from fmus.controller.kinematics import inverse_kinematics
+from fmus.controller.params import ControllerParams
+from fmus.params import check_value
+from fmus.plant.params import PlantFmuParams
+from fmus.process import edge as E
+from fmus.process.model import ProcessParams
+from fmus.trajectory.model import TrajectoryParams
+from fmus.sensors.params import SensorsParams
+
+from ..ssp.wiring import SCALE as _SCALE
+from .swaps import parse_table
+from ..errors import Exit
+from .expect import Criterion, check_relative, parse_criteria
+from ..suggest import did_you_mean
+
+class Key(NamedTuple):
+    """One key of a scenario file: its TOML type, unit, default and meaning (the
+    reference, docs/scenarios.md, lists each; a test holds the two equal)."""
+    type: type
+    unit: str
+    default: object
+    meaning: str
+
+
+#: every fixed key of a scenario file, by section ("" the top level); the component tables
+#: ([Plant], ...) take the parameters of their records, [ablations.<variant>] keys
+#: "Component.parameter", [expect] the figures of the summary (orchestration/scenario/expect.py)
+KEYS: dict[str, dict[str, Key]] = {
+    "": {
+        "name": Key(str, "", "the file's stem", "names the results"),
+        "description": Key(str, "", "", "written into the JSON and the plot's title"),
+        "system": Key(str, "", "DeburringSystem.ssp", "the system file (SSP)"),
+    },
+    "experiment": {
+        "stop_time": Key(float, "s", 12.0, "end of the run"),
+        "start_time": Key(float, "s", None, "accepted, not supported by deburr simulate"),
+    },
+    "master": {
+        "algorithm": Key(str, "", None, "gauss-seidel or jacobi"),
+        "coupling_divisor": Key(int, "", None, "plant and process exchange every T/N"),
+        "output_divisor": Key(int, "", 1, "rows per controller period"),
+        "step_timeout": Key(float, "s", None, "wall-clock limit of a macro step"),
+    },
+    "output": {
+        "format": Key(str, "", "csv", "the results file: csv or npy"),
+    },
+    "summary": {
+        "t_from": Key(float, "s", 2.0, "figures measured over t >= t_from"),
+        "skip_after_change": Key(float, "s", 0.5, "left out after each burr change"),
+    },
+    "start": {
+        "r_t": Key(float, "m", 0.0, "arc length along the edge"),
+        "r_n": Key(float, "m", 0.0, "normal coordinate"),
+        "elbow": Key(int, "", 1, "elbow configuration, 1 or -1"),
+    },
+}
+#: tables of the top level besides KEYS' sections and the component tables
+TABLES = ("ablations", "expect", "components")
+TOP_KEYS = set(KEYS[""]) | {k for k in KEYS if k} | set(TABLES)
+START_KEYS = {k: v.type for k, v in KEYS["start"].items()}
+EXPERIMENT_KEYS = {k: v.type for k, v in KEYS["experiment"].items()}
+MASTER_KEYS = {k: v.type for k, v in KEYS["master"].items()}
+SUMMARY_KEYS = {k: v.type for k, v in KEYS["summary"].items()}
+OUTPUT_KEYS = {k: v.type for k, v in KEYS["output"].items()}
+#: the results file formats ([output] format, --format)
+OUTPUT_FORMATS = ("csv", "npy")
+#: the system files `deburr build` writes into dist/
+BUILT_SYSTEMS = ("DeburringSystem.ssp", "DeburringSystemNative.ssp", "DeburringSystemSensed.ssp",
+                 "DeburringSystem.fmu")
+#: the prefix of a `system` taken in --dist only
+DIST_PREFIX = "dist:"
+
+
+#: the record of a swapped role: its values are kept as written, and checked against that
+#: FMU's own modelDescription when the run is set up (orchestration/scenario/swaps.py)
+SWAPPED = type("Swapped", (), {})
+
+
+class ScenarioError(Exception):
+    """The scenario file is not usable; the message names the key."""
+    exit_code = Exit.INPUT
+
+
+@dataclass
+class Scenario:
+    name: str
+    path: Path | None
+    description: str = ""
+    system: str = "DeburringSystem.ssp"
+    stop_time: float = 12.0
+    algorithm: str | None = None
+    coupling_divisor: int | None = None
+    output_divisor: int = 1
+    step_timeout: float | None = None
+    output_format: str = "csv"
+    parameters: dict[str, dict[str, object]] = field(default_factory=dict)
+    summary: dict[str, float] = field(default_factory=dict)
+    start: dict[str, float] = field(default_factory=dict)
+    ablations: dict[str, dict[str, dict[str, object]]] = field(default_factory=dict)
+    #: role -> another FMU file in it (``[components]``, ``--use``); per ablation variant too
+    components: dict[str, Path] = field(default_factory=dict)
+    ablation_components: dict[str, dict[str, Path]] = field(default_factory=dict)
+    #: parameter values the swapped FMU lacks are errors, not warnings
+    strict: bool = False
+    #: acceptance criteria by variant ("full": the scenario's [expect])
+    expect: dict[str, list[Criterion]] = field(default_factory=dict)
+
+
+def component_records() -> dict:
+    """Parameter records of our own components (for range and unit checks)."""
+    return {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams,
+            "Controller": ControllerParams, "Sensors": SensorsParams}
+
+
+def _typed(where, value, typ):
+    if typ is float and isinstance(value, (int, float)) and not isinstance(value, bool):
+        if not math.isfinite(value):
+            raise ScenarioError(f"{where} = {value!r} is not a finite number")
+        return float(value)
+    if typ is int and isinstance(value, int) and not isinstance(value, bool):
+        return value
+    if typ is str and isinstance(value, str):
+        return value
+    raise ScenarioError(f"{where} = {value!r} has the wrong type: expected {typ.__name__}")
+
+
+def _param_value(where, value, fld):
+    """Check one parameter value against its record field (type, unit, range)."""
+    unit = fld.metadata.get("unit") if fld is not None else None
+    if isinstance(value, dict):
+        if set(value) != {"value", "unit"}:
+            raise ScenarioError(f"{where}: a value with a unit is {{value = ..., unit = \"...\"}}, "
+                                f"got keys {sorted(value)}")
+        v, u = value["value"], value["unit"]
+        if not isinstance(v, (int, float)) or isinstance(v, bool):
+            raise ScenarioError(f"{where}: value {v!r} is not a number")
+        if unit is not None and u != unit:
+            base, scale = _SCALE.get(u, (None, None))
+            if base != unit:
+                raise ScenarioError(f"{where}: unit {u!r} is not the parameter's unit {unit!r}")
+            v = v * scale
+        value = v
+    if fld is None:
+        return value
+    default = fld.default
+    if isinstance(default, str):
+        return _typed(where, value, str)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ScenarioError(f"{where} = {value!r} has the wrong type: expected a number"
+                            + (f" in {unit}" if unit else ""))
+    if "unit" in fld.metadata:
+        try:
+            check_value(fld, value)
+        except ValueError as exc:
+            raise ScenarioError(f"{where}: {exc}") from None
+    if isinstance(default, int) and not isinstance(default, bool) and value != int(value):
+        raise ScenarioError(f"{where} = {value!r} must be an integer")
+    return value
+
+
+def _params_table(where, table, records):
+    if not isinstance(table, dict):
+        raise ScenarioError(f"{where} must be a table of parameter values")
+    comp = where.split(".")[-1]
+    rec = records.get(comp)
+    if rec is SWAPPED:
+        return dict(table)
+    fields = {f.name: f for f in dataclasses.fields(rec)} if rec else {}
+    out = {}
+    for k, v in table.items():
+        if rec is not None and k not in fields:
+            raise ScenarioError(f"[{where}] {k}: {comp} has no parameter {k!r}"
+                                + did_you_mean(k, fields))
+        out[k] = _param_value(f"[{where}] {k}", v, fields.get(k))
+    return out
+
+
+def parse(data: dict, name: str, path: Path | None = None, components=None,
+          use: dict[str, Path] | None = None) -> Scenario:
+    records = component_records()
+    base = path.parent if path is not None else Path(".")
+    swaps = {**parse_table(data.get("components"), base), **(use or {})}
+    components = set(components or ["Plant", "Process", "Trajectory", "Controller", "Sensors"])
+    unknown = set(data) - TOP_KEYS - components
+    if unknown:
+        first = sorted(unknown)[0]
+        raise ScenarioError(f"unknown key(s) {sorted(unknown)}: expected {sorted(TOP_KEYS)} or a "
+                            f"component name {sorted(components)}"
+                            + did_you_mean(first, TOP_KEYS | components))
+    sc = Scenario(name=_typed("name", data.get("name", name), str), path=path,
+                  components=swaps)
+    sc.description = _typed("description", data.get("description", ""), str)
+    sc.system = _typed("system", data.get("system", sc.system), str)
+    for section, keys in (("experiment", EXPERIMENT_KEYS), ("master", MASTER_KEYS),
+                          ("summary", SUMMARY_KEYS), ("start", START_KEYS),
+                          ("output", OUTPUT_KEYS)):
+        table = data.get(section, {})
+        if not isinstance(table, dict):
+            raise ScenarioError(f"[{section}] must be a table")
+        for k, v in table.items():
+            if k not in keys:
+                raise ScenarioError(f"[{section}] {k}: unknown key; known: {sorted(keys)}"
+                                    + did_you_mean(k, keys))
+            v = _typed(f"[{section}] {k}", v, keys[k])
+            if section == "experiment":
+                setattr(sc, k, v)
+            elif section == "master":
+                setattr(sc, k, v)
+            elif section == "start":
+                sc.start[k] = v
+            elif section == "output":
+                sc.output_format = v
+            else:
+                sc.summary[k] = v
+    if sc.output_format not in OUTPUT_FORMATS:
+        raise ScenarioError(f"[output] format = {sc.output_format!r}: must be one of "
+                            + ", ".join(repr(f) for f in OUTPUT_FORMATS))
+    if not sc.stop_time > 0:
+        raise ScenarioError(f"[experiment] stop_time = {sc.stop_time!r} s must be > 0")
+    if sc.algorithm is not None and sc.algorithm not in ("gauss-seidel", "jacobi"):
+        raise ScenarioError(f"[master] algorithm = {sc.algorithm!r}: must be 'gauss-seidel' or 'jacobi'")
+    for k in ("coupling_divisor", "output_divisor"):
+        v = getattr(sc, k)
+        if v is not None and v < 1:
+            raise ScenarioError(f"[master] {k} = {v!r} must be >= 1")
+    if sc.step_timeout is not None and not sc.step_timeout > 0:
+        raise ScenarioError(f"[master] step_timeout = {sc.step_timeout!r} s must be > 0")
+    for comp in sorted(components & set(data)):
+        # a swapped role's values are checked against that FMU when the run is set up
+        sc.parameters[comp] = _params_table(comp, data[comp], records if comp not in swaps
+                                            else {comp: SWAPPED})
+    if sc.start:
+        apply_start(sc)
+    if data.get("expect"):
+        sc.expect["full"] = _criteria("[expect]", data["expect"])
+    abl = data.get("ablations", {})
+    if not isinstance(abl, dict):
+        raise ScenarioError("[ablations] must be a table of variants")
+    for variant, table in abl.items():
+        if not isinstance(table, dict):
+            raise ScenarioError(f"[ablations.{variant}] must be a table of 'Component.parameter' = value")
+        if variant == "full":
+            raise ScenarioError("[ablations.full]: 'full' names the scenario itself; choose "
+                                "another variant name")
+        own = parse_table(table.get("components"), base, f"[ablations.{variant}.components]")
+        if own:
+            sc.ablation_components[variant] = own
+        crit = table.get("expect", {})
+        sc.ablations[variant] = parse_overrides(
+            [(k, v) for k, v in table.items() if k not in ("components", "expect")], components,
+            {**records, **{r: SWAPPED for r in {**swaps, **own}}},
+            where=f"[ablations.{variant}]")
+        if crit:
+            sc.expect[variant] = _criteria(f"[ablations.{variant}.expect]", crit)
+    try:
+        check_relative(sc.expect, ["full", *sc.ablations])
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
+    return sc
+
+
+def _criteria(where, table) -> list[Criterion]:
+    try:
+        return parse_criteria(where, table)
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
+
+
+def parse_overrides(items, components=None, records=None, where="--set"):
+    """``[("Controller.fast_enabled", 0), ...]`` -> ``{"Controller": {"fast_enabled": 0}}``."""
+    records = component_records() if records is None else records
+    components = set(components or ["Plant", "Process", "Trajectory", "Controller", "Sensors"])
+    out: dict[str, dict[str, object]] = {}
+    for key, value in items:
+        if "." not in key:
+            raise ScenarioError(f"{where} {key!r}: expected Component.parameter")
+        comp, par = key.split(".", 1)
+        if comp not in components:
+            raise ScenarioError(f"{where} {key!r}: unknown component {comp!r}; known: "
+                                f"{sorted(components)}" + did_you_mean(comp, components))
+        rec = records.get(comp)
+        if rec is SWAPPED:
+            out.setdefault(comp, {})[par] = value
+            continue
+        fields = {f.name: f for f in dataclasses.fields(rec)} if rec else {}
+        if rec is not None and par not in fields:
+            raise ScenarioError(f"{where} {key!r}: {comp} has no parameter {par!r}"
+                                + did_you_mean(par, fields))
+        out.setdefault(comp, {})[par] = _param_value(f"{where} {key}", value, fields.get(par))
+    return out
+
+
+def read_toml(path: Path, what: str, error: type[Exception]) -> dict:
+    """The TOML file ``path`` as a dict; ``error`` (its message naming ``what`` and the path)
+    if it is missing, not text or not TOML."""
+    if not path.is_file():
+        raise error(f"{what} {path} does not exist")
+    try:
+        return tomllib.loads(path.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"{what} {path} is not valid TOML: {exc}") from None
+    except UnicodeDecodeError:
+        raise error(f"{what} {path} is not a text file") from None
+
+
+def load(path: Path, overrides: list[str] = (), use: dict[str, Path] | None = None) -> Scenario:
+    """Read and check a scenario file; ``overrides`` are ``Component.parameter=value`` (on
+    top of the component tables), ``section.key=value`` (``start.r_n=-0.002``,
+    ``master.algorithm="jacobi"``, ``experiment.stop_time=3``: as if the file had it) or
+    a top-level ``key=value`` (``system="Mine.ssp"``); ``use``: role -> another FMU file
+    (``--use``)."""
+    path = Path(path)
+    data = read_toml(path, "scenario file", ScenarioError)
+    items = []
+    for o in overrides:
+        if "=" not in o:
+            raise ScenarioError(f"--set {o!r}: expected Component.parameter=value or "
+                                "section.key=value")
+        k, v = o.split("=", 1)
+        k = k.strip()
+        try:
+            v = tomllib.loads(f"v = {v}")["v"]
+        except tomllib.TOMLDecodeError:
+            v = v
+        section, _, key = k.rpartition(".")
+        if k in KEYS[""]:
+            data[k] = v             # a top-level key: checked by parse as if in the file
+        elif section in KEYS and section:
+            if not isinstance(data.setdefault(section, {}), dict):
+                raise ScenarioError(f"--set {k!r}: [{section}] of the file is not a table")
+            data[section][key] = v
+        else:
+            items.append((k, v))
+    sc = parse(data, path.stem, path, use=use)
+    records = {**component_records(), **{r: SWAPPED for r in sc.components}}
+    for comp, vals in parse_overrides(items, records=records).items():
+        sc.parameters.setdefault(comp, {}).update(vals)
+    return sc
+
+
+def _ours(sc: Scenario, comp: str, record) -> dict:
+    """The values set for fields of our ``record`` (a swapped role may set others)."""
+    names = {f.name for f in dataclasses.fields(record)}
+    return {k: v for k, v in sc.parameters.get(comp, {}).items()
+            if k in names and not isinstance(v, dict)}
+
+
+def system_path(sc: Scenario, dist: Path) -> tuple[Path, bool]:
+    """Where the scenario's ``system`` is: ``(path, from_dist)``. An absolute path is
+    itself; ``dist:NAME`` is NAME in ``dist``; a relative path is taken in the scenario
+    file's folder if it is there, else in ``dist`` (the system files of the build:
+    ``system = "DeburringSystemNative.ssp"`` of the shipped scenarios)."""
+    system = sc.system
+    if system.startswith(DIST_PREFIX):
+        name = system[len(DIST_PREFIX):]
+        return Path(dist) / name, name in BUILT_SYSTEMS
+    if Path(system).is_absolute():
+        return Path(system), False
+    if sc.path is not None:
+        local = Path(sc.path).parent / system
+        if local.exists():
+            return local, False
+    return Path(dist) / system, system in BUILT_SYSTEMS
+
+
+def apply_start(sc: Scenario) -> None:
+    """Put the tool at (r_n, r_t) on the scenario's edge: the plant's initial joint angles
+    by rigid inverse kinematics, the trajectory's r_t0. Refuses an edge out of reach."""
+    elbow = sc.start.get("elbow", 1)
+    if elbow not in (1, -1):
+        raise ScenarioError(f"[start] elbow = {elbow!r} must be 1 or -1")
+    pp = dataclasses.replace(ProcessParams(), **_ours(sc, "Process", ProcessParams))
+    plant = dataclasses.replace(PlantFmuParams(), **_ours(sc, "Plant", PlantFmuParams))
+    try:
+        edge = E.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
+    except ValueError as exc:
+        raise ScenarioError(f"[Process] edge: {exc}") from None
+    r_t, r_n = sc.start.get("r_t", 0.0), sc.start.get("r_n", 0.0)
+    x = E.point(edge, r_n, r_t)
+    try:
+        q = inverse_kinematics(plant.l1, plant.l2, x, elbow)
+    except ValueError:
+        raise ScenarioError(f"[start] the edge point ({x[0]:.4g}, {x[1]:.4g}) m (r_t = {r_t} m) is "
+                            f"out of reach of the arm (l1 + l2 = {plant.l1 + plant.l2:.4g} m)") from None
+    if plant.gravity == 1:
+        q = _rest_start(plant, x, elbow, q)
+    sc.parameters.setdefault("Plant", {}).update(q_r0_1=float(q[0]), q_r0_2=float(q[1]))
+    sc.parameters.setdefault("Trajectory", {})["r_t0"] = float(r_t)
+
+
+def _rest_start(plant: PlantFmuParams, x, elbow: int, q_rigid):
+    """Under gravity the arm starts at rest, sagged (the plant's initial state): the joint
+    angles that put the sagged tool at x (``fmus.plant.statics.rest_pose``). The rigid pose
+    where the arm record is invalid (its own check reports it)."""
+    # the arm model (scipy) only for a scenario with gravity: loading the others stays light
+    from fmus.plant import model as arm_model
+    from fmus.plant import statics
+    try:
+        arm = arm_model.build(arm_model.PlantParams(
+            **{f.name: getattr(plant, f.name) for f in dataclasses.fields(arm_model.PlantParams)}))
+    except ValueError:
+        return q_rigid
+    try:
+        q = statics.rest_pose(arm, x, lambda p: inverse_kinematics(plant.l1, plant.l2, p, elbow))
+    except ValueError:
+        q = None
+    if q is None:
+        raise ScenarioError(f"[start] under gravity the arm has no rest pose with the tool at "
+                            f"({x[0]:.4g}, {x[1]:.4g}) m: its links' static sag does not "
+                            f"converge or takes the tool out of reach")
+    return q

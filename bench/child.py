@@ -86,7 +86,7 @@ def task_cosim(a):
                    "r_t": res["Process.r_t"], "f_t": res["Process.f_t"],
                    "tau1": res["Controller.tau[1]"], "tau2": res["Controller.tau[2]"]}
             np.savez(a["signals"], **sig)
-            # the paper scenario's figures of this run (README; tests/test_paper_scenario.py)
+            # the paper scenario's figures of this run (README; tests/simulate/test_paper_scenario.py)
             from orchestration.analysis import figures as report
             P = sc.parameters
             s = report.summarize(res, P["Controller"]["lambda_d"], P["Trajectory"]["f_td"],
@@ -106,9 +106,10 @@ def task_profile(a):
     import io
     import math
     import pstats
+
     from orchestration.master import master as M
-    from orchestration.simulate import run
     from orchestration.master.recorder import recorder_for
+    from orchestration.simulate import run
     from orchestration.ssp.ssd import read_ssp
     sc = _scenario(a)
     pc = time.perf_counter
@@ -208,8 +209,8 @@ def task_profile(a):
 
 def _columns(ssp: str) -> list[str]:
     """The co-simulation's recorded columns (``master.recorded_columns``)."""
-    from orchestration.ssp.wiring import load_models, recorded_columns
     from orchestration.ssp.ssd import read_ssp
+    from orchestration.ssp.wiring import load_models, recorded_columns
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
         spec = read_ssp(Path(ssp), Path(tmp) / "ssp")
         return [f"{c}.{n}" for c, n, _ in recorded_columns(spec, load_models(spec))]
@@ -235,7 +236,9 @@ def task_inprocess(a):
 
 def task_reference(a):
     import numpy as np
-    from bench import inprocess as ip, reference as rf
+
+    from bench import inprocess as ip
+    from bench import reference as rf
     sc = _scenario(a)
     cell = ip.cell_from_scenario(sc)
     t = time.perf_counter()
@@ -290,6 +293,7 @@ def task_ours_ssp(a):
 def task_libcosim(a):
     """libcosim's fixed-step algorithm on the same SSP, no observer, no recording."""
     import zipfile
+
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimObserver import CosimObserver
@@ -309,6 +313,7 @@ def task_libcosim(a):
     obs = CosimObserver.create_last_value()       # after the loop: it costs nothing there
     ex.add_observer(obs)
     from orchestration.ssp.wiring import read_model
+
     # the Process role's FMU (Process.fmu or its C twin ProcessNative.fmu)
     info = read_model(min((Path(tmp) / "resources").glob("Process*.fmu")))
     probe = obs.last_real_values(ex.slave_index_from_instance_name("Process"),
@@ -326,6 +331,7 @@ def task_fmi_floor(a):
     pays for FMI whatever the models and the master do."""
     import ctypes
     import timeit
+
     from orchestration.master import master as M
     from orchestration.simulate import run
     from orchestration.ssp.ssd import read_ssp
@@ -384,6 +390,7 @@ def _empty_calls(tmp: Path, fmu):
     functions typed as fmpy types ``fmu``'s."""
     import ctypes
     import subprocess
+
     from orchestration.build.native import find_c_compiler
     (tmp / "empty.c").write_text(_EMPTY_C)
     subprocess.run(find_c_compiler() + ["-O2", "-shared", "-fPIC", "-o", str(tmp / "empty.so"),

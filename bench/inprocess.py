@@ -62,11 +62,11 @@ def _record(cls, values: dict):
 def cell_from_scenario(sc, coupling_divisor: int | None = None) -> Cell:
     """The cell of a loaded scenario (``orchestration.scenario.scenario.load``), with the same
     parameter values the master gives the FMUs (SSP bindings = the scenario's values)."""
+    from fmus.controller import model as ctl_model
     from fmus.plant import model as plant_model
     from fmus.plant.slave import PlantFmuParams
     from fmus.process import model as process_model
     from fmus.trajectory import model as traj_model
-    from fmus.controller import model as ctl_model
     from orchestration.ssp.cell import DEFAULT_COUPLING_DIVISOR
     P = sc.parameters
     pp = _record(PlantFmuParams, P.get("Plant", {}))
@@ -96,10 +96,10 @@ def _flat_names(outputs) -> list[str]:
 def _columns_index(columns):
     """(component, index in that component's flat outputs) per CSV column "Comp.name[i]":
     the outputs as the four slaves hold them (declaration order, element by element)."""
+    from fmus.controller import model as cm
     from fmus.plant import model as pm
     from fmus.process import model as prm
     from fmus.trajectory import model as tm
-    from fmus.controller import model as cm
     names = {"Plant": _flat_names((n, size) for n, size, _, _ in pm.OUTPUTS) + ["t_x"],
              "Process": list(prm.OUTPUT_NAMES) + ["t_s"],
              "Trajectory": list(tm.OUTPUT_NAMES),
@@ -127,10 +127,10 @@ def simulate(cell: Cell, stop_time: float, record: bool = True, csv=None, column
 
     ``algorithm``: ``"gauss-seidel"`` (the master's default) or ``"jacobi"`` (the module's
     docstring says what each input takes)."""
+    from fmus.controller import model as cm
     from fmus.plant import model as pm
     from fmus.process import model as prm
     from fmus.trajectory import model as tm
-    from fmus.controller import model as cm
 
     arm, proc, tp, d = cell.arm, cell.process, cell.trajectory, cell.design
     T, N, t0 = cell.T, cell.divisor, cell.t0

@@ -45,8 +45,8 @@ ALL_NATIVE = {"Plant": "PlantNative.fmu", "Process": "ProcessNative.fmu",
 
 def ssps(dist: Path, out: Path) -> dict[str, str]:
     """The SSP files of the comparison, from the FMUs in ``dist/fmus``."""
-    from orchestration.ssp import cell
     from orchestration.build import systemfiles as system
+    from orchestration.ssp import cell
     missing = [f for f in list(ALL_NATIVE.values()) + list(cell.COMPONENTS.values())
                if not (dist / "fmus" / f).exists()]
     if missing:

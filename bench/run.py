@@ -119,9 +119,9 @@ def peer_ssp(dist: Path, out: Path, components: dict[str, str] | None = None,
     """The paper scenario's SSP at T = 4 ms, coupling T/10, from the FMUs in dist/fmus
     (``components``: role -> FMU file there, default the Python FMUs)."""
     from orchestration.build import systemfiles as system
+    from orchestration.scenario.scenario import load
     from orchestration.ssp import cell
     from orchestration.ssp import ssd as S
-    from orchestration.scenario.scenario import load
     sc = load(SCENARIO)
     for c in ("Controller", "Trajectory"):
         sc.parameters[c]["T"] = PEER_T
@@ -250,6 +250,7 @@ def main(argv=None) -> int:
     run = Runner(cpu)
 
     import numpy as np
+
     from orchestration.scenario.scenario import load
     from orchestration.ssp.cell import DEFAULT_COUPLING_DIVISOR
     sc = load(SCENARIO)

@@ -36,8 +36,8 @@ if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
 from orchestration.analysis import figures as report  # noqa: E402
-from orchestration.simulate import run
 from orchestration.scenario import scenario
+from orchestration.simulate import run
 from orchestration.ssp.archive import Unpacked  # noqa: E402
 from orchestration.sweep import engine  # noqa: E402
 from orchestration.sweep.runner import CASES_PER_PROCESS, Runner  # noqa: E402

@@ -12,7 +12,7 @@ cell does). So each FMU alone at its defaults is at this pose, and the FMUs' def
 with each other.
 
 The numbers were computed once from the models' own kinematics and laws and are written out
-as exact floats (zeros as 0.0); ``tests/test_start_pose.py`` computes them again from the
+as exact floats (zeros as 0.0); ``tests/roles/test_start_pose.py`` computes them again from the
 paper scenario's ``[start]`` and the slaves themselves. Standard library only: the parameter
 records read it.
 """

@@ -1,5 +1,9 @@
-"""The exit codes of ``deburr`` (docs/exit-codes.md), in one place: each error class carries
-its kind's code as ``exit_code``, and the CLI returns these."""
+"""The exit codes of ``deburr`` (docs/exit-codes.md) and the kinds of error, in one place.
+
+Every error a user may meet derives from one kind below and carries its code as
+``exit_code``; the command line prints its message as one line and returns that code.
+Stops from outside a run (SIGINT, SIGTERM, the step timeout) are
+:class:`orchestration.master.aborts.Abort`, outside the ``Exception`` tree."""
 from __future__ import annotations
 
 from enum import IntEnum
@@ -17,5 +21,33 @@ class Exit(IntEnum):
     INTERRUPT = 130    # SIGINT / SIGTERM: the results so far are kept
 
 
+class InputError(Exception):
+    """A file, key, value or argument the user can fix."""
+    exit_code = Exit.INPUT
+
+
+class SimulationError(Exception):
+    """A component failed, diverged or timed out while running."""
+    exit_code = Exit.SIMULATION
+
+
+class WriteError(Exception):
+    """A result could not be written."""
+    exit_code = Exit.OUTPUT
+
+
+class ExpectError(Exception):
+    """A scenario's acceptance criterion is not met."""
+    exit_code = Exit.EXPECT
+
+
 class BuildError(Exception):
     """``deburr build`` failed; the message names what is wrong."""
+
+
+class CliError(Exception):
+    """A command's argument the user can fix; carries the exit code."""
+
+    def __init__(self, message: str, code: int = Exit.INPUT):
+        super().__init__(message)
+        self.code = code

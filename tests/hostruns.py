@@ -9,7 +9,7 @@ SSP's own step (`orchestration/hosts/ecos.py`: its one ParameterSet by name), an
 that an FMU stops is a row naming the FMU, the time and the cause.
 
 ``python -m tests.hostruns DIST`` rewrites the table of docs/hosts.md from a build in DIST;
-``tests/test_hosts_table.py`` checks that the table is current."""
+``tests/hosts/test_hosts_table.py`` checks that the table is current."""
 from __future__ import annotations
 
 import functools
@@ -21,11 +21,11 @@ from pathlib import Path
 
 from fmpy.util import read_csv
 
-from orchestration.scenario import expect
-from orchestration.hosts import libcosim as interop
 from orchestration.analysis import figures as report
-from orchestration.ssp import cell
+from orchestration.hosts import libcosim as interop
+from orchestration.scenario import expect
 from orchestration.scenario.scenario import load
+from orchestration.ssp import cell
 
 ROOT = Path(__file__).resolve().parent.parent
 HOSTS_MD = ROOT / "docs" / "hosts.md"
@@ -110,6 +110,7 @@ def _fmpy_system_fmu(dist: Path, file: str):
     (orchestration/master/system_slave.py OUTPUTS; in_contact is the process's r_n > 0)."""
     import numpy as np
     from fmpy import simulate_fmu
+
     from orchestration.master.system_slave import OUTPUTS
     res = simulate_fmu(str(dist / file), stop_time=scenario().stop_time, step_size=T,
                        output_interval=T, output=list(OUTPUTS))

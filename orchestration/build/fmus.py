@@ -9,7 +9,7 @@ from that package, with two guards against pythonfmu's binary (docs/pythonfmu.md
 package in ``resources/``, pythonfmu's runtime modules beside them, ``slavemodule.txt``,
 its binaries named after the model), takes the modelDescription from the slave's own
 ``to_xml`` (``fmus/modeldescription.py``: units, structure, full-precision starts), and
-writes the archive reproducibly (``orchestration/build/reproducible.py``): the same sources give
+writes the archive reproducibly (``orchestration/reproducible.py``): the same sources give
 the same bytes, and the guid is their fingerprint.
 
 Each FMU also carries the bytecode of its Python files for the interpreter that built it
@@ -35,12 +35,12 @@ from pythonfmu import Fmi2Slave
 
 from fmus.modeldescription import describe
 # the units table and the C process FMU's build are importable from here too
-from fmus.units import DIMENSIONLESS, UNITS, UnitError, unit_exponents  # noqa: F401
+from fmus.units import UnitError
+
 from ..errors import BuildError
-from .bundle import ROLE_REQUIRES, Package, stage_packages
+from ..reproducible import fmu_guid, iso_time, set_guid, source_epoch, write_zip
 from . import native as native_fmus
-from .native import NATIVE_CFLAGS, find_c_compiler, fmi2_headers  # noqa: F401
-from .reproducible import fmu_guid, iso_time, set_guid, source_epoch, write_zip
+from .bundle import ROLE_REQUIRES, Package, stage_packages
 
 ROOT = Path(__file__).resolve().parents[2]
 FMUS = ROOT / "fmus"

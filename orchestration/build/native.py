@@ -23,7 +23,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 from ..errors import BuildError
-from .reproducible import write_zip
+from ..reproducible import write_zip
 
 ROOT = Path(__file__).resolve().parents[2]
 FMUS = ROOT / "fmus"

@@ -5,14 +5,18 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..ssp import ssd as _ssp
-from .fmus import UNITS, build_system_fmu
+from fmus.units import UNITS
+
 from ..errors import BuildError
-from ..ssp.cell import (COMPONENTS, CONNECTIONS, DEFAULT_COUPLING_DIVISOR, JACOBIAN_CONNECTIONS, NATIVE_COMPONENTS, PAPER_SCENARIO, SENSED_COMPONENTS, SENSED_CONNECTIONS, SENSED_PARAMETERS, SENSED_STAMP_CONNECTIONS, STAMP_CONNECTIONS)
-from ..validate.checks import ssp_schema_problems
-from ..scenario.swaps import place
 from ..scenario.scenario import load
+from ..scenario.swaps import place
+from ..ssp import ssd as _ssp
+from ..ssp.cell import (COMPONENTS, CONNECTIONS, DEFAULT_COUPLING_DIVISOR, JACOBIAN_CONNECTIONS,
+                        NATIVE_COMPONENTS, PAPER_SCENARIO, SENSED_COMPONENTS, SENSED_CONNECTIONS,
+                        SENSED_PARAMETERS, SENSED_STAMP_CONNECTIONS, STAMP_CONNECTIONS)
 from ..ssp.wiring import read_model
+from ..validate.checks import ssp_schema_problems
+from .fmus import build_system_fmu
 
 
 def spec_from_scenario(sc, name: str = "DeburringSystem",

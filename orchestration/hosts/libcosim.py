@@ -62,9 +62,9 @@ def _run_here(ssp_path, stop_time: float, base_step: float, columns, record_ever
     """The libcosim run itself (in the current process; see run_libcosim)."""
     # libcosimpy is an optional test dependency, loaded in the child process only
     from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
-    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     log_output_level(CosimLogLevel.ERROR)    # the FMUs' error messages reach stderr
 
     ns = round(base_step * 1e9)

@@ -31,20 +31,19 @@ from pathlib import Path
 
 from fmpy.fmi2 import fmi2Error, fmi2Fatal, fmi2Warning
 
-from . import pymodules
-from .aborts import PENDING, Abort, Alarm, StepTimeout, shield, stepping, take_pending
+from ..errors import InputError, SimulationError
 from ..ssp.archive import SystemFileError, Unpacked
-from ..errors import Exit
-from .instance import STATUS, Instance, Logger, status_error
-from .plan import Plans, exchanges
 from ..ssp.ssd import SystemSpec
 from ..ssp.wiring import check_system, load_models, recorded_columns
+from . import pymodules
+from .aborts import PENDING, Abort, Alarm, StepTimeout, shield, stepping, take_pending
+from .instance import STATUS, Instance, Logger, status_error
+from .plan import Plans, exchanges
 
 
-class MasterError(Exception):
+class MasterError(SimulationError):
     """The simulation failed; ``component`` and ``time`` say where and when, ``kind`` how
     (``"status"``, ``"non-finite"``, ``"timeout"``)."""
-    exit_code = Exit.SIMULATION
 
     def __init__(self, message, component=None, time=None, kind="status"):
         super().__init__(message)
@@ -53,9 +52,8 @@ class MasterError(Exception):
         self.kind = kind
 
 
-class StateError(Exception):
+class StateError(InputError):
     """A saved master state that does not fit this system (bad input)."""
-    exit_code = Exit.INPUT
 
 
 class Master:

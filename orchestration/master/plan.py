@@ -17,8 +17,8 @@ import ctypes
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from .instance import Calls
 from ..ssp.wiring import ModelInfo, levels
+from .instance import Calls
 
 
 @dataclass

@@ -23,12 +23,11 @@ import struct
 import time
 from pathlib import Path
 
-from ..errors import Exit
+from ..errors import WriteError
 
 
-class OutputError(Exception):
+class OutputError(WriteError):
     """The results cannot be written (folder not writable, disk full); exit code 5."""
-    exit_code = Exit.OUTPUT
 
 
 class CsvRecorder:

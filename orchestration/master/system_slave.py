@@ -35,8 +35,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from pythonfmu import (Fmi2Slave, Fmi2Causality, Fmi2Variability, Real, String,
-                       DefaultExperiment)
+from pythonfmu import DefaultExperiment, Fmi2Causality, Fmi2Slave, Fmi2Variability, Real, String
 from pythonfmu.enums import Fmi2Status
 
 # Inside the FMU these name its own copy of fmus (the build rewrites them to the private
@@ -44,9 +43,9 @@ from pythonfmu.enums import Fmi2Status
 # All are imported now: a host may delete the folder this FMU was extracted to after its
 # first run, and a later instantiation would not find a module imported only then.
 from fmus import copies
-from fmus.hostlog import HostLogger, built_with
 from fmus.controller import kinematics
 from fmus.controller.params import ControllerParams
+from fmus.hostlog import HostLogger, built_with
 from fmus.params import check_value
 from fmus.plant.params import PlantFmuParams
 from fmus.process import edge
@@ -54,10 +53,10 @@ from fmus.process.model import ProcessParams
 from fmus.trajectory.model import TrajectoryParams
 
 from ..ssp.archive import SystemFileError, Unpacked
-from .instance import Logger
-from .master import Master, MasterError
 from ..ssp.ssd import SystemSpec, read_extracted
 from ..ssp.wiring import load_models
+from .instance import Logger
+from .master import Master, MasterError
 
 SSP_NAME = "DeburringSystem.ssp"
 

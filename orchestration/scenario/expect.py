@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from ..errors import Exit
+from ..errors import ExpectError
 from ..suggest import did_you_mean
 
 #: the figures a criterion can bound: name -> (unit, meaning); the scalars of
@@ -41,9 +41,8 @@ FIGURES = {
 BOUNDS = ("min", "max", "relative_to")
 
 
-class ExpectationFailed(Exception):
+class ExpectationFailed(ExpectError):
     """A criterion of ``[expect]`` is not met: exit code 6."""
-    exit_code = Exit.EXPECT
 
     def __init__(self, outcomes):
         bad = [o for o in outcomes if not o.ok]

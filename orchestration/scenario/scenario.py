@@ -53,14 +53,15 @@ from fmus.params import check_value
 from fmus.plant.params import PlantFmuParams
 from fmus.process import edge as E
 from fmus.process.model import ProcessParams
-from fmus.trajectory.model import TrajectoryParams
 from fmus.sensors.params import SensorsParams
+from fmus.trajectory.model import TrajectoryParams
 
+from ..errors import InputError
 from ..ssp.wiring import SCALE as _SCALE
-from .swaps import parse_table
-from ..errors import Exit
-from .expect import Criterion, check_relative, parse_criteria
 from ..suggest import did_you_mean
+from .expect import Criterion, check_relative, parse_criteria
+from .swaps import parse_table
+
 
 class Key(NamedTuple):
     """One key of a scenario file: its TOML type, unit, default and meaning (the
@@ -125,9 +126,8 @@ DIST_PREFIX = "dist:"
 SWAPPED = type("Swapped", (), {})
 
 
-class ScenarioError(Exception):
+class ScenarioError(InputError):
     """The scenario file is not usable; the message names the key."""
-    exit_code = Exit.INPUT
 
 
 @dataclass

@@ -20,8 +20,8 @@ from pathlib import Path
 
 from fmus.units import UNITS, UnitError
 
+from ..errors import InputError
 from ..ssp.archive import SystemFileError
-from ..errors import Exit
 from ..ssp.ssd import SystemSpec
 from ..ssp.wiring import SCALE, check_system, read_model, unit_warnings
 
@@ -29,9 +29,8 @@ from ..ssp.wiring import SCALE, check_system, read_model, unit_warnings
 ROLES = ("Plant", "Process", "Trajectory", "Controller", "Sensors")
 
 
-class ComponentError(Exception):
+class ComponentError(InputError):
     """A swap that cannot be made (unknown role, missing file, bad value); bad input."""
-    exit_code = Exit.INPUT
 
 
 def _fmu_path(where: str, role, value, base: Path) -> tuple[str, Path]:

@@ -28,19 +28,20 @@ import tempfile
 import time
 from pathlib import Path
 
-from ..scenario import swaps as _components
-from ..scenario import expect
-from ..analysis import plots
 from ..analysis import figures as report
 from ..analysis import junit as junit_report
-from .progress import Pacer, progress as progress_line
-from ..master.aborts import Interrupted, interrupt_handlers
-from ..ssp.archive import SystemFileError, Unpacked
+from ..analysis import plots
 from ..jsonsafe import jsonsafe
+from ..master.aborts import Interrupted, interrupt_handlers
 from ..master.master import Master, MasterError, StateError
 from ..master.recorder import FORMATS, OutputError, recorder_for
+from ..scenario import expect
+from ..scenario import swaps as _components
 from ..scenario.scenario import DIST_PREFIX, Scenario, ScenarioError, system_path
+from ..ssp.archive import SystemFileError, Unpacked
 from ..ssp.ssd import read_extracted
+from .progress import Pacer
+from .progress import progress as progress_line
 
 __all__ = ["run_scenario", "run_one", "OutputError", "Interrupted", "DEFAULT_STEP_TIMEOUT"]
 

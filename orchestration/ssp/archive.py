@@ -11,15 +11,14 @@ import tempfile
 import zipfile
 from pathlib import Path
 
-from ..errors import Exit
+from ..errors import InputError
 
 #: refuse SSP/FMU archives that would unpack to more than this (zip bombs)
 MAX_UNPACKED = 2 * 1024 ** 3
 
 
-class SystemFileError(Exception):
+class SystemFileError(InputError):
     """An SSP/FMU file that cannot be used; the message names the file and the reason."""
-    exit_code = Exit.INPUT
 
 
 def unsafe_entries(archive: Path) -> list[str]:

@@ -20,8 +20,8 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..reproducible import write_zip
 from .archive import SystemFileError, safe_extract
-from ..build.reproducible import write_zip
 
 NS = {
     "ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

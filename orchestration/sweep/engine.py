@@ -23,12 +23,12 @@ from pathlib import Path
 
 import distributed
 
-from ..errors import Exit
+from ..errors import InputError
 from .runner import Reply, Request, Runner
 
-class EngineError(Exception):
+
+class EngineError(InputError):
     """The cluster cannot be used (address, certificates); the message says why."""
-    exit_code = Exit.INPUT
 
 
 #: the runner of this worker process (tasks run one at a time: one thread per worker)

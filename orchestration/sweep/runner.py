@@ -65,8 +65,8 @@ def run_case(req: Request, unpacked) -> Reply:
     """One case, in this process: the figures ``deburr simulate`` writes for the scenario."""
     # the master and the FMI layer: loaded by the runner process only, not by the client
     from ..analysis import figures as report
-    from ..simulate import run
     from ..master.master import MasterError
+    from ..simulate import run
     sc = req.scenario
     timeout = sc.step_timeout if sc.step_timeout is not None else run.DEFAULT_STEP_TIMEOUT
     with tempfile.TemporaryDirectory(prefix="deburr_case_") as tmp:
@@ -124,7 +124,7 @@ def main(argv=None) -> int:
     threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
     # the master, the FMI layer and the figures, before the first case's clock starts
     from ..analysis import figures as report  # noqa: F401
-    from ..simulate import run
+    from ..simulate import run  # noqa: F401
     from ..ssp.archive import CachedUnpacked
     unpacked = CachedUnpacked(Path(argv[0]))
     _send(replies, READY)

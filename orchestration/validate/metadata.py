@@ -20,8 +20,8 @@ from fmus.modeldescription import describe
 from fmus.units import UnitError
 
 from ..ssp.archive import SystemFileError, check_zip
-from .interface import contract
 from ..ssp.wiring import read_model
+from .interface import contract
 
 
 class _Start:

@@ -9,12 +9,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from bench import inprocess as ip, reference as rf
+from bench import inprocess as ip
+from bench import reference as rf
 from orchestration.master import master as M
-from orchestration.simulate import run
-from orchestration.ssp import cell
 from orchestration.master.recorder import MemoryRecorder
 from orchestration.scenario.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp import cell
 from orchestration.ssp.ssd import read_ssp
 
 STOP = 0.2

@@ -9,12 +9,12 @@ import sys
 from pathlib import Path
 
 import pytest
-
-from orchestration.ssp import ssd as S
-from orchestration.cli.main import main
-
+from fault_helpers import (assert_all_freed, cli_subprocess, write_scenario,  # noqa: F401
+                           write_system)
 from faulty_fmus import build_fault_fmu, build_native_fmu
-from fault_helpers import assert_all_freed, cli_subprocess, write_scenario, write_system  # noqa: F401
+
+from orchestration.cli.main import main
+from orchestration.ssp import ssd as S
 
 ROOT = Path(__file__).resolve().parents[2]
 

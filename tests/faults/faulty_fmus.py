@@ -169,6 +169,7 @@ def build_native_fmu(dest: Path) -> Path | None:
     doStep returns fmi2Error from ``fail_at`` on; None without a C compiler."""
     import subprocess
     import zipfile
+
     import fmpy
     cc = shutil.which("cc") or shutil.which("gcc")
     if cc is None or not sys.platform.startswith("linux"):

@@ -10,10 +10,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy.util import read_csv
-
 from fault_helpers import assert_all_freed, cli_subprocess, write_scenario, write_system
 from faulty_fmus import lifecycle
+from fmpy.util import read_csv
 
 CELL = ["Plant", "Process", "Trajectory", "Controller"]
 
@@ -29,8 +28,9 @@ def test_interrupted_real_run_keeps_its_results(tmp_path, dist_system, cell_syst
                                                 gate_fmu, sig):
     """The real cell, held at t = 1 s by a gate: the signal reaches the run inside a step;
     the run stops at the next micro step once the step returns."""
-    from orchestration.ssp.cell import PAPER_SCENARIO
     from gates import gated_system
+
+    from orchestration.ssp.cell import PAPER_SCENARIO
     g = gate()
     ssp = gated_system(dist_system / cell_system, tmp_path / "gated.ssp",
                        gate_fmu[0], g.params(at=1.0), tmp_path / "ssp")
@@ -161,6 +161,7 @@ def test_output_folder_read_only(tmp_path, cli, chain, fmi_calls, kind):
 def test_not_enough_free_space_is_refused_before_the_run(tmp_path, cli, chain, monkeypatch,
                                                          fmi_calls):
     import shutil
+
     from orchestration.simulate import run
     monkeypatch.setattr(run.shutil, "disk_usage",
                         lambda p: shutil._ntuple_diskusage(10 ** 9, 10 ** 9 - 5000, 5000))

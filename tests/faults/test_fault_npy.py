@@ -7,10 +7,9 @@ import json
 
 import numpy as np
 import pytest
-from fmpy.util import read_csv
-
 from fault_helpers import write_scenario
 from faulty_fmus import MODES
+from fmpy.util import read_csv
 
 
 def _run(cli, tmp_path, ssp, out, *args, body=""):

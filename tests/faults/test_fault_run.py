@@ -16,14 +16,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from fault_helpers import (assert_all_freed, expire_step_timeout, logged,
+                           step_timeout_runs_out_when, write_scenario, write_system)
+from faulty_fmus import MODES, lifecycle
 from fmpy.util import read_csv
 
 from orchestration.master import master as M
 from orchestration.ssp import ssd as S
-
-from fault_helpers import (assert_all_freed, expire_step_timeout, logged,
-                           step_timeout_runs_out_when, write_scenario, write_system)
-from faulty_fmus import MODES, lifecycle
 
 
 @pytest.fixture
@@ -166,6 +165,7 @@ def test_the_step_timer_stops_python_code_after_its_interval(hang):
     Python code with StepTimeout, not before its interval, and leaves no timer and no
     handler of its own behind."""
     import signal
+
     from orchestration.master.aborts import Alarm, StepTimeout, take_pending
     before = signal.getsignal(signal.SIGALRM)
     with Alarm(0.2) as alarm:
@@ -312,8 +312,8 @@ def test_step_timeout_inside_a_real_fmu_leaves_it_freeable(tmp_path, cli, dist_s
     fmi2Fatal), the master reports the timeout, and every instance is terminated and freed.
     The step timeout (75 s) is far above an initialization call (the controller's design) on
     any machine; it runs out once the plant hangs."""
-    from orchestration.ssp.cell import PAPER_SCENARIO
     from orchestration.scenario.scenario import load
+    from orchestration.ssp.cell import PAPER_SCENARIO
     N = load(PAPER_SCENARIO).coupling_divisor
     orig_run = M.Master.run
     hanging = threading.Event()
@@ -357,6 +357,7 @@ def test_timeout_during_initialization_keeps_the_working_folder(tmp_path, cli, d
     loading it). The first binary's loading waits, inside that folder, until the timeout
     stops it."""
     from fmpy import fmi1
+
     from orchestration.ssp.cell import PAPER_SCENARIO
     monkeypatch.chdir(tmp_path)
     loads = []

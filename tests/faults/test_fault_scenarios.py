@@ -3,7 +3,6 @@ line naming the file, the key and what is wrong, no traceback, nothing written."
 from __future__ import annotations
 
 import pytest
-
 from fault_helpers import write_scenario
 
 PAPER = """

@@ -11,15 +11,14 @@ import json
 
 import numpy as np
 import pytest
+from fault_helpers import cli_subprocess, write_scenario
 
 from orchestration.master import master as M
-from orchestration.ssp import ssd as S
-from orchestration.ssp import cell
 from orchestration.master.recorder import MemoryRecorder
-from orchestration.simulate.run import _apply_master_settings
 from orchestration.scenario.scenario import load
-
-from fault_helpers import cli_subprocess, write_scenario
+from orchestration.simulate.run import _apply_master_settings
+from orchestration.ssp import cell
+from orchestration.ssp import ssd as S
 
 T1, T2 = 0.5, 1.0
 

@@ -10,12 +10,11 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from fault_helpers import write_scenario, write_system
+from faulty_fmus import MODES
 
 from orchestration.ssp import archive as A
 from orchestration.ssp import ssd as S
-
-from fault_helpers import write_scenario, write_system
-from faulty_fmus import MODES
 
 
 def simulate_refused(cli, tmp_path, ssp, fmi_calls=None, code=2):

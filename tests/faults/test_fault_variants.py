@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from fault_helpers import write_scenario, write_system
+
 from orchestration.ssp.cell import PAPER_SCENARIO
 
 

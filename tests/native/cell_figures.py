@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from orchestration.scenario import expect
 from orchestration.analysis import figures as report
+from orchestration.scenario import expect
 from orchestration.simulate import run
 
 #: the largest |native - Python| of a recorded column over its largest |Python| allowed

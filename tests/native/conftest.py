@@ -9,13 +9,13 @@ import sysconfig
 from pathlib import Path
 
 import pytest
+from native_host import unpack
 
 from orchestration.build import fmus as build
+from orchestration.build import native
+from orchestration.scenario.scenario import load
 from orchestration.simulate import run
 from orchestration.ssp import cell
-from orchestration.scenario.scenario import load
-
-from native_host import unpack
 
 HERE = Path(__file__).resolve().parent
 
@@ -47,11 +47,11 @@ def python_fmu(dist) -> Path:
 @pytest.fixture(scope="session")
 def c_host(tmp_path_factory) -> Path:
     """The plain C host (tests/native/host.c), compiled with the system C compiler."""
-    cc = build.find_c_compiler()
+    cc = native.find_c_compiler()
     if cc is None or not sys.platform.startswith("linux"):
         pytest.skip("needs a C compiler on Linux")
     exe = tmp_path_factory.mktemp("host") / "host"
-    p = subprocess.run([*cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-I", str(build.fmi2_headers()),
+    p = subprocess.run([*cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-I", str(native.fmi2_headers()),
                         str(HERE / "host.c"), "-o", str(exe), "-ldl"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     return exe
@@ -61,12 +61,12 @@ def c_host(tmp_path_factory) -> Path:
 def checker(tmp_path_factory) -> Path:
     """tests/native/checker.c (the FMU Compliance Checker's calls), compiled with the system
     C compiler."""
-    cc = build.find_c_compiler()
+    cc = native.find_c_compiler()
     if cc is None or not sys.platform.startswith("linux"):
         pytest.skip("needs a C compiler on Linux")
     exe = tmp_path_factory.mktemp("checker") / "checker"
     p = subprocess.run([*cc, "-std=c99", "-O2", "-g", "-Wall", "-Wextra", "-Werror",
-                        "-I", str(build.fmi2_headers()), str(HERE / "checker.c"), "-o", str(exe),
+                        "-I", str(native.fmi2_headers()), str(HERE / "checker.c"), "-o", str(exe),
                         "-ldl"], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     return exe

@@ -11,9 +11,9 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
+from native_drive import slave
 
 from fmus.controller import fast, kinematics, law
-from native_drive import slave
 from orchestration.build import native
 
 HERE = Path(__file__).resolve().parent

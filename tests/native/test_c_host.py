@@ -22,9 +22,9 @@ import sys
 import numpy as np
 import pytest
 from fmpy import read_model_description
-
-from native_host import run_host, unpack
 from native_drive import INPUTS, rel_diff, run
+from native_host import run_host, unpack
+
 from orchestration.build import fmus as build
 
 H = 1e-3

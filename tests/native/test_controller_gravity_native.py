@@ -8,23 +8,23 @@ from __future__ import annotations
 import dataclasses
 import shutil
 
+import controller_native_drive as cd
 import numpy as np
+import plant_drive as pd
 import pytest
 from fmpy import extract, read_model_description
+from native_drive import slave
+from test_controller_native import lib  # noqa: F401 - the fixture: the compiled law hook
 
-import controller_native_drive as cd
-import plant_drive as pd
 from fmus.controller import model as ctl
 from fmus.controller.law import NoStaticSag
 from fmus.plant import model as arm_model
 from fmus.plant import statics
-from native_drive import slave
-from orchestration.simulate import run
-from orchestration.ssp import cell
 from orchestration.build import systemfiles as system
 from orchestration.scenario.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp import cell
 from orchestration.ssp.cell import SCENARIOS
-from test_controller_native import lib  # noqa: F401 - the fixture: the compiled law hook
 
 VERTICAL = dict(nom_gravity=1, K_r=20.0, K_p=200.0)
 SOFT = dict(EI1=287.08333333333337 / 100, EI2=117.58933333333334 / 100)

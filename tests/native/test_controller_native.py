@@ -22,24 +22,25 @@ import shutil
 import subprocess
 import sys
 
+import controller_native_drive as cd
 import numpy as np
 import pytest
 import scipy.linalg as sla
 from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
-
-import controller_native_drive as cd
-from fmus.controller import model as ctl
-from fmus.plant import model as arm_model
 from native_drive import slave
 from native_host import run_host
+from test_native_sources import _rebuilt
+
+from fmus.controller import model as ctl
+from fmus.plant import model as arm_model
 from orchestration.build import fmus as build
-from orchestration.validate import interface
-from orchestration.simulate import run
-from orchestration.ssp import cell
+from orchestration.build import native
 from orchestration.build import systemfiles as system
 from orchestration.scenario.scenario import load
-from test_native_sources import _rebuilt
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.validate import interface
 
 #: agreement of the C design with scipy's, and of the FMU outputs with the Python FMU's
 #: (relative to the largest magnitude of each matrix / output): measured 1e-12 and 2e-11
@@ -68,7 +69,7 @@ def c_fmu(dist):
 
 @pytest.fixture(scope="module")
 def lib(tmp_path_factory):
-    cc = build.find_c_compiler()
+    cc = native.find_c_compiler()
     if cc is None:
         pytest.skip("needs a C compiler")
     return cd.compile_hook(cc, tmp_path_factory.mktemp("ctl_hook"))

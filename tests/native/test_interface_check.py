@@ -8,8 +8,8 @@ import zipfile
 
 import pytest
 
-from orchestration.validate import interface
 from orchestration.cli.main import main
+from orchestration.validate import interface
 
 
 def altered(src, dest, edits):

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
-
 from native_drive import INPUTS, slave, straight_table
+
 from orchestration.validate import interface
 
 

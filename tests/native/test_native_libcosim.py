@@ -19,15 +19,15 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
-from orchestration.scenario import expect
-from orchestration.hosts import libcosim as interop
-from orchestration.ssp import ssd as S
-from orchestration.ssp import cell
-from orchestration.build import systemfiles as system
-from orchestration.scenario.scenario import load
-from orchestration.ssp.wiring import read_model
 from cell_figures import RTOL, columns_rel, figures, printed
+
+from orchestration.build import systemfiles as system
+from orchestration.hosts import libcosim as interop
+from orchestration.scenario import expect
+from orchestration.scenario.scenario import load
+from orchestration.ssp import cell
+from orchestration.ssp import ssd as S
+from orchestration.ssp.wiring import read_model
 
 pytest.importorskip("libcosimpy")
 

@@ -20,13 +20,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-
 from cell_figures import RTOL, columns_rel, figures, printed
+
+from orchestration.build import systemfiles as system
 from orchestration.scenario import expect
+from orchestration.scenario.scenario import load
 from orchestration.simulate import run
 from orchestration.ssp import cell
-from orchestration.build import systemfiles as system
-from orchestration.scenario.scenario import load
 from orchestration.ssp.ssd import read_ssp
 from orchestration.ssp.wiring import check_system
 

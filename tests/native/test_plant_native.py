@@ -24,20 +24,20 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
-
 from native_drive import slave
 from native_host import run_host
-from orchestration.validate import interface
-from orchestration.simulate import run
-from orchestration.ssp import cell
-from orchestration.scenario.scenario import load
-from fmus import params as record
-from fmus.plant import fast, integrators, model
-from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
 from plant_drive import INPUTS, OUTPUTS, T, column_rel_diff, drive, random_table
 from plant_native_probe import Probe, compile_probe, flat_constants
 from plant_twin import constants_from_flat, dop853_sequential, run_model
 from test_native_sources import _rebuilt
+
+from fmus import params as record
+from fmus.plant import fast, integrators, model
+from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
+from orchestration.scenario.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.validate import interface
 
 #: arms of the agreement tests: the default lab arm, De Luca & Siciliano's reference set,
 #: the lab arm with gravity and more damping, and without rotor inertias

@@ -15,11 +15,11 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
-
 from native_drive import slave
 from native_host import run_host
-from orchestration.validate import interface
 from trajectory_drive import INPUTS, OUTPUTS, STAMPED, T, drive, random_table, random_times
+
+from orchestration.validate import interface
 
 
 @pytest.fixture(scope="module")

@@ -13,14 +13,14 @@ from pathlib import Path
 
 import numpy as np
 
-from orchestration.scenario import expect
 from orchestration.analysis import figures as report
+from orchestration.scenario import expect
+from orchestration.scenario.scenario import load
 from orchestration.simulate import run
 from orchestration.ssp import cell
-from orchestration.validate.checks import ssp_schema_problems
-from orchestration.scenario.scenario import load
 from orchestration.ssp.ssd import read_ssp
 from orchestration.ssp.wiring import check_system
+from orchestration.validate.checks import ssp_schema_problems
 
 SENSED = cell.SCENARIOS / "paper_experiment_sensed.toml"
 EXACT = cell.SCENARIOS / "paper_experiment.toml"

@@ -12,6 +12,7 @@ from fmpy.util import read_csv
 from fmpy.validation import validate_fmu
 
 from orchestration.cli.main import main
+
 from tests.swap.native_pd import build_pd_native
 from tests.swap.test_tutorial import build_tutorial_controller
 

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import pytest
 
-from orchestration.validate import interface
 from orchestration.cli.main import main
 from orchestration.ssp.ssd import read_ssp
 from orchestration.ssp.wiring import Var, check_system, unit_problem
+from orchestration.validate import interface
+
 from tests.native.test_interface_check import altered
 
 ROLES = ("Plant", "Process", "Trajectory", "Controller")

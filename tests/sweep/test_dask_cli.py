@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from orchestration.sweep import command
 from orchestration.sweep import results as R
+from orchestration.sweep import run as command
 
 from .conftest import write_study
 
@@ -48,6 +48,7 @@ def test_study_on_dask_scheduler_and_workers(tmp_path, base, dist_system):
                  "--host", "127.0.0.1", "--no-dashboard"],
                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         import distributed
+
         # bounds on starting two worker processes (seconds on a quiet machine): hang
         # detectors, far above what a slow or loaded machine takes
         with distributed.Client(address, timeout="120s") as c:

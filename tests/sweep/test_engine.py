@@ -14,8 +14,8 @@ import psutil
 import pytest
 
 from orchestration.cli import main as cli
-from orchestration.sweep import command
 from orchestration.sweep import results as R
+from orchestration.sweep import run as command
 
 from .conftest import write_study
 

@@ -8,8 +8,8 @@ import subprocess
 import sys
 import time
 
-from orchestration.sweep import command
 from orchestration.sweep import results as R
+from orchestration.sweep import run as command
 
 from .conftest import write_study
 

@@ -62,6 +62,7 @@ def test_an_unknown_unit_names_the_variable(xml):
 
 def test_pythonfmus_own_builder_makes_a_valid_fmu_of_a_slave(tmp_path):
     from pythonfmu.builder import FmuBuilder
+
     from orchestration.build import fmus as build
     script = build.stage("trajectory", tmp_path / "stage")
     try:

@@ -2,7 +2,7 @@
 
 The whole build (the four FMUs, the C process FMU, both SSPs and the system FMU) runs twice
 into two folders; every artifact must be byte-identical. The guid of each pythonfmu FMU is
-recomputed here from the FMU's entries (the definition in orchestration/build/reproducible.py),
+recomputed here from the FMU's entries (the definition in orchestration/reproducible.py),
 and every stamp (zip entries, generationDateAndTime) is the last commit's time.
 """
 from __future__ import annotations
@@ -19,10 +19,11 @@ from pathlib import Path
 import pytest
 
 from orchestration.build import fmus as build
+from orchestration.build import native
 from orchestration.build import systemfiles as system
-from orchestration.build.reproducible import FALLBACK_EPOCH, source_epoch, write_zip
+from orchestration.reproducible import FALLBACK_EPOCH, source_epoch, write_zip
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ("fmus/Plant.fmu", "fmus/Process.fmu", "fmus/Trajectory.fmu", "fmus/Controller.fmu",
              "fmus/ProcessNative.fmu", "DeburringSystem.ssp", "DeburringSystemNative.ssp",
              "DeburringSystem.fmu")
@@ -32,7 +33,7 @@ PYTHON_FMUS = ("fmus/Plant.fmu", "fmus/Process.fmu", "fmus/Trajectory.fmu",
 
 @pytest.fixture(scope="module")
 def two_builds(tmp_path_factory):
-    if build.find_c_compiler() is None:
+    if native.find_c_compiler() is None:
         pytest.skip("no C compiler: ProcessNative.fmu and DeburringSystemNative.ssp not built")
     out = []
     for tag in ("first", "second"):

@@ -17,12 +17,11 @@ import json
 import numpy as np
 import pytest
 from fmpy.util import read_csv
-
-from orchestration.simulate import run
-from orchestration.scenario.scenario import load
-from orchestration.ssp.cell import SCENARIOS
 from test_paper_scenario import profile_feeds
 
+from orchestration.scenario.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp.cell import SCENARIOS
 
 
 @pytest.fixture(scope="module")

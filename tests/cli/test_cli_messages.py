@@ -2,8 +2,9 @@
 own messages, a list of problems is a header and a line each."""
 from __future__ import annotations
 
-from orchestration.cli.main import built_files, main
+from orchestration.cli.main import main
 from orchestration.ssp.cell import PAPER_SCENARIO
+from orchestration.validate.command import built_files
 
 
 def _run(capsys, *argv):

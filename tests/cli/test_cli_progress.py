@@ -47,6 +47,7 @@ class _Clock:
 
 def test_pacer_sleeps_to_real_time_and_counts_overruns():
     from orchestration.simulate.progress import Pacer
+
     # 10 macro steps of 0.1 s at real time: 0.02 s of work each, the 6th takes 0.25 s
     cost = [0.02] * 10
     cost[5] = 0.25

@@ -77,6 +77,7 @@ def test_plant_outputs_read_one_by_one_equal_those_read_together(dist, tmp_path)
     the energy is the model's total energy of the state the coordinates give."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+
     from fmus.plant import model
     from fmus.plant.slave import PlantFmuParams
     path = str(dist / "fmus" / "Plant.fmu")
@@ -148,8 +149,9 @@ def test_plant_fmu_equals_pure_functions(dist):
 
 
 def test_plant_mode_frequencies_are_calculated_parameters(dist):
-    from fmpy import read_model_description, extract
+    from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
+
     from fmus.plant import model
     path = str(dist / "fmus" / "Plant.fmu")
     md = read_model_description(path)
@@ -177,9 +179,10 @@ def test_plant_fmu_refuses_bad_parameter(dist):
     """A non-positive EI fails initialization with an error message naming the parameter,
     and the instance refuses to step (fmi2Discard). The slave does not raise: pythonfmu
     0.7.0 would report fmi2Fatal and then release the slave's objects twice."""
-    from fmpy import read_model_description, extract
-    from fmpy.fmi2 import FMU2Slave
+    from fmpy import extract, read_model_description
     from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import FMU2Slave
+
     from orchestration.master.instance import Logger
     path = str(dist / "fmus" / "Plant.fmu")
     md = read_model_description(path)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from fmus.copies import MANY_COPIES
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 LOOP = textwrap.dedent("""
     import json, sys, warnings

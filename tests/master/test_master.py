@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from orchestration.master import master as M
-from orchestration.ssp import ssd as S
-from orchestration.ssp import cell
 from orchestration.build import systemfiles as system
-from orchestration.ssp import wiring as W
+from orchestration.master import master as M
 from orchestration.master.recorder import CsvRecorder
 from orchestration.scenario.scenario import load
+from orchestration.ssp import cell
+from orchestration.ssp import ssd as S
+from orchestration.ssp import wiring as W
 
 
 @pytest.fixture(scope="module")
@@ -159,8 +159,8 @@ def test_initial_outputs_are_exchanged_before_the_first_step(spec):
     from bench.inprocess import cell_from_scenario
     from fmus.trajectory import model as tm
     from orchestration.master.recorder import MemoryRecorder
-    from orchestration.simulate.run import _apply_master_settings
     from orchestration.scenario.scenario import apply_start
+    from orchestration.simulate.run import _apply_master_settings
     sc = load(cell.PAPER_SCENARIO)
     sc.start["r_t"] = -0.06
     apply_start(sc)

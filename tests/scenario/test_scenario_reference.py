@@ -6,10 +6,9 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from orchestration.scenario import expect
-from orchestration.scenario import scenario
+from orchestration.scenario import expect, scenario
 
-DOC = Path(__file__).resolve().parent.parent / "docs" / "scenarios.md"
+DOC = Path(__file__).resolve().parents[2] / "docs" / "scenarios.md"
 
 
 def documented() -> dict[str, set[str]]:

@@ -10,10 +10,9 @@ import textwrap
 import numpy as np
 import pytest
 from fmpy.util import read_csv
+from test_recorder import AWKWARD
 
 from orchestration.master.recorder import CsvRecorder, NpyRecorder, OutputError, recorder_for
-
-from test_recorder import AWKWARD
 
 
 def _same(a, b) -> bool:

@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 from orchestration.master import master as M
-from orchestration.simulate import run
-from orchestration.ssp import cell
 from orchestration.master.recorder import MemoryRecorder
 from orchestration.scenario.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp import cell
 from orchestration.ssp.ssd import read_ssp
 
 

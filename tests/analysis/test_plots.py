@@ -141,5 +141,5 @@ def test_the_variants_figure_labels_its_references():
 def test_what_is_not_imported(code, absent):
     probe = f"{code}\nimport sys\nprint(sorted(m for m in {absent!r} if m in sys.modules))"
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                         check=True, cwd=Path(__file__).resolve().parent.parent).stdout.strip().splitlines()[-1]
+                         check=True, cwd=Path(__file__).resolve().parents[2]).stdout.strip().splitlines()[-1]
     assert out == "[]"

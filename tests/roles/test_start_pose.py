@@ -18,8 +18,8 @@ from fmus.process.slave import Process
 from fmus.sensors.slave import Sensors
 from fmus.trajectory.model import TrajectoryParams
 from fmus.trajectory.slave import Trajectory
-from orchestration.ssp import cell
 from orchestration.scenario.scenario import load
+from orchestration.ssp import cell
 
 SLAVES = {"Plant": Plant, "Process": Process, "Trajectory": Trajectory,
           "Controller": Controller, "Sensors": Sensors}

@@ -16,13 +16,13 @@ pytest.importorskip("libcosimpy")
 
 from fmpy import simulate_fmu  # noqa: E402
 
+from orchestration.build import systemfiles as system
 from orchestration.hosts import libcosim as interop  # noqa: E402
 from orchestration.master import master as M
-from orchestration.ssp import ssd as S
-from orchestration.ssp import cell
-from orchestration.build import systemfiles as system
 from orchestration.master.recorder import MemoryRecorder  # noqa: E402
 from orchestration.scenario.scenario import load  # noqa: E402
+from orchestration.ssp import cell
+from orchestration.ssp import ssd as S
 
 T, DIV = 0.004, 10
 

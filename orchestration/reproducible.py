@@ -19,7 +19,7 @@ import uuid
 import zipfile
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parent.parent
 
 #: 1980-01-01T00:00:00Z, the earliest time a zip entry can hold
 FALLBACK_EPOCH = 315532800

@@ -11,8 +11,8 @@ from fmpy.ssp.ssd import read_ssd as fmpy_read_ssd
 
 from orchestration.cli import main as cli
 from orchestration.ssp import ssd as S
+from orchestration.ssp.cell import CONNECTIONS, COUPLING_CONNECTIONS
 from orchestration.validate.checks import ssd_schema_problems, ssp_schema_problems, validate_ssp
-from orchestration.ssp.cell import COUPLING_CONNECTIONS, CONNECTIONS
 
 SSPS = ("DeburringSystem.ssp", "DeburringSystemNative.ssp")
 
@@ -38,7 +38,7 @@ def test_fmpy_reads_our_ssp_against_the_schema(dist_system, name, tmp_path):
 @pytest.mark.parametrize("name", SSPS + ("DeburringSystemSensed.ssp",))
 def test_every_parameter_set_carries_the_one_shared_name(dist_system, name):
     """One name for every component's ParameterSet: a host that applies one named set at
-    initialization (ecos, tests/test_hosts.py) applies all of them."""
+    initialization (ecos, tests/hosts/test_hosts.py) applies all of them."""
     text = zipfile.ZipFile(dist_system / name).read("SystemStructure.ssd").decode()
     names = re.findall(r'<ssv:ParameterSet [^>]*name="([^"]*)"', text)
     assert len(names) == text.count("<ssd:ParameterBinding>") >= 4

@@ -15,9 +15,10 @@ from pathlib import Path
 import pytest
 
 from orchestration.build import fmus as build
-from orchestration.build.bundle import (BundleError, Package, carried_imports, import_closure, stage_packages)
+from orchestration.build.bundle import (BundleError, Package, carried_imports, import_closure,
+                                        stage_packages)
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 #: a package whose slave imports in every way a module of ours may
 TREE = {

@@ -5,7 +5,7 @@ system file as under Gauss-Seidel, what the stamps of the tool state do there (t
 without them, eq. 4 as published and the held force), the controller's one-sample compute
 delay, and a step that cannot be taken stopping libcosim with an error.
 
-Figures as ``tests/test_paper_scenario.py`` targets them: RMS(f_t - f_td) <= 10 % of f_td,
+Figures as ``tests/simulate/test_paper_scenario.py`` targets them: RMS(f_t - f_td) <= 10 % of f_td,
 the feed within 10 % of (f_td - b3) / b1, RMS(lambda - lambda_d) <= 2 % of lambda_d; over
 the whole 12 s, the paper scenario's own [expect] criteria on the summary the master
 writes (``orchestration/analysis/figures.py``, ``orchestration/scenario/expect.py``)."""
@@ -13,25 +13,24 @@ from __future__ import annotations
 
 import math
 
+import hostruns
 import numpy as np
 import pytest
-
 from fmpy.util import read_csv
 
-import hostruns
 from bench import inprocess as ip
 from fmus.controller import model as cm
 from fmus.controller.slave import Controller
 from fmus.process import model as prm
-from orchestration.hosts import ecos
-from orchestration.scenario import expect
-from orchestration.hosts import libcosim as interop
 from orchestration.analysis import figures as report
-from orchestration.simulate import run
-from orchestration.ssp import ssd as S
-from orchestration.ssp import cell
 from orchestration.build import systemfiles as system
+from orchestration.hosts import ecos
+from orchestration.hosts import libcosim as interop
+from orchestration.scenario import expect
 from orchestration.scenario.scenario import load
+from orchestration.simulate import run
+from orchestration.ssp import cell
+from orchestration.ssp import ssd as S
 
 T = 1.0 / 300.0
 F_TD, LAMBDA_D = 0.5, 2.0

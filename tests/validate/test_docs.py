@@ -3,7 +3,7 @@ from pathlib import Path
 
 from orchestration.validate import docs
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_interface_tables_are_current(dist):

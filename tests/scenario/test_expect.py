@@ -8,8 +8,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from orchestration.scenario import expect
 from orchestration.analysis import figures as report
+from orchestration.scenario import expect
 from orchestration.scenario.scenario import ScenarioError, parse
 from orchestration.ssp.cell import PAPER_SCENARIO
 

@@ -10,11 +10,12 @@ import numpy as np
 import pytest
 from fmpy.util import read_csv
 
-from bench import inprocess as ip, reference as rf
+from bench import inprocess as ip
+from bench import reference as rf
 from fmus.process import model as prm
+from orchestration.scenario.scenario import load
 from orchestration.simulate import run
 from orchestration.ssp import cell
-from orchestration.scenario.scenario import load
 
 
 @pytest.fixture(scope="module")

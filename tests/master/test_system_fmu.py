@@ -11,9 +11,9 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
+from orchestration.scenario.scenario import load
 from orchestration.simulate import run
 from orchestration.ssp import cell
-from orchestration.scenario.scenario import load
 
 STOP = 0.5
 
@@ -63,9 +63,10 @@ def _variables(dist_system):
 
 def test_every_scenario_parameter_is_exposed_from_its_record(dist_system):
     from fmus.params import fields
+    from orchestration.master.system_slave import RECORDS
     from orchestration.scenario.scenario import START_KEYS, component_records
     from orchestration.ssp.cell import COMPONENTS
-    from orchestration.master.system_slave import RECORDS
+
     # the system FMU wraps DeburringSystem.ssp: the records of its components
     records = {c: r for c, r in component_records().items() if c in COMPONENTS}
     assert RECORDS == records
@@ -96,6 +97,7 @@ def test_defaults_are_the_ssp_values(dist_system, tmp_path):
 
 def _cli_run(dist_system, tmp_path, scenario, *sets, stop=0.2):
     from fmpy.util import read_csv
+
     from orchestration.cli import main as cli
     out = tmp_path / "cli"
     args = ["simulate", str(scenario), "--dist", str(dist_system), "--out", str(out),
@@ -146,8 +148,8 @@ def test_a_start_pose_set_on_the_fmu_acts_as_a_scenario_start(dist_system, tmp_p
 
 
 def test_the_start_pose_is_the_scenario_loaders():
-    from orchestration.scenario.scenario import apply_start, load
     from orchestration.master.system_slave import start_pose
+    from orchestration.scenario.scenario import apply_start, load
     sc = load(cell.PAPER_SCENARIO)
     for start in ({"r_t": 0.03, "r_n": 0.002, "elbow": -1}, {"r_t": -0.08, "r_n": 0.0, "elbow": 1}):
         sc.start = dict(start)

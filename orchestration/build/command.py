@@ -1,0 +1,50 @@
+"""``deburr build`` (the FMUs and the standard system files into DIST) and ``deburr system``
+(the standard system, with ``--use`` swaps, as one SSP): their parsers and handlers. The
+handlers import what they run only when called."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import CliError, Exit
+from ..scenario.options import add_use_options
+
+
+def add_parsers(sub) -> None:
+    p = sub.add_parser("build", help="build the FMUs, the SSP and the system FMU into DIST")
+    p.add_argument("--dist", default="dist")
+    p.add_argument("--only", action="append", metavar="ROLE",
+                   help="build only this FMU role (plant, process, trajectory, controller)")
+    p.set_defaults(func=build)
+    p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP")
+    p.add_argument("-o", "--output", required=True, metavar="FILE.ssp")
+    p.add_argument("--scenario", help="the parameter values to bind (default: the paper's)")
+    p.add_argument("--dist", default="dist")
+    add_use_options(p)
+    p.set_defaults(func=system)
+
+
+def build(args) -> int:
+    from . import fmus
+    for role in args.only or []:
+        if role not in fmus.ROLES:
+            raise CliError(f"unknown FMU role {role!r}; known: {', '.join(fmus.ROLES)}")
+    dist = Path(args.dist)
+    for f in fmus.build_all(dist, roles=args.only or None):
+        print(f"built {f}")
+    if not args.only:
+        from . import systemfiles
+        for f in systemfiles.build_system(dist):
+            print(f"built {f}")
+    return Exit.OK
+
+
+def system(args) -> int:
+    from ..scenario.swaps import parse_use
+    from ..ssp.cell import PAPER_SCENARIO
+    from . import systemfiles
+    out = systemfiles.build_ssp(Path(args.dist), Path(args.scenario) if args.scenario else
+                                PAPER_SCENARIO, name=Path(args.output).stem,
+                                use=parse_use(args.use), out=Path(args.output),
+                                strict=args.strict)
+    print(f"wrote {out}")
+    return Exit.OK

@@ -1,0 +1,146 @@
+"""``deburr sweep STUDY.toml --out DIR``: check every case, run those not done yet on Dask,
+write the results as they come (:mod:`.results`) and the plots at the end (:mod:`.plots`).
+
+Exit status: 0 when every case has its row (a failed case is a row with its status and
+message), 4 when the engine lost cases (a case that killed every worker it reached), 130
+when interrupted (the finished cases are kept; ``--resume`` or the same command again runs
+the others).
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+from ..master.aborts import Interrupted
+from ..scenario import scenario as scen
+from ..ssp.archive import SystemFileError
+from . import cases as C
+from . import results as R
+from . import study as S
+
+
+def _check_same_study(out: Path, st: S.Study, text_hash: str, resume: bool) -> None:
+    """Refuse a folder holding another study's results, unless ``--resume`` (which keeps
+    the cases of the folder that this study has too)."""
+    try:
+        prev = json.loads((out / "study.json").read_text())
+    except (OSError, ValueError):
+        return
+    if prev.get("study_sha256") != text_hash and not resume:
+        raise S.StudyError(f"{out} holds the results of another study ({prev.get('file')}); "
+                           "give --resume to reuse its matching cases, or another --out")
+
+
+def prepare(study_path: Path, dist: Path):
+    """The study, its cases and the system file's bytes and hash, all checked."""
+    st = S.load(study_path)
+    try:
+        base = scen.load(st.scenario) if st.scenario.is_file() else None
+    except scen.ScenarioError as exc:
+        raise S.StudyError(f"{st.path}: base scenario: {exc}") from None
+    if base is None:
+        raise S.StudyError(f"{st.path}: scenario = {st.scenario}: no such file")
+    ssp = C.system_path(base, dist)
+    if not ssp.is_file():
+        C.expand(st, "")             # the study's own errors first
+        raise SystemFileError(f"system file {ssp} not found: run `deburr build` first")
+    data = ssp.read_bytes()
+    ssp_hash = hashlib.sha256(data).hexdigest()
+    return st, C.expand(st, ssp_hash), data, ssp_hash
+
+
+def run_study(study_path: Path, out: Path, dist: Path, workers: int | None = None,
+              scheduler: str | None = None, resume: bool = False, quiet: bool = False,
+              security=None, plot: bool = True) -> int:
+    st, cases, ssp_bytes, ssp_hash = prepare(Path(study_path), Path(dist))
+    if workers is not None and workers < 1:
+        raise S.StudyError(f"--workers {workers}: must be >= 1")
+    text_hash = hashlib.sha256(Path(study_path).read_bytes()).hexdigest()
+    # orchestration.simulate.run (the master, fmpy): once the study and its cases are checked
+    from ..simulate.run import check_output_dir
+    check_output_dir(out)
+    _check_same_study(out, st, text_hash, resume)
+    records = R.read_done(out, cases)
+    R.write_json(out / "study.json", {
+        "study": st.name, "description": st.description, "file": str(study_path),
+        "study_sha256": text_hash, "system_sha256": ssp_hash, "keys": st.keys,
+        "figures": list(st.figures), "cases": [c.id for c in cases]})
+    todo = [c for c in cases if c.id not in records]
+    by_index = {c.index: c for c in todo}
+    run_id = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
+    print(f"{st.name}: {len(cases)} cases, {len(cases) - len(todo)} done before, "
+          f"{len(todo)} to run", file=sys.stderr)
+    old_term = signal.signal(signal.SIGTERM, signal.default_int_handler)
+    lost = 0
+    try:
+        if todo:
+            # Dask and its cluster: once the study and every case are fit to run
+            from . import engine
+            with engine.client(workers, scheduler, security) as c:
+                threads = sum(c.nthreads().values())
+                link = c.dashboard_link if engine.has_dashboard() else "off (needs bokeh)"
+                print(f"{st.name}: {threads} worker(s) at {c.scheduler.address}; dashboard "
+                      f"{link}", file=sys.stderr)
+                prog = engine.Progress(st.name, len(todo), len(cases) - len(todo), threads,
+                                       quiet)
+                last = 0.0
+                try:
+                    for d in engine.run_cases(c, [(k.index, k.scenario) for k in todo],
+                                              ssp_bytes, ssp_hash, st.keep_csv,
+                                              st.case_timeout):
+                        case = by_index[d.index]
+                        records[case.id] = R.write_case(out, case, d.reply, run_id)
+                        lost += d.reply.status == "lost"
+                        prog.update(d.reply.status == "ok")
+                        if time.monotonic() - last > 1.0:
+                            R.write_table(out, st, cases, records)
+                            last = time.monotonic()
+                finally:
+                    prog.show(force=True)
+                    prog.close()
+                    R.write_table(out, st, cases, records)
+    except KeyboardInterrupt:
+        R.write_table(out, st, cases, records)
+        n = sum(1 for c in cases if c.id in records)
+        raise Interrupted(f"interrupted: {n} of {len(cases)} cases done and kept in {out}; "
+                          "run again with --resume for the others") from None
+    finally:
+        signal.signal(signal.SIGTERM, old_term)
+    R.write_table(out, st, cases, records)
+    written = []
+    if plot:
+        from . import plots  # matplotlib: at the end only
+        written = plots.plot(out, st, cases, records)
+    counts = {}
+    for c in cases:
+        s = records.get(c.id, {}).get("status", "missing")
+        counts[s] = counts.get(s, 0) + 1
+    print(f"{st.name}: " + ", ".join(f"{n} {s}" for s, n in sorted(counts.items()))
+          + f"; wrote {out / 'study.csv'}" + (f" and {len(written)} plot(s) in {out / 'plots'}"
+                                             if written else ""))
+    return 4 if lost else 0
+
+
+def security(args):
+    """The TLS settings of ``--tls-ca-file``, ``--tls-cert``, ``--tls-key`` (None: none)."""
+    given = {k: getattr(args, k) for k in ("tls_ca_file", "tls_cert", "tls_key")}
+    if not any(given.values()):
+        return None
+    missing = [f"--{k.replace('_', '-')}" for k, v in given.items() if not v]
+    if missing:
+        raise S.StudyError(f"TLS needs --tls-ca-file, --tls-cert and --tls-key; missing "
+                           f"{', '.join(missing)}")
+    for k, v in given.items():
+        if not Path(v).is_file():
+            raise S.StudyError(f"--{k.replace('_', '-')} {v}: no such file")
+    # distributed's security settings: only when TLS is asked for
+    from distributed.security import Security
+    return Security(tls_ca_file=given["tls_ca_file"], tls_client_cert=given["tls_cert"],
+                    tls_client_key=given["tls_key"], tls_scheduler_cert=given["tls_cert"],
+                    tls_scheduler_key=given["tls_key"], tls_worker_cert=given["tls_cert"],
+                    tls_worker_key=given["tls_key"], require_encryption=True)

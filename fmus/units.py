@@ -7,6 +7,7 @@ from :data:`UNITS`.
 """
 from __future__ import annotations
 
+import math
 import re
 
 #: SI base-unit exponents of the symbols our unit strings are made of
@@ -50,3 +51,8 @@ class _Units(dict):
 
 #: unit string -> base-unit exponents, computed on first use
 UNITS = _Units()
+
+#: the scaled units a scenario value may carry: unit -> (the FMU's unit, factor)
+SCALE = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "ms": ("s", 1e-3),
+         "deg": ("rad", math.pi / 180.0), "g": ("kg", 1e-3), "mN": ("N", 1e-3),
+         "kN": ("N", 1e3), "mm/s": ("m/s", 1e-3), "kHz": ("Hz", 1e3)}

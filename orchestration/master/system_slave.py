@@ -31,7 +31,6 @@ import atexit
 import dataclasses
 import hashlib
 import shutil
-import sys
 import tempfile
 from pathlib import Path
 

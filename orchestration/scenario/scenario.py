@@ -55,9 +55,9 @@ from fmus.process import edge as E
 from fmus.process.model import ProcessParams
 from fmus.sensors.params import SensorsParams
 from fmus.trajectory.model import TrajectoryParams
+from fmus.units import SCALE as _SCALE
 
 from ..errors import InputError
-from ..ssp.wiring import SCALE as _SCALE
 from ..suggest import did_you_mean
 from .expect import Criterion, check_relative, parse_criteria
 from .swaps import parse_table

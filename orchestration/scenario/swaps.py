@@ -18,12 +18,12 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fmus.units import UNITS, UnitError
+from fmus.units import SCALE, UNITS, UnitError
 
 from ..errors import InputError
 from ..ssp.archive import SystemFileError
 from ..ssp.ssd import SystemSpec
-from ..ssp.wiring import SCALE, check_system, read_model, unit_warnings
+from ..ssp.wiring import check_system, read_model, unit_warnings
 
 #: the roles of the standard system a file may take (Sensors: of the sensed cell)
 ROLES = ("Plant", "Process", "Trajectory", "Controller", "Sensors")

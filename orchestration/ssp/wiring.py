@@ -6,19 +6,13 @@ connection edges output -> input, ModelStructure dependencies input -> output)."
 from __future__ import annotations
 
 import graphlib
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fmpy import read_model_description
+from fmus.units import SCALE
 
 from .archive import SystemFileError, check_zip
 from .ssd import ComponentSpec, SystemSpec
-
-#: scaled units a scenario value may carry: unit -> (the FMU's unit, factor)
-SCALE = {"mm": ("m", 1e-3), "cm": ("m", 1e-2), "km": ("m", 1e3), "ms": ("s", 1e-3),
-         "deg": ("rad", math.pi / 180.0), "g": ("kg", 1e-3), "mN": ("N", 1e-3),
-         "kN": ("N", 1e3), "mm/s": ("m/s", 1e-3), "kHz": ("Hz", 1e3)}
 
 
 @dataclass
@@ -55,6 +49,7 @@ def read_model(path: Path) -> ModelInfo:
     """Read an FMU's modelDescription into a :class:`ModelInfo` (safe extraction check)."""
     check_zip(path, "FMU", "modelDescription.xml")
     try:
+        from fmpy import read_model_description  # the FMI layer: once a file is read
         md = read_model_description(str(path), validate=False)
     except Exception as exc:  # noqa: BLE001
         raise SystemFileError(f"{path}: cannot read modelDescription.xml: {exc}") from None

@@ -178,7 +178,7 @@ def test_each_fmu_bundles_exactly_the_import_closure_of_its_slave(dist, tmp_path
 def test_the_system_fmu_bundles_exactly_the_import_closure_of_its_slave(dist_system, tmp_path):
     py, other = _bundled(dist_system / "DeburringSystem.fmu", "_deburr_system")
     assert py == _modulefinder_closure(tmp_path, "orchestration.master.system_slave")
-    assert {"system_slave.py", "master.py", "ssp.py", "components.py"} <= py and other == set()
+    assert {"master/system_slave.py", "master/master.py", "ssp/ssd.py", "ssp/wiring.py"} <= py and other == set()
     py, other = _bundled(dist_system / "DeburringSystem.fmu", "_deburr_system_fmus")
     closure = _modulefinder_closure(tmp_path, "orchestration.master.system_slave", "fmus")
     assert py == closure

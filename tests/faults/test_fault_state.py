@@ -17,7 +17,7 @@ from orchestration.master import master as M
 from orchestration.master.recorder import MemoryRecorder
 from orchestration.scenario.scenario import load
 from orchestration.simulate.run import _apply_master_settings
-from orchestration.ssp import cell
+from orchestration.ssp.cell import PAPER_SCENARIO
 from orchestration.ssp import ssd as S
 
 T1, T2 = 0.5, 1.0
@@ -26,7 +26,7 @@ T1, T2 = 0.5, 1.0
 @pytest.fixture(scope="module")
 def cell(dist_system, tmp_path_factory):
     """A factory of fresh masters of the real cell with the paper scenario's settings."""
-    sc = load(cell.PAPER_SCENARIO)
+    sc = load(PAPER_SCENARIO)
     spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path_factory.mktemp("cell"))
 
     def make():
@@ -76,11 +76,11 @@ def test_same_scenario_twice_gives_identical_csv(tmp_path, cli, dist_system):
     outs = []
     for k in range(2):
         out = tmp_path / f"run{k}"
-        code, _, err = cli("simulate", cell.PAPER_SCENARIO, "--out", out, *args)
+        code, _, err = cli("simulate", PAPER_SCENARIO, "--out", out, *args)
         assert code == 0, err
         outs.append(out / "paper_simulation.csv")
     out = tmp_path / "fresh"
-    proc = cli_subprocess("simulate", cell.PAPER_SCENARIO, "--out", out, *args)
+    proc = cli_subprocess("simulate", PAPER_SCENARIO, "--out", out, *args)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 0, err
     outs.append(out / "paper_simulation.csv")
@@ -160,15 +160,15 @@ def test_leaving_out_a_hidden_state_changes_the_continuation(cell, one_run, paus
 def test_save_state_and_resume_from_the_command_line(tmp_path, cli, dist_system):
     args = ["--dist", dist_system, "--quiet"]
     whole, part = tmp_path / "whole", tmp_path / "part"
-    code, _, err = cli("simulate", cell.PAPER_SCENARIO, "--out", whole, "--no-ablations",
+    code, _, err = cli("simulate", PAPER_SCENARIO, "--out", whole, "--no-ablations",
                        "--stop-time", "1.0", *args)
     assert code == 0, err
     state = tmp_path / "t05.state"
-    code, out, err = cli("simulate", cell.PAPER_SCENARIO, "--out", part, "--stop-time", "0.5",
+    code, out, err = cli("simulate", PAPER_SCENARIO, "--out", part, "--stop-time", "0.5",
                          "--save-state", state, *args)
     assert code == 0, err
     assert state.exists() and f"state {state}" in out
-    code, _, err = cli("simulate", cell.PAPER_SCENARIO, "--out", part, "--stop-time", "1.0",
+    code, _, err = cli("simulate", PAPER_SCENARIO, "--out", part, "--stop-time", "1.0",
                        "--resume", state, *args)
     assert code == 0, err
     a = (whole / "paper_simulation.csv").read_bytes()
@@ -183,9 +183,9 @@ def test_resume_from_a_bad_state_file(tmp_path, cli, dist_system, chain):
     bad = tmp_path / "bad.state"
     bad.write_text("{not json")
     args = ["--dist", dist_system, "--quiet", "--out", out, "--stop-time", "1.0"]
-    code, _, err = cli("simulate", cell.PAPER_SCENARIO, "--resume", bad, *args)
+    code, _, err = cli("simulate", PAPER_SCENARIO, "--resume", bad, *args)
     assert code == 2 and "not a saved master state" in err
-    code, _, err = cli("simulate", cell.PAPER_SCENARIO, "--resume", tmp_path / "nope", *args)
+    code, _, err = cli("simulate", PAPER_SCENARIO, "--resume", tmp_path / "nope", *args)
     assert code == 2 and "cannot read the state file" in err
     # the state of another system
     with M.Master(S.read_ssp(chain(), tmp_path / "x")) as m:
@@ -194,14 +194,14 @@ def test_resume_from_a_bad_state_file(tmp_path, cli, dist_system, chain):
     other.write_text(json.dumps({"format": M.Master.STATE_FORMAT, "components": {"Src": {}},
                                  "start_time": 0.0, "h_micro": 0.1, "algorithm": "gauss-seidel",
                                  "m": 1, "time": 0.1}))
-    code, _, err = cli("simulate", cell.PAPER_SCENARIO, "--resume", other, *args)
+    code, _, err = cli("simulate", PAPER_SCENARIO, "--resume", other, *args)
     assert code == 2 and "the saved state is of components ['Src'], this system has" in err
 
 
 def test_resume_without_the_results_to_continue(tmp_path, cli, dist_system, paused):
     state = tmp_path / "s.state"
     state.write_bytes(paused[1])
-    code, _, err = cli("simulate", cell.PAPER_SCENARIO, "--dist", dist_system, "--quiet",
+    code, _, err = cli("simulate", PAPER_SCENARIO, "--dist", dist_system, "--quiet",
                        "--out", tmp_path / "empty", "--resume", state)
     assert code == 2 and "paper_simulation.csv, which does not exist" in err
 

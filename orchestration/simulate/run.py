@@ -26,6 +26,7 @@ import shutil
 import sys
 import tempfile
 import time
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..analysis import figures as report
@@ -36,7 +37,7 @@ from ..master.aborts import Interrupted, interrupt_handlers
 from ..master.master import Master, MasterError, StateError
 from ..master.recorder import FORMATS, OutputError, recorder_for
 from ..scenario import expect
-from ..scenario import swaps as _components
+from ..scenario import swaps
 from ..scenario.scenario import DIST_PREFIX, Scenario, ScenarioError, system_path
 from ..ssp.archive import SystemFileError, Unpacked
 from ..ssp.ssd import read_extracted
@@ -122,10 +123,19 @@ def _check_gravity(params) -> None:
                             "pushes the tool off the edge); set both to the same value")
 
 
+@dataclass
+class Prepared:
+    """One variant's run, checked and not started: its master (no FMU binary loaded yet),
+    the system it runs and the parameter values as the scenario set them."""
+    master: Master
+    spec: object
+    asked: dict = field(default_factory=dict)
+
+
 def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorithm=None,
             step_timeout: float | None = None, components: dict[str, Path] | None = None,
             warned: set | None = None):
-    """The master of one variant, checked but not started: ``(master, spec, asked)``. Reads
+    """The master of one variant, checked but not started (:class:`Prepared`). Reads
     the system file, puts ``components`` (role -> another FMU file; default the
     scenario's) in their roles, applies the scenario's master settings and parameter values
     (the variant's ``overrides`` on top; a value a swapped FMU lacks is said once on stderr,
@@ -140,18 +150,19 @@ def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorit
     sc2 = Scenario(**{**sc.__dict__, "parameters": params})
     _apply_master_settings(spec, sc2)
     asked = {c: dict(v) for c, v in sc2.parameters.items()}
-    fitted = _components.fit(spec, sc2.parameters, sc.components if components is None
+    fitted = swaps.fit(spec, sc2.parameters, sc.components if components is None
                              else components, strict=sc.strict)
-    _components.warn_once(fitted.warnings, set() if warned is None else warned, sys.stderr)
+    swaps.warn_once(fitted.warnings, set() if warned is None else warned, sys.stderr)
     m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
                step_timeout=step_timeout)
-    return m, spec, asked
+    return Prepared(m, spec, asked)
 
 
 def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progress=None,
             algorithm=None, ctx: dict | None = None, step_timeout: float | None = None,
             resume: bytes | None = None, save_state: Path | None = None,
-            unpacked: Unpacked | None = None, components: dict[str, Path] | None = None):
+            unpacked: Unpacked | None = None, components: dict[str, Path] | None = None,
+            prepared: Prepared | None = None):
     """One run: returns (recorder, figures dict, algorithm). Raises MasterError (or
     OutputError, Interrupted) on failure after closing the CSV (which keeps the rows so far)
     and freeing every FMU. ``ctx`` receives ``master``, ``recorder`` and ``instances`` (the
@@ -160,15 +171,20 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
     to continue from, appending to ``csv_path``; ``save_state``: write the state at the stop
     time there. ``unpacked``: where the SSP and its FMUs are extracted, shared by the runs of
     one scenario (None: a temporary folder of this run). ``components``: role -> another FMU
-    file in it (:mod:`.components`; default the scenario's)."""
+    file in it (:mod:`orchestration.scenario.swaps`; default the scenario's). ``prepared``:
+    the variant as :func:`prepare` checked it (then ``overrides``, ``algorithm``,
+    ``step_timeout``, ``components`` and ``unpacked`` are its own): the system is read and
+    checked once."""
     ctx = {} if ctx is None else ctx
     with contextlib.ExitStack() as stack:
         if unpacked is None:
             unpacked = Unpacked(Path(stack.enter_context(
                 tempfile.TemporaryDirectory(prefix="deburr_ssp_"))))
-        m, spec, asked = prepare(sc, ssp_path, overrides, algorithm=algorithm, unpacked=unpacked,
-                                 step_timeout=step_timeout, components=components,
-                                 warned=ctx.setdefault("warned", set()))
+        if prepared is None:
+            prepared = prepare(sc, ssp_path, overrides, algorithm=algorithm, unpacked=unpacked,
+                               step_timeout=step_timeout, components=components,
+                               warned=ctx.setdefault("warned", set()))
+        m, spec, asked = prepared.master, prepared.spec, prepared.asked
         ctx["master"] = m
         try:
             if resume is not None or save_state is not None:
@@ -262,22 +278,35 @@ def show_fmu_log(ctx: dict, level: str | None, stream=None) -> None:
     stream.flush()
 
 
-def check_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
-                   step_timeout: float | None = None, warned: set | None = None) -> None:
-    """Check every variant as its run would (its master settings, its parameter values
-    against the FMUs) before the first one starts: bad input is refused before anything
-    runs. The message of an ablation's problem names it, ``[ablations.<variant>] ...``."""
-    for label, ov in variants:
-        try:
-            m, _, _ = prepare(sc, ssp_path, ov, unpacked=unpacked, step_timeout=step_timeout,
-                              components={**sc.components,
-                                          **sc.ablation_components.get(label, {})},
-                              warned=warned)
-        except (ScenarioError, SystemFileError) as exc:
-            if label == "full":
-                raise
-            raise type(exc)(f"[ablations.{label}] {exc}") from None
-        m.close()
+def prepare_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
+                     step_timeout: float | None = None, warned: set | None = None) -> list:
+    """Every variant checked as its run will be (its master settings, its parameter values
+    against the FMUs) before the first one starts, so that bad input is refused before
+    anything runs: each variant's :class:`Prepared`, in order, for its run. The message of
+    an ablation's problem names it, ``[ablations.<variant>] ...``."""
+    out = []
+    try:
+        for label, ov in variants:
+            try:
+                out.append(prepare(sc, ssp_path, ov, unpacked=unpacked,
+                                   step_timeout=step_timeout,
+                                   components={**sc.components,
+                                               **sc.ablation_components.get(label, {})},
+                                   warned=warned))
+            except (ScenarioError, SystemFileError) as exc:
+                if label == "full":
+                    raise
+                raise type(exc)(f"[ablations.{label}] {exc}") from None
+    except BaseException:
+        close_prepared(out)
+        raise
+    return out
+
+
+def close_prepared(prepared) -> None:
+    """Free the masters of variants that will not run."""
+    for p in prepared:
+        p.master.close()
 
 
 def summary_window(sc: Scenario) -> tuple[dict, str]:
@@ -305,7 +334,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     """Run the scenario and its ablations; write CSV, JSON and PNG files into ``out``.
     ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations).
 
-    Every variant is checked before the first runs (:func:`check_variants`). A variant
+    Every variant is checked before the first runs (:func:`prepare_variants`). A variant
     that fails does not stop the others: its record (message, overrides) goes into the
     JSON, the plots show the variants that ran, and a :class:`VariantsFailed` (exit code
     4) naming it is raised at the end. An interruption or an output error stops the run.
@@ -339,9 +368,9 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     cell, warned = True, set()
     with interrupt_handlers(), tempfile.TemporaryDirectory(prefix="deburr_run_") as tmp:
         unpacked = Unpacked(Path(tmp))    # every variant runs the same extracted FMUs
-        check_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
+        todo = prepare_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
         window, note = summary_window(sc)
-        for label, ov in variants:
+        for k, (label, ov) in enumerate(variants):
             stem = sc.name if label == "full" else f"{sc.name}__{label}"
             csv_path = out / f"{stem}{suffix}"
             bar = progress_line(stem) if progress else None
@@ -352,10 +381,11 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             used = {**sc.components, **sc.ablation_components.get(label, {})}
             try:
                 rec, fig, algorithm = run_one(sc, ssp_path, csv_path, ov, progress=bar, ctx=ctx,
-                                              step_timeout=step_timeout, resume=blob,
-                                              save_state=save_state, unpacked=unpacked,
-                                              components=used)
+                                              resume=blob, save_state=save_state,
+                                              prepared=todo[k])
             except (MasterError, OutputError, Interrupted, KeyboardInterrupt) as exc:
+                if not isinstance(exc, MasterError):
+                    close_prepared(todo[k + 1:])
                 if bar and bar.tty:
                     sys.stderr.write("\n")
                 show_fmu_log(ctx, log_level)

@@ -87,7 +87,10 @@ class Master:
         if problems:
             raise SystemFileError("the system is not fit to run:\n  " + "\n  ".join(problems))
         self.instances: dict[str, Instance] = {}
-        self.logger = logger or Logger()
+        # made when the FMUs are instantiated (initialize): fmpy's logger proxy (its C shim,
+        # CATIA-Systems/FMPy#116) keeps one
+        # callback per process, so the newest Logger receives every FMU's messages
+        self.logger = logger
         self._own_unpacked = unpacked is None
         self.unpacked = unpacked or Unpacked(Path(tempfile.mkdtemp(prefix="deburr_run_")))
         self.N = 1
@@ -180,6 +183,8 @@ class Master:
     def initialize(self):
         """Instantiate, bind parameters, initialise with a consistent exchange."""
         t0 = self.spec.start_time
+        if self.logger is None:
+            self.logger = Logger()
         with Alarm(self.step_timeout) as alarm:
             try:
                 self._initialize(t0, alarm)

@@ -267,7 +267,7 @@ def show_fmu_log(ctx: dict, level: str | None, stream=None) -> None:
     """The log messages the FMUs of one run sent (``ctx["master"].logger``) of at least
     ``level``, one line each: ``deburr: fmu: <instance>: <status>: <message>``."""
     m = ctx.get("master")
-    if level is None or m is None:
+    if level is None or m is None or m.logger is None:
         return
     lowest = LOG_LEVELS[level]
     stream = sys.stderr if stream is None else stream

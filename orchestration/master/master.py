@@ -88,8 +88,8 @@ class Master:
             raise SystemFileError("the system is not fit to run:\n  " + "\n  ".join(problems))
         self.instances: dict[str, Instance] = {}
         # made when the FMUs are instantiated (initialize): fmpy's logger proxy (its C shim,
-        # CATIA-Systems/FMPy#116) keeps one
-        # callback per process, so the newest Logger receives every FMU's messages
+        # CATIA-Systems/FMPy#116) keeps one callback per process, so the newest Logger
+        # receives every FMU's messages
         self.logger = logger
         self._own_unpacked = unpacked is None
         self.unpacked = unpacked or Unpacked(Path(tempfile.mkdtemp(prefix="deburr_run_")))

@@ -5,6 +5,12 @@
  * equations (model.c, through the functions of role.h). Semantics follow the Python FMUs
  * (fmus/slavebase.py):
  *
+ * - every function checks the state of the instance against the table of the standard
+ *   (FMI 2.0, section 4.2.4: STATE_TABLE below); a call in a state it does not allow is
+ *   logged as "fmi2DoStep: not allowed in state initializationMode" and returns fmi2Error;
+ * - a function that returns fmi2Error leaves the instance in the state error, in which
+ *   only fmi2Reset, fmi2FreeInstance, the getters, the FMU state and fmi2SetDebugLogging
+ *   are allowed; after fmi2Fatal (out of memory in fmi2Reset) only fmi2FreeInstance;
  * - parameters are validated (model_setup) lazily: when an output is first read, at
  *   fmi2ExitInitializationMode, or at the first step; an invalid parameter is logged with
  *   its name (status fmi2Error);
@@ -12,9 +18,9 @@
  *   after an input was set, always for a feedthrough role (MODEL_FEEDTHROUGH), in
  *   initialization mode for every role;
  * - fmi2DoStep calls model_step with the inputs held over the step; a failed step or a
- *   non-finite output gives fmi2Discard with a log message, after which the FMU reports
- *   fmi2Terminated (it cannot go on from there); a step the role refuses
- *   (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error and the error state;
+ *   non-finite output gives fmi2Discard with a log message and the state stepFailed, from
+ *   which the FMU cannot step on (fmi2GetBooleanStatus(fmi2Terminated) is true); a step the
+ *   role refuses (MODEL_STEP_REFUSED: it cannot be taken at all) gives fmi2Error;
  * - an input that is not a finite number is refused (fmi2Error, its name and value logged)
  *   wherever an output would be computed from it, at fmi2ExitInitializationMode and at
  *   fmi2DoStep (a sampled role's model_step refuses it itself: MODEL_STEP_CHECKS_INPUTS);
@@ -34,33 +40,131 @@
 #include "role.h"
 #include "model.h"
 
-typedef enum { M_INSTANTIATED, M_INIT, M_STEP, M_TERMINATED, M_ERROR } Mode;
+/* ------------------------------------------------------------------ the state table */
+
+/* The states of a co-simulation instance (FMI 2.0, figure and table of section 4.2.4),
+ * one bit each. stepInProgress and stepCanceled are never entered: steps are synchronous. */
+typedef enum {
+    STATE_INSTANTIATED = 1 << 0,
+    STATE_INITIALIZATION_MODE = 1 << 1,
+    STATE_STEP_COMPLETE = 1 << 2,
+    STATE_STEP_IN_PROGRESS = 1 << 3,
+    STATE_STEP_FAILED = 1 << 4,
+    STATE_STEP_CANCELED = 1 << 5,
+    STATE_TERMINATED = 1 << 6,
+    STATE_ERROR = 1 << 7,
+    STATE_FATAL = 1 << 8
+} State;
+
+/* the standard's names of the states, for the messages */
+static const char *state_name(State s)
+{
+    switch (s) {
+    case STATE_INSTANTIATED: return "instantiated";
+    case STATE_INITIALIZATION_MODE: return "initializationMode";
+    case STATE_STEP_COMPLETE: return "stepComplete";
+    case STATE_STEP_IN_PROGRESS: return "stepInProgress";
+    case STATE_STEP_FAILED: return "stepFailed";
+    case STATE_STEP_CANCELED: return "stepCanceled";
+    case STATE_TERMINATED: return "terminated";
+    case STATE_ERROR: return "error";
+    case STATE_FATAL: return "fatal";
+    }
+    return "unknown";
+}
+
+/* the slave is initialized: stepComplete, stepInProgress, stepFailed, stepCanceled */
+#define SLAVE_INITIALIZED (STATE_STEP_COMPLETE | STATE_STEP_IN_PROGRESS | STATE_STEP_FAILED \
+                           | STATE_STEP_CANCELED)
+/* every state of an instance but fatal, and but stepInProgress as well */
+#define NOT_FATAL (STATE_INSTANTIATED | STATE_INITIALIZATION_MODE | SLAVE_INITIALIZED \
+                   | STATE_TERMINATED | STATE_ERROR)
+#define AT_REST (NOT_FATAL & ~STATE_STEP_IN_PROGRESS)
+/* where the variables can be read: from initialization mode on (the values in error only
+ * for debugging) */
+#define READABLE (STATE_INITIALIZATION_MODE | (SLAVE_INITIALIZED & ~STATE_STEP_IN_PROGRESS) \
+                  | STATE_TERMINATED | STATE_ERROR)
+/* where the variables can be set (the causality and variability decide further) */
+#define SETTABLE (STATE_INSTANTIATED | STATE_INITIALIZATION_MODE | STATE_STEP_COMPLETE)
+
+/* The states in which each function may be called (FMI 2.0, section 4.2.4: the table of
+ * the co-simulation calling sequence). fmi2GetTypesPlatform, fmi2GetVersion and
+ * fmi2Instantiate have no instance; fmi2FreeInstance releases one in any state, fatal
+ * included (its memory is intact: only freeing it is left). */
+enum {
+    ALLOWED_fmi2SetDebugLogging = NOT_FATAL,
+    ALLOWED_fmi2FreeInstance = NOT_FATAL | STATE_FATAL,
+    ALLOWED_fmi2SetupExperiment = STATE_INSTANTIATED,
+    ALLOWED_fmi2EnterInitializationMode = STATE_INSTANTIATED,
+    ALLOWED_fmi2ExitInitializationMode = STATE_INITIALIZATION_MODE,
+    ALLOWED_fmi2Terminate = STATE_STEP_COMPLETE | STATE_STEP_FAILED,
+    ALLOWED_fmi2Reset = AT_REST,
+    ALLOWED_fmi2GetReal = READABLE,
+    ALLOWED_fmi2GetInteger = READABLE,
+    ALLOWED_fmi2GetBoolean = READABLE,
+    ALLOWED_fmi2GetString = READABLE,
+    ALLOWED_fmi2SetReal = SETTABLE,
+    ALLOWED_fmi2SetInteger = SETTABLE,
+    ALLOWED_fmi2SetBoolean = SETTABLE,
+    ALLOWED_fmi2SetString = SETTABLE,
+    ALLOWED_fmi2GetFMUstate = AT_REST,
+    ALLOWED_fmi2SetFMUstate = AT_REST,
+    ALLOWED_fmi2FreeFMUstate = AT_REST,
+    ALLOWED_fmi2SerializedFMUstateSize = AT_REST,
+    ALLOWED_fmi2SerializeFMUstate = AT_REST,
+    ALLOWED_fmi2DeSerializeFMUstate = AT_REST,
+    ALLOWED_fmi2GetDirectionalDerivative = READABLE,
+    ALLOWED_fmi2SetRealInputDerivatives = SETTABLE,
+    ALLOWED_fmi2GetRealOutputDerivatives = READABLE & ~STATE_INITIALIZATION_MODE,
+    ALLOWED_fmi2DoStep = STATE_STEP_COMPLETE,
+    ALLOWED_fmi2CancelStep = STATE_STEP_IN_PROGRESS,
+    ALLOWED_fmi2GetStatus = (SLAVE_INITIALIZED & ~STATE_STEP_CANCELED) | STATE_TERMINATED,
+    ALLOWED_fmi2GetRealStatus = ALLOWED_fmi2GetStatus,
+    ALLOWED_fmi2GetIntegerStatus = ALLOWED_fmi2GetStatus,
+    ALLOWED_fmi2GetBooleanStatus = ALLOWED_fmi2GetStatus,
+    ALLOWED_fmi2GetStringStatus = ALLOWED_fmi2GetStatus
+};
+
+/* ------------------------------------------------------------------ the instance */
 
 /* one element at least: a role may have no String parameter */
 #define N_STRING_SLOTS (N_STRINGS > 0 ? N_STRINGS : 1)
 
+/* What an FMU state holds of an instance besides its Strings and its setup: plain
+ * numbers, copied (fmi2GetFMUstate, fmi2SetFMUstate) and serialized as one block, so that
+ * a field added here is saved and restored everywhere. */
 typedef struct {
-    char *name;
-    fmi2CallbackFunctions cb;
-    int logging_on;
-    Mode mode;
+    State state;
     double p[N_PARAMS];          /* Real parameters (vr order) */
-    char *s[N_STRING_SLOTS];     /* String parameters (from VR_STRING0) */
     double u[N_INPUTS];          /* inputs */
     double y[N_OUTPUTS];         /* outputs */
     ModelState x;                /* the state */
     double time;
-    int configured;              /* setup is valid for p and s (slavebase: not _dirty) */
     int stale;                   /* an input was set since the outputs were evaluated */
-    int in_init;                 /* before fmi2ExitInitializationMode */
-    int terminated;              /* a step was discarded: the FMU cannot go on */
+} Values;
+
+/* an FMU state: the values, the Strings, the setup if the parameters were validated */
+typedef struct {
+    Values v;
+    char *s[N_STRING_SLOTS];     /* String parameters (from VR_STRING0) */
+    int configured;              /* setup is valid for p and s (slavebase: not _dirty) */
     ModelSetup setup;
+} Snapshot;
+
+typedef struct {
+    Snapshot now;                /* first: what an FMU state copies */
+    char *name;
+    fmi2CallbackFunctions cb;
+    int logging_on;
 } Instance;
+
+/* before fmi2ExitInitializationMode */
+#define IN_INIT(c) (((c)->now.v.state & (STATE_INSTANTIATED | STATE_INITIALIZATION_MODE)) != 0)
 
 /* a role that needs to know whether it is in initialization mode is told before each
  * evaluation (role.h: MODEL_TRACKS_INIT) */
 #ifdef MODEL_TRACKS_INIT
-#define TELL_INIT(c) model_set_init(&(c)->x, (c)->in_init)
+#define TELL_INIT(c) model_set_init(&(c)->now.v.x, IN_INIT(c))
 #else
 #define TELL_INIT(c) ((void)0)
 #endif
@@ -68,8 +172,10 @@ typedef struct {
 /* ------------------------------------------------------------------ logging */
 
 static void vlog(const fmi2CallbackFunctions *cb, const char *name, int logging_on,
-                 fmi2Status status, const char *category, const char *fmt, va_list ap)
+                 fmi2Status status, const char *fmt, va_list ap)
 {
+    static const char *const CATEGORY[] = {"logAll", "logStatusWarning", "logStatusDiscard",
+                                           "logStatusError", "logStatusFatal", "logAll"};
     char msg[2048], esc[4096];
     size_t i, k = 0;
     if (cb == NULL || cb->logger == NULL) return;
@@ -81,49 +187,67 @@ static void vlog(const fmi2CallbackFunctions *cb, const char *name, int logging_
         esc[k++] = msg[i];
     }
     esc[k] = '\0';
-    cb->logger(cb->componentEnvironment, name ? name : MODEL_IDENTIFIER, status, category, esc);
+    cb->logger(cb->componentEnvironment, name ? name : MODEL_IDENTIFIER, status,
+               CATEGORY[status <= fmi2Pending ? status : fmi2Pending], esc);
 }
 
-static void logf_(Instance *c, fmi2Status status, const char *fmt, ...)
+/* enter the state error (fatal stays fatal) */
+static void enter_error(Instance *c)
 {
-    const char *cat = status == fmi2OK ? "logAll" : status == fmi2Warning ? "logStatusWarning"
-        : status == fmi2Discard ? "logStatusDiscard" : status == fmi2Error ? "logStatusError"
-        : "logStatusFatal";
-    va_list ap;
-    va_start(ap, fmt);
-    vlog(&c->cb, c->name, c->logging_on, status, cat, fmt, ap);
-    va_end(ap);
+    if (c->now.v.state != STATE_FATAL) c->now.v.state = STATE_ERROR;
 }
 
+/* log an error, enter the state error; fmi2Error */
 static fmi2Status fail(Instance *c, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    vlog(&c->cb, c->name, c->logging_on, fmi2Error, "logStatusError", fmt, ap);
+    vlog(&c->cb, c->name, c->logging_on, fmi2Error, fmt, ap);
     va_end(ap);
+    enter_error(c);
     return fmi2Error;
 }
 
-static int wrong_mode(Instance *c, const char *fn, int allowed)
+/* log a discarded step, enter the state stepFailed; fmi2Discard */
+static fmi2Status discard(Instance *c, const char *fmt, ...)
 {
-    if (allowed & (1 << c->mode)) return 0;
-    fail(c, "%s: not allowed in the current state of the FMU", fn);
-    return 1;
+    va_list ap;
+    va_start(ap, fmt);
+    vlog(&c->cb, c->name, c->logging_on, fmi2Error, fmt, ap);
+    va_end(ap);
+    c->now.v.state = STATE_STEP_FAILED;
+    return fmi2Discard;
 }
 
-#define IN_MODES(...) (mode_bits(__VA_ARGS__, -1))
-static int mode_bits(int first, ...)
+/* 1 if the state of c is one of allowed; else log the refusal, naming the function */
+static int allowed(Instance *c, int allowed_states, const char *fn)
 {
-    int bits = 0, m = first;
-    va_list ap;
-    va_start(ap, first);
-    while (m >= 0) {
-        bits |= 1 << m;
-        m = va_arg(ap, int);
+    if (c->now.v.state & allowed_states) return 1;
+    {
+        State was = c->now.v.state;
+        fail(c, "%s: not allowed in state %s", fn, state_name(was));
     }
-    va_end(ap);
-    return bits;
+    return 0;
 }
+
+/* The entry of every function of an instance (its argument `comp`): the instance `c`,
+ * NULL refused, the state checked against the table (ALLOWED_<function>). The function's
+ * name in messages is __func__. */
+#define BEGIN_FUNCTION(F) \
+    Instance *c = (Instance *)comp; \
+    if (c == NULL) return fmi2Error; \
+    if (!allowed(c, ALLOWED_##F, __func__)) return fmi2Error
+
+/* an argument that must not be NULL */
+#define NOT_NULL(p) do { \
+        if ((p) == NULL) return fail(c, "%s: argument %s must not be NULL", __func__, #p); \
+    } while (0)
+
+/* an array argument of n elements: NULL only if n is 0 */
+#define ARRAY(p, n) do { \
+        if ((n) > 0 && (p) == NULL) \
+            return fail(c, "%s: argument %s must not be NULL", __func__, #p); \
+    } while (0)
 
 /* ------------------------------------------------------------------ model glue */
 
@@ -135,38 +259,27 @@ static char *dup_string(const char *s)
     return d;
 }
 
-static void unconfigure(Instance *c)
+static void release(Snapshot *s)
 {
-    if (c->configured) model_release(&c->setup);
-    c->configured = 0;
+    if (s->configured) model_release(&s->setup);
+    s->configured = 0;
 }
+
+static void unconfigure(Instance *c) { release(&c->now); }
 
 /* the defaults of a fresh instance (the Strings are set by the caller) */
 static void defaults(Instance *c)
 {
+    Values *v = &c->now.v;
     int i;
-    for (i = 0; i < N_PARAMS; i++) c->p[i] = MODEL_PARAMS[i].start;
-    for (i = 0; i < N_INPUTS; i++) c->u[i] = MODEL_INPUT_START[i];
-    for (i = 0; i < N_OUTPUTS; i++) c->y[i] = 0.0;
-    memset(&c->x, 0, sizeof c->x);
-    c->time = 0.0;
-    c->stale = 1;
-    c->in_init = 1;
-    c->terminated = 0;
+    for (i = 0; i < N_PARAMS; i++) v->p[i] = MODEL_PARAMS[i].start;
+    for (i = 0; i < N_INPUTS; i++) v->u[i] = MODEL_INPUT_START[i];
+    for (i = 0; i < N_OUTPUTS; i++) v->y[i] = 0.0;
+    memset(&v->x, 0, sizeof v->x);
+    v->time = 0.0;
+    v->stale = 1;
+    v->state = STATE_INSTANTIATED;
     unconfigure(c);
-}
-
-/* empty Strings (their default); 0: ok, -1: out of memory */
-static int empty_strings(char *s[N_STRING_SLOTS])
-{
-    int i;
-    for (i = 0; i < N_STRINGS; i++) {
-        char *e = dup_string("");
-        if (e == NULL) return -1;
-        free(s[i]);
-        s[i] = e;
-    }
-    return 0;
 }
 
 static void free_strings(char *s[N_STRING_SLOTS])
@@ -178,18 +291,37 @@ static void free_strings(char *s[N_STRING_SLOTS])
     }
 }
 
+/* the Strings of src (NULL: empty ones) into dst, duplicated; 0: ok, -1: out of memory
+ * (dst unchanged) */
+static int copy_strings(char *dst[N_STRING_SLOTS], char *const src[N_STRING_SLOTS])
+{
+    char *tmp[N_STRING_SLOTS] = {NULL};
+    int i;
+    for (i = 0; i < N_STRINGS; i++) {
+        tmp[i] = dup_string(src ? src[i] : "");
+        if (tmp[i] == NULL) {
+            free_strings(tmp);
+            return -1;
+        }
+    }
+    free_strings(dst);
+    for (i = 0; i < N_STRINGS; i++) dst[i] = tmp[i];
+    return 0;
+}
+
 /* validate and set up once the parameters are known (slavebase._configure): the initial
  * state and outputs */
 static int configure(Instance *c)
 {
+    Snapshot *n = &c->now;
     char msg[1024];
-    if (c->configured) return 0;
-    if (model_setup(&c->setup, c->p, (const char *const *)c->s, msg, sizeof msg)) {
+    if (n->configured) return 0;
+    if (model_setup(&n->setup, n->v.p, (const char *const *)n->s, msg, sizeof msg)) {
         fail(c, "%s '%s': invalid parameters: %s", MODEL_IDENTIFIER, c->name, msg);
         return 1;
     }
-    c->configured = 1;
-    model_configure(&c->setup, c->time, c->u, &c->x, c->y);
+    n->configured = 1;
+    model_configure(&n->setup, n->v.time, n->v.u, &n->v.x, n->v.y);
     return 0;
 }
 
@@ -200,31 +332,32 @@ static int bad_input(const Instance *c, char *msg, size_t len)
     char v[40];
     int i;
     for (i = 0; i < N_INPUTS; i++)
-        if (!isfinite(c->u[i])) {
-            fmu_repr(c->u[i], v, sizeof v);
+        if (!isfinite(c->now.v.u[i])) {
+            fmu_repr(c->now.v.u[i], v, sizeof v);
             fmu_say(msg, len, "input %s = %s is not a finite number", MODEL_INPUT_NAMES[i], v);
             return 1;
         }
     return 0;
 }
 
-/* slavebase._refresh: configure if parameters changed; with evaluate, the outputs from the
- * inputs if an input was set (a feedthrough role, or initialization mode) */
-static int refresh(Instance *c, int evaluate)
+/* slavebase._refresh: configure if parameters changed; the outputs from the inputs if an
+ * input was set (a feedthrough role, or initialization mode) */
+static int refresh(Instance *c)
 {
+    Values *v = &c->now.v;
     char msg[1024];
     if (configure(c)) return 1;
-    if (evaluate && c->stale && (MODEL_FEEDTHROUGH || c->in_init)) {
+    if (v->stale && (MODEL_FEEDTHROUGH || IN_INIT(c))) {
         if (bad_input(c, msg, sizeof msg)) {
             fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
             return 1;
         }
         TELL_INIT(c);
-        if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
+        if (model_evaluate(&c->now.setup, v->time, v->u, &v->x, v->y, msg, sizeof msg)) {
             fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
             return 1;
         }
-        c->stale = 0;
+        v->stale = 0;
     }
     return 0;
 }
@@ -237,10 +370,9 @@ const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
-    Instance *c = (Instance *)comp;
+    BEGIN_FUNCTION(fmi2SetDebugLogging);
     (void)nCategories;
     (void)categories;
-    if (c == NULL) return fmi2Error;
     c->logging_on = loggingOn ? 1 : 0;
     return fmi2OK;
 }
@@ -273,15 +405,13 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
     c = (Instance *)calloc(1, sizeof *c);
     if (c == NULL) return NULL;
     c->name = dup_string(instanceName);
-    if (c->name == NULL || empty_strings(c->s)) {
+    if (c->name == NULL || copy_strings(c->now.s, NULL)) {
         free(c->name);
-        free_strings(c->s);
         free(c);
         return NULL;
     }
     if (functions) c->cb = *functions;
     c->logging_on = loggingOn ? 1 : 0;
-    c->mode = M_INSTANTIATED;
     defaults(c);
     return c;
 }
@@ -289,10 +419,10 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
 void fmi2FreeInstance(fmi2Component comp)
 {
     Instance *c = (Instance *)comp;
-    if (c == NULL) return;
+    if (c == NULL || !allowed(c, ALLOWED_fmi2FreeInstance, __func__)) return;
     unconfigure(c);
     free(c->name);
-    free_strings(c->s);
+    free_strings(c->now.s);
     free(c);
 }
 
@@ -300,56 +430,48 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined,
                                fmi2Real tolerance, fmi2Real startTime,
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
-    Instance *c = (Instance *)comp;
+    BEGIN_FUNCTION(fmi2SetupExperiment);
     (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    if (c == NULL) return fmi2Error;
-    if (wrong_mode(c, "fmi2SetupExperiment", IN_MODES(M_INSTANTIATED))) return fmi2Error;
-    c->time = startTime;
+    c->now.v.time = startTime;
 #ifdef MODEL_TRACKS_START
-    if (c->configured) model_set_start(&c->setup, startTime, &c->x, c->y);
+    if (c->now.configured) model_set_start(&c->now.setup, startTime, &c->now.v.x, c->now.v.y);
 #endif
     return fmi2OK;
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component comp)
 {
-    Instance *c = (Instance *)comp;
-    if (c == NULL) return fmi2Error;
-    if (wrong_mode(c, "fmi2EnterInitializationMode", IN_MODES(M_INSTANTIATED))) return fmi2Error;
-    c->mode = M_INIT;
+    BEGIN_FUNCTION(fmi2EnterInitializationMode);
+    c->now.v.state = STATE_INITIALIZATION_MODE;
     return fmi2OK;
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component comp)
 {
-    Instance *c = (Instance *)comp;
     char msg[1024];
-    if (c == NULL) return fmi2Error;
-    if (wrong_mode(c, "fmi2ExitInitializationMode", IN_MODES(M_INIT))) return fmi2Error;
-    if (refresh(c, 1)) return fmi2Error;
+    BEGIN_FUNCTION(fmi2ExitInitializationMode);
+    if (refresh(c)) return fmi2Error;
     if (bad_input(c, msg, sizeof msg))          /* a start value no output read has used */
         return fail(c, "%s '%s': %s", MODEL_IDENTIFIER, c->name, msg);
-    c->in_init = 0;
-    c->mode = M_STEP;
+    c->now.v.state = STATE_STEP_COMPLETE;
     return fmi2OK;
 }
 
 fmi2Status fmi2Terminate(fmi2Component comp)
 {
-    Instance *c = (Instance *)comp;
-    if (c == NULL) return fmi2Error;
-    if (wrong_mode(c, "fmi2Terminate", IN_MODES(M_STEP, M_ERROR))) return fmi2Error;
-    c->mode = M_TERMINATED;
+    BEGIN_FUNCTION(fmi2Terminate);
+    c->now.v.state = STATE_TERMINATED;
     return fmi2OK;
 }
 
 fmi2Status fmi2Reset(fmi2Component comp)
 {
-    Instance *c = (Instance *)comp;
-    if (c == NULL) return fmi2Error;
-    if (empty_strings(c->s)) return fmi2Fatal;
+    BEGIN_FUNCTION(fmi2Reset);
+    if (copy_strings(c->now.s, NULL)) {
+        c->now.v.state = STATE_FATAL;
+        return fmi2Fatal;
+    }
     defaults(c);
-    c->mode = M_INSTANTIATED;
     return fmi2OK;
 }
 
@@ -397,9 +519,10 @@ static int is_string(fmi2ValueReference r)
 #endif
 }
 
+/* a parameter (variability fixed) can be set until fmi2ExitInitializationMode */
 static int settable_param(Instance *c, const char *fn, const char *name)
 {
-    if (c->mode == M_INSTANTIATED || c->mode == M_INIT) return 1;
+    if (IN_INIT(c)) return 1;
     fail(c, "%s: parameter %s has variability fixed: it can only be set before "
          "fmi2ExitInitializationMode", fn, name);
     return 0;
@@ -408,32 +531,34 @@ static int settable_param(Instance *c, const char *fn, const char *name)
 fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                        fmi2Real value[])
 {
-    Instance *c = (Instance *)comp;
+    Values *v;
     size_t i;
     int refreshed = 0;
-    if (c == NULL) return fmi2Error;
-    if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2GetReal: NULL argument");
+    BEGIN_FUNCTION(fmi2GetReal);
+    ARRAY(vr, nvr);
+    ARRAY(value, nvr);
+    v = &c->now.v;
     for (i = 0; i < nvr; i++) {
         fmi2ValueReference r = vr[i];
         if (is_param(r)) {
-            value[i] = c->p[r];
+            value[i] = v->p[r];
         } else if (is_calculated(r)) {
 #if N_CALCULATED > 0
             double calc[N_CALCULATED];
             if (configure(c)) return fmi2Error;
-            model_calculated(&c->setup, calc);
+            model_calculated(&c->now.setup, calc);
             value[i] = calc[r - VR_CALCULATED0];
 #endif
         } else if (input_index(r) >= 0) {
-            value[i] = c->u[input_index(r)];
+            value[i] = v->u[input_index(r)];
         } else if (output_index(r) >= 0) {
             if (!refreshed) {
-                if (refresh(c, 1)) return fmi2Error;
+                if (refresh(c)) return fmi2Error;
                 refreshed = 1;
             }
-            value[i] = c->y[output_index(r)];
+            value[i] = v->y[output_index(r)];
         } else {
-            return fail(c, "fmi2GetReal: unknown value reference %u", r);
+            return fail(c, "%s: unknown value reference %u", __func__, r);
         }
     }
     return fmi2OK;
@@ -442,33 +567,33 @@ fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                        const fmi2Real value[])
 {
-    Instance *c = (Instance *)comp;
+    Values *v;
     size_t i;
-    if (c == NULL) return fmi2Error;
-    if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2SetReal: NULL argument");
+    BEGIN_FUNCTION(fmi2SetReal);
+    ARRAY(vr, nvr);
+    ARRAY(value, nvr);
+    v = &c->now.v;
     for (i = 0; i < nvr; i++) {
         fmi2ValueReference r = vr[i];
         if (is_param(r)) {
-            if (!settable_param(c, "fmi2SetReal", MODEL_PARAMS[r].name)) return fmi2Error;
-            if (c->p[r] != value[i] || isnan(value[i])) {
-                c->p[r] = value[i];
+            if (!settable_param(c, __func__, MODEL_PARAMS[r].name)) return fmi2Error;
+            if (v->p[r] != value[i] || isnan(value[i])) {
+                v->p[r] = value[i];
                 unconfigure(c);
             }
         } else if (input_index(r) >= 0) {
-            if (c->mode == M_TERMINATED || c->mode == M_ERROR)
-                return fail(c, "fmi2SetReal: not allowed in the current state of the FMU");
-            c->u[input_index(r)] = value[i];
-            c->stale = 1;
+            v->u[input_index(r)] = value[i];
+            v->stale = 1;
         } else if (is_calculated(r)) {
 #if N_CALCULATED > 0
-            return fail(c, "fmi2SetReal: value reference %u is the calculated parameter %s: it "
-                        "cannot be set", r, MODEL_CALCULATED_NAMES[r - VR_CALCULATED0]);
+            return fail(c, "%s: value reference %u is the calculated parameter %s: it "
+                        "cannot be set", __func__, r, MODEL_CALCULATED_NAMES[r - VR_CALCULATED0]);
 #endif
         } else if (output_index(r) >= 0) {
-            return fail(c, "fmi2SetReal: value reference %u is the output %s: it cannot be set",
-                        r, MODEL_OUTPUT_NAMES[output_index(r)]);
+            return fail(c, "%s: value reference %u is the output %s: it cannot be set",
+                        __func__, r, MODEL_OUTPUT_NAMES[output_index(r)]);
         } else {
-            return fail(c, "fmi2SetReal: unknown value reference %u", r);
+            return fail(c, "%s: unknown value reference %u", __func__, r);
         }
     }
     return fmi2OK;
@@ -477,13 +602,13 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                          fmi2String value[])
 {
-    Instance *c = (Instance *)comp;
     size_t i;
-    if (c == NULL) return fmi2Error;
-    if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2GetString: NULL argument");
+    BEGIN_FUNCTION(fmi2GetString);
+    ARRAY(vr, nvr);
+    ARRAY(value, nvr);
     for (i = 0; i < nvr; i++) {
-        if (!is_string(vr[i])) return fail(c, "fmi2GetString: unknown value reference %u", vr[i]);
-        value[i] = c->s[vr[i] - VR_STRING0];
+        if (!is_string(vr[i])) return fail(c, "%s: unknown value reference %u", __func__, vr[i]);
+        value[i] = c->now.s[vr[i] - VR_STRING0];
     }
     return fmi2OK;
 }
@@ -491,113 +616,75 @@ fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size
 fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[])
 {
-    Instance *c = (Instance *)comp;
     size_t i;
-    if (c == NULL) return fmi2Error;
-    if (nvr > 0 && (vr == NULL || value == NULL)) return fail(c, "fmi2SetString: NULL argument");
+    BEGIN_FUNCTION(fmi2SetString);
+    ARRAY(vr, nvr);
+    ARRAY(value, nvr);
     for (i = 0; i < nvr; i++) {
         char *s;
         size_t j;
-        if (!is_string(vr[i])) return fail(c, "fmi2SetString: unknown value reference %u", vr[i]);
+        if (!is_string(vr[i])) return fail(c, "%s: unknown value reference %u", __func__, vr[i]);
         j = vr[i] - VR_STRING0;
 #if N_STRINGS > 0
-        if (!settable_param(c, "fmi2SetString", MODEL_STRING_NAMES[j])) return fmi2Error;
+        if (!settable_param(c, __func__, MODEL_STRING_NAMES[j])) return fmi2Error;
 #endif
         s = dup_string(value[i]);
-        if (s == NULL) return fail(c, "fmi2SetString: out of memory");
-        free(c->s[j]);
-        c->s[j] = s;
+        if (s == NULL) return fail(c, "%s: out of memory", __func__);
+        free(c->now.s[j]);
+        c->now.s[j] = s;
         unconfigure(c);
     }
     return fmi2OK;
 }
 
-static fmi2Status no_variables(Instance *c, const char *fn, size_t nvr)
-{
-    if (c == NULL) return fmi2Error;
-    if (nvr == 0) return fmi2OK;
-    return fail(c, "%s: the FMU has no variables of this type", fn);
-}
-
-fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Integer value[])
-{ (void)vr; (void)value; return no_variables((Instance *)c, "fmi2GetInteger", nvr); }
-fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Boolean value[])
-{ (void)vr; (void)value; return no_variables((Instance *)c, "fmi2GetBoolean", nvr); }
-fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Integer value[])
-{ (void)vr; (void)value; return no_variables((Instance *)c, "fmi2SetInteger", nvr); }
-fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, const fmi2Boolean value[])
-{ (void)vr; (void)value; return no_variables((Instance *)c, "fmi2SetBoolean", nvr); }
+/* the roles have no Integer and no Boolean variable: nothing to get or set */
+#define NO_VARIABLES(F, T) \
+    fmi2Status F(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr, T value[]) \
+    { \
+        BEGIN_FUNCTION(F); \
+        (void)vr; (void)value; \
+        if (nvr == 0) return fmi2OK; \
+        return fail(c, "%s: the FMU has no variables of this type", __func__); \
+    }
+NO_VARIABLES(fmi2GetInteger, fmi2Integer)
+NO_VARIABLES(fmi2GetBoolean, fmi2Boolean)
+NO_VARIABLES(fmi2SetInteger, const fmi2Integer)
+NO_VARIABLES(fmi2SetBoolean, const fmi2Boolean)
 
 /* ------------------------------------------------------------------ FMU state */
-
-/* Everything of an instance but its name and callbacks. */
-typedef struct {
-    Mode mode;
-    double p[N_PARAMS];
-    char *s[N_STRING_SLOTS];
-    double u[N_INPUTS];
-    double y[N_OUTPUTS];
-    ModelState x;
-    double time;
-    int configured, stale, in_init, terminated;
-    ModelSetup setup;
-} Snapshot;
 
 static void free_snapshot(Snapshot *s)
 {
     if (s == NULL) return;
-    if (s->configured) model_release(&s->setup);
+    release(s);
     free_strings(s->s);
     free(s);
 }
 
-/* the Strings of src into dst (duplicated); 0: ok, -1: out of memory (dst unchanged) */
-static int copy_strings(char *dst[N_STRING_SLOTS], char *const src[N_STRING_SLOTS])
+/* src into dst (the values, the Strings, the setup through model_copy); 0: ok, -1: out of
+ * memory (dst's Strings and values unchanged, its setup released) */
+static int copy_snapshot(Snapshot *dst, const Snapshot *src)
 {
-    char *tmp[N_STRING_SLOTS] = {NULL};
-    int i;
-    for (i = 0; i < N_STRINGS; i++) {
-        tmp[i] = dup_string(src[i]);
-        if (tmp[i] == NULL) {
-            free_strings(tmp);
-            return -1;
-        }
+    if (copy_strings(dst->s, src->s)) return -1;
+    release(dst);
+    memcpy(&dst->v, &src->v, sizeof dst->v);
+    /* copied in place: a setup may point into itself */
+    if (src->configured) {
+        if (model_copy(&dst->setup, &src->setup)) return -1;
+        dst->configured = 1;
     }
-    free_strings(dst);
-    for (i = 0; i < N_STRINGS; i++) dst[i] = tmp[i];
     return 0;
 }
 
-#define COPY_NUMBERS(dst, src) do { \
-        (dst)->mode = (src)->mode; \
-        memcpy((dst)->p, (src)->p, sizeof (dst)->p); \
-        memcpy((dst)->u, (src)->u, sizeof (dst)->u); \
-        memcpy((dst)->y, (src)->y, sizeof (dst)->y); \
-        (dst)->x = (src)->x; \
-        (dst)->time = (src)->time; \
-        (dst)->stale = (src)->stale; \
-        (dst)->in_init = (src)->in_init; \
-        (dst)->terminated = (src)->terminated; \
-    } while (0)
-
 fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state)
 {
-    Instance *c = (Instance *)comp;
     Snapshot *s;
-    if (c == NULL || state == NULL) return fmi2Error;
+    BEGIN_FUNCTION(fmi2GetFMUstate);
+    NOT_NULL(state);
     s = (Snapshot *)calloc(1, sizeof *s);
-    if (s == NULL) return fail(c, "fmi2GetFMUstate: out of memory");
-    COPY_NUMBERS(s, c);
-    if (copy_strings(s->s, c->s)) {
-        free(s);
-        return fail(c, "fmi2GetFMUstate: out of memory");
-    }
-    if (c->configured) {
-        if (model_copy(&s->setup, &c->setup)) {
-            free_snapshot(s);
-            return fail(c, "fmi2GetFMUstate: out of memory");
-        }
-        s->configured = 1;
+    if (s == NULL || copy_snapshot(s, &c->now)) {
+        free_snapshot(s);
+        return fail(c, "%s: out of memory", __func__);
     }
     if (*state) free_snapshot((Snapshot *)*state);
     *state = s;
@@ -606,40 +693,29 @@ fmi2Status fmi2GetFMUstate(fmi2Component comp, fmi2FMUstate *state)
 
 fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state)
 {
-    Instance *c = (Instance *)comp;
-    Snapshot *s = (Snapshot *)state;
-    if (c == NULL || s == NULL) return fmi2Error;
-    if (copy_strings(c->s, s->s)) return fail(c, "fmi2SetFMUstate: out of memory");
-    unconfigure(c);
-    COPY_NUMBERS(c, s);
-    /* copied in place: a setup may point into itself */
-    if (s->configured) {
-        if (model_copy(&c->setup, &s->setup)) return fail(c, "fmi2SetFMUstate: out of memory");
-        c->configured = 1;
-    }
+    BEGIN_FUNCTION(fmi2SetFMUstate);
+    NOT_NULL(state);
+    if (copy_snapshot(&c->now, (const Snapshot *)state)) return fail(c, "%s: out of memory", __func__);
     return fmi2OK;
 }
 
 fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state)
 {
-    (void)comp;
+    BEGIN_FUNCTION(fmi2FreeFMUstate);
     if (state == NULL) return fmi2OK;
     free_snapshot((Snapshot *)*state);
     *state = NULL;
     return fmi2OK;
 }
 
-/* Serialized form: a header with the numbers, then the Strings, each NUL-terminated. The
- * setup is built again from the parameters on deserialization (a table read again). */
-#define STATE_MAGIC "deburr-" MODEL_IDENTIFIER "-state-1"
+/* Serialized form: a header (a tag, the values as one block, whether the parameters were
+ * validated), then the Strings, each NUL-terminated. The setup is built again from the
+ * parameters on deserialization (a table read again). */
+#define STATE_MAGIC "deburr-" MODEL_IDENTIFIER "-state-2"
 typedef struct {
     char magic[48];
-    int mode, configured, stale, in_init, terminated;
-    double p[N_PARAMS];
-    double u[N_INPUTS];
-    double y[N_OUTPUTS];
-    ModelState x;
-    double time;
+    Values v;
+    int configured;
     size_t strings_len;          /* bytes of the Strings, NULs included */
 } Header;
 
@@ -653,35 +729,28 @@ static size_t strings_len(char *const s[N_STRING_SLOTS])
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate state, size_t *size)
 {
-    Snapshot *s = (Snapshot *)state;
-    if (comp == NULL || s == NULL || size == NULL) return fmi2Error;
-    *size = sizeof(Header) + strings_len(s->s);
+    BEGIN_FUNCTION(fmi2SerializedFMUstateSize);
+    NOT_NULL(state);
+    NOT_NULL(size);
+    *size = sizeof(Header) + strings_len(((Snapshot *)state)->s);
     return fmi2OK;
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byte bytes[],
                                  size_t size)
 {
-    Instance *c = (Instance *)comp;
     Snapshot *s = (Snapshot *)state;
     Header hd;
     size_t k;
     int i;
-    if (c == NULL || s == NULL || bytes == NULL) return fmi2Error;
-    if (size < sizeof hd + strings_len(s->s))
-        return fail(c, "fmi2SerializeFMUstate: buffer too small");
+    BEGIN_FUNCTION(fmi2SerializeFMUstate);
+    NOT_NULL(state);
+    NOT_NULL(bytes);
+    if (size < sizeof hd + strings_len(s->s)) return fail(c, "%s: buffer too small", __func__);
     memset(&hd, 0, sizeof hd);
     strncpy(hd.magic, STATE_MAGIC, sizeof hd.magic - 1);
-    hd.mode = (int)s->mode;
+    memcpy(&hd.v, &s->v, sizeof hd.v);
     hd.configured = s->configured;
-    hd.stale = s->stale;
-    hd.in_init = s->in_init;
-    hd.terminated = s->terminated;
-    memcpy(hd.p, s->p, sizeof hd.p);
-    memcpy(hd.u, s->u, sizeof hd.u);
-    memcpy(hd.y, s->y, sizeof hd.y);
-    hd.x = s->x;
-    hd.time = s->time;
     hd.strings_len = strings_len(s->s);
     memcpy(bytes, &hd, sizeof hd);
     k = sizeof hd;
@@ -696,46 +765,38 @@ fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byt
 fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte bytes[], size_t size,
                                    fmi2FMUstate *state)
 {
-    Instance *c = (Instance *)comp;
     Snapshot *s;
     Header hd;
     char msg[1024];
     size_t k;
     int i;
-    if (c == NULL || bytes == NULL || state == NULL) return fmi2Error;
-    if (size < sizeof hd)
-        return fail(c, "fmi2DeSerializeFMUstate: not a " MODEL_IDENTIFIER " state");
+    BEGIN_FUNCTION(fmi2DeSerializeFMUstate);
+    NOT_NULL(bytes);
+    NOT_NULL(state);
+    if (size < sizeof hd) return fail(c, "%s: not a " MODEL_IDENTIFIER " state", __func__);
     memcpy(&hd, bytes, sizeof hd);
     if (strncmp(hd.magic, STATE_MAGIC, sizeof hd.magic) != 0 || hd.strings_len > size - sizeof hd
         || (N_STRINGS > 0 && bytes[sizeof hd + hd.strings_len - 1] != '\0'))
-        return fail(c, "fmi2DeSerializeFMUstate: not a " MODEL_IDENTIFIER " state");
+        return fail(c, "%s: not a " MODEL_IDENTIFIER " state", __func__);
     s = (Snapshot *)calloc(1, sizeof *s);
-    if (s == NULL) return fail(c, "fmi2DeSerializeFMUstate: out of memory");
-    s->mode = (Mode)hd.mode;
-    s->stale = hd.stale;
-    s->in_init = hd.in_init;
-    s->terminated = hd.terminated;
-    memcpy(s->p, hd.p, sizeof s->p);
-    memcpy(s->u, hd.u, sizeof s->u);
-    memcpy(s->y, hd.y, sizeof s->y);
-    s->x = hd.x;
-    s->time = hd.time;
+    if (s == NULL) return fail(c, "%s: out of memory", __func__);
+    memcpy(&s->v, &hd.v, sizeof s->v);
     for (i = 0, k = sizeof hd; i < N_STRINGS; i++) {
         if (k >= sizeof hd + hd.strings_len) {
             free_snapshot(s);
-            return fail(c, "fmi2DeSerializeFMUstate: not a " MODEL_IDENTIFIER " state");
+            return fail(c, "%s: not a " MODEL_IDENTIFIER " state", __func__);
         }
         s->s[i] = dup_string(bytes + k);
         if (s->s[i] == NULL) {
             free_snapshot(s);
-            return fail(c, "fmi2DeSerializeFMUstate: out of memory");
+            return fail(c, "%s: out of memory", __func__);
         }
         k += strlen(s->s[i]) + 1;
     }
     if (hd.configured) {
-        if (model_setup(&s->setup, s->p, (const char *const *)s->s, msg, sizeof msg)) {
+        if (model_setup(&s->setup, s->v.p, (const char *const *)s->s, msg, sizeof msg)) {
             free_snapshot(s);
-            return fail(c, "fmi2DeSerializeFMUstate: %s", msg);
+            return fail(c, "%s: %s", __func__, msg);
         }
         s->configured = 1;
     }
@@ -748,10 +809,9 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueRefer
                                         size_t nUnknown, const fmi2ValueReference vKnown_ref[],
                                         size_t nKnown, const fmi2Real dvKnown[], fmi2Real dvUnknown[])
 {
+    BEGIN_FUNCTION(fmi2GetDirectionalDerivative);
     (void)vUnknown_ref; (void)nUnknown; (void)vKnown_ref; (void)nKnown; (void)dvKnown; (void)dvUnknown;
-    if (comp == NULL) return fmi2Error;
-    return fail((Instance *)comp, "fmi2GetDirectionalDerivative: not provided "
-                "(providesDirectionalDerivative = false)");
+    return fail(c, "%s: not provided (providesDirectionalDerivative = false)", __func__);
 }
 
 /* ------------------------------------------------------------------ co-simulation */
@@ -759,123 +819,112 @@ fmi2Status fmi2GetDirectionalDerivative(fmi2Component comp, const fmi2ValueRefer
 fmi2Status fmi2SetRealInputDerivatives(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                                        const fmi2Integer order[], const fmi2Real value[])
 {
+    BEGIN_FUNCTION(fmi2SetRealInputDerivatives);
     (void)vr; (void)order; (void)value;
-    if (comp == NULL) return fmi2Error;
     if (nvr == 0) return fmi2OK;
-    return fail((Instance *)comp, "fmi2SetRealInputDerivatives: canInterpolateInputs = false");
+    return fail(c, "%s: canInterpolateInputs = false", __func__);
 }
 
 fmi2Status fmi2GetRealOutputDerivatives(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                                         const fmi2Integer order[], fmi2Real value[])
 {
+    BEGIN_FUNCTION(fmi2GetRealOutputDerivatives);
     (void)vr; (void)order; (void)value;
-    if (comp == NULL) return fmi2Error;
     if (nvr == 0) return fmi2OK;
-    return fail((Instance *)comp, "fmi2GetRealOutputDerivatives: maxOutputDerivativeOrder = 0");
+    return fail(c, "%s: maxOutputDerivativeOrder = 0", __func__);
+}
+
+/* Python's repr of the time t, in buf (for the messages) */
+static const char *repr_time(double t, char buf[40])
+{
+    fmu_repr(t, buf, 40);
+    return buf;
 }
 
 fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
                       fmi2Real communicationStepSize, fmi2Boolean noSetFMUStatePriorToCurrentPoint)
 {
-    Instance *c = (Instance *)comp;
+    const double t0 = currentCommunicationPoint;
+    Values *v;
     char msg[1024], t[40];
     int i, rc, bad;
+    BEGIN_FUNCTION(fmi2DoStep);
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (c == NULL) return fmi2Error;
-    if (wrong_mode(c, "fmi2DoStep", IN_MODES(M_STEP))) return fmi2Error;
     if (configure(c)) return fmi2Error;
+    v = &c->now.v;
     bad = bad_input(c, msg, sizeof msg);
 #ifndef MODEL_STEP_CHECKS_INPUTS
-    if (bad) {                                  /* the step cannot be taken at all */
-        fmu_repr(currentCommunicationPoint, t, sizeof t);
-        logf_(c, fmi2Error, "%s '%s' cannot step at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
-              msg);
-        c->mode = M_ERROR;
-        return fmi2Error;
-    }
+    if (bad)                                    /* the step cannot be taken at all */
+        return fail(c, "%s '%s' cannot step at t = %s s: %s", MODEL_IDENTIFIER, c->name,
+                    repr_time(t0, t), msg);
 #endif
     /* a feedthrough role's outputs at the start of the step, as a host reading them sees
      * (not from an input that is not finite: model_step refuses the step) */
-    if (MODEL_FEEDTHROUGH && c->stale && !bad) {
+    if (MODEL_FEEDTHROUGH && v->stale && !bad) {
         TELL_INIT(c);
-        if (model_evaluate(&c->setup, c->time, c->u, &c->x, c->y, msg, sizeof msg)) {
-            fmu_repr(currentCommunicationPoint, t, sizeof t);   /* only for the message */
-            logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t,
-                  msg);
-            c->terminated = 1;
-            return fmi2Discard;
-        }
+        if (model_evaluate(&c->now.setup, v->time, v->u, &v->x, v->y, msg, sizeof msg))
+            return discard(c, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name,
+                           repr_time(t0, t), msg);
     }
-    rc = model_step(&c->setup, currentCommunicationPoint, communicationStepSize, c->u, &c->x,
-                    c->y, msg, sizeof msg);
-    if (rc) {
-        fmu_repr(currentCommunicationPoint, t, sizeof t);
-        logf_(c, fmi2Error, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name, t, msg);
-        if (rc != MODEL_STEP_REFUSED) {
-            c->terminated = 1;
-            return fmi2Discard;
-        }
-        c->mode = M_ERROR;
-        return fmi2Error;
-    }
-    c->stale = MODEL_REEVALUATE_AFTER_STEP;
-    c->time = currentCommunicationPoint + communicationStepSize;
+    rc = model_step(&c->now.setup, t0, communicationStepSize, v->u, &v->x, v->y, msg,
+                    sizeof msg);
+    if (rc == MODEL_STEP_REFUSED)
+        return fail(c, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name,
+                    repr_time(t0, t), msg);
+    if (rc)
+        return discard(c, "%s '%s' failed at t = %s s: %s", MODEL_IDENTIFIER, c->name,
+                       repr_time(t0, t), msg);
+    v->stale = MODEL_REEVALUATE_AFTER_STEP;
+    v->time = t0 + communicationStepSize;
     for (i = 0; i < N_OUTPUTS; i++)
-        if (!isfinite(c->y[i])) {
-            fmu_repr(c->time, t, sizeof t);
-            logf_(c, fmi2Error, "%s '%s': output %s is not finite at t = %s s", MODEL_IDENTIFIER,
-                  c->name, MODEL_OUTPUT_NAMES[i], t);
-            c->terminated = 1;
-            return fmi2Discard;
-        }
+        if (!isfinite(v->y[i]))
+            return discard(c, "%s '%s': output %s is not finite at t = %s s", MODEL_IDENTIFIER,
+                           c->name, MODEL_OUTPUT_NAMES[i], repr_time(v->time, t));
     return fmi2OK;
 }
 
 fmi2Status fmi2CancelStep(fmi2Component comp)
 {
-    if (comp == NULL) return fmi2Error;
-    return fail((Instance *)comp, "fmi2CancelStep: steps are not asynchronous");
+    BEGIN_FUNCTION(fmi2CancelStep);     /* never in progress: steps are synchronous */
+    return fail(c, "%s: steps are not asynchronous", __func__);
 }
 
 fmi2Status fmi2GetStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Status *value)
 {
+    BEGIN_FUNCTION(fmi2GetStatus);
     (void)s; (void)value;
-    if (comp == NULL) return fmi2Error;
-    return fail((Instance *)comp, "fmi2GetStatus: steps are not asynchronous");
+    return fail(c, "%s: steps are not asynchronous", __func__);
 }
 
 fmi2Status fmi2GetRealStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Real *value)
 {
-    Instance *c = (Instance *)comp;
-    if (c == NULL) return fmi2Error;
-    if (s == fmi2LastSuccessfulTime && value) {
-        *value = c->time;
-        return fmi2OK;
-    }
-    return fail(c, "fmi2GetRealStatus: only fmi2LastSuccessfulTime");
+    BEGIN_FUNCTION(fmi2GetRealStatus);
+    NOT_NULL(value);
+    if (s != fmi2LastSuccessfulTime) return fail(c, "%s: only fmi2LastSuccessfulTime", __func__);
+    *value = c->now.v.time;
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetIntegerStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Integer *value)
 {
+    BEGIN_FUNCTION(fmi2GetIntegerStatus);
     (void)s; (void)value;
-    if (comp == NULL) return fmi2Error;
-    return fail((Instance *)comp, "fmi2GetIntegerStatus: no integer status");
+    return fail(c, "%s: no integer status", __func__);
 }
 
 fmi2Status fmi2GetBooleanStatus(fmi2Component comp, const fmi2StatusKind s, fmi2Boolean *value)
 {
-    Instance *c = (Instance *)comp;
-    if (c == NULL) return fmi2Error;
-    if (s == fmi2Terminated && value) {     /* after a discarded step (a host then stops) */
-        *value = c->terminated ? fmi2True : fmi2False;
-        return fmi2OK;
-    }
-    return fail(c, "fmi2GetBooleanStatus: only fmi2Terminated");
+    BEGIN_FUNCTION(fmi2GetBooleanStatus);
+    NOT_NULL(value);
+    if (s != fmi2Terminated) return fail(c, "%s: only fmi2Terminated", __func__);
+    /* after a discarded step the FMU cannot go on (a host such as fmpy then stops) */
+    *value = c->now.v.state == STATE_STEP_FAILED ? fmi2True : fmi2False;
+    return fmi2OK;
 }
 
 fmi2Status fmi2GetStringStatus(fmi2Component comp, const fmi2StatusKind s, fmi2String *value)
 {
+    BEGIN_FUNCTION(fmi2GetStringStatus);
     (void)s; (void)value;
-    if (comp == NULL) return fmi2Error;
-    return fail((Instance *)comp, "fmi2GetStringStatus: no string status");
+    return fail(c, "%s: no string status", __func__);
 }

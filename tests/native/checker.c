@@ -7,9 +7,10 @@
  * VRS: the value references of every variable of that type, comma separated ("-": none).
  * --in: a Real input held at VALUE (the checker's input file), set before the setup and
  * before each step.
- * dlopen the library, fmi2Instantiate (co-simulation, logging on), every get and set
- * function with a zero-length array, the inputs, fmi2SetupExperiment(no tolerance, start 0, no stop
- * time), fmi2EnterInitializationMode, get every variable of every type,
+ * dlopen the library, fmi2Instantiate (co-simulation, logging on), every set function
+ * with a zero-length array, the inputs, fmi2SetupExperiment(no tolerance, start 0, no stop
+ * time), fmi2EnterInitializationMode, every get function with a zero-length array (FMI 2.0
+ * allows no get before initialization mode), get every variable of every type,
  * fmi2ExitInitializationMode, then step with the checker's accumulated time
  * (t_next = t + H, the last step ending on STOP), getting every variable of every type
  * after each step; fmi2Terminate, fmi2FreeInstance, dlclose, exit 0. Prints the Real
@@ -116,11 +117,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "checker: a libpython is loaded\n");
             return 10;
         }
-        /* zero-length arrays: nothing to get or set, and no error */
-        CHECK(f.getReal(c, vr[0], 0, reals), "fmi2GetReal (no variable)");
-        CHECK(f.getInteger(c, vr[1], 0, ints), "fmi2GetInteger (no variable)");
-        CHECK(f.getBoolean(c, vr[2], 0, bools), "fmi2GetBoolean (no variable)");
-        CHECK(f.getString(c, vr[3], 0, strs), "fmi2GetString (no variable)");
+        /* zero-length arrays: nothing to set, and no error (the getters follow in
+         * initialization mode: FMI 2.0 allows no get before it) */
         CHECK(f.setReal(c, vr[0], 0, reals), "fmi2SetReal (no variable)");
         CHECK(f.setInteger(c, vr[1], 0, ints), "fmi2SetInteger (no variable)");
         CHECK(f.setBoolean(c, vr[2], 0, bools), "fmi2SetBoolean (no variable)");
@@ -128,6 +126,10 @@ int main(int argc, char **argv)
         if (n_in) CHECK(f.setReal(c, in_vr, n_in, in_v), "fmi2SetReal (inputs)");
         CHECK(f.setup(c, fmi2False, 1e-4, 0.0, fmi2False, 0.0), "fmi2SetupExperiment");
         CHECK(f.enter(c), "fmi2EnterInitializationMode");
+        CHECK(f.getReal(c, vr[0], 0, reals), "fmi2GetReal (no variable)");
+        CHECK(f.getInteger(c, vr[1], 0, ints), "fmi2GetInteger (no variable)");
+        CHECK(f.getBoolean(c, vr[2], 0, bools), "fmi2GetBoolean (no variable)");
+        CHECK(f.getString(c, vr[3], 0, strs), "fmi2GetString (no variable)");
         GET_ALL("(initialization mode)");
         CHECK(f.exitInit(c), "fmi2ExitInitializationMode");
         GET_ALL("(start)");

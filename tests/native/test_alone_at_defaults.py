@@ -106,7 +106,8 @@ def test_python_alone_at_its_defaults_in_the_checker(dist, checker, unpacked, li
 @pytest.mark.parametrize("name", NATIVE)
 def test_a_c_instance_starts_at_the_declared_start_values(dist, unpacked, name):
     """model.c's tables (MODEL_PARAMS, MODEL_INPUT_START) are the modelDescription's start
-    values: read back before anything is set, and again after fmi2Reset."""
+    values: read back in initialization mode (FMI 2.0 allows no get before it) before
+    anything is set, and again after fmi2Reset."""
     fmu = _fmu(dist, name)
     md = read_model_description(str(fmu))
     starts = [v for v in md.modelVariables if v.type == "Real"
@@ -115,8 +116,12 @@ def test_a_c_instance_starts_at_the_declared_start_values(dist, unpacked, name):
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName="defaults")
     s.instantiate()
     vrs = [v.valueReference for v in starts]
-    assert s.getReal(vrs) == [float(v.start) for v in starts]
-    s.setReal([vrs[-1]], [123.0])
-    s.reset()
-    assert s.getReal(vrs) == [float(v.start) for v in starts]
-    s.freeInstance()
+    try:
+        s.enterInitializationMode()
+        assert s.getReal(vrs) == [float(v.start) for v in starts]
+        s.setReal([vrs[-1]], [123.0])
+        s.reset()
+        s.enterInitializationMode()
+        assert s.getReal(vrs) == [float(v.start) for v in starts]
+    finally:
+        s.freeInstance()

@@ -30,6 +30,8 @@
  * Unlike the Python FMUs, parameters (variability fixed) cannot be set after
  * fmi2ExitInitializationMode (fmi2Error), as the standard says.
  */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -432,10 +434,7 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined,
 {
     BEGIN_FUNCTION(fmi2SetupExperiment);
     (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    c->now.v.time = startTime;
-#ifdef MODEL_TRACKS_START
-    if (c->now.configured) model_set_start(&c->now.setup, startTime, &c->now.v.x, c->now.v.y);
-#endif
+    c->now.v.time = startTime;          /* no output can have been read before */
     return fmi2OK;
 }
 

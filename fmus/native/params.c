@@ -1,5 +1,7 @@
 /* Parameter checks and numbers in messages, worded as the Python FMUs word them
  * (fmus/params.py check_value, Python's repr of a float), for every native role. */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

@@ -97,11 +97,6 @@ extern const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS];
 /* told before each model_evaluate whether the FMU is in initialization mode */
 void model_set_init(ModelState *x, int in_init);
 #endif
-#ifdef MODEL_TRACKS_START
-/* told the start time at fmi2SetupExperiment when the state is configured already (an
- * output read before it); model_configure gets it otherwise (the slave's setup_experiment) */
-void model_set_start(const ModelSetup *m, double t, ModelState *x, double y[N_OUTPUTS]);
-#endif
 
 /* Validate the parameters (the checks of the Python model's validate, in its order) and
  * build the setup. 0: ready; else a message naming the first invalid parameter in msg. */

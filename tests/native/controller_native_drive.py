@@ -5,15 +5,13 @@ on the Python design's constants, flattened here in the order of law.h's structs
 from __future__ import annotations
 
 import ctypes
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
 
+import native_drive
 from fmus.controller import fast, kinematics, law
-from native_drive import slave
 from orchestration import native
 
 HERE = Path(__file__).resolve().parent
@@ -124,30 +122,8 @@ def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0,
     if times is None:
         h = float((params or {}).get("T", T))
         times = t0 + np.arange(len(u) + 1) * h
-    md = read_model_description(str(fmu))
-    unzip = extract(str(fmu))
-    try:
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
-        s = slave(fmu, unzip, "drive")
-        s.setupExperiment(startTime=float(times[0]))
-        if params:
-            s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
-        s.enterInitializationMode()
-        s.setReal(ivr, [float(x) for x in u[0]])
-        s.exitInitializationMode()
-        calc = np.array(s.getReal([vr[n] for n in CALCULATED]))
-        rows = []
-        for k in range(len(u)):
-            s.setReal(ivr, [float(x) for x in u[k]])
-            rows.append(s.getReal(ovr))
-            step = h if h is not None else float(times[k + 1] - times[k])
-            s.doStep(currentCommunicationPoint=float(times[k]), communicationStepSize=step)
-        s.terminate()
-        s.freeInstance()
-    finally:
-        shutil.rmtree(unzip, ignore_errors=True)
-    return calc, np.array(rows)
+    return native_drive.drive(fmu, u, times[:len(u) + 1], INPUTS, OUTPUTS, params=params,
+                              h=h, initial=None, before=True, after=False, extra=CALCULATED)
 
 
 def random_inputs(rng: np.random.Generator, n: int, l1: float = 0.6, l2: float = 0.6,

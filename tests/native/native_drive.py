@@ -32,38 +32,61 @@ def slave(fmu, unzip, name):
     return s
 
 
-def run(fmu, u: np.ndarray, h: float, params: dict | None = None,
-        strings: dict | None = None) -> tuple[list[str], np.ndarray]:
-    """Step the FMU on t_k = k h with the inputs ``u[k]`` (columns: INPUTS) held over step
-    k. Returns the output names and a (2 n + 1) x n_outputs array: the outputs at the
-    start of each step (inputs just set), after it, and at initialization."""
+def drive(fmu, u: np.ndarray, times, inputs, outputs, *, params: dict | None = None,
+          strings: dict | None = None, h: float | None = None, initial: str | None = "start",
+          before: bool = False, after: bool = True, extra=()) -> tuple[np.ndarray, np.ndarray]:
+    """Drive an FMU with fmpy: the parameters and Strings set, setup at ``times[0]``,
+    initialization mode with the inputs ``u[0]`` (columns: ``inputs``), then per step k
+    (``len(times) - 1`` of them): set ``u[k]``, step from ``times[k]`` by ``h`` if given,
+    else to ``times[k + 1]``.
+
+    Returns (the values of the variables ``extra`` read after initialization, the rows of
+    the outputs (columns: ``outputs``) read: first at initialization (``initial``: "init"
+    in initialization mode with ``u[0]`` set, "start" after it, None: no row), then per step
+    before it (``before``, the inputs just set) and after it (``after``))."""
     md = read_model_description(str(fmu))
     unzip = extract(str(fmu))
     try:
         vr = {v.name: v.valueReference for v in md.modelVariables}
-        outs = [v.name for v in md.modelVariables if v.causality == "output"]
-        ovr = [vr[n] for n in outs]
-        ivr = [vr[n] for n in INPUTS]
+        ivr, ovr = [vr[n] for n in inputs], [vr[n] for n in outputs]
         s = slave(fmu, unzip, "drive")
-        s.setupExperiment(startTime=0.0)
+        s.setupExperiment(startTime=float(times[0]))
         if params:
             s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
         if strings:
             s.setString([vr[k] for k in strings], list(strings.values()))
         s.enterInitializationMode()
         s.setReal(ivr, [float(x) for x in u[0]])
-        rows = [s.getReal(ovr)]
+        rows = [s.getReal(ovr)] if initial == "init" else []
         s.exitInitializationMode()
-        for k in range(len(u)):
+        got = np.array(s.getReal([vr[n] for n in extra]) if extra else [])
+        if initial == "start":
+            rows.append(s.getReal(ovr))
+        for k in range(len(times) - 1):
             s.setReal(ivr, [float(x) for x in u[k]])
-            rows.append(s.getReal(ovr))
-            s.doStep(currentCommunicationPoint=k * h, communicationStepSize=h)
-            rows.append(s.getReal(ovr))
+            if before:
+                rows.append(s.getReal(ovr))
+            s.doStep(currentCommunicationPoint=float(times[k]),
+                     communicationStepSize=float(times[k + 1] - times[k] if h is None else h))
+            if after:
+                rows.append(s.getReal(ovr))
         s.terminate()
         s.freeInstance()
     finally:
         shutil.rmtree(unzip, ignore_errors=True)
-    return outs, np.array(rows)
+    return got, np.array(rows)
+
+
+def run(fmu, u: np.ndarray, h: float, params: dict | None = None,
+        strings: dict | None = None) -> tuple[list[str], np.ndarray]:
+    """Step the process FMU on t_k = k h with the inputs ``u[k]`` (columns: INPUTS) held
+    over step k. Returns the output names and a (2 n + 1) x n_outputs array: the outputs at
+    initialization, then at the start of each step (inputs just set) and after it."""
+    md = read_model_description(str(fmu))
+    outs = [v.name for v in md.modelVariables if v.causality == "output"]
+    _, rows = drive(fmu, u, np.arange(len(u) + 1) * h, INPUTS, outs, params=params,
+                    strings=strings, h=h, initial="init", before=True)
+    return outs, rows
 
 
 def straight_table(n: int = 400, h: float = 1e-3, L: float = 0.85) -> np.ndarray:

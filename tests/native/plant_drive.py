@@ -2,12 +2,9 @@
 communication points, and the random input tables of the agreement tests."""
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
-from fmpy import extract, read_model_description
 
-from native_drive import slave
+import native_drive
 
 INPUTS = ("tau[1]", "tau[2]", "F_tip[1]", "F_tip[2]")
 OUTPUTS = ("q_r[1]", "q_r[2]", "dq_r[1]", "dq_r[2]", "q_f[1]", "q_f[2]", "q_f[3]", "q_f[4]",
@@ -24,30 +21,8 @@ def drive(fmu, u: np.ndarray, times, params: dict | None = None,
     ``times[k + 1] - times[k]``, or ``h`` if given) with the inputs ``u[k]`` (columns:
     INPUTS) set before the step. Returns mode_freq and the outputs (columns: ``outputs``)
     after initialization and after each step: len(times) rows."""
-    md = read_model_description(str(fmu))
-    unzip = extract(str(fmu))
-    try:
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        ivr, ovr = [vr[n] for n in inputs], [vr[n] for n in outputs]
-        s = slave(fmu, unzip, "drive")
-        s.setupExperiment(startTime=float(times[0]))
-        if params:
-            s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
-        s.enterInitializationMode()
-        s.setReal(ivr, [float(x) for x in u[0]])
-        s.exitInitializationMode()
-        freq = np.array(s.getReal([vr[n] for n in MODE_FREQ]))
-        rows = [s.getReal(ovr)]
-        for k in range(len(times) - 1):
-            s.setReal(ivr, [float(x) for x in u[k]])
-            s.doStep(currentCommunicationPoint=float(times[k]),
-                     communicationStepSize=float(times[k + 1] - times[k] if h is None else h))
-            rows.append(s.getReal(ovr))
-        s.terminate()
-        s.freeInstance()
-    finally:
-        shutil.rmtree(unzip, ignore_errors=True)
-    return freq, np.array(rows)
+    return native_drive.drive(fmu, u, times, inputs, outputs, params=params, h=h,
+                              extra=MODE_FREQ)
 
 
 def random_table(rng: np.random.Generator, n: int, tau=(3.0, 1.5), F=1.0) -> np.ndarray:

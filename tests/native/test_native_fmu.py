@@ -93,9 +93,8 @@ def test_parameters_are_fixed_after_initialization(native_fmu):
     s.exitInitializationMode()
     with pytest.raises(Exception):
         s.setReal([vr["k_e"]], [4e4])
-    assert s.getReal([vr["k_e"]]) == [3e4]
-    s.terminate()
-    s.freeInstance()
+    assert s.getReal([vr["k_e"]]) == [3e4]      # in the state error: for debugging only
+    s.freeInstance()                            # FMI 2.0: no fmi2Terminate after fmi2Error
 
 
 def test_same_interface_as_the_python_process_fmu(python_fmu, native_fmu):
@@ -117,6 +116,7 @@ def test_c_defaults_are_the_declared_start_values(native_fmu):
     md = read_model_description(str(native_fmu))
     s = slave(native_fmu, extract(str(native_fmu)), "defaults")
     params = [v for v in md.modelVariables if v.causality == "parameter" and v.type == "Real"]
+    s.enterInitializationMode()
     got = s.getReal([v.valueReference for v in params])
     assert got == [float(v.start) for v in params]
     assert np.all(np.isfinite(got))

@@ -127,8 +127,8 @@ def test_random_inputs_with_the_force_jacobian(fmus, tmp_path_factory, integrato
 def _run_stamped(fmu, name, u, times, stamps):
     """Start at times[0] with force_jacobian = 1, then step from times[k] by T with the
     inputs u[k] and the stamp stamps[k]: the outputs (OUTPUTS and t_x) after each step
-    (None where the step was refused, the next step taken from the same state), the step
-    statuses and the errors logged."""
+    (None where the step was refused, the next step taken from the FMU state got before
+    it, as FMI 2.0 redoes a step), the step statuses and the errors logged."""
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     ivr, ovr = [vr[n] for n in STAMPED], [vr[n] for n in OUTPUTS + ("t_x",)]
@@ -140,6 +140,7 @@ def _run_stamped(fmu, name, u, times, stamps):
     rows, status = [], []
     for k in range(len(times) - 1):
         s.setReal(ivr, [*map(float, u[k]), float(stamps[k])])
+        before = s.getFMUstate()
         try:
             s.doStep(float(times[k]), T)
             status.append(0)
@@ -147,6 +148,8 @@ def _run_stamped(fmu, name, u, times, stamps):
         except FMICallException as e:
             status.append(e.status)
             rows.append(None)
+            s.setFMUstate(before)
+        s.freeFMUstate(before)
     s.terminate()
     s.freeInstance()
     return rows, status, [m for inst, st, m in s.log.messages if inst == name and st >= 3]
@@ -239,28 +242,3 @@ def test_the_fmu_state_carries_the_previous_state(fmus):
     _, y_py = drive(py_fmu, u, times, {"force_jacobian": 1, "h_max": T / 2}, h=T,
                     inputs=STAMPED, outputs=OUTPUTS + ("t_x",))
     assert np.max(column_rel_diff(y_py, y_c)) < 5e-11
-
-
-def test_an_output_read_before_the_setup_keeps_the_start_time(fmus):
-    """An output read right after instantiation configures the plant; the start time the
-    setup gives afterwards is still t_x (the slave's setup_experiment), in both, and the
-    first stamped step takes the force about that state."""
-    got = {}
-    for fmu in fmus:
-        md = read_model_description(str(fmu))
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        s = slave(fmu, extract(str(fmu)), "early")
-        s.setReal([vr["force_jacobian"]], [1.0])
-        before = s.getReal([vr["t_x"], vr["x_tip[1]"]])
-        s.setupExperiment(startTime=0.25)
-        s.enterInitializationMode()
-        s.exitInitializationMode()
-        s.setReal([vr[n] for n in STAMPED], [0.3, -0.1, -0.5, 0.1, -2e4, 0, 0, -2e4, -200, 0, 0,
-                                             -50, 0.25])
-        s.doStep(0.25, T)
-        got[fmu.stem] = before, s.getReal([vr["t_x"], vr["x_tip[1]"], vr["v_tip[1]"]])
-        s.terminate()
-        s.freeInstance()
-    (b_py, a_py), (b_c, a_c) = got["Plant"], got["PlantNative"]
-    assert b_c[0] == b_py[0] == 0.0 and a_c[0] == a_py[0] == 0.25 + T
-    np.testing.assert_allclose(a_c[1:], a_py[1:], rtol=1e-12)

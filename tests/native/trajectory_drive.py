@@ -3,12 +3,9 @@ communication points, and the input tables of the agreement tests: the inputs th
 trajectory FMU sees in the paper scenario (recorded from a run), and random ones."""
 from __future__ import annotations
 
-import shutil
-
 import numpy as np
-from fmpy import extract, read_model_description
 
-from native_drive import slave
+import native_drive
 
 INPUTS = ("r_t", "dr_t", "f_t")
 #: with the stamp of the tool state they describe (stamped = 1)
@@ -24,29 +21,7 @@ def drive(fmu, u: np.ndarray, times, params: dict | None = None,
     stepping by a fixed h passes it) with the inputs ``u[k]`` (columns: ``inputs``) set
     before the step. Returns the outputs (columns: OUTPUTS) after initialization and after
     each step: len(times) rows."""
-    md = read_model_description(str(fmu))
-    unzip = extract(str(fmu))
-    try:
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        ivr, ovr = [vr[n] for n in inputs], [vr[n] for n in OUTPUTS]
-        s = slave(fmu, unzip, "drive")
-        s.setupExperiment(startTime=float(times[0]))
-        if params:
-            s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
-        s.enterInitializationMode()
-        s.setReal(ivr, [float(x) for x in u[0]])
-        s.exitInitializationMode()
-        rows = [s.getReal(ovr)]
-        for k in range(len(times) - 1):
-            s.setReal(ivr, [float(x) for x in u[k]])
-            s.doStep(currentCommunicationPoint=float(times[k]),
-                     communicationStepSize=float(times[k + 1] - times[k] if h is None else h))
-            rows.append(s.getReal(ovr))
-        s.terminate()
-        s.freeInstance()
-    finally:
-        shutil.rmtree(unzip, ignore_errors=True)
-    return np.array(rows)
+    return native_drive.drive(fmu, u, times, inputs, OUTPUTS, params=params, h=h)[1]
 
 
 def random_table(rng: np.random.Generator, n: int) -> np.ndarray:

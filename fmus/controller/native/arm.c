@@ -4,6 +4,8 @@
  * quadratures are Gauss-Legendre of the orders of modes.py. The results agree with the
  * Python arm to rounding (a few units in the last place), not bit for bit: numpy's
  * Gauss-Legendre nodes and BLAS sums round differently (tests/native/test_controller_native.py). */
+#include "fpcontract.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
@@ -12,13 +14,6 @@
 #include "arm.h"
 #include "modes.h"
 #include "role.h"
-
-/* no fused multiply-add, whatever the build flags (see model.c) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 #define PI 3.141592653589793
 #define MAX_GAUSS 256

@@ -4,19 +4,14 @@
  * order and give its doubles; the matrix steps (inverse, Cholesky, Riccati, Lyapunov,
  * expm, eigenvalues: linalg.c) agree with numpy/scipy to rounding of their own
  * algorithms (tests/native/test_controller_native.py measures it). */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <string.h>
 
 #include "design.h"
 #include "linalg.h"
 #include "role.h"
-
-/* no fused multiply-add, whatever the build flags (see model.c) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 #define NF 4                    /* flexible coordinates */
 #define NE 8                    /* eta */

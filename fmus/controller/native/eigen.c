@@ -2,17 +2,12 @@
  * symmetric matrices (the norms), and for general ones balancing, reduction to Hessenberg
  * form by stabilized elimination and the Francis double-shift QR iteration (Wilkinson and
  * Reinsch, Handbook for Automatic Computation II: balance, elmhes, hqr). */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <string.h>
 
 #include "linalg.h"
-
-/* no fused multiply-add, whatever the build flags (see model.c) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 int la_sym_eig(int n, const double *A, double *w)
 {

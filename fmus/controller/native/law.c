@@ -3,18 +3,13 @@
  * tau), the edge geometry (fmus/process/edge.py: local, jacobian_rate, sgn_reg). Written
  * in the Python code's floating-point operation order: compiled with -ffp-contract=off it
  * gives the same doubles (tests/native/test_controller_native.py). */
+#include "fpcontract.h"
+
 #include <math.h>
 
 #include "law.h"
 #include "pyhypot.h"
 #include "pymax.h"
-
-/* no fused multiply-add, whatever the build flags (see model.c) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 /* ------------------------------------------------------------------ edge geometry (edge.py) */
 

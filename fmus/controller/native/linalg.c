@@ -1,17 +1,12 @@
 /* Dense linear algebra for the controller's design: see linalg.h and readme.md. */
+#include "fpcontract.h"
+
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "linalg.h"
-
-/* no fused multiply-add, whatever the build flags (see model.c) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 void la_mul(int n, int m, int p, const double *A, const double *B, double *C)
 {

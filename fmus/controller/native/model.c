@@ -3,18 +3,12 @@
  * parameters are known (design.c), the samples of the law (law.c) at t0 + k T for any
  * communication step (fmus/sampling.py: a sample uses the inputs of the step its instant
  * falls in), the torque of sample k a direct function of its inputs, held until the next. */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <string.h>
 
 #include "model.h"
-
-/* no fused multiply-add, whatever the build flags (fmpy's CMake build of the sources uses
- * gnu99, where GCC contracts a * b + c on targets with FMA, e.g. aarch64) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 /* fmus/controller/params.py ControllerParams: name, unit, meaning, default, valid range (in
  * declaration order, which is the value-reference order and the order the checks run in) */

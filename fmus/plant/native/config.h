@@ -52,9 +52,6 @@ enum {
 #define VR_OUTPUT_TAIL 78
 #define N_OUTPUTS_TAIL 1
 
-/* the start time reaches the state also after an early configure (role.h) */
-#define MODEL_TRACKS_START
-
 /* the outputs depend on the state only: the inputs are held over a step */
 #define MODEL_FEEDTHROUGH 0
 

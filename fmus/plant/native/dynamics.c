@@ -6,17 +6,11 @@
  * same constants. cos and sin are the C library's, which is what Python's math module
  * calls. Compile without floating-point contraction (-ffp-contract=off).
  */
+#include "fpcontract.h"
+
 #include <math.h>
 
 #include "model.h"
-
-/* no fused multiply-add, whatever the build flags (fmpy's CMake build of the sources uses
- * gnu99, where GCC contracts a * b + c on targets with FMA, e.g. aarch64) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 /* fast.dynamics: M (upper triangle) and h = C q' + G - J^T F. Returns 1 where Python's
  * math.cos would raise (an infinite angle), as fast.dynamics does for t1. */

@@ -4,16 +4,12 @@
  * the neutral axis: eps_g = -c w_i''(x_g) = -(c (phi_i1''(x_g) d_i1 + phi_i2''(x_g) d_i2)),
  * in the Python model's order of operations. Gauges 1, 2 on link 1; 3, 4 on link 2.
  */
+#include "fpcontract.h"
+
 #include <string.h>
 
 #include "model.h"
 #include "modes.h"
-
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 /* gauges.GAUGE_LINK */
 static const int GAUGE_LINK[4] = {0, 0, 1, 1};

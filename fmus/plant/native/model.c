@@ -7,6 +7,8 @@
  * where Python sums them with numpy's BLAS in another order (readme.md, "Agreement").
  * The step is plant/slave.py's: ceil(h / h_max) equal substeps of exactly h / n_sub.
  */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -15,12 +17,6 @@
 #include "dop853.h"
 #include "drives.h"
 #include "pymax.h"
-
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 /* more substeps in one communication step than this are refused (the Python plant would
  * take them, for hours) */
@@ -422,13 +418,6 @@ void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], Mo
         for (int i = 0; i < N_OUTPUTS; i++) y[i] = NAN;
     else
         drive_outputs(&m->d, x, y);
-}
-
-void model_set_start(const ModelSetup *m, double t, ModelState *x, double y[N_OUTPUTS])
-{
-    (void)m;
-    x->t_x = t;
-    y[OUT_T_X] = t;
 }
 
 int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,

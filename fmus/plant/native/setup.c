@@ -8,17 +8,13 @@
  * (Python: numpy's BLAS) and tanh from the C library (Python: numpy's own). The constants
  * therefore agree with Python's to rounding, not bit for bit (readme.md, "Agreement").
  */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <string.h>
 
 #include "model.h"
 #include "modes.h"
-
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 #define PI 3.141592653589793
 /* fmus/plant/params.py G_ACC: gravity (m/s2) along -x2 when gravity = 1 */

@@ -9,6 +9,8 @@
  */
 #if defined(__unix__) || defined(__APPLE__)
 #define _POSIX_C_SOURCE 200809L
+#include "fpcontract.h"
+
 #include <sys/stat.h>
 #endif
 
@@ -21,14 +23,6 @@
 
 #include "model.h"
 #include "pyhypot.h"
-
-/* no fused multiply-add, whatever the build flags (fmpy's CMake build of the sources uses
- * gnu99, where GCC contracts a * b + c on targets with FMA, e.g. aarch64) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 /* ------------------------------------------------------------------ parameter record */
 

@@ -7,18 +7,12 @@
  * (-ffp-contract=off): a fused multiply-add rounds once where Python rounds twice. The
  * functions the shared FMI layer calls (fmus/native/role.h) are at the end.
  */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <string.h>
 
 #include "model.h"
-
-/* no fused multiply-add, whatever the build flags (fmpy's CMake build of the sources uses
- * gnu99, where GCC contracts a * b + c on targets with FMA, e.g. aarch64) */
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 /* math.pi (M_PI is not C99) */
 #define PI 3.141592653589793

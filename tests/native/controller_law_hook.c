@@ -1,6 +1,8 @@
 /* Test hook: the C law (fmus/controller/native/law.c) on constants given as one flat array
  * (the Python design's, flattened by tests/native/controller_native_drive.py), so that the
  * law alone is compared with the Python law on the same design. */
+#include <string.h>
+
 #include "design.h"
 #include "law.h"
 
@@ -12,10 +14,8 @@ static void take(double *dst, const double **src, int n)
 
 static void unflatten_constants(LawConstants *c, const double *f)
 {
-    take(c->arm.kin, &f, 8);
-    take(c->arm.inertia, &f, 16);
-    take(c->arm.gravity, &f, 8);
-    take(c->arm.mass, &f, 21);
+    memcpy(&c->arm, f, sizeof c->arm);      /* 53 doubles, no padding (twolink.h) */
+    f += sizeof c->arm / sizeof(double);
     c->l1 = *f++; c->l2 = *f++; c->phi11 = *f++; c->phi12 = *f++; c->phi21 = *f++;
     c->phi22 = *f++; c->dphi11 = *f++; c->dphi12 = *f++;
     c->edge.kind = (int)*f++; c->edge.L = *f++; c->edge.c1 = *f++; c->edge.c2 = *f++;
@@ -42,7 +42,7 @@ void hook_mass_and_bias(const double *flat, const double *q, const double *dq, d
 {
     LawConstants c;
     unflatten_constants(&c, flat);
-    ctl_mass_and_bias(&c.arm, q, dq, mh);
+    twolink_mass_and_bias(&c.arm, q, dq, 0.0, 0.0, mh, mh + 21);
 }
 
 static void put(double **dst, const double *src, int n)

@@ -18,8 +18,9 @@ HERE = Path(__file__).resolve().parent
 FOLDER = native.role_folder("controller")
 
 N_STATE, N_IN, N_OUT = 21, 17, 28
-#: the role's C files (the FMU's SourceFiles but the FMI layer)
-C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c", "eigen.c")
+#: the FMU's SourceFiles but the FMI layer (the role's, then the shared ones)
+C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c", "eigen.c", "twolink.c",
+           "params.c")
 #: what hook_design writes: name -> shape, in order
 DESIGN_LAYOUT = (("theta0", (6,)), ("calc", (5,)), ("max_real_nominal", ()),
                  ("q_design", (2,)), ("A0", (8, 8)), ("B0", (8, 2)), ("S", (10, 10)),
@@ -45,9 +46,8 @@ def flatten(fc: fast.FastConstants) -> np.ndarray:
 def compile_hook(cc: list[str], where: Path) -> ctypes.CDLL:
     so = where / "controller_law_hook.so"
     cmd = [*cc, *native.NATIVE_CFLAGS, "-fvisibility=default", "-I", str(FOLDER),
-           "-I", str(native.SHARED), *[str(FOLDER / f) for f in C_FILES],
-           str(native.SHARED / "params.c"), str(HERE / "controller_law_hook.c"), "-o", str(so),
-           "-lm"]
+           "-I", str(native.SHARED), *[str(native.source_path("controller", f)) for f in C_FILES],
+           str(HERE / "controller_law_hook.c"), "-o", str(so), "-lm"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     lib = ctypes.CDLL(str(so))

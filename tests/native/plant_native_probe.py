@@ -12,7 +12,8 @@ import numpy as np
 from orchestration import native
 
 HERE = Path(__file__).resolve().parent
-SOURCES = ("model.c", "dynamics.c", "setup.c", "gauges.c")
+#: the FMU's C files but the FMI layer (the role's, then the shared arm dynamics)
+SOURCES = ("model.c", "dynamics.c", "setup.c", "gauges.c", "twolink.c", "params.c")
 
 
 def flat_constants(c) -> np.ndarray:
@@ -111,8 +112,7 @@ def compile_probe(where: Path) -> Path:
     flags = [f for f in native.NATIVE_CFLAGS if f != "-fvisibility=hidden"]
     cmd = [*cc, *flags, "-I", str(native.fmi2_headers()), "-I", str(folder),
            "-I", str(native.SHARED), str(HERE / "plant_probe.c"),
-           *[str(folder / s) for s in SOURCES], str(native.SHARED / "params.c"),
-           "-o", str(lib), "-lm"]
+           *[str(native.source_path("plant", s)) for s in SOURCES], "-o", str(lib), "-lm"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     return lib

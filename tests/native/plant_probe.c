@@ -44,7 +44,7 @@ EXPORT int probe_mass_and_bias(const double *k, const double *q, const double *d
                                double F1, double *m, double *h)
 {
     PlantConstants c = unpack(k);
-    return plant_mass_and_bias(&c, q, dq, F0, F1, m, h);
+    return twolink_mass_and_bias(&c.arm, q, dq, F0, F1, m, h);
 }
 
 EXPORT int probe_forward_dynamics(const double *k, const double *q, const double *dq,

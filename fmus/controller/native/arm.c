@@ -196,7 +196,7 @@ void ctl_mass_matrix(const NominalArm *a, const double q[6], double M[36])
     static const double zero[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double mh[27];
     int i, j, k = 0;
-    ctl_mass_and_bias(&a->fast, q, zero, mh);
+    twolink_mass_and_bias(&a->fast, q, zero, 0.0, 0.0, mh, mh + 21);
     for (i = 0; i < 6; i++)
         for (j = i; j < 6; j++, k++) M[i * 6 + j] = M[j * 6 + i] = mh[k];
 }
@@ -329,18 +329,18 @@ int ctl_arm_build(const ArmRecord *p, NominalArm *a, char *msg, size_t len)
         for (c = 0; c < r; c++) Mc[r][c] = Mc[c][r] = 0.5 * (Mc[r][c] + Mc[c][r]);
     {
         double s1 = a->dphiL[0][0], s2 = a->dphiL[0][1], p1 = a->phiL[0][0], p2 = a->phiL[0][1];
-        double *kin = a->fast.kin, *in = a->fast.inertia, *gr = a->fast.gravity;
-        kin[0] = l[0]; kin[1] = l[1]; kin[2] = p1; kin[3] = p2;
-        kin[4] = a->phiL[1][0]; kin[5] = a->phiL[1][1]; kin[6] = s1; kin[7] = s2;
-        in[0] = l[0] * s1 + p1; in[1] = l[0] * s2 + p2; in[2] = p1 * s2 + s1 * p2;
-        in[3] = s1 * s1; in[4] = s1 * s2; in[5] = s2 * s2;
-        in[6] = G1[2][2]; in[7] = G1[2][3]; in[8] = G1[3][3];
-        in[9] = G2[0][0]; in[10] = G2[0][1]; in[11] = G2[0][2]; in[12] = G2[0][3];
-        in[13] = G2[2][2]; in[14] = G2[2][3]; in[15] = G2[3][3];
-        gr[0] = mo1[1]; gr[1] = mo1[2]; gr[2] = mo1[3];
-        gr[3] = mo2[0]; gr[4] = mo2[1]; gr[5] = mo2[2]; gr[6] = mo2[3];
+        TwoLinkConstants *f = &a->fast;
+        f->l1 = l[0]; f->l2 = l[1]; f->p1 = p1; f->p2 = p2;
+        f->P1 = a->phiL[1][0]; f->P2 = a->phiL[1][1]; f->s1 = s1; f->s2 = s2;
+        f->c02 = l[0] * s1 + p1; f->c03 = l[0] * s2 + p2; f->c23 = p1 * s2 + s1 * p2;
+        f->s11 = s1 * s1; f->s12 = s1 * s2; f->s22 = s2 * s2;
+        f->a22 = G1[2][2]; f->a23 = G1[2][3]; f->a33 = G1[3][3];
+        f->G00 = G2[0][0]; f->G01 = G2[0][1]; f->G02 = G2[0][2]; f->G03 = G2[0][3];
+        f->G22 = G2[2][2]; f->G23 = G2[2][3]; f->G33 = G2[3][3];
+        f->n1 = mo1[1]; f->n2 = mo1[2]; f->n3 = mo1[3];
+        f->o0 = mo2[0]; f->o1 = mo2[1]; f->o2 = mo2[2]; f->o3 = mo2[3];
         a->g = p->gravity ? 9.81 : 0.0;
-        gr[7] = a->g;
+        f->g = a->g;
         k = 0;
         for (r = 0; r < 6; r++)
             for (c = r; c < 6; c++) a->fast.mass[k++] = Mc[r][c];

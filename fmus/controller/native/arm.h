@@ -16,7 +16,7 @@ typedef struct {
 
 /* what the design needs of the arm */
 typedef struct {
-    ArmConstants fast;      /* fmus/plant/fast.py Constants (kinematics .. mass) */
+    TwoLinkConstants fast;  /* fmus/plant/fast.py Constants (kinematics .. mass) */
     double phiL[2][2], dphiL[2][2];   /* phi_ij(l_i), phi_ij'(l_i) */
     double omega[2][2];     /* clamped-mass natural frequencies (rad/s) */
     double K[6][6], D[6][6];          /* stiffness and damping (eq. 7) */

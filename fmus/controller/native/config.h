@@ -75,9 +75,6 @@ enum { CALC_MARGIN = 0, CALC_VARIATION, CALC_RATIO, CALC_MAX_REAL, CALC_MAX_RHO 
 #define MODEL_FEEDTHROUGH 1
 #define MODEL_REEVALUATE_AFTER_STEP 0
 
-/* fmus/sampling.py: an instant within SAMPLE_TOL * T of a communication point counts as
- * that point */
-#define SAMPLE_TOL 1e-9
 /* evaluate differs in initialization mode (a singular arm gives zero torque there) */
 #define MODEL_TRACKS_INIT 1
 

@@ -53,87 +53,6 @@ static double sgn_reg(double v, double v_reg)
     return (m < 1.0) ? m : 1.0;
 }
 
-/* ------------------------------------------------------------------ M and C q' + G (plant fast.py) */
-
-void ctl_mass_and_bias(const ArmConstants *c, const double q[6], const double dq[6],
-                       double mh[27])
-{
-    const double *k = c->kin, *in = c->inertia, *gr = c->gravity, *M = c->mass;
-    double l1 = k[0], p1 = k[2], p2 = k[3], s1 = k[6], s2 = k[7];
-    double c02 = in[0], c03 = in[1], c23 = in[2], s11 = in[3], s12 = in[4], s22 = in[5];
-    double a22 = in[6], a23 = in[7], a33 = in[8], G00 = in[9], G01 = in[10], G02 = in[11];
-    double G03 = in[12], G22 = in[13], G23 = in[14], G33 = in[15];
-    double n1 = gr[0], n2 = gr[1], n3 = gr[2], o0 = gr[3], o1 = gr[4], o2 = gr[5], o3 = gr[6];
-    double g = gr[7];
-    double t1 = q[0], t2 = q[1], d11 = q[2], d12 = q[3], d21 = q[4], d22 = q[5];
-    double w1 = dq[0], w12 = dq[1], v11 = dq[2], v12 = dq[3], v21 = dq[4], v22 = dq[5];
-    double e1 = p1 * d11 + p2 * d12, be = t2 + s1 * d11 + s2 * d12;
-    double cb = cos(be), sb = sin(be);
-    double u1 = a22 * d11 + a23 * d12, u2 = a23 * d11 + a33 * d12;
-    double g2 = G02 * d21 + G03 * d22;
-    double q00 = G00 * e1 * e1, q02 = e1 * (G01 * sb + g2 * cb), q12 = G01 * cb - g2 * sb;
-    double q03 = G02 * sb * e1, q13 = G02 * cb, q04 = G03 * sb * e1, q14 = G03 * cb;
-    double f1 = G22 * d21 + G23 * d22, f2 = G23 * d21 + G33 * d22;
-    double q22 = d21 * f1 + d22 * f2, qa = q22 + q02;
-    double w2, w1s, w2s, h0, h2, h3, arx, ary, bx0, by0, gx0, gy0, z0, z1, z2, z3, z4;
-    mh[0] = M[0] + d11 * u1 + d12 * u2 + q00 + qa + q02 + 2.0 * l1 * q12;
-    mh[1] = M[1] + qa + l1 * q12;
-    mh[2] = M[2] + qa * s1 + q12 * c02;
-    mh[3] = M[3] + qa * s2 + q12 * c03;
-    mh[4] = M[4] + q03 + l1 * q13;
-    mh[5] = M[5] + q04 + l1 * q14;
-    mh[6] = M[6] + q22;
-    mh[7] = M[7] + q22 * s1 + q12 * p1;
-    mh[8] = M[8] + q22 * s2 + q12 * p2;
-    mh[9] = M[9];
-    mh[10] = M[10];
-    mh[11] = M[11] + q22 * s11 + 2.0 * q12 * p1 * s1;
-    mh[12] = M[12] + q22 * s12 + q12 * c23;
-    mh[13] = M[13] + q13 * p1;
-    mh[14] = M[14] + q14 * p1;
-    mh[15] = M[15] + q22 * s22 + 2.0 * q12 * p2 * s2;
-    mh[16] = M[16] + q13 * p2;
-    mh[17] = M[17] + q14 * p2;
-    mh[18] = M[18];
-    mh[19] = M[19];
-    mh[20] = M[20];
-    w2 = w1 + w12 + s1 * v11 + s2 * v12;
-    w1s = w1 * w1;
-    w2s = w2 * w2;
-    h0 = 2.0 * w1 * (u1 * v11 + u2 * v12);
-    h2 = -w1s * u1;
-    h3 = -w1s * u2;
-    arx = -l1 * w1s - 2.0 * w1 * (p1 * v11 + p2 * v12);
-    ary = -w1s * e1;
-    bx0 = cb * arx + sb * ary;
-    by0 = cb * ary - sb * arx;
-    gx0 = G00 * bx0 - G01 * w2s - 2.0 * w2 * (G02 * v21 + G03 * v22);
-    gy0 = G00 * by0 - w2s * g2;
-    z0 = e1 * (sb * gy0 - cb * gx0);
-    z1 = sb * gx0 + cb * gy0;
-    z2 = G01 * by0 - g2 * bx0 + 2.0 * w2 * (f1 * v21 + f2 * v22);
-    z3 = G02 * by0 - w2s * f1;
-    z4 = G03 * by0 - w2s * f2;
-    if (g != 0.0) {                             /* gravity; no tip force here (F = 0) */
-        double al2 = t1 + be, ca2 = cos(al2), sa2 = sin(al2);
-        double fx = ca2 * 0.0 + sa2 * 0.0, fy = ca2 * 0.0 - sa2 * 0.0;
-        double e2 = k[4] * d21 + k[5] * d22, gs = g * sa2, gc = g * ca2;
-        double hx = fx - o0 * gs, hy = fy - o0 * gc, ca1 = cos(t1), sa1 = sin(t1);
-        z0 += e1 * (cb * hx - sb * hy);
-        z1 -= sb * hx + cb * hy;
-        z2 += e2 * fx - k[1] * fy + gc * o1 - gs * (o2 * d21 + o3 * d22);
-        z3 += gc * o2 - k[4] * fy;
-        z4 += gc * o3 - k[5] * fy;
-        h0 += g * (ca1 * n1 - sa1 * (n2 * d11 + n3 * d12));
-        h2 += g * ca1 * n2;
-        h3 += g * ca1 * n3;
-    }
-    h0 += z0 + l1 * z1 + z2;
-    h2 += p1 * z1 + s1 * z2;
-    h3 += p2 * z1 + s2 * z2;
-    mh[21] = h0; mh[22] = z2; mh[23] = h2; mh[24] = h3; mh[25] = z3; mh[26] = z4;
-}
-
 /* ------------------------------------------------------------------ the static sag (controller fast.py) */
 
 /* plant statics.static_sag_scalar: the fixed point q_f <- -K^-1 G_f(q_r, q_f) with each link's 2 x 2
@@ -149,7 +68,8 @@ int ctl_static_sag(const LawConstants *c, double t1, double t2, double sag[4])
     int it;
     q[0] = t1; q[1] = t2;
     for (it = 0; it < CTL_SAG_ITERATIONS; it++) {
-        ctl_mass_and_bias(&c->arm, q, rest, mh);
+        if (twolink_mass_and_bias(&c->arm, q, rest, 0.0, 0.0, mh, mh + 21) != TWOLINK_OK)
+            return 1;
         n0 = -(k11 * h[2] - k01 * h[3]) / dk1;
         n1 = -(k00 * h[3] - k10 * h[2]) / dk1;
         n2 = -(k33 * h[4] - k23 * h[5]) / dk2;
@@ -166,8 +86,8 @@ int ctl_static_sag(const LawConstants *c, double t1, double t2, double sag[4])
 
 /* ------------------------------------------------------------------ the sample (controller fast.py) */
 
-int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[CTL_N_IN],
-            double xn[CTL_N_STATE], double y[CTL_N_OUT])
+LawResult ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[CTL_N_IN],
+                  double xn[CTL_N_STATE], double y[CTL_N_OUT])
 {
     const double l1 = c->l1, l2 = c->l2, p11 = c->phi11, p12 = c->phi12, p21 = c->phi21;
     const double p22 = c->phi22, s11 = c->dphi11, s12 = c->dphi12;
@@ -191,7 +111,7 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
     double sag[4] = {0.0}, Gn = 0.0, Gt = 0.0;
     int i, j;
 
-    if (isinf(t1)) return 2;                    /* math.cos(t1) raises */
+    if (isinf(t1)) return LAW_MATH_DOMAIN;      /* math.cos(t1) raises */
     if (c->deflected) {
         d11 = qf[0]; d12 = qf[1]; d21 = qf[2]; d22 = qf[3];
         v11 = dqf[0]; v12 = dqf[1]; v21 = dqf[2]; v22 = dqf[3];
@@ -204,7 +124,7 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
     de2 = p21 * v21 + p22 * v22;
     al2 = t1 + (t2 + s11 * d11 + s12 * d12);
     w2 = w1 + w12 + s11 * v11 + s12 * v12;
-    if (isinf(al2)) return 2;
+    if (isinf(al2)) return LAW_MATH_DOMAIN;
     ca1 = cos(t1); sa1 = sin(t1);
     ca2 = cos(al2); sa2 = sin(al2);
     X1x = ca1 * l1 - sa1 * e1; X1y = sa1 * l1 + ca1 * e1;
@@ -237,13 +157,13 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
     uu = K_r * e - dr_td;
     du = K_r * de - ddr_td;
     det = J00 * J11 - J01 * J10;
-    if (det == 0.0 || !isfinite(det)) return 1;
+    if (det == 0.0 || !isfinite(det)) return LAW_SINGULAR;
     i00 = J11 / det; i01 = -J01 / det; i10 = -J10 / det; i11 = J00 / det;
     va0 = i01 * uu; va1 = i11 * uu;
     g0 = -(Jd00 * va0 + Jd01 * va1);
     g1 = du - (Jd10 * va0 + Jd11 * va1);
     aa0 = i00 * g0 + i01 * g1; aa1 = i10 * g0 + i11 * g1;
-    if (isinf(t2)) return 2;
+    if (isinf(t2)) return LAW_MATH_DOMAIN;
     c2 = cos(t2); s2 = sin(t2);
     cor1 = s2 * (-w12 * va0 - (w1 + w12) * va1);
     cor2 = s2 * w1 * va0;
@@ -253,14 +173,15 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
     gc1 = gc12 = 0.0;
     if (g != 0.0) {
         double rest[6] = {0.0};
-        if (ctl_static_sag(c, t1, t2, sag)) return 3;
+        if (ctl_static_sag(c, t1, t2, sag)) return LAW_NO_STATIC_SAG;
         qs[0] = t1; qs[1] = t2;
         if (c->deflected) {
             qs[2] = d11; qs[3] = d12; qs[4] = d21; qs[5] = d22;
         } else {
             for (i = 0; i < 4; i++) qs[2 + i] = sag[i];
         }
-        ctl_mass_and_bias(&c->arm, qs, rest, mh);
+        if (twolink_mass_and_bias(&c->arm, qs, rest, 0.0, 0.0, mh, mh + 21) != TWOLINK_OK)
+            return LAW_MATH_DOMAIN;
         Gn = i00 * mh[21] + i10 * mh[22];
         Gt = i01 * mh[21] + i11 * mh[22];
     }
@@ -291,7 +212,8 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
     Fy = -lam * n2 + f_tc * tw2;
     qs[0] = t1; qs[1] = t2; dqs[0] = w1; dqs[1] = w12;
     for (i = 2; i < 6; i++) { qs[i] = sag[i - 2]; dqs[i] = 0.0; }
-    ctl_mass_and_bias(&c->arm, qs, dqs, mh);
+    if (twolink_mass_and_bias(&c->arm, qs, dqs, 0.0, 0.0, mh, mh + 21) != TWOLINK_OK)
+        return LAW_MATH_DOMAIN;
     if (g != 0.0) {
         /* J_tip' F at the sagged arm (fast.py) */
         double se1 = p11 * sag[0] + p12 * sag[1], se2 = p21 * sag[2] + p22 * sag[3];
@@ -300,7 +222,7 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
         P2x = -(s12_ * l2 + c12 * se2); P2y = c12 * l2 - s12_ * se2;
         P1x = -(sa1 * l1 + ca1 * se1); P1y = ca1 * l1 - sa1 * se1;
     } else {
-        if (isinf(t1 + t2)) return 2;
+        if (isinf(t1 + t2)) return LAW_MATH_DOMAIN;
         c12 = cos(t1 + t2); s12_ = sin(t1 + t2);
         P2x = -l2 * s12_; P2y = l2 * c12;
         P1x = -l1 * sa1; P1y = l1 * ca1;
@@ -373,5 +295,5 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
             xn[15 + i] = 0.0;
         }
     }
-    return 0;
+    return LAW_OK;
 }

@@ -1,8 +1,10 @@
-/* The composite law of one sample in scalars (fmus/controller/fast.py, _step_scalar) and
- * the nominal arm's M and C q' + G at a point (fmus/plant/fast.py, dynamics without tau),
- * in the same floating-point operation order. */
+/* The composite law of one sample in scalars (fmus/controller/fast.py, _step_scalar), in the
+ * same floating-point operation order; the nominal arm's M and C q' + G at a point are the
+ * plant's (twolink.h: fmus/plant/fast.py, dynamics without tau). */
 #ifndef DEBURR_CONTROLLER_LAW_H
 #define DEBURR_CONTROLLER_LAW_H
+
+#include "twolink.h"
 
 #define CTL_N_THETA 6
 #define CTL_SAG_ITERATIONS 40   /* law.SAG_ITERATIONS */
@@ -12,15 +14,6 @@
 #define CTL_N_OUT 28        /* tau[2], tau_bar[2], tau_f[2], theta_hat1[6], theta_hat2[6], s,
                              * e_t, e_f, f_mn, f_mt, r_n, r_t, dr_n, dr_t, eta_norm */
 
-/* The plant's fast.Constants of the nominal arm, the fields dynamics() reads, in the
- * order of its named tuples: Kinematics (8), Inertia (16), Gravity (8), MassMatrix (21). */
-typedef struct {
-    double kin[8];
-    double inertia[16];
-    double gravity[8];
-    double mass[21];
-} ArmConstants;
-
 /* fmus/process/edge.py Edge */
 typedef struct {
     int kind;               /* 0 straight x1 = L, 1 arc (c1, c2), R */
@@ -29,7 +22,7 @@ typedef struct {
 
 /* fmus/controller/fast.py FastConstants, in its field order */
 typedef struct {
-    ArmConstants arm;
+    TwoLinkConstants arm;   /* the plant's fast.Constants of the nominal arm (twolink.h) */
     double l1, l2, phi11, phi12, phi21, phi22, dphi11, dphi12;
     EdgeGeometry edge;
     double K_r, K_p, lambda_d, K_dn, v_reg;
@@ -39,11 +32,6 @@ typedef struct {
     double a1, b1, a2, b2;
     int delayed;            /* compute_delay: the torque of sample k applied from k + 1 */
 } LawConstants;
-
-/* M(q) (upper triangle row by row, 21) and C(q, q') q' + G(q) (6) into mh[27]
- * (plant fast.mass_matrix_and_bias: no tip force). */
-void ctl_mass_and_bias(const ArmConstants *c, const double q[6], const double dq[6],
-                       double mh[27]);
 
 /* edge.local: (r_n, r_t, E00, E01, E10, E11, n1, n2, t1, t2) into o[10] */
 void ctl_edge_local(const EdgeGeometry *e, double x1, double x2, double o[10]);
@@ -57,10 +45,16 @@ double ctl_hypot(double x, double y);
  * at q_r = (t1, t2). 0: converged; 1: not (law.NoStaticSag). */
 int ctl_static_sag(const LawConstants *c, double t1, double t2, double sag[4]);
 
-/* One sample: the state at k + 1 (xn) and the outputs of sample k (y).
- * 0: ok; 1: J_rq_r singular (the Python law returns None); 2: an infinite angle (Python's
- * math.cos raises "math domain error"); 3: no static sag under gravity (law.NoStaticSag). */
-int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[CTL_N_IN],
+/* what a sample of the law gives */
+typedef enum {
+    LAW_OK = 0,
+    LAW_SINGULAR,           /* J_rq_r singular (the Python law returns None) */
+    LAW_MATH_DOMAIN,        /* an infinite angle (Python's math.cos raises "math domain error") */
+    LAW_NO_STATIC_SAG       /* no static sag under gravity (law.NoStaticSag) */
+} LawResult;
+
+/* One sample: the state at k + 1 (xn) and the outputs of sample k (y). */
+LawResult ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[CTL_N_IN],
             double xn[CTL_N_STATE], double y[CTL_N_OUT]);
 
 #endif

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "model.h"
+#include "sampling.h"
 
 /* fmus/controller/params.py ControllerParams: name, unit, meaning, default, valid range (in
  * declaration order, which is the value-reference order and the order the checks run in) */
@@ -191,14 +192,10 @@ void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], Mo
     for (i = 0; i < N_OUTPUTS; i++) y[i] = 0.0;
 }
 
-/* fmus/sampling.py sample_time and samples_in: the first sample not taken in the step
- * [t, t + h) from k_next, i.e. the first k >= k_next with t0 + k T >= t + h - SAMPLE_TOL T */
-static long long samples_end(const ModelSetup *m, const ModelState *x, double t, double h)
+/* the first sample the step [t, t + h) does not take, from k_next (sampling.h) */
+static long long step_end(const ModelSetup *m, const ModelState *x, double t, double h)
 {
-    double T = m->p[VR_T], end = t + h - SAMPLE_TOL * T;
-    long long k = x->k_next;
-    while (x->t0 + (double)k * T < end) k++;
-    return k;
+    return samples_end(x->t0, m->p[VR_T], x->k_next, t, h);
 }
 
 /* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
@@ -239,19 +236,19 @@ int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], Mode
                    double y[N_OUTPUTS], char *msg, size_t len)
 {
     double xn[CTL_N_STATE], yn[N_OUTPUTS];
-    int rc;
+    LawResult rc;
     (void)t;
-    if (samples_end(m, x, x->t_now, x->h_last) == x->k_next) return 0;
+    if (step_end(m, x, x->t_now, x->h_last) == x->k_next) return 0;
     rc = ctl_law(&m->d.law, x->x, u, xn, yn);
-    if (rc == 2) {
+    if (rc == LAW_MATH_DOMAIN) {
         fmu_say(msg, len, "ValueError: math domain error");
         return 1;
     }
-    if (rc == 3) {
+    if (rc == LAW_NO_STATIC_SAG) {
         no_sag(u, msg, len);
         return 1;
     }
-    if (rc == 1) {
+    if (rc == LAW_SINGULAR) {
         int i;
         if (!x->in_init) {
             singular(u, msg, len);
@@ -272,21 +269,21 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
 {
     double xn[CTL_N_STATE], yn[N_OUTPUTS];
     long long k, stop;
-    int rc;
+    LawResult rc;
     x->in_init = 0;
     if (check_step(t, h, u, msg, len)) return MODEL_STEP_REFUSED;
-    stop = samples_end(m, x, t, h);
+    stop = step_end(m, x, t, h);
     for (k = x->k_next; k < stop; k++) {
         rc = ctl_law(&m->d.law, x->x, u, xn, yn);
-        if (rc == 2) {
+        if (rc == LAW_MATH_DOMAIN) {
             fmu_say(msg, len, "ValueError: math domain error");
             return 1;
         }
-        if (rc == 1) {
+        if (rc == LAW_SINGULAR) {
             singular(u, msg, len);
             return 1;
         }
-        if (rc == 3) {
+        if (rc == LAW_NO_STATIC_SAG) {
             no_sag(u, msg, len);
             return 1;
         }

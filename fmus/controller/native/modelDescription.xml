@@ -8,6 +8,7 @@
       <File name="law.c" />
       <File name="linalg.c" />
       <File name="eigen.c" />
+      <File name="twolink.c" />
       <File name="fmi2.c" />
       <File name="params.c" />
     </SourceFiles>

@@ -384,9 +384,9 @@ static int static_sag(const PlantConstants *c, double q[6])
     double rest[6] = {0.0}, M[21], h[6], n0, n1, n2, n3, step;
     int it;
     q[2] = q[3] = q[4] = q[5] = 0.0;
-    if (c->g == 0.0) return 0;
+    if (c->arm.g == 0.0) return 0;
     for (it = 0; it < 40; it++) {
-        if (plant_mass_and_bias(c, q, rest, 0.0, 0.0, M, h)) return 1;
+        if (twolink_mass_and_bias(&c->arm, q, rest, 0.0, 0.0, M, h)) return 1;
         n0 = -(c->k33 * h[2] - c->k23 * h[3]) / dk1;
         n1 = -(c->k22 * h[3] - c->k32 * h[2]) / dk1;
         n2 = -(c->k55 * h[4] - c->k45 * h[5]) / dk2;
@@ -507,11 +507,11 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
     else
         rc = plant_rk4_drives(&m->c, &m->d, xs, tau, u[IN_F_TIP1], u[IN_F_TIP2], h / n_sub,
                               n_sub, m->p[VR_FORCE_JACOBIAN] != 0.0 ? &lin : NULL);
-    if (rc == 1) {
+    if (rc == TWOLINK_INFINITE_ANGLE) {
         fmu_say(msg, len, "ValueError: math domain error");
         return 1;
     }
-    if (rc == 2) {
+    if (rc == TWOLINK_NOT_POSITIVE_DEFINITE) {
         fmu_say(msg, len, "the mass matrix is not numerically positive definite (a pivot of "
                 "its Cholesky factor <= 0): outside what PlantNative computes (the Python "
                 "plant solves by LU there)");
@@ -526,9 +526,9 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
             return 1;
         }
     {   /* slave.Plant._beyond_reach: a link deflection phi_i(l_i) q_f,i longer than the link */
-        const double w[2] = {m->c.p1 * xs[2] + m->c.p2 * xs[3],
-                             m->c.P1 * xs[4] + m->c.P2 * xs[5]};
-        const double l[2] = {m->c.l1, m->c.l2};
+        const double w[2] = {m->c.arm.p1 * xs[2] + m->c.arm.p2 * xs[3],
+                             m->c.arm.P1 * xs[4] + m->c.arm.P2 * xs[5]};
+        const double l[2] = {m->c.arm.l1, m->c.arm.l2};
         for (i = 0; i < 2; i++)
             if (fabs(w[i]) > l[i]) {
                 char what[160];

@@ -12,19 +12,12 @@
 #define PLANT_NATIVE_MODEL_H
 
 #include "role.h"
+#include "twolink.h"
 
 /* fast.py Constants, field for field and in its order (77 doubles, no padding): what the
- * scalar path needs of one arm. */
+ * scalar path needs of one arm; first the fields of its dynamics (twolink.h). */
 typedef struct {
-    /* Kinematics: lengths; phi_ij(l_i); phi_1j'(l_1) */
-    double l1, l2, p1, p2, P1, P2, s1, s2;
-    /* Inertia: products of B's rows t_1 and a_2; Gram entries (point masses folded in) */
-    double c02, c03, c23, s11, s12, s22, a22, a23, a33;
-    double G00, G01, G02, G03, G22, G23, G33;
-    /* Gravity: first moments, and g along -x2 (0: off) */
-    double n1, n2, n3, o0, o1, o2, o3, g;
-    /* MassMatrix: the constant part of M, upper triangle row by row (t1_t1, t1_t2, ...) */
-    double mass[21];
+    TwoLinkConstants arm;
     /* StiffnessDamping: the modal blocks of K, the diagonal of D on q_f */
     double k22, k23, k32, k33, k44, k45, k54, k55, D2, D3, D4, D5;
     /* Strain: half thickness and root curvatures phi_ij''(0) per link */
@@ -96,14 +89,11 @@ void plant_gauge_strain(const GaugeConstants *g, const double x[12], double eps[
 
 /* ------------------------------------------------------------------ dynamics.c */
 
-/* fast.dynamics without tau: M (upper triangle, 21) and h = C q' + G - J^T F (6).
- * 0: ok; 1: an angle is infinite (Python's math.cos raises "math domain error"). */
-int plant_mass_and_bias(const PlantConstants *c, const double q[6], const double dq[6],
-                        double F0, double F1, double m[21], double h[6]);
-/* fast.dynamics with tau: q'' (6). 0: ok; 1: an angle is infinite; 2: a pivot of the
- * Cholesky factor is not positive (M not numerically positive definite). */
-int plant_forward_dynamics(const PlantConstants *c, const double q[6], const double dq[6],
-                           double F0, double F1, const double tau[2], double ddq[6]);
+/* fast.dynamics with tau: q'' (6), M q'' = [tau; 0] - h - D q' - K q solved by the Cholesky
+ * factor of M (twolink.h: TWOLINK_INFINITE_ANGLE, TWOLINK_NOT_POSITIVE_DEFINITE). */
+TwoLinkStatus plant_forward_dynamics(const PlantConstants *c, const double q[6],
+                                     const double dq[6], double F0, double F1,
+                                     const double tau[2], double ddq[6]);
 /* fast.tip_position_and_velocity: (x, y) and, if dq is not NULL, (vx, vy) in xv[0..3]. */
 void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], double xv[4]);
 /* fast.root_strain, fast.kinetic_energy + fast.potential_energy */

@@ -6,6 +6,7 @@
       <File name="dynamics.c" />
       <File name="setup.c" />
       <File name="gauges.c" />
+      <File name="twolink.c" />
       <File name="fmi2.c" />
       <File name="params.c" />
     </SourceFiles>

@@ -28,9 +28,6 @@ enum { OUT_R_TD = 0, OUT_DR_TD, OUT_DDR_TD, OUT_R_TC, OUT_V_C, OUT_ADAPTING, N_O
 /* the outputs depend on the state and the time only: the inputs are sampled by a step */
 #define MODEL_FEEDTHROUGH 0
 
-/* fmus/sampling.py: an instant within SAMPLE_TOL * T of a communication point counts as
- * that point */
-#define SAMPLE_TOL 1e-9
 
 /* model_step refuses an input that is not finite itself (fmus/sampling.py check_step) */
 #define MODEL_STEP_CHECKS_INPUTS 1

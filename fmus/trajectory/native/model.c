@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "model.h"
+#include "sampling.h"
 
 /* math.pi (M_PI is not C99) */
 #define PI 3.141592653589793
@@ -97,12 +98,6 @@ void trajectory_initial_state(ModelState *x)
     x->k = -1;
 }
 
-/* model.sample_time (fmus/sampling.py): exactly t0 + k T */
-static double sample_time(const double p[N_PARAMS], const ModelState *x, long long k)
-{
-    return x->t0 + (double)k * p[VR_T];
-}
-
 /* fmus/sampling.check_step: MODEL_STEP_REFUSED with the message if [t, t + h) cannot be
  * taken (t or h not finite, h < 0, an input not finite) */
 const char *const MODEL_INPUT_NAMES[N_INPUTS] = {"r_t", "dr_t", "f_t", "t_s"};
@@ -173,7 +168,7 @@ double trajectory_command(const double p[N_PARAMS], double r_t, double dr_t, dou
 int trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                       long long k, char *msg, size_t len)
 {
-    const double t_k = sample_time(p, x, k);
+    const double t_k = sample_time(x->t0, p[VR_T], k);
     double w[3], r_t_base, r_tc, age;
     int adapting, rc;
     /* the inputs' age at the sample instant: none at the first sample, else the stamp's
@@ -205,7 +200,7 @@ void trajectory_hold(const double p[N_PARAMS], const ModelState *x, double t, do
         *dr = 0.0;
         return;
     }
-    s = (t - sample_time(p, x, x->k)) / p[VR_T];
+    s = (t - sample_time(x->t0, p[VR_T], x->k)) / p[VR_T];
     *r = x->r_td_k + (x->r_tc - x->r_td_k) * s;
     *dr = (x->r_tc - x->r_td_k) / p[VR_T];
 }
@@ -236,19 +231,17 @@ int trajectory_init(const double p[N_PARAMS], ModelState *x, const double u[N_IN
 int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                     double t, double h, double y[N_OUTPUTS], char *msg, size_t len)
 {
-    double T = p[VR_T], end;
+    const double T = p[VR_T];
     ModelState next = *x;       /* the samples of the step, kept only if all are taken */
-    long long k;
+    long long k, stop;
     int rc;
     if (check_step(t, h, u, msg, len)) return MODEL_STEP_REFUSED;
-    /* fmus/sampling.first_sample and samples_in: every sample t0 + k T < t + h - tol; one
-     * at t + h is left to the next step */
-    k = x->k >= 0 ? x->k + 1 : (long long)ceil((t - x->t0 - SAMPLE_TOL * T) / T);
-    end = t + h - SAMPLE_TOL * T;
-    while (sample_time(p, &next, k) < end) {
+    /* the samples of the step: from the one after the last (the first at or after t if
+     * none was taken), every t0 + k T before t + h */
+    k = x->k >= 0 ? x->k + 1 : first_sample(x->t0, T, t);
+    stop = samples_end(x->t0, T, k, t, h);
+    for (; k < stop; k++)
         if ((rc = trajectory_sample(p, &next, u, k, msg, len))) return rc;
-        k++;
-    }
     *x = next;
     trajectory_outputs(p, x, t + h, y);
     return 0;

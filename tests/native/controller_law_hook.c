@@ -73,10 +73,8 @@ int hook_design(const double *p, double *out, char *msg, int len)
     put(&out, d.fast.G, 4);
     put(&out, d.fast.Ad, 4);
     put(&out, d.fast.Bd, 16);
-    put(&out, c->arm.kin, 8);
-    put(&out, c->arm.inertia, 16);
-    put(&out, c->arm.gravity, 8);
-    put(&out, c->arm.mass, 21);
+    memcpy(out, &c->arm, sizeof c->arm);    /* 53 doubles, no padding (twolink.h) */
+    out += sizeof c->arm / sizeof(double);
     head[0] = c->l1; head[1] = c->l2; head[2] = c->phi11; head[3] = c->phi12;
     head[4] = c->phi21; head[5] = c->phi22; head[6] = c->dphi11; head[7] = c->dphi12;
     head[8] = c->edge.kind; head[9] = c->edge.L; head[10] = c->edge.c1; head[11] = c->edge.c2;

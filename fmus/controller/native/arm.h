@@ -2,7 +2,7 @@
  * builds a two-link arm with two clamped-mass modes per link (fmus/plant/modes.py): the
  * mode shapes, their Gram matrices and first moments, the modal stiffness and damping,
  * and the constants of the plant's scalar path (fmus/plant/fast.py constants) that
- * law.c's ctl_mass_and_bias reads. */
+ * the shared twolink_mass_and_bias reads (fmus/native/twolink.h). */
 #ifndef DEBURR_CONTROLLER_ARM_H
 #define DEBURR_CONTROLLER_ARM_H
 

@@ -5,14 +5,12 @@ on the Python design's constants, flattened here in the order of law.h's structs
 from __future__ import annotations
 
 import ctypes
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
-from native_drive import slave
 
+import native_drive
 from fmus.controller import fast, kinematics, law
 from orchestration.build import native
 
@@ -20,8 +18,9 @@ HERE = Path(__file__).resolve().parent
 FOLDER = native.role_folder("controller")
 
 N_STATE, N_IN, N_OUT = 21, 17, 28
-#: the role's C files (the FMU's SourceFiles but the FMI layer)
-C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c", "eigen.c")
+#: the FMU's SourceFiles but the FMI layer (the role's, then the shared ones)
+C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c", "eigen.c", "twolink.c",
+           "params.c")
 #: what hook_design writes: name -> shape, in order
 DESIGN_LAYOUT = (("theta0", (6,)), ("calc", (5,)), ("max_real_nominal", ()),
                  ("q_design", (2,)), ("A0", (8, 8)), ("B0", (8, 2)), ("S", (10, 10)),
@@ -47,9 +46,8 @@ def flatten(fc: fast.FastConstants) -> np.ndarray:
 def compile_hook(cc: list[str], where: Path) -> ctypes.CDLL:
     so = where / "controller_law_hook.so"
     cmd = [*cc, *native.NATIVE_CFLAGS, "-fvisibility=default", "-I", str(FOLDER),
-           "-I", str(native.SHARED), *[str(FOLDER / f) for f in C_FILES],
-           str(native.SHARED / "params.c"), str(HERE / "controller_law_hook.c"), "-o", str(so),
-           "-lm"]
+           "-I", str(native.SHARED), *[str(native.source_path("controller", f)) for f in C_FILES],
+           str(HERE / "controller_law_hook.c"), "-o", str(so), "-lm"]
     p = subprocess.run(cmd, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     lib = ctypes.CDLL(str(so))
@@ -124,30 +122,8 @@ def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0,
     if times is None:
         h = float((params or {}).get("T", T))
         times = t0 + np.arange(len(u) + 1) * h
-    md = read_model_description(str(fmu))
-    unzip = extract(str(fmu))
-    try:
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        ivr, ovr = [vr[n] for n in INPUTS], [vr[n] for n in OUTPUTS]
-        s = slave(fmu, unzip, "drive")
-        s.setupExperiment(startTime=float(times[0]))
-        if params:
-            s.setReal([vr[k] for k in params], [float(v) for v in params.values()])
-        s.enterInitializationMode()
-        s.setReal(ivr, [float(x) for x in u[0]])
-        s.exitInitializationMode()
-        calc = np.array(s.getReal([vr[n] for n in CALCULATED]))
-        rows = []
-        for k in range(len(u)):
-            s.setReal(ivr, [float(x) for x in u[k]])
-            rows.append(s.getReal(ovr))
-            step = h if h is not None else float(times[k + 1] - times[k])
-            s.doStep(currentCommunicationPoint=float(times[k]), communicationStepSize=step)
-        s.terminate()
-        s.freeInstance()
-    finally:
-        shutil.rmtree(unzip, ignore_errors=True)
-    return calc, np.array(rows)
+    return native_drive.drive(fmu, u, times[:len(u) + 1], INPUTS, OUTPUTS, params=params,
+                              h=h, initial=None, before=True, after=False, extra=CALCULATED)
 
 
 def random_inputs(rng: np.random.Generator, n: int, l1: float = 0.6, l2: float = 0.6,

@@ -8,17 +8,13 @@
  * (Python: numpy's BLAS) and tanh from the C library (Python: numpy's own). The constants
  * therefore agree with Python's to rounding, not bit for bit (readme.md, "Agreement").
  */
+#include "fpcontract.h"
+
 #include <math.h>
 #include <string.h>
 
 #include "model.h"
 #include "modes.h"
-
-#if defined(__clang__)
-#pragma STDC FP_CONTRACT OFF
-#elif defined(__GNUC__)
-#pragma GCC optimize ("fp-contract=off")
-#endif
 
 #define PI 3.141592653589793
 /* fmus/plant/params.py G_ACC: gravity (m/s2) along -x2 when gravity = 1 */
@@ -312,40 +308,40 @@ int plant_build(const double p[N_PARAMS], ModelSetup *m, char *msg, size_t len)
     for (r = 0; r < 6; r++)
         for (s = r + 1; s < 6; s++) Mc[r][s] = Mc[s][r] = 0.5 * (Mc[r][s] + Mc[s][r]);
 
-    c->l1 = l[0];
-    c->l2 = l[1];
-    c->p1 = phiL[0][0];
-    c->p2 = phiL[0][1];
-    c->P1 = phiL[1][0];
-    c->P2 = phiL[1][1];
-    c->s1 = dphiL[0][0];
-    c->s2 = dphiL[0][1];
-    c->c02 = c->l1 * c->s1 + c->p1;
-    c->c03 = c->l1 * c->s2 + c->p2;
-    c->c23 = c->p1 * c->s2 + c->s1 * c->p2;
-    c->s11 = c->s1 * c->s1;
-    c->s12 = c->s1 * c->s2;
-    c->s22 = c->s2 * c->s2;
-    c->a22 = G1[2][2];
-    c->a23 = G1[2][3];
-    c->a33 = G1[3][3];
-    c->G00 = G2[0][0];
-    c->G01 = G2[0][1];
-    c->G02 = G2[0][2];
-    c->G03 = G2[0][3];
-    c->G22 = G2[2][2];
-    c->G23 = G2[2][3];
-    c->G33 = G2[3][3];
-    c->n1 = mo1[1];
-    c->n2 = mo1[2];
-    c->n3 = mo1[3];
-    c->o0 = mo2[0];
-    c->o1 = mo2[1];
-    c->o2 = mo2[2];
-    c->o3 = mo2[3];
-    c->g = p[VR_GRAVITY] != 0.0 ? G_ACC : 0.0;
+    c->arm.l1 = l[0];
+    c->arm.l2 = l[1];
+    c->arm.p1 = phiL[0][0];
+    c->arm.p2 = phiL[0][1];
+    c->arm.P1 = phiL[1][0];
+    c->arm.P2 = phiL[1][1];
+    c->arm.s1 = dphiL[0][0];
+    c->arm.s2 = dphiL[0][1];
+    c->arm.c02 = c->arm.l1 * c->arm.s1 + c->arm.p1;
+    c->arm.c03 = c->arm.l1 * c->arm.s2 + c->arm.p2;
+    c->arm.c23 = c->arm.p1 * c->arm.s2 + c->arm.s1 * c->arm.p2;
+    c->arm.s11 = c->arm.s1 * c->arm.s1;
+    c->arm.s12 = c->arm.s1 * c->arm.s2;
+    c->arm.s22 = c->arm.s2 * c->arm.s2;
+    c->arm.a22 = G1[2][2];
+    c->arm.a23 = G1[2][3];
+    c->arm.a33 = G1[3][3];
+    c->arm.G00 = G2[0][0];
+    c->arm.G01 = G2[0][1];
+    c->arm.G02 = G2[0][2];
+    c->arm.G03 = G2[0][3];
+    c->arm.G22 = G2[2][2];
+    c->arm.G23 = G2[2][3];
+    c->arm.G33 = G2[3][3];
+    c->arm.n1 = mo1[1];
+    c->arm.n2 = mo1[2];
+    c->arm.n3 = mo1[3];
+    c->arm.o0 = mo2[0];
+    c->arm.o1 = mo2[1];
+    c->arm.o2 = mo2[2];
+    c->arm.o3 = mo2[3];
+    c->arm.g = p[VR_GRAVITY] != 0.0 ? G_ACC : 0.0;
     for (r = 0, idx = 0; r < 6; r++)
-        for (s = r; s < 6; s++) c->mass[idx++] = Mc[r][s];
+        for (s = r; s < 6; s++) c->arm.mass[idx++] = Mc[r][s];
     c->k22 = K[0][0][0];
     c->k23 = K[0][0][1];
     c->k32 = K[0][1][0];

@@ -117,6 +117,10 @@ class Calls(NamedTuple):
 _UNTYPED = ctypes.CFUNCTYPE(ctypes.c_int)
 
 
+class _NotTerminated(Exception):
+    """Why an instance is freed without fmi2Terminate."""
+
+
 def _untyped(fn):
     return _UNTYPED(ctypes.cast(fn, ctypes.c_void_p).value)
 
@@ -128,6 +132,8 @@ class Instance:
         self.name, self.info = name, info
         self.alive = False
         self.fatal = False            # returned fmi2Fatal: FMI allows nothing but freeing
+        self.failed = False           # returned fmi2Error: FMI allows no fmi2Terminate
+        self.initialized = False      # out of initialization mode: fmi2Terminate allowed
         self.events: list[str] = []   # life cycle: instantiated, terminated, freed, ...
         md = info.md
         cwd = os.getcwd()
@@ -166,6 +172,7 @@ class Instance:
 
     def exit_initialization_mode(self):
         self.fmu.exitInitializationMode()
+        self.initialized = True
 
     def set_values(self, values: dict[str, object]):
         """Set variables by name, each with its type (Real, Integer, Boolean, String)."""
@@ -231,8 +238,15 @@ class Instance:
             _LOADED.append(self.fmu)
             return
         try:
+            if self.failed or not self.initialized:
+                # FMI 2.0 (section 4.2.4) allows fmi2Terminate only after initialization,
+                # and after fmi2Error only fmi2Reset and fmi2FreeInstance
+                raise _NotTerminated("it returned fmi2Error" if self.failed else
+                                     "it was not initialized")
             self.fmu.terminate()
             self.events.append("terminated")
+        except _NotTerminated as why:
+            self.events.append(f"not terminated: {why}")
         except Exception as exc:  # noqa: BLE001 - free anyway
             self.events.append(f"terminate failed: {exc}")
             if getattr(exc, "status", None) == fmi2Fatal:

@@ -140,6 +140,8 @@ class Master:
         inst = self.instances.get(cname)
         if inst is not None and status == fmi2Fatal:
             inst.fatal = True
+        if inst is not None and status == fmi2Error:
+            inst.failed = True
         if isinstance(pending, StepTimeout):
             raise MasterError(f"{cname} did not finish {what} within the step timeout of "
                               f"{pending.seconds:g} s at t = {t:.9g} s: stopped", cname, t,

@@ -51,8 +51,11 @@ def cli_subprocess(*argv, env=None, **kw):
 
 def assert_all_freed(calls, expect=None):
     """Every instance fmpy instantiated was terminated and freed last, except one that
-    returned fmi2Fatal: after that FMI 2.0 allows no call at all (and pythonfmu 0.7.0
-    crashes the process later if it is freed), so its fatal call must be its last.
+    returned fmi2Error, which is freed without fmi2Terminate (FMI 2.0 allows only fmi2Reset
+    or fmi2FreeInstance then), and one that returned fmi2Fatal: after that FMI 2.0 allows no
+    call at all (and pythonfmu 0.7.0 crashes the process later if it is freed), so its fatal
+    call must be its last. An instance never out of initialization mode is freed without
+    fmi2Terminate, which FMI 2.0 allows only after it.
     Returns name -> its FMI calls."""
     per = {}
     for oid, name, fname, st in calls:
@@ -65,9 +68,18 @@ def assert_all_freed(calls, expect=None):
         if any(st == 4 for _, st in seq):
             assert seq[-1][1] == 4 and [st for _, st in seq].count(4) == 1, \
                 f"{name} called after fmi2Fatal: {fnames[-4:]}"
-        else:
+        elif any(st == 3 for _, st in seq):
+            # after fmi2Error, FMI 2.0 allows fmi2Reset or fmi2FreeInstance, not fmi2Terminate
+            after = fnames[[st for _, st in seq].index(3) + 1:]
+            assert fnames[-1] == "fmi2FreeInstance" and "fmi2Terminate" not in after, \
+                f"{name} not freed as FMI 2.0 allows after fmi2Error: {fnames[-4:]}"
+        elif ("fmi2ExitInitializationMode", 0) in seq:
             assert fnames[-2:] == ["fmi2Terminate", "fmi2FreeInstance"], \
                 f"{name} not terminated and freed: {fnames[-4:]}"
+        else:
+            # never out of initialization mode: FMI 2.0 allows no fmi2Terminate there
+            assert fnames[-1] == "fmi2FreeInstance" and "fmi2Terminate" not in fnames, \
+                f"{name} not freed as FMI 2.0 allows before initialization ends: {fnames[-4:]}"
         done[name] = fnames
     assert done, "no FMU was instantiated"
     if expect is not None:

@@ -130,7 +130,8 @@ def test_fmu_that_returns_error(tmp_path, cli, fault_fmus, fmi_calls):
                    "native fault: doStep at t = 0.70000000000000007 returns fmi2Error\n")
     check_failure(js, res, "Native", 0.7, "fmu-status", rows=8)
     done = assert_all_freed(fmi_calls, expect=["Native", "Sink"])
-    assert "fmi2Terminate" in done["Native"]          # fmi2Error: terminate is allowed
+    # after fmi2Error FMI 2.0 allows fmi2Reset or fmi2FreeInstance only (section 2.1.3)
+    assert "fmi2Terminate" not in done["Native"] and done["Native"][-1] == "fmi2FreeInstance"
 
 
 @pytest.mark.parametrize("mode,value", [("nan", "nan"), ("inf", "inf")])

@@ -42,7 +42,7 @@ class Cell:
     plant: object        # fmus.plant.slave.PlantFmuParams
     arm: object          # fmus.plant.model.Arm
     process: object      # fmus.process.model.ProcessSetup
-    trajectory: object   # fmus.trajectory.model.TrajectoryParams
+    trajectory: object   # fmus.trajectory.params.TrajectoryParams
     design: object       # fmus.controller.model.Design
     T: float             # controller (and trajectory) period (s)
     divisor: int         # plant <-> process communication steps per T
@@ -63,9 +63,10 @@ def cell_from_scenario(sc, coupling_divisor: int | None = None) -> Cell:
     """The cell of a loaded scenario (``orchestration.scenario.load``), with the same
     parameter values the master gives the FMUs (SSP bindings = the scenario's values)."""
     from fmus.plant import model as plant_model
-    from fmus.plant.slave import PlantFmuParams
+    from fmus.plant.params import PlantFmuParams
     from fmus.process import model as process_model
-    from fmus.trajectory import model as traj_model
+    from fmus.process.params import ProcessParams
+    from fmus.trajectory.params import TrajectoryParams, validate as validate_trajectory
     from fmus.controller import model as ctl_model
     from orchestration.system import DEFAULT_COUPLING_DIVISOR
     P = sc.parameters
@@ -73,9 +74,9 @@ def cell_from_scenario(sc, coupling_divisor: int | None = None) -> Cell:
     plant_rec = plant_model.PlantParams(**{f.name: getattr(pp, f.name)
                                            for f in dataclasses.fields(plant_model.PlantParams)})
     arm = plant_model.build(plant_rec)
-    proc = process_model.setup(_record(process_model.ProcessParams, P.get("Process", {})))
-    traj = _record(traj_model.TrajectoryParams, P.get("Trajectory", {}))
-    traj_model.validate(traj)
+    proc = process_model.setup(_record(ProcessParams, P.get("Process", {})))
+    traj = _record(TrajectoryParams, P.get("Trajectory", {}))
+    validate_trajectory(traj)
     ctl = _record(ctl_model.ControllerParams, P.get("Controller", {}))
     d = ctl_model.design(ctl)
     if not math.isclose(ctl.T, traj.T, rel_tol=1e-12):

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from fmus.controller.params import ControllerParams
-from fmus.trajectory.model import TrajectoryParams
+from fmus.trajectory.params import TrajectoryParams
 from fmus.units import UNITS, UnitError
 
 from .archive import SystemFileError

@@ -52,8 +52,8 @@ from fmus.controller.params import ControllerParams
 from fmus.params import check_value
 from fmus.plant.params import PlantFmuParams
 from fmus.process import edge as E
-from fmus.process.model import ProcessParams
-from fmus.trajectory.model import TrajectoryParams
+from fmus.process.params import ProcessParams
+from fmus.trajectory.params import TrajectoryParams
 from fmus.sensors.params import SensorsParams
 
 from .components import SCALE as _SCALE

@@ -50,8 +50,8 @@ from fmus.controller.params import ControllerParams
 from fmus.params import check_value
 from fmus.plant.params import PlantFmuParams
 from fmus.process import edge
-from fmus.process.model import ProcessParams
-from fmus.trajectory.model import TrajectoryParams
+from fmus.process.params import ProcessParams
+from fmus.trajectory.params import TrajectoryParams
 
 from .archive import SystemFileError, Unpacked
 from .instance import Logger

@@ -18,9 +18,9 @@ from fmpy.fmi2 import fmi2Error
 from fmus.controller.params import ControllerParams
 from fmus.params import fields, plain
 from fmus.plant.params import PlantFmuParams
-from fmus.process.model import ProcessParams
+from fmus.process.params import ProcessParams
 from fmus.sensors.params import SensorsParams
-from fmus.trajectory.model import TrajectoryParams
+from fmus.trajectory.params import TrajectoryParams
 
 RECORDS = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams,
            "Controller": ControllerParams, "Sensors": SensorsParams}

@@ -230,7 +230,8 @@ def test_process_fmu_equals_pure_functions(dist):
 
 def test_trajectory_fmu_samples_exactly_on_the_grid(dist):
     from fmus.trajectory import model
-    p = model.TrajectoryParams()
+    from fmus.trajectory.params import TrajectoryParams
+    p = TrajectoryParams()
     n = 300
     t = np.arange(n + 1) * p.T
     sig = np.zeros(n + 1, dtype=[("time", float), ("r_t", float), ("dr_t", float), ("f_t", float)])

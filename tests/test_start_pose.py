@@ -13,10 +13,10 @@ from fmus.controller.slave import Controller
 from fmus.plant.params import PlantFmuParams
 from fmus.plant.slave import Plant
 from fmus.process import edge as E
-from fmus.process.model import ProcessParams
+from fmus.process.params import ProcessParams
 from fmus.process.slave import Process
 from fmus.sensors.slave import Sensors
-from fmus.trajectory.model import TrajectoryParams
+from fmus.trajectory.params import TrajectoryParams
 from fmus.trajectory.slave import Trajectory
 from orchestration import system
 from orchestration.scenario import load

@@ -8,6 +8,7 @@ from pythonfmu import Fmi2Causality, Fmi2Variability, String
 from ..slavebase import DeburrSlave, alone
 from ..startpose import INPUTS as _STARTS
 from . import model
+from .params import ProcessParams
 
 
 class Process(DeburrSlave):
@@ -19,7 +20,7 @@ class Process(DeburrSlave):
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_params(model.ProcessParams)
+        self.add_params(ProcessParams)
         self.p["burr_table"] = ""
         self.register_variable(String(
             "burr_table", causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,

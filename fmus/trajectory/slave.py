@@ -8,18 +8,19 @@ from __future__ import annotations
 from ..slavebase import DeburrSlave, alone
 from ..startpose import INPUTS as _STARTS
 from . import model
+from .params import TrajectoryParams, validate
 
 
 class Trajectory(DeburrSlave):
     """On-line cutting trajectory modification (Lin & Fu eq. 4-5, Remark 1), sampled at T."""
 
-    default_experiment = alone(model.TrajectoryParams().T)
+    default_experiment = alone(TrajectoryParams().T)
     STATE_ATTRS = ("state_vec",)
     STEP_CHECKS_INPUTS = True         # model.step: check_step
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.add_params(model.TrajectoryParams)
+        self.add_params(TrajectoryParams)
         for name, unit, doc in model.INPUTS:
             self.add_real(name, "input", unit, doc, discrete=True,
                           start=_STARTS["Trajectory"][name])    # fmus/startpose.py
@@ -44,7 +45,7 @@ class Trajectory(DeburrSlave):
         return self.uv              # r_t, dr_t, f_t (model.INPUTS)
 
     def configure(self):
-        model.validate(self.params)
+        validate(self.params)
         self.state = model.TrajectoryState()
         self.yv[:] = model.outputs_flat(self.state, self.t0, self.params, self.t0)
 

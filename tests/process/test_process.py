@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 
 from fmus.process import edge, model as pm
+from fmus.process.params import ProcessParams
 from fmus.params import fields, table
 
-P0 = pm.ProcessParams()
+P0 = ProcessParams()
 STRAIGHT = pm.setup(P0)
-ARC = pm.setup(pm.ProcessParams(edge_kind=1))
+ARC = pm.setup(ProcessParams(edge_kind=1))
 PEN = 1e-4  # m, chamfer depth used in the tests
 
 
@@ -115,7 +116,7 @@ def test_default_b1_of_the_sections():
 
 
 def test_cutting_force_b2_term_and_no_burr_outside_the_profile():
-    m = pm.setup(pm.ProcessParams(b2=3.0))
+    m = pm.setup(ProcessParams(b2=3.0))
     o = out(m, tool(m, PEN, -0.02, 0.004, 0.01))
     assert o["f_t"] == pytest.approx(40.0 * 0.01 + 3.0 * 0.004 + 0.1, rel=1e-12)
     o = out(m, tool(m, PEN, -0.02, -0.004, -0.01))
@@ -202,7 +203,7 @@ def test_removed_volume_at_constant_speed_in_a_section(m):
 def test_removed_volume_across_all_sections_equals_the_integral():
     """Dyadic section ends, start, speed and step: every step of the tool lies in one
     section, so the held-input integral must equal the analytic one."""
-    p = pm.ProcessParams(burr_start=-0.125, section_end_1=-0.0625, section_end_2=0.0,
+    p = ProcessParams(burr_start=-0.125, section_end_1=-0.0625, section_end_2=0.0,
                          section_end_3=0.03125, section_end_4=0.125)
     m = pm.setup(p)
     h, speed, d = 2.0 ** -8, 2.0 ** -4, 2.0 ** -13     # s, m/s, m (chamfer 0.12 mm)
@@ -223,7 +224,7 @@ def test_removed_volume_across_all_sections_equals_the_integral():
 def test_burr_table_csv(tmp_path):
     f = tmp_path / "burr.csv"
     f.write_text("# measured burr\nr_t,h\n-0.1,0.001\n0.0,0.002\n0.1,0.0\n")
-    m = pm.setup(pm.ProcessParams(burr_table=str(f)))
+    m = pm.setup(ProcessParams(burr_table=str(f)))
     assert pm.burr_height(m, -0.05) == pytest.approx(0.0015)
     assert pm.burr_height(m, 0.05) == pytest.approx(0.001)
     assert pm.burr_height(m, -0.2) == 0.0 and pm.burr_height(m, 0.1) == 0.0
@@ -237,9 +238,9 @@ def test_bad_burr_table_names_the_parameter(tmp_path, text):
     f = tmp_path / "bad.csv"
     f.write_text(text)
     with pytest.raises(ValueError, match="burr_table"):
-        pm.setup(pm.ProcessParams(burr_table=str(f)))
+        pm.setup(ProcessParams(burr_table=str(f)))
     with pytest.raises(ValueError, match="burr_table"):
-        pm.setup(pm.ProcessParams(burr_table=str(tmp_path / "missing.csv")))
+        pm.setup(ProcessParams(burr_table=str(tmp_path / "missing.csv")))
 
 
 # ------------------------------------------------------------------ validation
@@ -261,16 +262,16 @@ def test_bad_parameters_raise_naming_the_parameter(change, name):
 
 
 def test_unused_sections_are_not_checked():
-    m = pm.setup(pm.ProcessParams(n_sections=2, section_end_3=-1.0, section_end_4=-2.0))
+    m = pm.setup(ProcessParams(n_sections=2, section_end_3=-1.0, section_end_4=-2.0))
     assert m.bounds == (-0.1, -0.04, 0.0)
     assert pm.burr_height(m, 0.01) == 0.0
 
 
 def test_every_parameter_is_documented_and_the_readme_table_is_current():
     from pathlib import Path
-    for f in fields(pm.ProcessParams):
+    for f in fields(ProcessParams):
         assert f.metadata["doc"] and f.metadata["unit"] and f.metadata["source"], f.name
     readme = (Path(pm.__file__).parent / "readme.md").read_text()
-    assert table(pm.ProcessParams) in readme
+    assert table(ProcessParams) in readme
     for name, unit, doc in pm.OUTPUTS + pm.INPUTS:
         assert f"`{name}`" in readme, name

@@ -8,6 +8,7 @@ import pytest
 
 from fmus.process import edge as E
 from fmus.process import model as pm
+from fmus.process.params import ProcessParams
 
 
 def _outputs_from_pieces(state, inputs, m):
@@ -34,12 +35,12 @@ def _outputs_from_pieces(state, inputs, m):
 @pytest.fixture(params=["straight", "arc", "table"])
 def setup(request, tmp_path):
     if request.param == "straight":
-        return pm.setup(pm.ProcessParams(b2=3.0))
+        return pm.setup(ProcessParams(b2=3.0))
     if request.param == "arc":
-        return pm.setup(pm.ProcessParams(edge_kind=1))
+        return pm.setup(ProcessParams(edge_kind=1))
     f = tmp_path / "burr.csv"
     f.write_text("r_t,h\n-0.1,0.0005\n0.0,0.002\n0.1,0.001\n")
-    return pm.setup(pm.ProcessParams(burr_table=str(f)))
+    return pm.setup(ProcessParams(burr_table=str(f)))
 
 
 def test_outputs_and_step_equal_the_pieces_exactly(setup):

@@ -9,6 +9,7 @@ import pytest
 
 from fmus.process import edge as E
 from fmus.process import model as pm
+from fmus.process.params import ProcessParams
 
 IJ = pm.OUTPUT_NAMES.index("dF_dx[1]")
 
@@ -29,12 +30,12 @@ def _central(m, u, j, e) -> np.ndarray:
 @pytest.fixture(params=["straight", "arc", "table"])
 def setup(request, tmp_path):
     if request.param == "straight":
-        return pm.setup(pm.ProcessParams(b2=3.0))
+        return pm.setup(ProcessParams(b2=3.0))
     if request.param == "arc":
-        return pm.setup(pm.ProcessParams(edge_kind=1, b2=3.0))
+        return pm.setup(ProcessParams(edge_kind=1, b2=3.0))
     f = tmp_path / "burr.csv"
     f.write_text("r_t,h\n-0.1,0.0005\n0.0,0.002\n0.1,0.001\n")
-    return pm.setup(pm.ProcessParams(burr_table=str(f), b2=3.0))
+    return pm.setup(ProcessParams(burr_table=str(f), b2=3.0))
 
 
 def test_the_jacobians_are_the_derivatives_of_F_tip(setup):
@@ -75,7 +76,7 @@ def test_the_straight_edge_has_the_closed_forms():
     """Straight edge, in contact, pushing in: dF_dx = [-k_e, 0; 0, 0]; beyond v_reg
     dF_dv = [-c_e, 0; -b2 sgn(dr_n) sgn(dr_t), -b1] (the cutting force a damper b1 along
     the edge), below it -(b1 s sgn(dr_t) + f_t / v_reg) along the edge."""
-    p = pm.ProcessParams(b2=3.0)
+    p = ProcessParams(b2=3.0)
     m = pm.setup(p)
     for r_t, b1 in ((-0.06, 20.0), (-0.02, 40.0), (0.01, 80.0)):
         for v1, v2 in ((0.002, 0.01), (0.002, -0.015), (-0.001, 0.02)):
@@ -96,7 +97,7 @@ def test_out_of_contact_and_clamped_the_jacobians_hold_no_pull():
     would pull (k_e r_n + c_e dr_n < 0, lambda clamped at 0) the normal rows carry nothing
     of k_e or c_e: a plant extrapolating with them never makes the normal force adhesive
     from a point where it is 0."""
-    p = pm.ProcessParams()
+    p = ProcessParams()
     m = pm.setup(p)
     A, B = _jacobians(m, [p.L - 1e-5, -0.06, 0.01, 0.01])
     assert not A.any() and not B.any()

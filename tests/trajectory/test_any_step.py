@@ -12,8 +12,9 @@ import pytest
 
 from fmus.sampling import SAMPLE_TOL
 from fmus.trajectory import model as tm
+from fmus.trajectory.params import TrajectoryParams
 
-P = tm.TrajectoryParams()
+P = TrajectoryParams()
 T = P.T
 
 

@@ -6,14 +6,16 @@ import numpy as np
 import pytest
 
 from fmus.process import edge, model as pm
+from fmus.process.params import ProcessParams
 from fmus.trajectory import model as tm
+from fmus.trajectory.params import TrajectoryParams
 
 DEPTH = 1e-4          # m: the chamfer depth the normal force control would hold (2 N)
 
 
 def run(edge_kind, n_sub, t_end=19.0, tp=None):
-    mp = pm.setup(pm.ProcessParams(edge_kind=edge_kind))
-    tp = tm.TrajectoryParams() if tp is None else tp
+    mp = pm.setup(ProcessParams(edge_kind=edge_kind))
+    tp = TrajectoryParams() if tp is None else tp
     h = tp.T / n_sub
 
     def tool(r_td, dr_td):
@@ -72,7 +74,7 @@ def test_feed_settles_in_every_burr_section(edge_kind, n_sub):
 
 def test_constant_feed_ablation_lets_the_force_follow_the_burr():
     """modify = 0 (constant feed v0): f_t = b1 v0 + b3 changes from section to section."""
-    tp = tm.TrajectoryParams(modify=0, v0=0.01)
+    tp = TrajectoryParams(modify=0, v0=0.01)
     mp, tp, log, _, _ = run(0, 1, t_end=16.0, tp=tp)
     t, r_t, dr_t, f_t, b1, contact = log.T
     np.testing.assert_allclose(dr_t[3:], 0.01, rtol=1e-6)

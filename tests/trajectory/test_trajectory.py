@@ -8,8 +8,9 @@ import pytest
 
 from fmus.params import fields, table
 from fmus.trajectory import model as tm
+from fmus.trajectory.params import TrajectoryParams
 
-P = tm.TrajectoryParams()
+P = TrajectoryParams()
 
 
 def rounding(slope, t, r):
@@ -240,9 +241,9 @@ def test_bad_parameters_raise_naming_the_parameter(change, name):
 
 def test_every_parameter_is_documented_and_the_readme_table_is_current():
     from pathlib import Path
-    for f in fields(tm.TrajectoryParams):
+    for f in fields(TrajectoryParams):
         assert f.metadata["doc"] and f.metadata["unit"] and f.metadata["source"], f.name
     readme = (Path(tm.__file__).parent / "readme.md").read_text()
-    assert table(tm.TrajectoryParams) in readme
+    assert table(TrajectoryParams) in readme
     for name, unit, doc in tm.OUTPUTS + tm.INPUTS:
         assert f"`{name}`" in readme, name

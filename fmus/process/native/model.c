@@ -82,7 +82,7 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      0.0008, 1, 0, 0, 0, 0.0, 0.0, "0.0", NULL},
 };
 
-/* ------------------------------------------------------------------ validation (model.validate) */
+/* ------------------------------------------------------------------ validation (params.validate) */
 
 int process_validate(const double p[N_PARAMS], char *msg, size_t len)
 {

@@ -29,7 +29,7 @@ struct ModelState {
     double removed_volume;
 };
 
-/* Validate p (the checks of model.validate, in its order). 0: valid; else writes a message
+/* Validate p (the checks of params.validate, in its order). 0: valid; else writes a message
  * naming the first invalid parameter into msg. */
 int process_validate(const double p[N_PARAMS], char *msg, size_t len);
 

@@ -56,7 +56,7 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
 };
 
-/* ------------------------------------------------------------------ validation (model.validate) */
+/* ------------------------------------------------------------------ validation (params.validate) */
 
 int trajectory_validate(const double p[N_PARAMS], char *msg, size_t len)
 {

@@ -27,7 +27,7 @@ struct ModelState {
     double t0;
 };
 
-/* Validate p (the checks of model.validate, in its order). 0: valid; else a message naming
+/* Validate p (the checks of params.validate, in its order). 0: valid; else a message naming
  * the first invalid parameter in msg. */
 int trajectory_validate(const double p[N_PARAMS], char *msg, size_t len);
 

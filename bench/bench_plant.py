@@ -4,7 +4,7 @@
 
 LAB_ARM (two links, two modes) at a generic state (deflected, moving, with a tip force).
 Each function is timed on the closed-form scalar path (``arm``) and on the generic N-link
-path (``dataclasses.replace(arm, fast=None)``), side by side in the same run; the table
+path (``dataclasses.replace(arm, scalar=None)``), side by side in the same run; the table
 gives the median over ``reps`` repetitions of ``number`` calls (steps: number / 10), and
 the speed-up. ``step rk4`` is the Plant FMU's default: one RK4 substep over the
 communication step 1/3000 s (T/10 of the paper's 3.33 ms sample period).
@@ -68,15 +68,15 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
 
     arm = model.build()
-    gen = dataclasses.replace(arm, fast=None)
+    gen = dataclasses.replace(arm, scalar=None)
     print(f"plant micro-benchmark, LAB_ARM (N = {arm.N}, n_e = {arm.n_e}): us per call, "
           f"median of {a.reps} x {a.number} calls")
-    print(f"{'function':26s} {'fast':>9s} {'generic':>9s} {'speed-up':>9s}")
+    print(f"{'function':26s} {'scalar':>9s} {'generic':>9s} {'speed-up':>9s}")
     rows = {}
     for (name, fn), (_, fg) in zip(cases(arm), cases(gen)):
         n = max(1, a.number // 10) if name.startswith("step") else a.number
         tf, tg = _time(fn, n, a.reps), _time(fg, n, a.reps)
-        rows[name] = {"fast_us": tf, "generic_us": tg}
+        rows[name] = {"scalar_us": tf, "generic_us": tg}
         print(f"{name:26s} {tf:9.2f} {tg:9.2f} {tg / tf:8.1f}x")
     if a.json:
         a.json.write_text(json.dumps(rows, indent=2) + "\n")

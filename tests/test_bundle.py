@@ -66,11 +66,11 @@ def test_the_closure_follows_every_kind_of_relative_import(tmp_path):
 def test_a_module_added_to_the_closure_is_bundled_with_no_edit(tmp_path):
     pkg = _tree(tmp_path / "pkg", {**TREE, "b/tool.py": "from .new import z\nt = 3\n",
                                    "b/new.py": "z = 5\n", "edge.py": "e = 6\n",
-                                   "a/fast.py": "from ..edge import e\n",
-                                   "a/model.py": TREE["a/model.py"] + "from . import fast\n"})
+                                   "a/scalar.py": "from ..edge import e\n",
+                                   "a/model.py": TREE["a/model.py"] + "from . import scalar\n"})
     written = stage_packages(pkg / "a" / "slave.py", [Package("pkg", pkg, "_priv")],
                              tmp_path / "stage")
-    expect = CLOSURE | {"b/new.py", "edge.py", "a/fast.py"}
+    expect = CLOSURE | {"b/new.py", "edge.py", "a/scalar.py"}
     assert {p.as_posix() for p in written} == {f"_priv/{n}" for n in
                                                expect | {"a/readme.md", "b/readme.md"}}
     staged = {p.relative_to(tmp_path / "stage" / "_priv").as_posix()
@@ -182,7 +182,8 @@ def test_the_system_fmu_bundles_exactly_the_import_closure_of_its_slave(dist_sys
     py, other = _bundled(dist_system / "DeburringSystem.fmu", "_deburr_system_fmus")
     closure = _modulefinder_closure(tmp_path, "orchestration.system_slave", "fmus")
     assert py == closure
-    assert {"units.py", "params.py", "controller/params.py", "trajectory/model.py"} <= py
+    assert {"units.py", "params.py", "controller/params.py", "trajectory/params.py",
+            "process/params.py"} <= py
     subpackages = {n.rsplit("/", 1)[0] for n in closure if "/" in n}
     assert other == {f"{s}/readme.md" for s in subpackages if (ROOT / "fmus" / s / "readme.md").exists()}
 

@@ -5,7 +5,7 @@
 of Proposition 3.3, the fast-subsystem gains F, G of eq. 39 by LQR (Riccati) with the
 exact ZOH of eq. 39 and of the adaptation laws at T, and the Theorem 3.3 figures (the
 Lyapunov margin of eq. 41 against the model variation over the workspace). The result,
-:class:`Design`, is what the law (``law.step_reference``, ``fast.step``) reads.
+:class:`Design`, is what the law (``law.step_reference``, ``scalar.step``) reads.
 """
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ from ..process import edge as _edge
 from ..plant import model as arm_model
 from ..plant.statics import static_sag_scalar
 from .kinematics import workspace_configurations
-from .fast import FastConstants, constants as fast_constants
+from .scalar import ScalarConstants, constants as scalar_constants
 from .law import N_F, N_Q, N_R, no_sag_message, rigid_parameters
 from .params import SWITCHES, ControllerParams
 
@@ -69,7 +69,7 @@ class Design:
     a2: float
     b2: float
     figures: dict             # calculated figures (Theorem 3.3 margin, etc.)
-    fast: FastConstants | None = None   # constants of fast.step (fast.constants)
+    scalar: ScalarConstants | None = None   # constants of scalar.step (scalar.constants)
 
 
 def fast_matrices(arm, Kf, q_r) -> tuple[np.ndarray, np.ndarray]:
@@ -239,10 +239,10 @@ def design(p=None) -> Design:
     figures.update({"alpha": ws["alpha"], "ratio": ws["ratio"], "condition": ws["condition"],
                     "max_real_workspace": ws["max_real"],
                     "max_spectral_radius": ws["max_spectral_radius"]})
-    d = dataclasses.replace(d, fast=fast_constants(d))
+    d = dataclasses.replace(d, scalar=scalar_constants(d))
     if g:                     # the law needs the links' static sag (readme: gravity)
         for t1, t2 in configurations.tolist():
-            if static_sag_scalar(arm.fast, t1, t2) is None:
+            if static_sag_scalar(arm.scalar, t1, t2) is None:
                 raise ValueError(no_sag_message(t1, t2))
     return d
 

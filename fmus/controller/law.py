@@ -2,8 +2,8 @@
 eq. 8-36, 42): the linear parameterization of the rigid part (Proposition 3.3), the curved
 coordinates and the slow model (eq. 8-9, 15-24), the controller's signals and state
 (``INPUTS``, ``OUTPUTS``, ``STATE_LAYOUT``) and one sample of the law in the matrix form
-of the paper, :func:`step_reference`. ``fast.py`` computes the same sample in scalars
-(tied by ``tests/controller/test_controller_fast.py``); ``design.py`` makes the
+of the paper, :func:`step_reference`. ``scalar.py`` computes the same sample in scalars
+(tied by ``tests/controller/test_controller_scalar.py``); ``design.py`` makes the
 constants both use (:class:`design.Design`).
 
 Conventions (see readme.md for the full equation map)
@@ -265,8 +265,8 @@ def unpack(state) -> dict:
 
 def step_reference(state, inputs, d: Design) -> tuple[np.ndarray, dict]:
     """One sample of the composite law (eq. 25-29, 33-36, 15, 39, 42), in the matrix form
-    of the paper; :func:`fast.step` computes the same in scalars (equal to 1e-12,
-    ``tests/controller/test_controller_fast.py``).
+    of the paper; :func:`scalar.step` computes the same in scalars (equal to 1e-12,
+    ``tests/controller/test_controller_scalar.py``).
 
     ``inputs``: mapping with the names of ``INPUTS`` (measured at t_k = k T). Returns the
     state at k + 1 and the outputs of sample k (the torque ``tau`` is to be held over

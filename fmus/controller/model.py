@@ -6,7 +6,7 @@ public names of the controller, gathered from the files that hold them.
   margin and model variation of Theorem 3.3, the exact ZOH at T);
 * ``law.py``     the reference form of the law (Proposition 3.3, eq. 8-36, 42) and the
   controller's signals and state (``INPUTS``, ``OUTPUTS``, ``STATE_LAYOUT``);
-* ``fast.py``    the same law in scalars, :func:`step` / :func:`step_flat` (what the FMU
+* ``scalar.py``    the same law in scalars, :func:`step` / :func:`step_flat` (what the FMU
   calls).
 """
 from __future__ import annotations
@@ -15,7 +15,7 @@ from .design import (Design, closed_loop_matrix, design, fast_matrices, lyapunov
                      model_variation, nominal_plant_params, sampled_spectral_radius, theorem33,
                      validate)
 from .kinematics import inverse_kinematics, workspace_configurations
-from .fast import N_INPUTS, step, step_flat
+from .scalar import N_INPUTS, step, step_flat
 from .law import (INPUTS, N_F, N_Q, N_R, N_STATE, N_THETA, OUTPUTS, STATE_LAYOUT,
                   THETA_NAMES, THETA_UNITS, curved_kinematics, initial_state, joint_regressor,
                   quasi_static_z, regressors, rigid_coriolis, rigid_gravity, rigid_mass,

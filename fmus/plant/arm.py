@@ -3,7 +3,7 @@ arm, and its construction from link data (``build_chain``) or from the two-link 
 (``build``): clamped-mass modes, the constant matrix A of the absolute angles
 (alpha = A q), Gram matrices and first moments, K and D (eq. 7), the stacked body weights
 W of eq. 6 and, for two links with two modes, the constants of the scalar path
-(:mod:`.fast`). Readme, "Kinematics" and "Kinetic energy, M and C".
+(:mod:`.scalar`). Readme, "Kinematics" and "Kinetic energy, M and C".
 """
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ from typing import Sequence
 
 import numpy as np
 
-from . import fast
+from . import scalar
 from ..params import plain
 from .modes import Modes, clamped_mass_modes, gauss_legendre, n_gauss
 from .params import G_ACC, LAB_ARM, PlantParams, validate
@@ -53,12 +53,12 @@ class Arm:
     D: np.ndarray        # (nq, nq)
     q0: np.ndarray       # default initial q
     M_rot: np.ndarray    # (nq, nq) constant rotary-inertia part of M (hubs, payload, rotors)
-    Yc: np.ndarray       # (N, 2+n_e, nq) constant rows [0, a_i, u_ij] of the fast path
+    Yc: np.ndarray       # (N, 2+n_e, nq) constant rows [0, a_i, u_ij] of the link-frame form
     tipY: np.ndarray     # (N, nq) l_i a_i + sum_j phi_ij(l_i) u_ij
     m_pt: np.ndarray     # (N,) point mass at the tip of link i (hub i+1, or payload)
-    # constants of the closed-form scalar path for N = 2, n_e = 2 (:func:`.fast.constants`);
+    # constants of the closed-form scalar path for N = 2, n_e = 2 (:func:`.scalar.constants`);
     # None for any other arm, which takes the reference N-link path
-    fast: fast.Constants | None = None
+    scalar: scalar.Constants | None = None
 
 
 def _ro(a):
@@ -188,17 +188,17 @@ def build_chain(l: Sequence[float], rho: Sequence[float], EI: Sequence[float],
     if q_r0 is not None:
         q0[:N] = q_r0
     g = G_ACC if gravity else 0.0
-    scalar = None
+    consts = None
     if N == 2 and n_e == 2:
-        scalar = fast.constants(l, phiL, dphiL, ddphi0, thick, Gram, mom, m_pt, A, M_rot,
-                                Kmat, Dmat, g)
+        consts = scalar.constants(l, phiL, dphiL, ddphi0, thick, Gram, mom, m_pt, A, M_rot,
+                                  Kmat, Dmat, g)
     return Arm(N=N, n_e=n_e, nq=nq, l=_ro(l), rho=_ro(rho), EI=_ro(EI), m_h=_ro(m_h),
                J_h=_ro(J_h), J_m=_ro(J_m), thick=_ro(thick), m_p=float(m_p),
                J_p=float(J_p), zeta=float(zeta), g=g,
                modes=tuple(modes), A=_ro(A), a_p=_ro(a_p), phiL=_ro(phiL),
                dphiL=_ro(dphiL), ddphi0=_ro(ddphi0), Gram=_ro(Gram), mom=_ro(mom),
                W=_ro(W), wg=_ro(wgv), K=_ro(Kmat), D=_ro(Dmat), q0=_ro(q0),
-               M_rot=_ro(M_rot), Yc=_ro(Yc), tipY=_ro(tipY), m_pt=_ro(m_pt), fast=scalar)
+               M_rot=_ro(M_rot), Yc=_ro(Yc), tipY=_ro(tipY), m_pt=_ro(m_pt), scalar=consts)
 
 
 def build(p: PlantParams = None, n_modes: int = 2) -> Arm:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from .fast import dynamics
+from .scalar import dynamics
 
 
 class Drives(NamedTuple):
@@ -75,7 +75,7 @@ def friction_power(d: Drives | None, dq0: float, dq1: float) -> float:
 
 
 def scalar_dynamics(d: Drives):
-    """:func:`.fast.dynamics` with the joint friction of ``d`` taken from tau at every call
+    """:func:`.scalar.dynamics` with the joint friction of ``d`` taken from tau at every call
     (the right-hand side the scalar integrators call, same arguments)."""
     (c0, c1), (v0, v1), s = d.f_c, d.f_v, d.dq_reg
     tanh = math.tanh

@@ -1,15 +1,15 @@
 """The arm's equations as the plant evaluates them: each function takes the scalar path
-of :mod:`.fast` on an arm that has it (two links, two modes: ``arm.fast``) when its
+of :mod:`.scalar` on an arm that has it (two links, two modes: ``arm.scalar``) when its
 arguments have the shapes of that arm, and the reference N-link form of :mod:`.reference`
 otherwise (any other arm, a scalar torque broadcast over the joints, ...). The two give
-the same values (``tests/plant/test_plant_fast_path.py``); ``dataclasses.replace(arm,
-fast=None)`` is the same arm on the reference form.
+the same values (``tests/plant/test_plant_scalar_path.py``); ``dataclasses.replace(arm,
+scalar=None)`` is the same arm on the reference form.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from . import fast, reference
+from . import reference, scalar
 from .arm import Arm
 
 #: index of each entry of a symmetric 6 x 6 matrix in its upper triangle, row by row
@@ -23,7 +23,7 @@ def as_floats(arm: Arm, v, n: int):
     errors). A list of n values whose first and last are floats is taken as it is (the
     FMU's state and inputs, made by ``tolist``; checking every element cost more than
     the conversion it saves)."""
-    if arm.fast is None:
+    if arm.scalar is None:
         return None
     if type(v) is list and len(v) == n and type(v[0]) is float and type(v[-1]) is float:
         return v                # already one (the FMU's state, its inputs): read only
@@ -36,7 +36,7 @@ def mass_matrix(arm: Arm, q) -> np.ndarray:
     ql = as_floats(arm, q, 6)
     if ql is None:
         return reference.mass_matrix(arm, q)
-    return np.array(fast.mass_matrix_and_bias(arm.fast, ql, fast.ZERO6)[:21])[SYM6]
+    return np.array(scalar.mass_matrix_and_bias(arm.scalar, ql, scalar.ZERO6)[:21])[SYM6]
 
 
 def bias(arm: Arm, q, dq) -> np.ndarray:
@@ -44,30 +44,30 @@ def bias(arm: Arm, q, dq) -> np.ndarray:
     ql, dql = as_floats(arm, q, 6), as_floats(arm, dq, 6)
     if ql is None or dql is None:
         return reference.bias(arm, q, dq)
-    return np.array(fast.mass_matrix_and_bias(arm.fast, ql, dql)[21:])
+    return np.array(scalar.mass_matrix_and_bias(arm.scalar, ql, dql)[21:])
 
 
-def mass_matrix_and_bias22(arm: Arm, q, dq) -> fast.MassAndBias | None:
+def mass_matrix_and_bias22(arm: Arm, q, dq) -> scalar.MassAndBias | None:
     """The two-link, two-mode path's M(q) (upper triangle, row by row: 21 floats) and
-    C(q, q') q' + G(q) (6 floats) in one evaluation (:class:`.fast.MassAndBias`, a tuple of
+    C(q, q') q' + G(q) (6 floats) in one evaluation (:class:`.scalar.MassAndBias`, a tuple of
     27 floats): the values of :func:`mass_matrix` and :func:`bias`; None without that
     path."""
     ql, dql = as_floats(arm, q, 6), as_floats(arm, dq, 6)
     if ql is None or dql is None:
         return None
-    return fast.mass_matrix_and_bias(arm.fast, ql, dql)
+    return scalar.mass_matrix_and_bias(arm.scalar, ql, dql)
 
 
 def forward_dynamics(arm: Arm, q, dq, tau, F_tip=(0.0, 0.0)) -> np.ndarray:
     """q'' from M q'' + C q' + D q' + K q + G = [tau; 0] + J_tip^T F_tip (eq. 6-7).
 
     On the scalar path M is factored by Cholesky; where rounding makes M not numerically
-    positive definite (:func:`.fast.forward_dynamics` gives None) the reference LU solve
+    positive definite (:func:`.scalar.forward_dynamics` gives None) the reference LU solve
     decides."""
     ql, dql = as_floats(arm, q, 6), as_floats(arm, dq, 6)
     tl, Fl = as_floats(arm, tau, 2), as_floats(arm, F_tip, 2)
     if ql is not None and dql is not None and tl is not None and Fl is not None:
-        ddq = fast.forward_dynamics(arm.fast, ql, dql, tl, Fl[0], Fl[1])
+        ddq = scalar.forward_dynamics(arm.scalar, ql, dql, tl, Fl[0], Fl[1])
         if ddq is not None:
             return np.array(ddq)
     return reference.forward_dynamics(arm, q, dq, tau, F_tip)
@@ -78,7 +78,7 @@ def tip_position(arm: Arm, q) -> np.ndarray:
     ql = as_floats(arm, q, 6)
     if ql is None:
         return reference.tip_position(arm, q)
-    return np.array(fast.tip_position_and_velocity(arm.fast.kinematics, ql))
+    return np.array(scalar.tip_position_and_velocity(arm.scalar.kinematics, ql))
 
 
 def tip_velocity(arm: Arm, q, dq) -> np.ndarray:
@@ -86,7 +86,7 @@ def tip_velocity(arm: Arm, q, dq) -> np.ndarray:
     ql, dql = as_floats(arm, q, 6), as_floats(arm, dq, 6)
     if ql is None or dql is None:
         return tip_jacobian(arm, q) @ np.asarray(dq, float)
-    return np.array(fast.tip_position_and_velocity(arm.fast.kinematics, ql, dql)[2:])
+    return np.array(scalar.tip_position_and_velocity(arm.scalar.kinematics, ql, dql)[2:])
 
 
 def tip_jacobian(arm: Arm, q) -> np.ndarray:
@@ -94,7 +94,7 @@ def tip_jacobian(arm: Arm, q) -> np.ndarray:
     ql = as_floats(arm, q, 6)
     if ql is None:
         return reference.tip_jacobian(arm, q)
-    return fast.tip_jacobian(arm.fast.kinematics, ql)
+    return scalar.tip_jacobian(arm.scalar.kinematics, ql)
 
 
 def tip_jacobian_dot(arm: Arm, q, dq) -> np.ndarray:
@@ -102,7 +102,7 @@ def tip_jacobian_dot(arm: Arm, q, dq) -> np.ndarray:
     ql, dql = as_floats(arm, q, 6), as_floats(arm, dq, 6)
     if ql is None or dql is None:
         return reference.tip_jacobian_dot(arm, q, dq)
-    return fast.tip_jacobian_dot(arm.fast.kinematics, ql, dql)
+    return scalar.tip_jacobian_dot(arm.scalar.kinematics, ql, dql)
 
 
 def generalized_tip_force(arm: Arm, q, F_tip) -> np.ndarray:
@@ -115,7 +115,7 @@ def kinetic_energy(arm: Arm, q, dq) -> float:
     ql, dql = as_floats(arm, q, 6), as_floats(arm, dq, 6)
     if ql is None or dql is None:
         return reference.kinetic_energy(arm, q, dq)
-    return fast.kinetic_energy(arm.fast, ql, dql)
+    return scalar.kinetic_energy(arm.scalar, ql, dql)
 
 
 def potential_energy(arm: Arm, q) -> float:
@@ -123,7 +123,7 @@ def potential_energy(arm: Arm, q) -> float:
     ql = as_floats(arm, q, 6)
     if ql is None:
         return reference.potential_energy(arm, q)
-    return fast.potential_energy(arm.fast, ql)
+    return scalar.potential_energy(arm.scalar, ql)
 
 
 def total_energy(arm: Arm, x) -> float:
@@ -131,7 +131,7 @@ def total_energy(arm: Arm, x) -> float:
     xl = as_floats(arm, x, 12)
     if xl is None:
         return reference.total_energy(arm, x)
-    return fast.kinetic_energy(arm.fast, xl[:6], xl[6:]) + fast.potential_energy(arm.fast, xl[:6])
+    return scalar.kinetic_energy(arm.scalar, xl[:6], xl[6:]) + scalar.potential_energy(arm.scalar, xl[:6])
 
 
 def root_strain(arm: Arm, q) -> np.ndarray:
@@ -140,4 +140,4 @@ def root_strain(arm: Arm, q) -> np.ndarray:
     ql = as_floats(arm, q, 6)
     if ql is None:
         return reference.root_strain(arm, q)
-    return np.array(fast.root_strain(arm.fast.strain, ql))
+    return np.array(scalar.root_strain(arm.scalar.strain, ql))

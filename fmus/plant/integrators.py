@@ -1,7 +1,7 @@
 """Fixed-step explicit Runge-Kutta schemes for x = [q; q'] with the inputs held over the
 step: the tableaux (classical RK4; Dormand & Prince's 8th-order DOP853 taken from scipy,
 used on a fixed grid without error control), the stage loop on any right-hand side, and the
-same schemes in scalars on the two-link, two-mode right-hand side of :mod:`.fast`.
+same schemes in scalars on the two-link, two-mode right-hand side of :mod:`.scalar`.
 ``n_sub`` substeps of exactly ``h / n_sub`` each (no accumulated time). Readme,
 "Integrator".
 """
@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _dop853
 
-from .fast import Constants, Kinematics, dynamics, tip_position_and_velocity
+from .scalar import Constants, Kinematics, dynamics, tip_position_and_velocity
 
 
 class Tableau(NamedTuple):
@@ -88,7 +88,7 @@ def runge_kutta(acceleration, x: np.ndarray, nq: int, hs: float, n_sub: int,
 def rk4_scalar(c: Constants, x, tau, F0: float, F1: float, hs: float, n_sub: int,
                b=RK4_WEIGHTS, dynamics=dynamics, lin: LinearForce | None = None
                ) -> list | None:
-    """n_sub classical RK4 substeps of hs in scalars on :func:`.fast.dynamics`, or on a
+    """n_sub classical RK4 substeps of hs in scalars on :func:`.scalar.dynamics`, or on a
     right-hand side of its signature (``dynamics``: with the joint friction,
     :func:`.drives.scalar_dynamics`) (x: 12 floats; tau: 2; b: the 4 weights); None where
     that gives None (M not numerically positive definite at a stage). ``lin``: the force
@@ -183,7 +183,7 @@ def runge_kutta_scalar(c: Constants, x: np.ndarray, tau, F0: float, F1: float, h
                        n_sub: int, tab: Tableau, dynamics=dynamics,
                        lin: LinearForce | None = None) -> np.ndarray | None:
     """n_sub explicit Runge-Kutta substeps (any tableau): stage sums in numpy, the
-    right-hand side in scalars (:func:`.fast.dynamics`, or ``dynamics`` as in
+    right-hand side in scalars (:func:`.scalar.dynamics`, or ``dynamics`` as in
     :func:`rk4_scalar`); None where that gives None. ``lin``: the force of each stage by
     :func:`linear_force` (None: held)."""
     A, b = tab

@@ -9,7 +9,7 @@ This module holds what the Plant FMU calls (``step_list``, ``tip_state``,
 ``state_signals``, ``OUTPUTS``) with their numpy forms (``step``, ``outputs``, ``rhs``,
 ``initial_state``), and offers the rest of the plant under one name (``__all__``): the
 parameter records (:mod:`.params`), the arm's construction (:mod:`.arm`), the modes
-(:mod:`.modes`) and the equations (:mod:`.dynamics`: the scalar path of :mod:`.fast`
+(:mod:`.modes`) and the equations (:mod:`.dynamics`: the scalar path of :mod:`.scalar`
 where the arm has it, the reference form of :mod:`.reference` otherwise). Only numpy and
 scipy; only relative imports (the build bundles this tree). All functions are pure.
 """
@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import drives as drive_limits, fast, integrators, reference, statics
+from . import drives as drive_limits, integrators, reference, scalar, statics
 from .integrators import LinearForce
 from .arm import Arm, build, build_chain
 from .dynamics import (as_floats, bias, forward_dynamics, generalized_tip_force,
@@ -126,17 +126,17 @@ def step(arm: Arm, x, tau, F_tip, h: float, n_sub: int = 1, method: str = "dop85
     tab = integrators.tableau(method)
     hs = h / n_sub
     friction = drives is not None and drives.friction
-    if (arm.fast is not None and x.shape == (12,) and tau.shape == (2,)
+    if (arm.scalar is not None and x.shape == (12,) and tau.shape == (2,)
             and F_tip.shape == (2,)):
         tl = tau.tolist()
         F0, F1 = F_tip.tolist()
-        rhs22 = drive_limits.scalar_dynamics(drives) if friction else fast.dynamics
+        rhs22 = drive_limits.scalar_dynamics(drives) if friction else scalar.dynamics
         if method == "rk4":
-            xs = integrators.rk4_scalar(arm.fast, x.tolist(), tl, F0, F1, hs, n_sub,
+            xs = integrators.rk4_scalar(arm.scalar, x.tolist(), tl, F0, F1, hs, n_sub,
                                         tab.b.tolist(), rhs22, lin=lin)
             xs = None if xs is None else np.array(xs)
         else:
-            xs = integrators.runge_kutta_scalar(arm.fast, x, tl, F0, F1, hs, n_sub, tab, rhs22,
+            xs = integrators.runge_kutta_scalar(arm.scalar, x, tl, F0, F1, hs, n_sub, tab, rhs22,
                                                 lin=lin)
         if xs is not None:
             return xs
@@ -172,17 +172,17 @@ def step_list(arm: Arm, x: list, tau, F_tip, h: float, n_sub: int = 1,
     """:func:`step` on a list of floats, giving a list (the plant FMU's state): on the
     two-link, two-mode arm with rk4 the scalar substeps directly, without step's array
     round trips (the same arithmetic, so the same numbers); otherwise step's."""
-    if method == "rk4" and arm.fast is not None and len(x) == 12:
+    if method == "rk4" and arm.scalar is not None and len(x) == 12:
         tl, Fl = as_floats(arm, tau, 2), as_floats(arm, F_tip, 2)
         if tl is not None and Fl is not None:
             if drives is None:
-                xs = integrators.rk4_scalar(arm.fast, x, tl, Fl[0], Fl[1], h / n_sub, n_sub,
+                xs = integrators.rk4_scalar(arm.scalar, x, tl, Fl[0], Fl[1], h / n_sub, n_sub,
                                             lin=lin)
             else:
                 xs = integrators.rk4_scalar(
-                    arm.fast, x, drive_limits.saturate(drives, tl), Fl[0], Fl[1], h / n_sub,
+                    arm.scalar, x, drive_limits.saturate(drives, tl), Fl[0], Fl[1], h / n_sub,
                     n_sub, integrators.RK4_WEIGHTS,
-                    drive_limits.scalar_dynamics(drives) if drives.friction else fast.dynamics,
+                    drive_limits.scalar_dynamics(drives) if drives.friction else scalar.dynamics,
                     lin=lin)
             if xs is not None:
                 return xs
@@ -197,11 +197,11 @@ def outputs(arm: Arm, x) -> dict:
     q, dq = x[:nq], x[nq:]
     xl = as_floats(arm, x, 12)
     if xl is not None:
-        px, py, vx, vy = fast.tip_position_and_velocity(arm.fast.kinematics, xl[:6], xl[6:])
+        px, py, vx, vy = scalar.tip_position_and_velocity(arm.scalar.kinematics, xl[:6], xl[6:])
         return {"q_r": q[:N].copy(), "dq_r": dq[:N].copy(), "q_f": q[N:].copy(),
                 "dq_f": dq[N:].copy(), "x_tip": np.array([px, py]),
                 "v_tip": np.array([vx, vy]),
-                "strain": np.array(fast.root_strain(arm.fast.strain, xl))}
+                "strain": np.array(scalar.root_strain(arm.scalar.strain, xl))}
     J = reference.tip_jacobian_by_links(arm, q)
     return {"q_r": q[:N].copy(), "dq_r": dq[:N].copy(), "q_f": q[N:].copy(),
             "dq_f": dq[N:].copy(), "x_tip": tip_position(arm, q), "v_tip": J @ dq,
@@ -219,11 +219,11 @@ def state_signals(arm: Arm, x) -> tuple:
         q_rigid = np.concatenate([x[:arm.N], np.zeros(arm.nq - arm.N)])
         return (tuple(root_strain(arm, x[:arm.nq]).tolist()),
                 tuple(tip_position(arm, q_rigid).tolist()), float(total_energy(arm, x)))
-    c = arm.fast
+    c = arm.scalar
     q, dq = xl[:6], xl[6:]
-    return (fast.root_strain(c.strain, xl),
-            fast.tip_position_and_velocity(c.kinematics, [q[0], q[1], 0.0, 0.0, 0.0, 0.0]),
-            fast.kinetic_energy(c, q, dq) + fast.potential_energy(c, q))
+    return (scalar.root_strain(c.strain, xl),
+            scalar.tip_position_and_velocity(c.kinematics, [q[0], q[1], 0.0, 0.0, 0.0, 0.0]),
+            scalar.kinetic_energy(c, q, dq) + scalar.potential_energy(c, q))
 
 
 def tip_state(arm: Arm, x) -> tuple:
@@ -233,7 +233,7 @@ def tip_state(arm: Arm, x) -> tuple:
     if xl is None:
         out = outputs(arm, x)
         return tuple(out["x_tip"]), tuple(out["v_tip"])
-    px, py, vx, vy = fast.tip_position_and_velocity(arm.fast.kinematics, xl[:6], xl[6:])
+    px, py, vx, vy = scalar.tip_position_and_velocity(arm.scalar.kinematics, xl[:6], xl[6:])
     return (px, py), (vx, vy)
 
 

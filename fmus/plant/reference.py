@@ -15,7 +15,7 @@ weight ``W`` (:func:`body_rows`), so that
 
 :func:`mass_matrix_and_bias` evaluates M and C q' + G equivalently in each link's own
 frame (fewer operations; equal to the stacked form, tested). The scalar two-link,
-two-mode form of the same functions is :mod:`.fast`. Readme, "Kinetic energy, M and C".
+two-mode form of the same functions is :mod:`.scalar`. Readme, "Kinetic energy, M and C".
 """
 from __future__ import annotations
 

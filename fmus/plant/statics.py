@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import fast, reference
+from . import reference, scalar
 from .arm import Arm
 
 #: at most this many fixed-point iterations, each stopping once no modal coordinate moves
@@ -57,7 +57,7 @@ def static_sag(arm: Arm, q_r) -> np.ndarray | None:
     return None
 
 
-def static_sag_scalar(c: fast.Constants, t1: float, t2: float) -> tuple | None:
+def static_sag_scalar(c: scalar.Constants, t1: float, t2: float) -> tuple | None:
     """:func:`static_sag` in floats for the two-link, two-mode arm with the scalar-path
     constants ``c`` (its modal stiffness blocks, one per link): a tuple of the four modal
     coordinates, or None."""
@@ -68,7 +68,7 @@ def static_sag_scalar(c: fast.Constants, t1: float, t2: float) -> tuple | None:
     if c.gravity.g == 0.0:
         return s0, s1, s2, s3
     for _ in range(SAG_ITERATIONS):
-        h = fast.mass_matrix_and_bias(c, [t1, t2, s0, s1, s2, s3], fast.ZERO6)[21:]
+        h = scalar.mass_matrix_and_bias(c, [t1, t2, s0, s1, s2, s3], scalar.ZERO6)[21:]
         n0 = -(k11 * h[2] - k01 * h[3]) / dk1
         n1 = -(k00 * h[3] - k10 * h[2]) / dk1
         n2 = -(k33 * h[4] - k23 * h[5]) / dk2
@@ -82,8 +82,8 @@ def static_sag_scalar(c: fast.Constants, t1: float, t2: float) -> tuple | None:
 
 def sag(arm: Arm, q_r) -> np.ndarray | None:
     """The static sag by the scalar path where the arm has it, else the readable form."""
-    if arm.fast is not None:
-        s = static_sag_scalar(arm.fast, float(q_r[0]), float(q_r[1]))
+    if arm.scalar is not None:
+        s = static_sag_scalar(arm.scalar, float(q_r[0]), float(q_r[1]))
         return None if s is None else np.array(s)
     return static_sag(arm, q_r)
 

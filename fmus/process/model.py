@@ -235,7 +235,7 @@ def signals(m: ProcessSetup, inputs) -> tuple[tuple, float]:
     """The outputs (in the order of ``OUTPUTS``, with removed_volume 0), and the MRR, from
     the inputs ``(x_tip[1], x_tip[2], v_tip[1], v_tip[2])``: eq. 1-2 and 8 in plain floats,
     the same values as the pieces above (curved_state, b1_of, normal_force, cutting_force,
-    edge.sgn_reg, mrr; ``tests/process/test_process_fast.py``)."""
+    edge.sgn_reg, mrr; ``tests/process/test_process_scalar.py``)."""
     p = m.p
     x1, x2, v1, v2 = float(inputs[0]), float(inputs[1]), float(inputs[2]), float(inputs[3])
     r_n, r_t, E00, E01, E10, E11, n1, n2, t1, t2 = _edge.local(m.edge, x1, x2)

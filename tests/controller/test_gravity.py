@@ -178,8 +178,8 @@ def test_an_arm_without_static_sag_is_refused_by_the_design():
 def test_no_static_sag_at_run_time_is_an_error_naming_it(d):
     """Outside the design's check (a nominal arm swapped in) the law raises NoStaticSag."""
     soft = arm_model.build(dataclasses.replace(PLANT, EI1=PLANT.EI1 / 100, EI2=PLANT.EI2 / 100))
-    fc = d.fast._replace(arm=soft, Kf=tuple(map(tuple, np.asarray(soft.K)[2:, 2:].tolist())))
-    ds = dataclasses.replace(d, fast=fc)
+    fc = d.scalar._replace(arm=soft, Kf=tuple(map(tuple, np.asarray(soft.K)[2:, 2:].tolist())))
+    ds = dataclasses.replace(d, scalar=fc)
     q_r = _poses(d)[0]
     with pytest.raises(NoStaticSag, match="no static sag"):
         ctl.step_flat(ctl.initial_state(d), _at_rest_inputs(q_r, np.zeros(4), 0.0), ds)

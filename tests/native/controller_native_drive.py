@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 
-from fmus.controller import fast, kinematics, law
+from fmus.controller import kinematics, law, scalar
 from native_drive import slave
 from orchestration import native
 
@@ -28,10 +28,10 @@ DESIGN_LAYOUT = (("theta0", (6,)), ("calc", (5,)), ("max_real_nominal", ()),
                  ("F", (2, 8)), ("G", (2, 2)), ("Ad", (2, 2)), ("Bd", (2, 8)), ("law", (147,)))
 
 
-def flatten(fc: fast.FastConstants) -> np.ndarray:
-    """The design's law constants (fast.FastConstants, the nominal arm's fast.Constants) in
+def flatten(fc: scalar.ScalarConstants) -> np.ndarray:
+    """The design's law constants (scalar.ScalarConstants, the nominal arm's scalar.Constants) in
     the order of LawConstants (law.h)."""
-    a = fc.arm.fast
+    a = fc.arm.scalar
     e = fc.edge
     v = [*a.kinematics, *a.inertia, *a.gravity, *a.mass,
          fc.l1, fc.l2, fc.phi11, fc.phi12, fc.phi21, fc.phi22, fc.dphi11, fc.dphi12,
@@ -85,7 +85,7 @@ def c_design(lib: ctypes.CDLL, p: dict[str, float]) -> dict | str:
 class CLaw:
     """ctl_law on one design's constants: ``step(x, u) -> (xn, y) | int``."""
 
-    def __init__(self, lib: ctypes.CDLL, fc: fast.FastConstants):
+    def __init__(self, lib: ctypes.CDLL, fc: scalar.ScalarConstants):
         self.lib = lib
         self.flat = np.ascontiguousarray(flatten(fc))
 

@@ -1,6 +1,6 @@
 """PlantNative's C functions (fmus/plant/native) compiled with tests/native/plant_probe.c
 into a shared library and called through ctypes, with the arm's constants as the 77
-doubles of fast.Constants: the C arithmetic fed the Python plant's own constants."""
+doubles of scalar.Constants: the C arithmetic fed the Python plant's own constants."""
 from __future__ import annotations
 
 import ctypes
@@ -16,7 +16,7 @@ SOURCES = ("model.c", "dynamics.c", "setup.c", "gauges.c")
 
 
 def flat_constants(c) -> np.ndarray:
-    """fast.Constants as the 77 doubles of the C PlantConstants (same order)."""
+    """scalar.Constants as the 77 doubles of the C PlantConstants (same order)."""
     return np.array([*c.kinematics, *c.inertia, *c.gravity, *c.mass, *c.stiffness,
                      *c.strain, *c.factor], float)
 

@@ -1,7 +1,7 @@
 /* The C functions of PlantNative (fmus/plant/native) called directly, for the agreement
  * tests (tests/native/plant_native_probe.py loads this through ctypes): the arm's
  * constants come in and go out as the 77 doubles of PlantConstants, in the order of
- * fmus/plant/fast.py Constants. */
+ * fmus/plant/scalar.py Constants. */
 #include <string.h>
 
 #include "model.h"

@@ -2,7 +2,7 @@
 what the agreement tests of PlantNative compare it with.
 
 * :func:`constants_from_flat` turns the 77 doubles of the C setup back into a
-  ``fast.Constants``: the Python plant run on the C arm's constants.
+  ``scalar.Constants``: the Python plant run on the C arm's constants.
 * :func:`dop853_sequential`: ``integrators.runge_kutta_scalar`` with the DOP853 tableau,
   its stage sums written out left to right (numpy's BLAS sums them in another order).
 * :func:`run_model`: the Plant FMU's step (``slave.Plant.step``) and outputs in-process.
@@ -14,22 +14,22 @@ import math
 
 import numpy as np
 
-from fmus.plant import fast, integrators, model
+from fmus.plant import integrators, model, scalar
 
 DOP853 = integrators.TABLEAUX["dop853"]
 
 
-def constants_from_flat(k) -> fast.Constants:
+def constants_from_flat(k) -> scalar.Constants:
     k = [float(v) for v in k]
-    return fast.Constants(kinematics=fast.Kinematics(*k[0:8]), inertia=fast.Inertia(*k[8:24]),
-                          gravity=fast.Gravity(*k[24:32]), mass=fast.MassMatrix(*k[32:53]),
-                          stiffness=fast.StiffnessDamping(*k[53:65]),
-                          strain=fast.Strain(*k[65:71]), factor=fast.Factor(*k[71:77]))
+    return scalar.Constants(kinematics=scalar.Kinematics(*k[0:8]), inertia=scalar.Inertia(*k[8:24]),
+                          gravity=scalar.Gravity(*k[24:32]), mass=scalar.MassMatrix(*k[32:53]),
+                          stiffness=scalar.StiffnessDamping(*k[53:65]),
+                          strain=scalar.Strain(*k[65:71]), factor=scalar.Factor(*k[71:77]))
 
 
-def dop853_sequential(c: fast.Constants, x, tau, F0, F1, hs, n_sub,
-                      dynamics=fast.dynamics) -> list | None:
-    """n_sub DOP853 substeps of hs on fast.dynamics (or ``dynamics``, of its signature),
+def dop853_sequential(c: scalar.Constants, x, tau, F0, F1, hs, n_sub,
+                      dynamics=scalar.dynamics) -> list | None:
+    """n_sub DOP853 substeps of hs on scalar.dynamics (or ``dynamics``, of its signature),
     every stage sum from left to right."""
     A, b = DOP853.A.tolist(), DOP853.b.tolist()
     s = len(b)
@@ -75,7 +75,7 @@ def run_model(arm, x0, u, h, h_max, integrator=0, constants=None, t0=0.0) -> np.
     sequential stage sums (without the force Jacobian). The outputs after each step and at
     the start: len(u) + 1 rows."""
     if constants is not None:
-        arm = dataclasses.replace(arm, fast=constants)
+        arm = dataclasses.replace(arm, scalar=constants)
     n_sub = max(1, math.ceil(h / h_max - 1e-9))
     x = list(x0)
     t_x, prev = t0, None          # the time of x; the state before the last step, its time
@@ -91,7 +91,7 @@ def run_model(arm, x0, u, h, h_max, integrator=0, constants=None, t0=0.0) -> np.
                                         [float(v) for v in row[8:12]])
         if integrator:
             assert lin is None
-            x_next = dop853_sequential(arm.fast, x, tau, F[0], F[1], h / n_sub, n_sub)
+            x_next = dop853_sequential(arm.scalar, x, tau, F[0], F[1], h / n_sub, n_sub)
         else:
             x_next = model.step_list(arm, x, tau, F, h, n_sub, "rk4", lin=lin)
         prev, x = (x, t_x), x_next

@@ -47,7 +47,7 @@ def _inputs_near_rest(d, rng, n):
                          ids=str)
 def test_gravity_law_bit_for_bit(lib, params):
     d = ctl.design(ctl.ControllerParams(**params))
-    c = cd.CLaw(lib, d.fast)
+    c = cd.CLaw(lib, d.scalar)
     rng = np.random.default_rng(11)
     x = ctl.initial_state(d).tolist()
     for row in _inputs_near_rest(d, rng, 40):
@@ -64,11 +64,11 @@ def test_no_static_sag_in_the_law_is_refused_by_both(lib):
     NoStaticSag, C returns its code (the FMU's message is the Python one)."""
     d = ctl.design(ctl.ControllerParams(**VERTICAL))
     soft = arm_model.build(dataclasses.replace(arm_model.LAB_ARM, gravity=1, **SOFT))
-    fc = d.fast._replace(arm=soft, Kf=tuple(map(tuple, np.asarray(soft.K)[2:, 2:].tolist())))
+    fc = d.scalar._replace(arm=soft, Kf=tuple(map(tuple, np.asarray(soft.K)[2:, 2:].tolist())))
     row = _inputs_near_rest(d, np.random.default_rng(3), 3)[1]
     x = ctl.initial_state(d).tolist()
     with pytest.raises(NoStaticSag):
-        ctl.step_flat(x, row, dataclasses.replace(d, fast=fc))
+        ctl.step_flat(x, row, dataclasses.replace(d, scalar=fc))
     assert cd.CLaw(lib, fc).step(x, row) == 3
 
 

@@ -1,7 +1,7 @@
 """ControllerNative against the Python Controller FMU and its design.
 
 * The law alone (law.c) on the Python design's constants: bit for bit with
-  ``fast.step_flat`` on random inputs and on the inputs the controller sees in the paper
+  ``scalar.step_flat`` on random inputs and on the inputs the controller sees in the paper
   scenario (recorded from a run, where the Python FMU gives the run's own outputs).
 * The design in C (design.c, arm.c, linalg.c) against design.py (numpy/scipy): to 1e-10
   relative (max |difference| over max |entry| of each matrix) on the scenarios' parameters
@@ -96,7 +96,7 @@ def _columns_rel(y, ref) -> np.ndarray:
 
 def _law_run(lib, d, u):
     """Python's step_flat and the C law from the initial state through the rows u."""
-    c = cd.CLaw(lib, d.fast)
+    c = cd.CLaw(lib, d.scalar)
     x = ctl.initial_state(d).tolist()
     for row in u:
         row = [float(v) for v in row]
@@ -130,7 +130,7 @@ def test_law_bit_for_bit_on_the_paper_scenario_inputs(lib, paper_run):
 def test_mass_and_bias_is_the_plants(lib):
     rng = np.random.default_rng(5)
     d = ctl.design(ctl.ControllerParams(nom_gravity=1))
-    c = cd.CLaw(lib, d.fast)
+    c = cd.CLaw(lib, d.scalar)
     for _ in range(200):
         q, dq = rng.normal(0.0, 1.0, 6), rng.normal(0.0, 1.0, 6)
         py = arm_model.mass_matrix_and_bias22(d.arm, q.tolist(), dq.tolist())
@@ -139,7 +139,7 @@ def test_mass_and_bias_is_the_plants(lib):
 
 def test_singular_and_infinite_inputs_are_refused_as_python_does(lib):
     d = ctl.design()
-    c = cd.CLaw(lib, d.fast)
+    c = cd.CLaw(lib, d.scalar)
     x = ctl.initial_state(d).tolist()
     u = [0.0] * 17                                     # arm stretched: J_rq_r singular
     assert ctl.step_flat(x, u, d) is None and c.step(x, u) == 1
@@ -158,7 +158,7 @@ def _py_design(p: ctl.ControllerParams) -> dict:
                                          f["max_real_workspace"], f["max_spectral_radius"]],
             "max_real_nominal": f["max_real_nominal"], "q_design": d.q_design, "A0": d.A0,
             "B0": d.B0, "S": d.S, "F": d.F, "G": d.G, "Ad": d.Ad, "Bd": d.Bd,
-            "law": cd.flatten(d.fast)}
+            "law": cd.flatten(d.scalar)}
 
 
 def _assert_design_agrees(lib, p: ctl.ControllerParams):

@@ -36,7 +36,7 @@ CASES = {
 def _twin(rec, kc, u, times, integrator) -> np.ndarray:
     """The Python plant's steps (slave.Plant.step with the drives) on the C arm's constants:
     the outputs and tau_applied after initialization and after each step."""
-    arm = dataclasses.replace(model.build(rec), fast=constants_from_flat(kc))
+    arm = dataclasses.replace(model.build(rec), scalar=constants_from_flat(kc))
     d = drives.of(rec)
     x, held = model.initial_state(arm).tolist(), [0.0, 0.0]
     rows = [outputs(arm, x) + list(model.applied_torque(d, held, x[6:8]))]
@@ -44,9 +44,9 @@ def _twin(rec, kc, u, times, integrator) -> np.ndarray:
         tau, F = [float(u[k, 0]), float(u[k, 1])], [float(u[k, 2]), float(u[k, 3])]
         n_sub = max(1, math.ceil(h / rec.h_max - 1e-9))
         if integrator:
-            x = dop853_sequential(arm.fast, x, drives.saturate(d, tau), F[0], F[1], h / n_sub,
+            x = dop853_sequential(arm.scalar, x, drives.saturate(d, tau), F[0], F[1], h / n_sub,
                                   n_sub, drives.scalar_dynamics(d) if d.friction else
-                                  model.fast.dynamics)
+                                  model.scalar.dynamics)
         else:
             x = model.step_list(arm, x, tau, F, h, n_sub, "rk4", d)
         held = tau

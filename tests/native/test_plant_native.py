@@ -2,7 +2,7 @@
 
 Where the arithmetic is the same it is the same bit for bit: given the Python arm's
 constants, the C mass matrix, bias, forward dynamics, RK4 step and outputs are Python's
-(fast.py, integrators.rk4_scalar), and the C DOP853 step is the DOP853 scheme with its
+(scalar.py, integrators.rk4_scalar), and the C DOP853 step is the DOP853 scheme with its
 stage sums taken left to right. Two things differ, and are measured here: the setup (the
 roots of the frequency equation by bisection instead of brentq, the Gauss-Legendre rules
 by Newton's iteration instead of numpy's leggauss, sums in loops instead of BLAS, the C
@@ -30,7 +30,7 @@ from native_host import run_host
 from orchestration import interface, run, system
 from orchestration.scenario import load
 from fmus import params as record
-from fmus.plant import fast, integrators, model
+from fmus.plant import integrators, model, scalar
 from fmus.plant.params import REFERENCE_DE_LUCA, PlantFmuParams
 from plant_drive import INPUTS, OUTPUTS, T, column_rel_diff, drive, random_table
 from plant_native_probe import Probe, compile_probe, flat_constants
@@ -120,19 +120,19 @@ def _states(rng, n, scale=1.0):
 @pytest.mark.parametrize("arm_name", list(ARMS))
 def test_c_arithmetic_on_the_python_constants_is_bit_for_bit(probe, arm_name):
     """M, C q' + G - J^T F, q'', an RK4 step of 3 substeps and the outputs at 200 random
-    states (with and without a tip force): the doubles of fast.py and rk4_scalar."""
+    states (with and without a tip force): the doubles of scalar.py and rk4_scalar."""
     arm = model.build(ARMS[arm_name])
-    k = flat_constants(arm.fast)
+    k = flat_constants(arm.scalar)
     rng = np.random.default_rng(sorted(ARMS).index(arm_name))
     for n, (q, dq, tau, F) in enumerate(_states(rng, 200)):
         F = F if n % 2 else np.zeros(2)
         ql, dql = q.tolist(), dq.tolist()
         np.testing.assert_array_equal(probe.mass_and_bias(k, q, dq, F),
-                                      fast.dynamics(arm.fast, ql, dql, F[0], F[1]))
+                                      scalar.dynamics(arm.scalar, ql, dql, F[0], F[1]))
         np.testing.assert_array_equal(probe.forward_dynamics(k, q, dq, tau, F),
-                                      fast.dynamics(arm.fast, ql, dql, F[0], F[1], tau.tolist()))
+                                      scalar.dynamics(arm.scalar, ql, dql, F[0], F[1], tau.tolist()))
         x = np.r_[q, dq]
-        py = integrators.rk4_scalar(arm.fast, x.tolist(), tau.tolist(), F[0], F[1], 1e-4, 3)
+        py = integrators.rk4_scalar(arm.scalar, x.tolist(), tau.tolist(), F[0], F[1], 1e-4, 3)
         np.testing.assert_array_equal(probe.step(k, x, tau, F, 1e-4, 3), py)
         (px, py_), (vx, vy) = model.tip_state(arm, x)
         strain, rigid, energy = model.state_signals(arm, x)
@@ -147,15 +147,15 @@ def test_c_dop853_is_the_scheme_with_sequential_stage_sums(probe, arm_name):
     1e-11 of the increment of Python's own step, whose stage sums numpy's BLAS takes in
     another order (the largest seen here: 7e-12, at deflections beyond the scenarios')."""
     arm = model.build(ARMS[arm_name])
-    k = flat_constants(arm.fast)
+    k = flat_constants(arm.scalar)
     rng = np.random.default_rng(11)
     worst = 0.0
     for q, dq, tau, F in _states(rng, 40):
         x = np.r_[q, dq]
         c = probe.step(k, x, tau, F, 5e-4, 2, dop853=True)
         np.testing.assert_array_equal(
-            c, dop853_sequential(arm.fast, x.tolist(), tau.tolist(), F[0], F[1], 5e-4, 2))
-        py = integrators.runge_kutta_scalar(arm.fast, x, tau.tolist(), F[0], F[1], 5e-4, 2,
+            c, dop853_sequential(arm.scalar, x.tolist(), tau.tolist(), F[0], F[1], 5e-4, 2))
+        py = integrators.runge_kutta_scalar(arm.scalar, x, tau.tolist(), F[0], F[1], 5e-4, 2,
                                             integrators.TABLEAUX["dop853"])
         worst = max(worst, float(np.max(np.abs(c - py)) / np.max(np.abs(py - x))))
     assert 0 < worst < 1e-11
@@ -174,7 +174,7 @@ def test_c_setup_agrees_with_the_python_arm_to_rounding(probe, arm_name):
     lam = np.array([md.lam for md in arm.modes])
     assert np.all(np.abs(roots - lam) <= 4 * np.spacing(lam))
     np.testing.assert_allclose(freq, model.mode_frequencies(arm), rtol=2e-15, atol=0)
-    kp = flat_constants(arm.fast)
+    kp = flat_constants(arm.scalar)
     groups = (slice(0, 8), slice(8, 14), slice(14, 17), slice(17, 24), slice(24, 31),
               slice(31, 32), slice(32, 53), slice(53, 57), slice(57, 61), slice(61, 65),
               slice(65, 71), slice(71, 77))
@@ -276,7 +276,7 @@ def test_random_inputs(py_fmu, c_fmu, probe, case):
     _, y_py = drive(py_fmu, u, times, params)
     _, y_c = drive(c_fmu, u, times, params)
     kc, _, _ = probe.build(_vector(rec))
-    arm = dataclasses.replace(model.build(rec), fast=constants_from_flat(kc))
+    arm = dataclasses.replace(model.build(rec), scalar=constants_from_flat(kc))
     x = model.initial_state(arm).tolist()
     n_sub = [max(1, math.ceil(h / rec.h_max - 1e-9)) for h in np.diff(times)]
     rows = [run_model(arm, x, [], 0.0, rec.h_max)[0]]
@@ -286,7 +286,7 @@ def test_random_inputs(py_fmu, c_fmu, probe, case):
         x = [*x_next[1][0:2], *x_next[1][4:8], *x_next[1][2:4], *x_next[1][8:12]]
     np.testing.assert_array_equal(y_c, np.array(rows))
     assert max(n_sub) >= 2 or steps == "T"
-    # q'' moves by up to eps cond(M) per ulp of M (fmus/plant/readme.md, "Fast path"): the
+    # q'' moves by up to eps cond(M) per ulp of M (fmus/plant/readme.md, "Scalar path"): the
     # setups' rounding shows as about 5e-13 where cond(M) <= 1e3 (the scenarios' arms), 2e-12
     # on the reference set and 1e-11 on the stiff arm without rotors (cond 1e4 and 6e3)
     cond = np.linalg.cond(model.mass_matrix(arm, arm.q0))

@@ -103,14 +103,14 @@ def test_random_inputs_with_the_force_jacobian(fmus, tmp_path_factory, integrato
     # the C integrators themselves, on the Python arm's constants: Python's RK4 and DOP853
     # stage forces (DOP853 with numpy's stage sums: to rounding)
     arm_py = model.build(rec)
-    k_py = flat_constants(arm_py.fast)
+    k_py = flat_constants(arm_py.scalar)
     for row in u[:20]:
         x0 = model.initial_state(arm_py).tolist()
         lin = model.linear_force_of(arm_py, x0, row[4:8].tolist(), row[8:12].tolist())
         args = (row[:2].tolist(), row[2:4].tolist(), T / 2, 2)
         assert probe.step_linear(k_py, x0, *args, lin).tolist() == \
             model.step_list(arm_py, x0, *args[:2], T, 2, "rk4", lin=lin)
-    arm = dataclasses.replace(model.build(rec), fast=constants_from_flat(kc))
+    arm = dataclasses.replace(model.build(rec), scalar=constants_from_flat(kc))
     x = x_prev = model.initial_state(arm).tolist()
     rows = [outputs(arm, x)]
     n_sub = max(1, math.ceil(T / rec.h_max - 1e-9))

@@ -180,11 +180,11 @@ def test_coulomb_friction_stops_a_joint_near_rest():
 
 
 def test_generic_path_with_friction_is_the_scalar_path():
-    """An arm without the scalar path (fast=None) steps the same with friction, to rounding."""
+    """An arm without the scalar path (scalar=None) steps the same with friction, to rounding."""
     rec = dataclasses.replace(PlantFmuParams(**dataclasses.asdict(REFERENCE_DE_LUCA)),
                               friction=1, saturation=1, tau_max1=0.2)
     arm = model.build(rec)
-    generic = dataclasses.replace(arm, fast=None)
+    generic = dataclasses.replace(arm, scalar=None)
     x0 = _moving_start(arm)
     d = drives.of(rec)
     a = model.step(arm, x0, [0.5, 0.01], [0.0, 0.0], 1e-3, 2, "dop853", d)

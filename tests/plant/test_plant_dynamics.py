@@ -202,8 +202,8 @@ def test_rotor_inertia_adds_to_the_joint_diagonal():
 
 
 @pytest.mark.parametrize("name", ARMS)
-def test_fast_path_equals_stacked_body_form(name):
-    """mass_matrix / bias / forward_dynamics (link-frame fast path) against the stacked
+def test_link_frame_form_equals_stacked_body_form(name):
+    """mass_matrix / bias / forward_dynamics (link-frame form, scalar path) against the stacked
     body-row form M = Jb^T W Jb, C = Jb^T W Jb' used by coriolis_matrix."""
     arm = ARMS[name]
     for q, dq in states(arm, 20, 8):

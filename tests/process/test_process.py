@@ -71,7 +71,7 @@ def test_default_contact_gives_a_tenth_of_a_millimetre_at_two_newtons():
 # ------------------------------------------------------------------ no pulling
 
 @pytest.mark.parametrize("m", [STRAIGHT, ARC], ids=["straight", "arc"])
-def test_no_pulling_while_separating_fast(m):
+def test_no_pulling_while_separating_quickly(m):
     for dr_n in np.linspace(-1.0, 0.5, 301):
         o = out(m, tool(m, PEN, 0.0, dr_n, 0.0))
         assert o["lambda"] >= 0.0

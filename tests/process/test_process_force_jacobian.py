@@ -101,7 +101,7 @@ def test_out_of_contact_and_clamped_the_jacobians_hold_no_pull():
     m = pm.setup(p)
     A, B = _jacobians(m, [p.L - 1e-5, -0.06, 0.01, 0.01])
     assert not A.any() and not B.any()
-    u = [p.L + 1e-5, -0.06, -0.01, 0.01]                        # leaving fast
+    u = [p.L + 1e-5, -0.06, -0.01, 0.01]                        # leaving quickly
     assert pm.outputs_flat([0.0], u, m)[2] == 0.0
     A, B = _jacobians(m, u)
     assert A[0].tolist() == [0.0, 0.0] and B[0].tolist() == [0.0, 0.0]

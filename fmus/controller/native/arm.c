@@ -1,5 +1,5 @@
 /* The controller's nominal arm: fmus/plant/modes.py and fmus/plant/arm.py (build_chain,
- * two links, two modes each) and the constants of fmus/plant/fast.py. The mode roots are
+ * two links, two modes each) and the constants of fmus/plant/scalar.py. The mode roots are
  * bracketed on the grid of modes.py and refined by Brent's method with its tolerances; the
  * quadratures are Gauss-Legendre of the orders of modes.py. The results agree with the
  * Python arm to rounding (a few units in the last place), not bit for bit: numpy's
@@ -201,7 +201,7 @@ void ctl_mass_matrix(const NominalArm *a, const double q[6], double M[36])
     static const double zero[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     double mh[27];
     int i, j, k = 0;
-    ctl_mass_and_bias(&a->fast, q, zero, mh);
+    ctl_mass_and_bias(&a->scalar, q, zero, mh);
     for (i = 0; i < 6; i++)
         for (j = i; j < 6; j++, k++) M[i * 6 + j] = M[j * 6 + i] = mh[k];
 }
@@ -292,7 +292,7 @@ int ctl_arm_build(const ArmRecord *p, NominalArm *a, char *msg, size_t len)
             for (c = 0; c < 6; c++) Mrot[r][c] += J_h[i] * (A[i][r] * A[i][c]);
     for (r = 0; r < 6; r++)
         for (c = 0; c < 6; c++) Mrot[r][c] += p->J_p * (a_p[r] * a_p[c]);
-    /* fast.py constants: point masses folded into the Gram matrices */
+    /* scalar.py constants: point masses folded into the Gram matrices */
     bL[0][0] = 1.0; bL[0][1] = l[0]; bL[0][2] = a->phiL[0][0]; bL[0][3] = a->phiL[0][1];
     bL[1][0] = 1.0; bL[1][1] = l[1]; bL[1][2] = a->phiL[1][0]; bL[1][3] = a->phiL[1][1];
     for (r = 0; r < 4; r++)
@@ -334,7 +334,7 @@ int ctl_arm_build(const ArmRecord *p, NominalArm *a, char *msg, size_t len)
         for (c = 0; c < r; c++) Mc[r][c] = Mc[c][r] = 0.5 * (Mc[r][c] + Mc[c][r]);
     {
         double s1 = a->dphiL[0][0], s2 = a->dphiL[0][1], p1 = a->phiL[0][0], p2 = a->phiL[0][1];
-        double *kin = a->fast.kin, *in = a->fast.inertia, *gr = a->fast.gravity;
+        double *kin = a->scalar.kin, *in = a->scalar.inertia, *gr = a->scalar.gravity;
         kin[0] = l[0]; kin[1] = l[1]; kin[2] = p1; kin[3] = p2;
         kin[4] = a->phiL[1][0]; kin[5] = a->phiL[1][1]; kin[6] = s1; kin[7] = s2;
         in[0] = l[0] * s1 + p1; in[1] = l[0] * s2 + p2; in[2] = p1 * s2 + s1 * p2;
@@ -348,7 +348,7 @@ int ctl_arm_build(const ArmRecord *p, NominalArm *a, char *msg, size_t len)
         gr[7] = a->g;
         k = 0;
         for (r = 0; r < 6; r++)
-            for (c = r; c < 6; c++) a->fast.mass[k++] = Mc[r][c];
+            for (c = r; c < 6; c++) a->scalar.mass[k++] = Mc[r][c];
     }
     return 0;
 }

@@ -1,7 +1,7 @@
 /* The controller's nominal arm, built from its nom_* parameters as fmus/plant/arm.py
  * builds a two-link arm with two clamped-mass modes per link (fmus/plant/modes.py): the
  * mode shapes, their Gram matrices and first moments, the modal stiffness and damping,
- * and the constants of the plant's scalar path (fmus/plant/fast.py constants) that
+ * and the constants of the plant's scalar path (fmus/plant/scalar.py constants) that
  * law.c's ctl_mass_and_bias reads. */
 #ifndef DEBURR_CONTROLLER_ARM_H
 #define DEBURR_CONTROLLER_ARM_H
@@ -16,7 +16,7 @@ typedef struct {
 
 /* what the design needs of the arm */
 typedef struct {
-    ArmConstants fast;      /* fmus/plant/fast.py Constants (kinematics .. mass) */
+    ArmConstants scalar;      /* fmus/plant/scalar.py Constants (kinematics .. mass) */
     double phiL[2][2], dphiL[2][2];   /* phi_ij(l_i), phi_ij'(l_i) */
     double omega[2][2];     /* clamped-mass natural frequencies (rad/s) */
     double K[6][6], D[6][6];          /* stiffness and damping (eq. 7) */

@@ -379,8 +379,8 @@ int ctl_design(const double p[N_PARAMS], Design *d, char *msg, size_t len)
     d->calc[CALC_MAX_REAL] = re_ws;
     d->calc[CALC_MAX_RHO] = rho_ws;
 
-    /* fast.constants: what the law reads */
-    lc->arm = arm.fast;
+    /* scalar.constants: what the law reads */
+    lc->arm = arm.scalar;
     lc->l1 = p[VR_NOM_L1]; lc->l2 = p[VR_NOM_L2];
     lc->phi11 = arm.phiL[0][0]; lc->phi12 = arm.phiL[0][1];
     lc->phi21 = arm.phiL[1][0]; lc->phi22 = arm.phiL[1][1];

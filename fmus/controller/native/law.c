@@ -1,5 +1,5 @@
-/* The controller's law of one sample, in C: fmus/controller/fast.py (_step_scalar), the
- * nominal arm's M and C q' + G at the slow point (fmus/plant/fast.py, dynamics without
+/* The controller's law of one sample, in C: fmus/controller/scalar.py (_step_scalar), the
+ * nominal arm's M and C q' + G at the slow point (fmus/plant/scalar.py, dynamics without
  * tau), the edge geometry (fmus/process/edge.py: local, jacobian_rate, sgn_reg). Written
  * in the Python code's floating-point operation order: compiled with -ffp-contract=off it
  * gives the same doubles (tests/native/test_controller_native.py). */
@@ -58,7 +58,7 @@ static double sgn_reg(double v, double v_reg)
     return (m < 1.0) ? m : 1.0;
 }
 
-/* ------------------------------------------------------------------ M and C q' + G (plant fast.py) */
+/* ------------------------------------------------------------------ M and C q' + G (plant scalar.py) */
 
 void ctl_mass_and_bias(const ArmConstants *c, const double q[6], const double dq[6],
                        double mh[27])
@@ -139,7 +139,7 @@ void ctl_mass_and_bias(const ArmConstants *c, const double q[6], const double dq
     mh[21] = h0; mh[22] = z2; mh[23] = h2; mh[24] = h3; mh[25] = z3; mh[26] = z4;
 }
 
-/* ------------------------------------------------------------------ the static sag (controller fast.py) */
+/* ------------------------------------------------------------------ the static sag (controller scalar.py) */
 
 /* plant statics.static_sag_scalar: the fixed point q_f <- -K^-1 G_f(q_r, q_f) with each link's 2 x 2
  * stiffness block, G the bias at rest. 0: converged (sag); 1: not converged. */
@@ -169,7 +169,7 @@ int ctl_static_sag(const LawConstants *c, double t1, double t2, double sag[4])
     return 1;
 }
 
-/* ------------------------------------------------------------------ the sample (controller fast.py) */
+/* ------------------------------------------------------------------ the sample (controller scalar.py) */
 
 int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[CTL_N_IN],
             double xn[CTL_N_STATE], double y[CTL_N_OUT])
@@ -298,7 +298,7 @@ int ctl_law(const LawConstants *c, const double x[CTL_N_STATE], const double u[C
     for (i = 2; i < 6; i++) { qs[i] = sag[i - 2]; dqs[i] = 0.0; }
     ctl_mass_and_bias(&c->arm, qs, dqs, mh);
     if (g != 0.0) {
-        /* J_tip' F at the sagged arm (fast.py) */
+        /* J_tip' F at the sagged arm (scalar.py) */
         double se1 = p11 * sag[0] + p12 * sag[1], se2 = p21 * sag[2] + p22 * sag[3];
         double sal2 = t1 + (t2 + s11 * sag[0] + s12 * sag[1]);
         c12 = cos(sal2); s12_ = sin(sal2);

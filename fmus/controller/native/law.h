@@ -1,5 +1,5 @@
-/* The composite law of one sample in scalars (fmus/controller/fast.py, _step_scalar) and
- * the nominal arm's M and C q' + G at a point (fmus/plant/fast.py, dynamics without tau),
+/* The composite law of one sample in scalars (fmus/controller/scalar.py, _step_scalar) and
+ * the nominal arm's M and C q' + G at a point (fmus/plant/scalar.py, dynamics without tau),
  * in the same floating-point operation order. */
 #ifndef DEBURR_CONTROLLER_LAW_H
 #define DEBURR_CONTROLLER_LAW_H
@@ -12,7 +12,7 @@
 #define CTL_N_OUT 28        /* tau[2], tau_bar[2], tau_f[2], theta_hat1[6], theta_hat2[6], s,
                              * e_t, e_f, f_mn, f_mt, r_n, r_t, dr_n, dr_t, eta_norm */
 
-/* The plant's fast.Constants of the nominal arm, the fields dynamics() reads, in the
+/* The plant's scalar.Constants of the nominal arm, the fields dynamics() reads, in the
  * order of its named tuples: Kinematics (8), Inertia (16), Gravity (8), MassMatrix (21). */
 typedef struct {
     double kin[8];
@@ -27,7 +27,7 @@ typedef struct {
     double L, c1, c2, R;
 } EdgeGeometry;
 
-/* fmus/controller/fast.py FastConstants, in its field order */
+/* fmus/controller/scalar.py ScalarConstants, in its field order */
 typedef struct {
     ArmConstants arm;
     double l1, l2, phi11, phi12, phi21, phi22, dphi11, dphi12;
@@ -41,7 +41,7 @@ typedef struct {
 } LawConstants;
 
 /* M(q) (upper triangle row by row, 21) and C(q, q') q' + G(q) (6) into mh[27]
- * (plant fast.mass_matrix_and_bias: no tip force). */
+ * (plant scalar.mass_matrix_and_bias: no tip force). */
 void ctl_mass_and_bias(const ArmConstants *c, const double q[6], const double dq[6],
                        double mh[27]);
 

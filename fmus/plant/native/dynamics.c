@@ -1,6 +1,6 @@
 /* PlantNative: the arm's equations in scalars, two links with two modes each.
  *
- * Each function is the C form of the function of fmus/plant/fast.py named in its comment,
+ * Each function is the C form of the function of fmus/plant/scalar.py named in its comment,
  * written in the same floating-point operation order (Python evaluates a + b + c as
  * (a + b) + c, and a * b * c as (a * b) * c), so that both give the same doubles from the
  * same constants. cos and sin are the C library's, which is what Python's math module
@@ -18,8 +18,8 @@
 #pragma GCC optimize ("fp-contract=off")
 #endif
 
-/* fast.dynamics: M (upper triangle) and h = C q' + G - J^T F. Returns 1 where Python's
- * math.cos would raise (an infinite angle), as fast.dynamics does for t1. */
+/* scalar.dynamics: M (upper triangle) and h = C q' + G - J^T F. Returns 1 where Python's
+ * math.cos would raise (an infinite angle), as scalar.dynamics does for t1. */
 int plant_mass_and_bias(const PlantConstants *c, const double q[6], const double dq[6],
                         double F0, double F1, double m[21], double h[6])
 {
@@ -135,9 +135,9 @@ int plant_mass_and_bias(const PlantConstants *c, const double q[6], const double
     return 0;
 }
 
-/* fast.dynamics with tau: q'' from M q'' = [tau; 0] - h - D q' - K q by the Cholesky
+/* scalar.dynamics with tau: q'' from M q'' = [tau; 0] - h - D q' - K q by the Cholesky
  * factor of M in the order (d21, d22, t1, t2, d11, d12), its constant part in c->i4 ...
- * (fast.Factor). 2 where a pivot is not positive. */
+ * (scalar.Factor). 2 where a pivot is not positive. */
 int plant_forward_dynamics(const PlantConstants *c, const double q[6], const double dq[6],
                            double F0, double F1, const double tau[2], double ddq[6])
 {
@@ -210,7 +210,7 @@ int plant_forward_dynamics(const PlantConstants *c, const double q[6], const dou
     return 0;
 }
 
-/* fast.tip_position_and_velocity */
+/* scalar.tip_position_and_velocity */
 void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], double xv[4])
 {
     const double l1 = c->l1, l2 = c->l2, p1 = c->p1, p2 = c->p2, P1 = c->P1, P2 = c->P2,
@@ -233,14 +233,14 @@ void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], d
     xv[3] = sa1 * ux + ca1 * uy + sa2 * vx + ca2 * vy;
 }
 
-/* fast.root_strain */
+/* scalar.root_strain */
 void plant_root_strain(const PlantConstants *c, const double q[6], double strain[2])
 {
     strain[0] = c->half_thick1 * (c->dd11 * q[2] + c->dd12 * q[3]);
     strain[1] = c->half_thick2 * (c->dd21 * q[4] + c->dd22 * q[5]);
 }
 
-/* fast.kinetic_energy + fast.potential_energy; 1 where an angle is infinite */
+/* scalar.kinetic_energy + scalar.potential_energy; 1 where an angle is infinite */
 int plant_energy(const PlantConstants *c, const double q[6], const double dq[6], double *E)
 {
     static const double zero[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};

@@ -2,8 +2,8 @@
  * eq. 6-12 in De Luca & Siciliano's closed form) as plain C functions.
  *
  * setup.c builds the arm once from the parameters (modes, Gram matrices, the constants of
- * the scalar path: fmus/plant/{modes,arm}.py and fast.constants); dynamics.c is
- * fmus/plant/fast.py (M, C q' + G - J^T F, the Cholesky solve, the tip, the energies) in
+ * the scalar path: fmus/plant/{modes,arm}.py and scalar.constants); dynamics.c is
+ * fmus/plant/scalar.py (M, C q' + G - J^T F, the Cholesky solve, the tip, the energies) in
  * the same floating-point operation order; model.c the parameter record, the integrators
  * of fmus/plant/integrators.py and the functions the shared FMI layer calls
  * (fmus/native/role.h). readme.md maps them.
@@ -13,7 +13,7 @@
 
 #include "role.h"
 
-/* fast.py Constants, field for field and in its order (77 doubles, no padding): what the
+/* scalar.py Constants, field for field and in its order (77 doubles, no padding): what the
  * scalar path needs of one arm. */
 typedef struct {
     /* Kinematics: lengths; phi_ij(l_i); phi_1j'(l_1) */
@@ -96,17 +96,17 @@ void plant_gauge_strain(const GaugeConstants *g, const double x[12], double eps[
 
 /* ------------------------------------------------------------------ dynamics.c */
 
-/* fast.dynamics without tau: M (upper triangle, 21) and h = C q' + G - J^T F (6).
+/* scalar.dynamics without tau: M (upper triangle, 21) and h = C q' + G - J^T F (6).
  * 0: ok; 1: an angle is infinite (Python's math.cos raises "math domain error"). */
 int plant_mass_and_bias(const PlantConstants *c, const double q[6], const double dq[6],
                         double F0, double F1, double m[21], double h[6]);
-/* fast.dynamics with tau: q'' (6). 0: ok; 1: an angle is infinite; 2: a pivot of the
+/* scalar.dynamics with tau: q'' (6). 0: ok; 1: an angle is infinite; 2: a pivot of the
  * Cholesky factor is not positive (M not numerically positive definite). */
 int plant_forward_dynamics(const PlantConstants *c, const double q[6], const double dq[6],
                            double F0, double F1, const double tau[2], double ddq[6]);
-/* fast.tip_position_and_velocity: (x, y) and, if dq is not NULL, (vx, vy) in xv[0..3]. */
+/* scalar.tip_position_and_velocity: (x, y) and, if dq is not NULL, (vx, vy) in xv[0..3]. */
 void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], double xv[4]);
-/* fast.root_strain, fast.kinetic_energy + fast.potential_energy */
+/* scalar.root_strain, scalar.kinetic_energy + scalar.potential_energy */
 void plant_root_strain(const PlantConstants *c, const double q[6], double strain[2]);
 int plant_energy(const PlantConstants *c, const double q[6], const double dq[6], double *E);
 

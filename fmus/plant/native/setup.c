@@ -1,5 +1,5 @@
 /* PlantNative: the arm built once from its parameters (fmus/plant/modes.py, arm.py
- * build_chain for two links with two modes, fast.constants).
+ * build_chain for two links with two modes, scalar.constants).
  *
  * The same construction as the Python plant, with its own numerics where Python uses
  * library routines: the roots of the frequency equation by bisection to adjacent doubles

@@ -1,6 +1,6 @@
 """The closed-form scalar path (two links, two modes) against the generic N-link path.
 
-``dataclasses.replace(arm, fast=None)`` is the same arm without the scalar constants: every
+``dataclasses.replace(arm, scalar=None)`` is the same arm without the scalar constants: every
 public function then takes the generic path of ``reference.py`` (``mass_matrix_and_bias``,
 ``body_rows``, LU solve), so the two are compared through the public API at 200 random states
 per arm. M is also
@@ -12,7 +12,7 @@ set: joint 2 turns against link 1's tip slope). Both paths compute M entries to 
 (checked against a 40-digit evaluation), and each ulp of M
 moves q'' by up to cond(M) eps, about 2e-12 relative. So the raw relative difference of q''
 is bounded by the conditioning, not by the implementation. The acceleration is therefore
-compared in the inertia-force norm |M (q''_fast - q''_generic)| <= 1e-12 |M q''| on every
+compared in the inertia-force norm |M (q''_scalar - q''_generic)| <= 1e-12 |M q''| on every
 arm, raw to 1e-12 wherever cond(M) <= 1e3 (all of LAB_ARM), and raw everywhere within
 8 eps cond(M), the classical bound.
 """
@@ -21,7 +21,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from fmus.plant import dynamics, fast, integrators, model, reference
+from fmus.plant import dynamics, integrators, model, reference, scalar
 
 REF = model.REFERENCE_DE_LUCA
 LAB = model.LAB_ARM
@@ -39,7 +39,7 @@ EPS = np.finfo(float).eps
 
 
 def generic(arm):
-    return dataclasses.replace(arm, fast=None)
+    return dataclasses.replace(arm, scalar=None)
 
 
 def states(arm, n, seed, qf_scale=0.05):
@@ -58,15 +58,15 @@ def close(a, b, rtol=1e-12):
     assert np.abs(a - b).max() <= rtol * np.abs(b).max(), (np.abs(a - b).max(), np.abs(b).max())
 
 
-def test_fast_path_exactly_for_two_links_two_modes():
-    assert all(arm.fast is not None for arm in ARMS.values())
-    assert model.build(REF, n_modes=3).fast is None
+def test_scalar_path_exactly_for_two_links_two_modes():
+    assert all(arm.scalar is not None for arm in ARMS.values())
+    assert model.build(REF, n_modes=3).scalar is None
     assert model.build_chain([0.4, 0.5, 0.3], [0.3, 0.2, 0.25], [2.0, 1.5, 1.0],
-                             [0.0, 0.8, 0.5], [0.1, 0.05, 0.02], 0.2, 0.001).fast is None
+                             [0.0, 0.8, 0.5], [0.1, 0.05, 0.02], 0.2, 0.001).scalar is None
 
 
 @pytest.mark.parametrize("name", ARMS)
-def test_fast_path_equals_generic_path(name):
+def test_scalar_path_equals_generic_path(name):
     arm = ARMS[name]
     gen = generic(arm)
     worst_cond = 0.0
@@ -163,7 +163,7 @@ def _rk(arm, x, tau, F, h, n_sub, method):
 @pytest.mark.parametrize("name", ["reference", "lab", "lab_gravity_damped"])
 @pytest.mark.parametrize("method,h,n_sub", [("rk4", 1 / 3000, 1), ("rk4", 1e-3, 3),
                                             ("dop853", 1e-3, 1)])
-def test_fast_step_is_the_runge_kutta_scheme(name, method, h, n_sub):
+def test_scalar_step_is_the_runge_kutta_scheme(name, method, h, n_sub):
     """step() on the scalar path is the same Runge-Kutta scheme on the same right-hand side
     (which the test above compares with the generic path): equal to rounding, relative to
     the increment of each block (q and q')."""
@@ -176,7 +176,7 @@ def test_fast_step_is_the_runge_kutta_scheme(name, method, h, n_sub):
             assert np.abs(x1[blk] - xr[blk]).max() <= 1e-13 * np.abs(xr[blk] - x[blk]).max()
 
 
-def test_fast_step_equals_generic_step_at_working_states():
+def test_scalar_step_equals_generic_step_at_working_states():
     """At the deflections of the deburring scenarios (millimetres) one FMU communication
     step (rk4, 1/3000 s) is the same on both paths to 1e-12 of its increment."""
     arm = ARMS["lab"]
@@ -220,12 +220,12 @@ def test_non_positive_pivot_takes_the_lu_solve():
     definite) the scalar path gives None and forward_dynamics, step and step_list solve
     with the reference LU form instead, exactly as the generic path does."""
     arm = ARMS["lab"]
-    bad = dataclasses.replace(arm, fast=dataclasses.replace(
-        arm.fast, mass=arm.fast.mass._replace(t1_t1=-1.0)))
+    bad = dataclasses.replace(arm, scalar=dataclasses.replace(
+        arm.scalar, mass=arm.scalar.mass._replace(t1_t1=-1.0)))
     gen = generic(arm)
     q, dq, tau, F = next(states(arm, 1, 25))
-    assert fast.forward_dynamics(bad.fast, q.tolist(), dq.tolist(), tau.tolist(), *F) is None
-    assert fast.forward_dynamics(arm.fast, q.tolist(), dq.tolist(), tau.tolist(), *F) is not None
+    assert scalar.forward_dynamics(bad.scalar, q.tolist(), dq.tolist(), tau.tolist(), *F) is None
+    assert scalar.forward_dynamics(arm.scalar, q.tolist(), dq.tolist(), tau.tolist(), *F) is not None
     assert np.array_equal(model.forward_dynamics(bad, q, dq, tau, F),
                           model.forward_dynamics(gen, q, dq, tau, F))
     x = np.concatenate([q, dq])

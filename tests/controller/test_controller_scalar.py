@@ -36,18 +36,18 @@ def _random_sample(rng, d, ws):
 def test_scalar_step_equals_matrix_form(case):
     p = C.ControllerParams(**CASES[case])
     d = C.design(p)
-    assert d.fast is not None            # the scalar path is the one taken
+    assert d.scalar is not None            # the scalar path is the one taken
     ws = C.workspace_configurations(p, n=11)
     rng = np.random.default_rng(sum(map(ord, case)))
     for _ in range(100):
         x, u = _random_sample(rng, d, ws)
         x_ref, out_ref = C.step_reference(x, u, d)
-        x_fast, out_fast = C.step(x, u, d)
-        np.testing.assert_allclose(x_fast, x_ref, rtol=1e-12, atol=1e-12)
-        assert out_fast.keys() == out_ref.keys()
+        x_scalar, out_scalar = C.step(x, u, d)
+        np.testing.assert_allclose(x_scalar, x_ref, rtol=1e-12, atol=1e-12)
+        assert out_scalar.keys() == out_ref.keys()
         for k in out_ref:
-            assert np.shape(out_fast[k]) == np.shape(out_ref[k]), k
-            np.testing.assert_allclose(out_fast[k], out_ref[k], rtol=1e-12, atol=1e-12,
+            assert np.shape(out_scalar[k]) == np.shape(out_ref[k]), k
+            np.testing.assert_allclose(out_scalar[k], out_ref[k], rtol=1e-12, atol=1e-12,
                                        err_msg=k)
 
 
@@ -97,14 +97,14 @@ def test_step_flat_is_none_at_a_singular_configuration():
 
 
 def test_the_slow_point_terms_are_the_arm_models_mass_matrix_and_bias():
-    from fmus.controller import fast
+    from fmus.controller import scalar
     from fmus.plant import model as arm_model
     d = C.design()
     rng = np.random.default_rng(5)
     for _ in range(20):
         qs = [*rng.normal(size=2), 0.0, 0.0, 0.0, 0.0]
         dqs = [*rng.normal(size=2), 0.0, 0.0, 0.0, 0.0]
-        t = fast.slow_point_dynamics(d.arm, qs, dqs)
+        t = scalar.slow_point_dynamics(d.arm, qs, dqs)
         M = arm_model.mass_matrix(d.arm, qs)
         assert [t.m00, t.m01, t.m11] == [M[0, 0], M[0, 1], M[1, 1]]
         assert list(t.Mf0) == M[2:, 0].tolist() and list(t.Mf1) == M[2:, 1].tolist()

@@ -1,6 +1,6 @@
 """The sampled law in scalars: the same sample as ``law.step_reference`` (paper eq. 8-9,
 15, 25-29, 33-36, 39, 42), written out in plain floats for the two-link, two-mode arm
-(``tests/controller/test_controller_fast.py`` ties the two forms to 1e-12).
+(``tests/controller/test_controller_scalar.py`` ties the two forms to 1e-12).
 
 * :func:`step` is the law at one sample: ``(state, outputs) = step(state, inputs, d)``,
   with all controller state in one flat vector (``law.STATE_LAYOUT``) so the FMU can
@@ -38,7 +38,7 @@ if TYPE_CHECKING:
     from .design import Design
 
 
-class FastConstants(NamedTuple):
+class ScalarConstants(NamedTuple):
     """The constants of :func:`step` as plain floats (from :func:`constants`)."""
     arm: arm_model.Arm     # the nominal arm (its M and C q' + G at the slow point)
     l1: float              # link lengths (m)
@@ -74,7 +74,7 @@ def _rows(a) -> tuple:
     return tuple(map(tuple, np.asarray(a, float).tolist()))
 
 
-def constants(d: Design) -> FastConstants:
+def constants(d: Design) -> ScalarConstants:
     """The constants of :func:`step` from a design. Raises ``ValueError`` unless the
     nominal arm is the two-link, two-mode arm whose kinematics :func:`step` is written for
     (every arm of a ``ControllerParams`` record is)."""
@@ -93,7 +93,7 @@ def constants(d: Design) -> FastConstants:
         raise ValueError("the scalar law needs a block-diagonal design scaling S")
     p = d.p
     (p11, p12), (p21, p22) = (tuple(float(v) for v in arm.phiL[i]) for i in (0, 1))
-    return FastConstants(
+    return ScalarConstants(
         arm=arm, l1=float(arm.l[0]), l2=float(arm.l[1]), phi11=p11, phi12=p12, phi21=p21,
         phi22=p22, dphi11=s11, dphi12=s12, edge=d.edge, K_r=float(p.K_r), K_p=float(p.K_p),
         lambda_d=float(p.lambda_d), K_dn=float(p.K_dn), v_reg=float(p.v_reg),
@@ -176,7 +176,7 @@ def step_flat(state, inputs, d: Design) -> tuple[tuple, tuple] | None:
     ...), both tuples; None at a singular configuration. ``inputs``: a mapping as for
     :func:`step`, or a list of the 17 input values in the order of ``INPUTS`` element by
     element (the FMU's)."""
-    if d.fast is None:
+    if d.scalar is None:
         raise ValueError("the design has no scalar constants: make it with design.design()")
     x = _floats(state, N_STATE)
     if type(inputs) is list:
@@ -195,13 +195,13 @@ def step_flat(state, inputs, d: Design) -> tuple[tuple, tuple] | None:
         f_t = float(inputs["f_t"])
         r_td, dr_td, ddr_td = (float(inputs["r_td"]), float(inputs["dr_td"]),
                                float(inputs["ddr_td"]))
-    return _step_scalar(d.fast, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td)
+    return _step_scalar(d.scalar, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td)
 
 
-def _step_scalar(fc: FastConstants, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td,
+def _step_scalar(fc: ScalarConstants, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td,
                  ddr_td):
     """The body of :func:`step_flat` (plain floats in, the state and outputs out)."""
-    # the constants as locals, in the order of FastConstants' fields
+    # the constants as locals, in the order of ScalarConstants' fields
     (arm, l1, l2, p11, p12, p21, p22, s11, s12, edge, K_r, K_p, lambda_d, K_dn, v_reg,
      fast_on, deflected, g, Kf, Ad, Bd, Si1, Si2, a1, b1, a2, b2, delayed) = fc
     th1 = x[1:1 + N_THETA]
@@ -269,7 +269,7 @@ def _step_scalar(fc: FastConstants, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td,
     # sag with the rigid kinematics)
     gc1 = gc12 = 0.0
     if g:
-        sag = static_sag_scalar(arm.fast, t1, t2)
+        sag = static_sag_scalar(arm.scalar, t1, t2)
         if sag is None:
             raise NoStaticSag(no_sag_message(t1, t2))
         qg = [t1, t2, d11, d12, d21, d22] if deflected else [t1, t2, *sag]

@@ -19,8 +19,9 @@ from ..params import check
 from ..process import edge as _edge
 from ..plant import model as arm_model
 from ..plant.statics import static_sag_scalar
+from .constants import Design
 from .kinematics import workspace_configurations
-from .scalar import ScalarConstants, constants as scalar_constants
+from .scalar import constants as scalar_constants
 from .law import N_F, N_Q, N_R, no_sag_message, rigid_parameters
 from .params import SWITCHES, ControllerParams
 
@@ -45,31 +46,6 @@ def validate(p: ControllerParams) -> None:
         raise ValueError(f"parameter ws_r_t_lo = {p.ws_r_t_lo!r} m must be <= ws_r_t_hi = "
                          f"{p.ws_r_t_hi!r} m")
     arm_model.validate(nominal_plant_params(p))
-
-
-@dataclasses.dataclass(frozen=True)
-class Design:
-    """Everything the law needs that does not change: see :func:`design`."""
-    p: ControllerParams
-    arm: arm_model.Arm        # the nominal arm
-    edge: _edge.Edge
-    g: float                  # nominal gravity (m/s2)
-    theta0: np.ndarray        # nominal theta (initial estimate)
-    Kf: np.ndarray            # (4,4) modal stiffness of the nominal arm
-    q_design: np.ndarray      # (2,) joint angles of the nominal configuration
-    A0: np.ndarray            # (8,8) eq. 38 nominal
-    B0: np.ndarray            # (8,2)
-    S: np.ndarray             # (10,10) zeta = S xi (LQR / Theorem 3.3 coordinates)
-    F: np.ndarray             # (2,8) eq. 39
-    G: np.ndarray             # (2,2) eq. 39
-    Ad: np.ndarray            # (2,2) ZOH: tau_f[k+1] = Ad tau_f[k] + Bd eta[k]
-    Bd: np.ndarray            # (2,8)
-    a1: float                 # ZOH of the adaptation: theta1[k+1] = a1 theta1 + b1 (...)
-    b1: float
-    a2: float
-    b2: float
-    figures: dict             # calculated figures (Theorem 3.3 margin, etc.)
-    scalar: ScalarConstants | None = None   # constants of scalar.step (scalar.constants)
 
 
 def fast_matrices(arm, Kf, q_r) -> tuple[np.ndarray, np.ndarray]:

@@ -4,7 +4,7 @@ coordinates and the slow model (eq. 8-9, 15-24), the controller's signals and st
 (``INPUTS``, ``OUTPUTS``, ``STATE_LAYOUT``) and one sample of the law in the matrix form
 of the paper, :func:`step_reference`. ``scalar.py`` computes the same sample in scalars
 (tied by ``tests/controller/test_controller_scalar.py``); ``design.py`` makes the
-constants both use (:class:`design.Design`).
+constants both use (:class:`constants.Design`).
 
 Conventions (see readme.md for the full equation map)
 -----------------------------------------------------
@@ -42,16 +42,13 @@ theta_2 of eq. 23/24 equal this vector (two separate estimates, as in the paper)
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..process import edge as _edge
 from ..plant import model as arm_model
 from ..plant import statics
-
-if TYPE_CHECKING:
-    from .design import Design
+from .constants import Design
 
 N_R = 2          # rigid coordinates (joint angles)
 N_F = 4          # modal coordinates (2 links x 2 modes)

@@ -24,50 +24,16 @@ z_bar = Q_f - M_fr M_rr^-1 Q_r.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
 from ..process import edge as _edge
 from ..plant import model as arm_model
 from ..plant.statics import static_sag_scalar
+from .constants import Design, ScalarConstants
 from .law import (INPUTS, N_F, N_Q, N_STATE, N_THETA, OUTPUTS, NoStaticSag,
                   no_sag_message)
-
-if TYPE_CHECKING:
-    from .design import Design
-
-
-class ScalarConstants(NamedTuple):
-    """The constants of :func:`step` as plain floats (from :func:`constants`)."""
-    arm: arm_model.Arm     # the nominal arm (its M and C q' + G at the slow point)
-    l1: float              # link lengths (m)
-    l2: float
-    phi11: float           # phi_ij(l_i): tip value of mode j of link i
-    phi12: float
-    phi21: float
-    phi22: float
-    dphi11: float          # phi'_1j(l_1): tip slope of mode j of link 1
-    dphi12: float
-    edge: _edge.Edge
-    K_r: float
-    K_p: float
-    lambda_d: float
-    K_dn: float
-    v_reg: float
-    fast_on: bool          # fast_enabled
-    deflected: bool        # deflected_kinematics
-    g: float               # nominal gravity (m/s2)
-    Kf: tuple              # 4 x 4 modal stiffness, rows
-    Ad: tuple              # 2 x 2 ZOH of eq. 39: tau_f[k+1] = Ad tau_f[k] + Bd eta[k]
-    Bd: tuple              # 2 x 8
-    Si1: tuple             # 4 x 4 inverse of the eta1 block of the design scaling S
-    Si2: tuple             # 4 x 4 inverse of the eta2 block of S
-    a1: float              # ZOH of eq. 36': theta1[k+1] = a1 theta1[k] + b1 (-w1 e_f)
-    b1: float
-    a2: float              # ZOH of eq. 29: theta2[k+1] = a2 theta2[k] + b2 (w2 s)
-    b2: float
-    delayed: bool          # compute_delay: the torque of sample k applied from k + 1
 
 
 def _rows(a) -> tuple:

@@ -12,7 +12,8 @@ from pathlib import Path
 import numpy as np
 from fmpy import extract, read_model_description
 
-from fmus.controller import kinematics, law, scalar
+from fmus.controller import kinematics, law
+from fmus.controller.constants import ScalarConstants
 from native_drive import slave
 from orchestration import native
 
@@ -28,8 +29,8 @@ DESIGN_LAYOUT = (("theta0", (6,)), ("calc", (5,)), ("max_real_nominal", ()),
                  ("F", (2, 8)), ("G", (2, 2)), ("Ad", (2, 2)), ("Bd", (2, 8)), ("law", (147,)))
 
 
-def flatten(fc: scalar.ScalarConstants) -> np.ndarray:
-    """The design's law constants (scalar.ScalarConstants, the nominal arm's scalar.Constants) in
+def flatten(fc: ScalarConstants) -> np.ndarray:
+    """The design's law constants (ScalarConstants, the nominal arm's scalar.Constants) in
     the order of LawConstants (law.h)."""
     a = fc.arm.scalar
     e = fc.edge
@@ -85,7 +86,7 @@ def c_design(lib: ctypes.CDLL, p: dict[str, float]) -> dict | str:
 class CLaw:
     """ctl_law on one design's constants: ``step(x, u) -> (xn, y) | int``."""
 
-    def __init__(self, lib: ctypes.CDLL, fc: scalar.ScalarConstants):
+    def __init__(self, lib: ctypes.CDLL, fc: ScalarConstants):
         self.lib = lib
         self.flat = np.ascontiguousarray(flatten(fc))
 

@@ -1,7 +1,7 @@
 """deburr FMU models.
 
 Each sub-package is one model of the deburring cell (plant, process, trajectory,
-controller): ``model.py`` holds the pure numpy physics or control law, ``slave.py``
+controller): ``params.py`` holds its parameter record, ``model.py`` the pure numpy physics or control law, ``slave.py``
 the thin pythonfmu wrapper, ``readme.md`` the equations.
 
 Modules inside ``fmus`` import each other only with *relative* imports: the build

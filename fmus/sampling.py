@@ -1,15 +1,8 @@
 """The sample grid of the sampled FMUs (controller, trajectory), for any communication step.
 
-A sampled law takes sample k at its own instant ``t0 + k T`` (t0 the start time, k an
-integer counter: computed exactly, never accumulated). A host may step it by any
-communication step ``[t, t + h)``: the step takes every sample not yet taken whose instant
-falls before ``t + h`` (minus the tolerance), with the inputs the host set for that step
-(FMI co-simulation inputs are held over a step), and the outputs hold the last sample's
-values between samples. An instant within ``SAMPLE_TOL * T`` of ``t + h`` belongs to the
-next step, which gets the inputs of ``t + h``: a host whose times are rounded (libcosim's
-whole nanoseconds, a step one ulp off T) meets every sample at the step it belongs to.
-
-Pure Python, no FMI: the models and the slaves both use it.
+Sample k at ``t0 + k T`` [s] (computed, never accumulated); a step [t, t + h) takes every
+sample before ``t + h`` less ``SAMPLE_TOL * T``, with the inputs of that step. Pure Python,
+no FMI. The rule in full: docs/pythonfmu.md, "The Python slave layer".
 """
 from __future__ import annotations
 

@@ -1,43 +1,11 @@
-"""The thin pythonfmu layer shared by the four FMU slaves.
+"""The thin pythonfmu layer shared by the FMU slaves.
 
-A slave declares its interface with :meth:`DeburrSlave.add_params` (a parameter record
-of ``fmus/params.py``) and :meth:`DeburrSlave.add_real` (inputs, outputs, calculated
-parameters, scalar or array ``name[1..n]``), then implements
-
-* ``configure(self)``: build the model from ``self.params`` (validated record) and set
-  the initial state and outputs; runs once the parameters are known (lazily, so
-  calculated parameters and initial outputs can be read in initialization mode);
-* ``step(self, t, h)``: advance from ``t`` to ``t + h`` using the inputs ``self.uv`` and
-  write the outputs into ``self.yv``;
-* ``evaluate(self)`` (optional): outputs at the current time from the current inputs and
-  state, without advancing. It runs lazily when an output is read after an input was
-  set: always for a direct-feedthrough slave (``FEEDTHROUGH = True``: the process's
-  contact force, the sampled controller's torque), and in initialization mode for all
-  (so that initial outputs are consistent with initial inputs).
-
-A slave whose outputs depend on its state only (not ``FEEDTHROUGH``) may set
-``LAZY_OUTPUTS = True``: then ``step`` and ``configure`` only set the state, and
-``evaluate_lazy(group)`` computes the outputs of one group (``LAZY_GROUPS``: output name ->
-group, the others in group ``None``) when one of them is first read after a step, a
-configure or a setFMUstate: at most once per step, and not at all when nobody reads. The
-finite check of the outputs after each step is then the slave's own: its ``step`` checks
-the state and raises ``ModelError`` (the base turns it into fmi2Discard with the message).
-
-Inputs and outputs live in two flat lists of floats, ``self.uv`` and ``self.yv``, every
-Real input (output) in the order of its declaration, an array ``name[1..n]`` as n
-consecutive elements. A slave reads its inputs by slice (``self.in_slice(name)``) and
-writes its outputs by slice (``self.out_slice(name)``), usually all at once from a model
-function that returns them in that order (``self.yv[:] = values``); ``self.u`` and
-``self.y`` give them by name (dicts made on request, for reading). A host's fmi2SetReal
-or fmi2GetReal of consecutive variables is then one list slice.
-
-Everything else (FMI bookkeeping, error logging, state save/restore) lives here, so the
-slave files stay a few lines of wiring around the pure model functions.
-
-The modelDescription is the slave's own (:meth:`DeburrSlave.to_xml`): pythonfmu's
-variables, completed from ``self.fmi_units`` and ``self.fmi_feedthrough`` with units,
-UnitDefinitions, output dependencies, InitialUnknowns and full-precision start values
-(``fmus/modeldescription.py``).
+A slave declares its interface with :meth:`DeburrSlave.add_params` (a parameter record of
+``fmus/params.py``) and :meth:`DeburrSlave.add_real`, and implements ``configure``, ``step``
+(t, h) [s] and optionally ``evaluate``; its inputs and outputs are the flat float lists
+``self.uv``, ``self.yv``. Everything else (FMI bookkeeping, error logging, state
+save/restore, the modelDescription) lives here. The contract in full:
+docs/pythonfmu.md, "The Python slave layer".
 """
 from __future__ import annotations
 

@@ -1,20 +1,9 @@
 """The cell at its start pose, the start values of every FMU's inputs.
 
-The pose is the paper scenario's start (``scenarios/paper_simulation.toml``, ``[start]``):
-the tool on the straight edge x1 = L = 0.85 m at r_t = -0.08 m, touching (r_n = 0), elbow
-up, the arm at rest and undeflected (no gravity), every FMU at its record's defaults. The
-plant's initial joint angles are the rigid inverse kinematics of that edge point
-(:func:`fmus.controller.kinematics.inverse_kinematics`, as a scenario's ``[start]`` computes
-them); every other value is what the upstream FMU outputs there at t = 0, as the master's
-initial exchange gives it (the connections of the standard cell, ``orchestration/system.py``;
-the Plant's force Jacobians as the Jacobian cell connects them; the Sensors as the sensed
-cell does). So each FMU alone at its defaults is at this pose, and the FMUs' defaults agree
-with each other.
-
-The numbers were computed once from the models' own kinematics and laws and are written out
-as exact floats (zeros as 0.0); ``tests/test_start_pose.py`` computes them again from the
-paper scenario's ``[start]`` and the slaves themselves. Standard library only: the parameter
-records read it.
+The paper scenario's start (tool on the edge x1 = 0.85 m at r_t = -0.08 m, touching, elbow
+up, at rest): ``Q_R`` [rad] and ``INPUTS`` (FMU -> input -> start value, SI units), exact
+floats that ``tests/test_start_pose.py`` computes again. Standard library only: the
+parameter records read it. How they were made: docs/design.md, "The start pose".
 """
 from __future__ import annotations
 

@@ -1,43 +1,12 @@
 """Reference form of the composite adaptive hybrid force/position law (paper section 3,
-eq. 8-36, 42): the linear parameterization of the rigid part (Proposition 3.3), the curved
-coordinates and the slow model (eq. 8-9, 15-24), the controller's signals and state
-(``INPUTS``, ``OUTPUTS``, ``STATE_LAYOUT``) and one sample of the law in the matrix form
-of the paper, :func:`step_reference`. ``scalar.py`` computes the same sample in scalars
-(tied by ``tests/controller/test_controller_scalar.py``); ``design.py`` makes the
-constants both use (:class:`constants.Design`).
+eq. 8-36, 42), in the matrix form of the paper.
 
-Conventions (see readme.md for the full equation map)
------------------------------------------------------
-Curved coordinates r = [r_n, r_t] of ``process/edge.py``: r_n points INTO the workpiece,
-r_t along the edge. The contact force on the tool is ``-lambda`` along r_n (lambda >= 0,
-the force sensor's magnitude), the cutting force is ``-f_t sgn(dr_t)`` along r_t. With
-these signs eq. 19-21 read::
-
-    M_bar r'' + C_bar r' + G_bar = f + [-lambda; f_tc],   f_tc = -f_t sgn(dr_t)
-    (20)  M12 r_t'' + C12 r_t' + G11 = f_mn - lambda
-    (21)  M22 r_t'' + C22 r_t' + G21 = f_mt + f_tc
-
-so the force law pushes with +lambda_d (eq. 33') and the force adaptation (eq. 36') is
-``theta_hat1' = -Gamma1^-1 (w1 e_f + sigma1 theta_hat1)`` (the paper's stabilizing
-sign, checked with eq. 37 in the readme).
-
-Rigid-part linear parameterization (Proposition 3.3)
-----------------------------------------------------
-At q_f = 0 the two-link arm of ``plant/model.py`` (hub J_h2 and the payload rotating with
-the absolute angle of link 2, rotor inertias J_m on the relative joint angles) has::
-
-    M_rr = [[p1 + 2 p3 c2, p2 + p3 c2], [p2 + p3 c2, p2 + p4]]
-    C_rr = p3 s2 [[-q2', -(q1' + q2')], [q1', 0]]
-    G_r  = g [p5 c1 + p6 c12, p6 c12]
-    p1 = rho1 l1^3/3 + J_h1 + (m_h2 + rho2 l2 + m_p) l1^2 + p2 + J_m1
-    p2 = rho2 l2^3/3 + J_h2 + m_p l2^2 + J_p
-    p3 = l1 (rho2 l2^2/2 + m_p l2)
-    p4 = J_m2
-    p5 = rho1 l1^2/2 + (m_h2 + rho2 l2 + m_p) l1
-    p6 = rho2 l2^2/2 + m_p l2
-
-theta = [p1, p2, p3, p4, p5, p6] in kg.m2 (p1..p4) and kg.m (p5, p6); both theta_1 and
-theta_2 of eq. 23/24 equal this vector (two separate estimates, as in the paper).
+Takes a :class:`constants.Design` and the inputs of ``INPUTS`` (rad, rad/s, m kg^0.5, N, m);
+:func:`step_reference` gives the state at sample k + 1 (laid out as ``STATE_LAYOUT``) and
+the outputs of sample k (``OUTPUTS``). Also the linear parameterization of Proposition 3.3
+(theta = [p1..p6], kg.m2 and kg.m), the curved kinematics and the slow model.
+``scalar.py`` computes the same sample in plain floats. Sign convention and theta: readme,
+"Sign convention" and "Linear parameterization".
 """
 from __future__ import annotations
 

@@ -1,25 +1,12 @@
-"""The sampled law in scalars: the same sample as ``law.step_reference`` (paper eq. 8-9,
-15, 25-29, 33-36, 39, 42), written out in plain floats for the two-link, two-mode arm
-(``tests/controller/test_controller_scalar.py`` ties the two forms to 1e-12).
+"""The sampled law in plain floats: the sample of ``law.step_reference`` (paper eq. 8-9, 15,
+25-29, 33-36, 39, 42) written out for the two-link, two-mode arm, equal to it to 1e-12
+(``tests/controller/test_controller_scalar.py``).
 
-* :func:`step` is the law at one sample: ``(state, outputs) = step(state, inputs, d)``,
-  with all controller state in one flat vector (``law.STATE_LAYOUT``) so the FMU can
-  save and restore it;
-* :func:`step_flat` is the same in tuples of floats (what the FMU calls); None when the
-  arm is at a singular configuration (J_rq_r not invertible).
-
-Tip of the two-link arm with two modes per link (``plant/model.py``): with
-e_i = phi_i(l_i) . d_i (tip deflection of link i), alpha_1 = theta_1 and
-alpha_2 = theta_1 + theta_2 + phi_1'(l_1) . d_1::
-
-    x = X1 + X2,  X1 = R(alpha_1) [l_1; e_1],  X2 = R(alpha_2) [l_2; e_2]
-
-so with perp(X) = [-X_y; X_x] and n_i = R(alpha_i) e_2 the tip Jacobian columns are
-theta_1: perp(X1) + perp(X2), theta_2: perp(X2), d_1j: phi_1j(l_1) n_1 + phi'_1j(l_1)
-perp(X2), d_2j: phi_2j(l_2) n_2, and their rates follow from X_i' = w_i perp(X_i) + e_i' n_i,
-n_i' = -w_i R(alpha_i) e_1. The quasi-static deflection of eq. 15 needs no inverse of M:
-with H = M^-1 the block identity H_ff^-1 H_fr = -M_fr M_rr^-1 gives
-z_bar = Q_f - M_fr M_rr^-1 Q_r.
+:func:`step` ``(state, inputs, d) -> (state at k + 1, outputs)``: the state one flat vector
+(``law.STATE_LAYOUT``), the inputs a mapping of ``INPUTS``; :func:`step_flat` the same in
+tuples of floats (what the FMU calls), None at a singular configuration (J_rq_r not
+invertible); :func:`constants` the :class:`ScalarConstants` of a design. The tip
+kinematics written out: readme, "Module notes".
 """
 from __future__ import annotations
 

@@ -1,17 +1,10 @@
 """Controller FMU: the composite adaptive hybrid force/position controller (eq. 25-42),
 sampled at T. A thin wrapper over :mod:`.model`.
 
-Sampled-data semantics: sample k at its instant t_k = t0 + kT (``fmus/sampling.py``),
-taken by the doStep whose communication step contains t_k, with the inputs set for that
-step (those of its start: a sample instant strictly inside a step can use no other). The
-torque tau_k is a direct function of those inputs (direct feedthrough): read after setting
-the inputs at a communication point t, it is the torque of the sample the coming step will
-take, if one falls in [t, t + h) (h: the last step's size, T before the first step), and
-the held torque of the last sample otherwise (with compute_delay = 1 the law's outputs at
-sample k are the torque computed at sample k - 1: law.step_reference). The doStep commits the controller's state
-(adaptive estimates, fast-controller state) to sample k + 1 and holds tau_k until the next
-sample. So any communication step a host chooses works: ``doStep(t_k, T)`` (our master),
-T/10 (libcosim with one base step), steps nanoseconds or an ulp off the grid."""
+Sample k at t0 + kT (``fmus/sampling.py``), taken by the doStep whose step contains it,
+with the inputs set for that step; the torque is a direct function of those inputs.
+Sampled-data semantics in full: readme, "Module notes".
+"""
 from __future__ import annotations
 
 from ..params import plain_list

@@ -1,18 +1,9 @@
 """The drives' limits at the joints (readme, "Drives"): torque saturation and joint friction.
 
-The torque that moves joint i is
-
-    tau_applied_i = clip(tau_i, -tau_max_i, tau_max_i) - f_c_i tanh(dq_r_i / dq_reg) - f_v_i dq_r_i
-
-with the clip when ``saturation = 1`` and the friction terms when ``friction = 1`` (both at
-the joint side of the gears). The clip acts on the input, which is held over a step, so it
-is taken once per step; the friction depends on the joint rates, so it enters the
-right-hand side at every stage of the integrator. The Coulomb term is regularized (tanh)
-so that the right-hand side stays smooth and Lipschitz: its slope at rest is
-f_c / dq_reg, which the explicit integrators must resolve (readme, "Drives").
-
-Standard library only; the forms on floats are the ones the C twin computes in the same
-order (fmus/plant/native/drives.c).
+``tau_applied = clip(tau, -tau_max, tau_max) - f_c tanh(dq_r / dq_reg) - f_v dq_r`` [N.m],
+the clip with ``saturation = 1`` (once per step, on the held input), the friction with
+``friction = 1`` (at every stage of the integrator). Standard library only; the C twin
+computes the same in the same order (fmus/plant/native/drives.c).
 """
 from __future__ import annotations
 

@@ -1,18 +1,10 @@
 """Strain gauges along the links: the surface bending strain at each gauge from the modal
 coordinates (readme, "Strain gauges").
 
-Gauge g sits on link ``GAUGE_LINK[g]`` at the abscissa ``x_g`` (m from the joint), on the
-link's +y surface, at ``c = thick/2`` from the neutral axis. Euler-Bernoulli bending gives
-the surface strain
-
-    eps_g = -c w_i''(x_g) = -c sum_j phi_ij''(x_g) delta_ij
-
-(a positive curvature stretches the -y side and compresses the +y side). Two gauges per
-link, the parameters ``x_g_1``, ``x_g_2`` on link 1 and ``x_g_3``, ``x_g_4`` on link 2.
-
-:func:`gauge_strain` is the readable form (the mode shapes' curvatures evaluated on
-request); :func:`gauge_constants` and :func:`gauge_strain_floats` the plant FMU's form
-(the curvatures at the gauges computed once, the strains in floats; tied by tests).
+Gauge g on link ``GAUGE_LINK[g]`` at ``x_g`` [m] from the joint: ``eps_g = -c sum_j
+phi_ij''(x_g) delta_ij`` [1], c = thick/2. :func:`gauge_strain` is the readable form;
+:func:`gauge_constants` and :func:`gauge_strain_floats` the plant FMU's form (the
+curvatures at the gauges computed once, the strains in floats; tied by tests).
 """
 from __future__ import annotations
 

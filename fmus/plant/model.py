@@ -1,17 +1,9 @@
 """The plant's public face: the planar flexible arm of Lin & Fu eq. 6-12 in the closed-form
-assumed-mode model of De Luca & Siciliano (IEEE T-SMC 21(4), 1991),
+assumed-mode model of De Luca & Siciliano (IEEE T-SMC 21(4), 1991), x = [q; q'].
 
-    M(q) q'' + C(q, q') q' + D q' + K q + G(q) = [tau; 0] + J_tip(q)^T F_tip     (eq. 6-7)
-
-with q = [q_r; q_f] (joint angles, modal coordinates), x = [q; q'].
-
-This module holds what the Plant FMU calls (``step_list``, ``tip_state``,
-``state_signals``, ``OUTPUTS``) with their numpy forms (``step``, ``outputs``, ``rhs``,
-``initial_state``), and offers the rest of the plant under one name (``__all__``): the
-parameter records (:mod:`.params`), the arm's construction (:mod:`.arm`), the modes
-(:mod:`.modes`) and the equations (:mod:`.dynamics`: the scalar path of :mod:`.scalar`
-where the arm has it, the reference form of :mod:`.reference` otherwise). Only numpy and
-scipy; only relative imports (the build bundles this tree). All functions are pure.
+What the Plant FMU calls (``step_list``, ``tip_state``, ``state_signals``, ``OUTPUTS``) with
+their numpy forms (``step``, ``outputs``, ``rhs``, ``initial_state``), and the rest of the
+plant under one name (``__all__``). Readme, "Files" and "Which function implements what".
 """
 from __future__ import annotations
 

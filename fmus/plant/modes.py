@@ -1,15 +1,9 @@
 """Clamped-mass assumed modes of one link: the frequency equation, its roots and the
 normalized mode shapes (readme, "Mode shapes: clamped-mass modes").
 
-Link i is clamped at its joint and carries at its tip everything distal as one rigid body
-(mass ``M_tip``, inertia ``J_tip`` about the tip, the distal arm extended). The shapes are
-``phi = C1 (cosh bx - cos bx) + C2 (sinh bx - sin bx)`` with the tip conditions
-``EI phi''' + w^2 M_tip phi = 0`` and ``EI phi'' - w^2 J_tip phi' = 0`` at x = l; the roots
-``b l`` of the frequency equation are bracketed on a fine grid and refined with brentq. Each
-mode has unit generalized mass ``int rho phi^2 dx + M_tip phi(l)^2 + J_tip phi'(l)^2 = 1``,
-so that the modal stiffness of the clamped-mass problem is ``omega_j^2`` (1/s^2). The
-static moment of the distal body about the tip is neglected here, as De Luca & Siciliano
-do: the modes only span the deflection, the dynamics is exact for whatever basis is used.
+:func:`clamped_mass_modes` gives the shapes ``phi`` of unit generalized mass (so the modal
+stiffness is ``omega_j^2`` [1/s^2]) for a link clamped at its joint with a rigid body at
+its tip; :func:`clamped_mass_roots` the roots ``b l`` of :func:`frequency_function`.
 """
 from __future__ import annotations
 

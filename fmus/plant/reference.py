@@ -1,21 +1,10 @@
-"""The readable reference form of the N-link flexible arm (eq. 6-10), for any number of
-links and modes:
+"""The readable reference form of the N-link flexible arm (eq. 6-10), for any number of links
+and modes: M, C q' + G, K, D, the forward dynamics, the tip kinematics and the energies.
 
-    M(q) q'' + C(q, q') q' + D q' + K q + G(q) = [tau; 0] + J_tip(q)^T F_tip     (eq. 6-7)
-
-``q = [q_r; q_f]``: the N joint angles theta_i (rad), then the N n_e modal coordinates
-delta_ij (m kg^0.5), link 1 mode 1, link 1 mode 2, ..., link 2 mode 1, ...
-
-Every point of link i is ``p(x) = sum_k b_k(x) P_k(q)`` with ``b = [1, x, phi_i1(x), ...]``
-and ``P = [r_i, R_i e1, R_i e2 delta_i1, ...]``. All bodies (the P_k of each link, the point
-masses, the rotary inertias) are stacked into one row Jacobian ``Jb`` with a constant
-weight ``W`` (:func:`body_rows`), so that
-
-    M = Jb^T W Jb,   C = Jb^T W Jb',   Mdot - 2 C = Jb'^T W Jb - Jb^T W Jb'  (skew)
-
-:func:`mass_matrix_and_bias` evaluates M and C q' + G equivalently in each link's own
-frame (fewer operations; equal to the stacked form, tested). The scalar two-link,
-two-mode form of the same functions is :mod:`.scalar`. Readme, "Kinetic energy, M and C".
+``q = [q_r; q_f]``: the N joint angles (rad), then the N n_e modal coordinates (m kg^0.5),
+link by link; forces in N, torques in N.m. :func:`body_rows` is the stacked body form,
+:func:`mass_matrix_and_bias` the equivalent link-frame evaluation; :mod:`.scalar` is the
+two-link, two-mode form of the same functions. Readme, "Kinetic energy, M and C".
 """
 from __future__ import annotations
 

@@ -1,18 +1,10 @@
-"""The arm's equations in scalars for two links with two modes each (the FMU's arm).
+"""The arm's equations in plain floats for two links with two modes each (the FMU's arm).
 
-The same quantities as :mod:`.reference` (same names: ``mass_matrix_and_bias``,
-``forward_dynamics``, ``tip_position``, ``tip_jacobian``, ``kinetic_energy``, ...), written
-out for ``q = [t1, t2, d11, d12, d21, d22]`` in plain Python floats and :mod:`math`; the
-equality with the reference form is tested in ``tests/plant/test_plant_scalar_path.py``.
-Readme, "Scalar path": point masses folded into the Gram matrix of the link that carries
-them; link 1's few state-dependent terms; link 2 in its own frame, turned by
-beta = t2 + phi1'(l1) . d1 against link 1's, where every Jacobian row lies in the span of
-the five constant rows of B = [e_t1; t_1; a_2; e_d21; e_d22], so that M_link2 = B^T Q B and
-h_link2 = B^T z; M q'' = r solved by an unrolled Cholesky factorization in the order
-(d21, d22, t1, t2, d11, d12), whose first two columns are constant on the rows d21, d22, t2.
-
-Everything constant is in a :class:`Constants` record (``Arm.scalar``), made once by
-:func:`constants`.
+The same quantities as :mod:`.reference`, under the same names (``mass_matrix_and_bias``,
+``forward_dynamics``, ``tip_position_and_velocity``, ``tip_jacobian``, ``kinetic_energy``,
+...), for ``q = [t1, t2, d11, d12, d21, d22]`` in floats and :mod:`math`, tied to it by
+``tests/plant/test_plant_scalar_path.py``. Everything constant is in a :class:`Constants`
+record (``Arm.scalar``), made once by :func:`constants`. Readme, "Scalar path".
 """
 from __future__ import annotations
 

@@ -1,21 +1,10 @@
 """The arm at rest under gravity: the links' static sag and the joint angles that put the
-sagged tool at a point.
+sagged tool at a point (readme, "At rest under gravity").
 
-At rest (q' = 0, q'' = 0) and without tip force the flexible rows of eq. 6-7 read
-
-    K q_f + G_f(q_r, q_f) = 0
-
-whatever the joint torque; the rigid rows give the torque that holds the arm,
-tau = G_r(q_r, q_f). G depends on q_f (the tip slope of link 1 turns link 2, a deflection
-moves the mass), so the sag is the fixed point q_f <- -K^-1 G_f(q_r, q_f) from q_f = 0,
-which contracts by the ratio of the gravity's geometric stiffness dG_f/dq_f to K (about
-1 % for LAB_ARM, the rigid limit K -> oo gives q_f = 0 at once). Without gravity the sag is
-zero. Readme: "At rest under gravity".
-
-:func:`static_sag` is the readable form (any arm, numpy); :func:`static_sag_scalar` the
-same iteration in floats on the two-link, two-mode path (each link's 2 x 2 stiffness
-block, G from the scalar M and C q' + G at rest), the form the FMUs and the C twins run;
-``tests/plant/test_plant_statics.py`` ties them.
+:func:`static_sag` ``(arm, q_r) -> q_f`` [m kg^0.5] is the readable form (any arm, numpy);
+:func:`static_sag_scalar` ``(constants, t1, t2)`` the same in floats on the two-link,
+two-mode path, what the FMUs and the C twins run;
+:func:`holding_torque` [N.m], :func:`rest_pose` [rad]. Zero sag without gravity.
 """
 from __future__ import annotations
 

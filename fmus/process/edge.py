@@ -1,26 +1,12 @@
-"""Workpiece edge geometry: curved coordinates r = [r_n, r_t] of a point x (paper eq. 8),
-and the regularized sign of a speed along the edge.
+"""Workpiece edge geometry: the curved coordinates r = [r_n, r_t] of a point x (paper eq. 8),
+their Jacobian and its rate, the frame (n, t), and the regularized sign of a speed.
 
-r_n = Phi(x) is the signed distance normal to the edge, positive *into* the workpiece
-(so r_n > 0 is penetration, i.e. chamfer depth while cutting); r_t = Psi(x) is the arc
-length along the edge. Both the process FMU (contact) and the controller FMU (its own
-curved coordinates, eq. 8-10) use this module, so they agree on the convention and on
-every bit of the arithmetic. (The native process model, ``native/model.c``, carries the
-same formulas in C, tied by ``tests/native``.)
-
-Edges
------
-``kind = 0`` straight edge x1 = L (the paper's case, section 4):
-    r_n = x1 - L,  r_t = x2.
-``kind = 1`` circular arc of radius R about centre c, workpiece = the disc
-(a convex rounded contour; the tool cuts from outside):
-    rho = |x - c|,  r_n = R - rho,  r_t = R * atan2(x2 - c2, c1 - x1)
-    so that at the point of the arc nearest the base (x1 = c1 - R) r_t = 0, and
-    r_t grows with x2 there, as on the straight edge.
-
-Two forms of the same formulas: :func:`local` and :func:`jacobian_rate` in plain floats
-(what the FMUs' step functions call), and :func:`curved`, :func:`jacobian`,
-:func:`jacobian_dot`, :func:`frame` on points and small numpy arrays, built on them.
+r_n [m] is the signed distance normal to the edge, positive into the workpiece; r_t [m] the
+arc length along it. Edges: ``kind = 0`` straight x1 = L, ``kind = 1`` circular arc (radius
+R about c, workpiece = the disc). :func:`local` and :func:`jacobian_rate` in plain floats
+(what the step functions call); :func:`curved`, :func:`jacobian`, :func:`jacobian_dot`,
+:func:`frame` on points and small arrays, built on them. The one copy the process and the
+controller use; formulas: readme, "Module notes".
 """
 from __future__ import annotations
 

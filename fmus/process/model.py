@@ -1,31 +1,11 @@
-"""Deburring process model (paper section 2, "Deburring Model", eq. 1-3 and eq. 8).
+"""Deburring process model (paper section 2, eq. 1-3 and eq. 8): compliant contact, the
+cutting force of eq. 2, the burr profile and the material removal rate of eq. 1.
 
-Pure numpy functions; the FMU slave only moves values in and out.
-
-Signals (world frame x = (x1, x2), curved coordinates r = (r_n, r_t) of ``edge.py``):
-
-* ``r_n, r_t = edge.curved(x)``, ``(dr_n, dr_t) = edge.jacobian(x) @ v``   (eq. 8)
-* contact (compliant, Kelvin-Voigt, unilateral), in contact iff ``r_n > 0``::
-
-      lambda = max(0, k_e r_n + c_e dr_n)   if r_n > 0,   else 0
-
-* cutting force, eq. 2, with b1 following the burr cross-section (ref. [25])::
-
-      f_t = b1(r_t) |dr_t| + b2 |dr_n| + b3   if r_n > 0,   else 0
-      b1(r_t) = k_b * A_b(r_t),   A_b = burr_height(r_t) * burr_thickness
-
-* force on the tool, world frame (n into the workpiece, t along +r_t, ``edge.frame``)::
-
-      F_tip = -lambda n - f_t sgn_reg(dr_t) t,   sgn_reg(v) = clip(v / v_reg, -1, 1)
-
-* material removal rate, eq. 1, with a 45-degree chamfer of depth d = r_n (> 0)::
-
-      MRR = (A_c + A_b) |dr_t|,   A_c = d^2 / 2     (in contact, else 0)
-      removed_volume(t) = integral of MRR dt        (the only state)
-
-Inputs are the tool tip position and velocity ``x_tip[1..2]``, ``v_tip[1..2]``.
-The outputs depend directly on the inputs (direct feedthrough) and on the state
-``removed_volume``; see ``OUTPUTS`` for names, units and meanings.
+Takes a :class:`ProcessSetup` (or a ``ProcessParams``) and the inputs ``x_tip[1..2]`` [m],
+``v_tip[1..2]`` [m/s]; gives the outputs of ``OUTPUTS`` (forces in N, curved coordinates
+in m and m/s, MRR in m3/s, the force Jacobians), which depend directly on the inputs and on
+the one state ``removed_volume`` [m3]. The pieces one per function; :func:`signals` the
+same in plain floats (what the FMU calls). Equations: readme, "Equations".
 """
 from __future__ import annotations
 

@@ -1,19 +1,11 @@
-"""The measurement chain of the cell as pure functions (readme: equations): what the
-controller gets of the arm and the cut, sampled at T.
+"""The measurement chain of the cell as pure functions (readme: equations): what the controller
+gets of the arm and the cut, sampled at T.
 
-* strain gauges -> modes: per link, the two gauges' strains (with the amplifier's noise)
-  give the two modal coordinates by solving ``eps_g = -c phi''(x_g) . delta`` (the plant's own
-  mode shapes, :mod:`fmus.plant.gauges`); the modal rates by a backward difference through a
-  first-order low-pass;
-* encoders: the joint angle rounded to the counts of an encoder behind its gear; the joint
-  rates by the same rate filter;
-* force sensor: the normal and cutting forces through a first-order low-pass, plus offset
-  and noise.
-
-Every noise value is a function of (seed, sample index, channel) only (a counter-based
-draw): a rerun, a restart from a saved state, or a host that evaluates a sample twice gives
-the same numbers. :func:`sample` is the readable form of one sample; :func:`step_flat` the
-FMU's call in flat lists.
+Takes the plant's strains, joint angles and rates and the process's forces; gives the
+modal coordinates [m kg^0.5] and rates, the encoders' joint angles [rad] and rates, and the
+force sensor's forces [N], with the noise a function of (seed, sample, channel) only.
+:func:`sample` is the readable form of one sample; :func:`step_flat` the FMU's call in flat
+lists. The chain in words: readme, "Module notes".
 """
 from __future__ import annotations
 

@@ -1,36 +1,12 @@
-"""On-line cutting trajectory modification (paper section 2, eq. 3-5, and Remark 1).
+"""On-line cutting trajectory modification (paper section 2, eq. 3-5, Remark 1): a discrete law
+sampled with period T exactly on the grid t0 + k T (computed, never accumulated).
 
-A discrete law sampled with period T exactly on the grid t_k = k*T (k an integer
-sample counter; times are computed as ``k * T``, never accumulated):
-
-* eq. 4, the command at sample k (inputs r_t, dr_t, f_t measured at t_k)::
-
-      r_tc(kT) = r_t + dr_t (f_td - b3) T / (f_t - b3)   if f_t - b3 > v_e   (modify = 1)
-               = r_t + v0 T                              otherwise (and always if modify = 0)
-
-  With the cutting force of eq. 3, f_t = b1 |dr_t| + b3, the commanded feed
-  (r_tc - r_t)/T is sgn(dr_t) (f_td - b3) / b1: the feed at which f_t = f_td.
-
-* eq. 5, the modified first-order hold, read causally (see ``readme.md``)::
-
-      r_td(t) = r_td(kT) + (r_tc(kT) - r_td(kT)) / T * (t - kT),   kT <= t < (k+1)T
-      r_td(0) = r_tc(0)
-
-  so r_td is continuous and reaches r_tc(kT) at (k+1)T; dr_td is the hold's slope
-  (piecewise constant, it jumps at the samples) and ddr_td = 0 inside every interval
-  (the impulses at the samples are not output).
-
-* Remark 1: r_td' = r_td + pe_amp sin(2 pi pe_freq t); the derivatives of the
-  sinusoid are added to dr_td and ddr_td.
-
-State machine for an FMU (``step``): samples at their own instants t0 + kT
-(``fmus/sampling.py``) for any communication step a host chooses; the samples due in a
-step [t, t+h) use the inputs of time t (FMI co-simulation inputs are held over the step);
-the outputs depend on the state and the time only (no direct feedthrough from the inputs).
-
-``input_age`` (Jacobi-type hosts): eq. 4 anchored on the measured position advanced over
-its known age along the hold, ``r_t + input_age dr_td`` (readme: "Hosts that pass on old
-inputs").
+:func:`step` / :func:`step_flat` advance a :class:`TrajectoryState` over a communication step
+[t, t + h), any h >= 0, taking the samples due in it with the inputs of time t (r_t [m],
+dr_t [m/s], f_t [N], t_s [s]), and give ``OUTPUTS`` at t + h (r_td [m], dr_td [m/s],
+ddr_td [m/s2], r_tc [m], v_c [m/s], adapting [1]): no direct feedthrough. Eq. 4 is
+:func:`command`, eq. 5 :func:`hold`, Remark 1 :func:`pe_term`, the hosts' input age
+:func:`anchor`; the reading of eq. 5 and the state machine: readme.
 """
 from __future__ import annotations
 

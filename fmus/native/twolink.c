@@ -1,8 +1,8 @@
 /* The two-link flexible arm with two clamped-mass modes per link in scalars: M(q) and
- * C(q, q') q' + G(q) - J^T F (fmus/plant/fast.py dynamics), shared by the native plant and
+ * C(q, q') q' + G(q) - J^T F (fmus/plant/scalar.py dynamics), shared by the native plant and
  * the native controller's nominal arm.
  *
- * Written in fast.py's floating-point operation order (Python evaluates a + b + c as
+ * Written in scalar.py's floating-point operation order (Python evaluates a + b + c as
  * (a + b) + c, and a * b * c as (a * b) * c), so that both give the same doubles from the
  * same constants. cos and sin are the C library's, which is what Python's math module
  * calls. */

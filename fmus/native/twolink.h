@@ -1,10 +1,10 @@
 /* The scalar dynamics of the two-link flexible arm with two clamped-mass modes per link
- * (fmus/plant/fast.py), shared by the native plant and the native controller's nominal
+ * (fmus/plant/scalar.py), shared by the native plant and the native controller's nominal
  * arm (twolink.c). */
 #ifndef DEBURR_NATIVE_TWOLINK_H
 #define DEBURR_NATIVE_TWOLINK_H
 
-/* fast.py Constants, the fields dynamics() reads, in the order of its named tuples
+/* scalar.py Constants, the fields dynamics() reads, in the order of its named tuples
  * Kinematics, Inertia, Gravity, MassMatrix (53 doubles, no padding) */
 typedef struct {
     /* Kinematics: lengths; phi_ij(l_i); phi_1j'(l_1) */
@@ -24,7 +24,7 @@ typedef enum {
     TWOLINK_NOT_POSITIVE_DEFINITE    /* a pivot of the Cholesky factor of M is not positive */
 } TwoLinkStatus;
 
-/* fast.dynamics without tau at q = [t1, t2, d11, d12, d21, d22], q': M (upper triangle row
+/* scalar.dynamics without tau at q = [t1, t2, d11, d12, d21, d22], q': M (upper triangle row
  * by row, 21) and h = C q' + G - J^T F (6) with the tip force F = (F0, F1). */
 TwoLinkStatus twolink_mass_and_bias(const TwoLinkConstants *c, const double q[6],
                                     const double dq[6], double F0, double F1, double m[21],

@@ -1,27 +1,16 @@
 """The arm at rest under gravity: the links' static sag and the joint angles that put the
-sagged tool at a point.
+sagged tool at a point (readme, "At rest under gravity").
 
-At rest (q' = 0, q'' = 0) and without tip force the flexible rows of eq. 6-7 read
-
-    K q_f + G_f(q_r, q_f) = 0
-
-whatever the joint torque; the rigid rows give the torque that holds the arm,
-tau = G_r(q_r, q_f). G depends on q_f (the tip slope of link 1 turns link 2, a deflection
-moves the mass), so the sag is the fixed point q_f <- -K^-1 G_f(q_r, q_f) from q_f = 0,
-which contracts by the ratio of the gravity's geometric stiffness dG_f/dq_f to K (about
-1 % for LAB_ARM, the rigid limit K -> oo gives q_f = 0 at once). Without gravity the sag is
-zero. Readme: "At rest under gravity".
-
-:func:`static_sag` is the readable form (any arm, numpy); :func:`static_sag_scalar` the
-same iteration in floats on the two-link, two-mode path (each link's 2 x 2 stiffness
-block, G from the scalar M and C q' + G at rest), the form the FMUs and the C twins run;
-``tests/plant/test_plant_statics.py`` ties them.
+:func:`static_sag` ``(arm, q_r) -> q_f`` [m kg^0.5] is the readable form (any arm, numpy);
+:func:`static_sag_scalar` ``(constants, t1, t2)`` the same in floats on the two-link,
+two-mode path, what the FMUs and the C twins run;
+:func:`holding_torque` [N.m], :func:`rest_pose` [rad]. Zero sag without gravity.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from . import fast, reference
+from . import reference, scalar
 from .arm import Arm
 
 #: at most this many fixed-point iterations, each stopping once no modal coordinate moves
@@ -57,7 +46,7 @@ def static_sag(arm: Arm, q_r) -> np.ndarray | None:
     return None
 
 
-def static_sag_scalar(c: fast.Constants, t1: float, t2: float) -> tuple | None:
+def static_sag_scalar(c: scalar.Constants, t1: float, t2: float) -> tuple | None:
     """:func:`static_sag` in floats for the two-link, two-mode arm with the scalar-path
     constants ``c`` (its modal stiffness blocks, one per link): a tuple of the four modal
     coordinates, or None."""
@@ -68,7 +57,7 @@ def static_sag_scalar(c: fast.Constants, t1: float, t2: float) -> tuple | None:
     if c.gravity.g == 0.0:
         return s0, s1, s2, s3
     for _ in range(SAG_ITERATIONS):
-        h = fast.mass_matrix_and_bias(c, [t1, t2, s0, s1, s2, s3], fast.ZERO6)[21:]
+        h = scalar.mass_matrix_and_bias(c, [t1, t2, s0, s1, s2, s3], scalar.ZERO6)[21:]
         n0 = -(k11 * h[2] - k01 * h[3]) / dk1
         n1 = -(k00 * h[3] - k10 * h[2]) / dk1
         n2 = -(k33 * h[4] - k23 * h[5]) / dk2
@@ -82,8 +71,8 @@ def static_sag_scalar(c: fast.Constants, t1: float, t2: float) -> tuple | None:
 
 def sag(arm: Arm, q_r) -> np.ndarray | None:
     """The static sag by the scalar path where the arm has it, else the readable form."""
-    if arm.fast is not None:
-        s = static_sag_scalar(arm.fast, float(q_r[0]), float(q_r[1]))
+    if arm.scalar is not None:
+        s = static_sag_scalar(arm.scalar, float(q_r[0]), float(q_r[1]))
         return None if s is None else np.array(s)
     return static_sag(arm, q_r)
 

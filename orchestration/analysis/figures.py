@@ -10,7 +10,7 @@ import math
 import numpy as np
 
 from fmus.controller.params import ControllerParams
-from fmus.trajectory.model import TrajectoryParams
+from fmus.trajectory.params import TrajectoryParams
 
 #: the default start of the figures' window, s ([summary] t_from)
 DEFAULT_T_FROM = 2.0

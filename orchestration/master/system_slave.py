@@ -48,8 +48,8 @@ from fmus.hostlog import HostLogger, built_with
 from fmus.params import check_value
 from fmus.plant.params import PlantFmuParams
 from fmus.process import edge
-from fmus.process.model import ProcessParams
-from fmus.trajectory.model import TrajectoryParams
+from fmus.process.params import ProcessParams
+from fmus.trajectory.params import TrajectoryParams
 
 from ..ssp.archive import SystemFileError, Unpacked
 from ..ssp.ssd import SystemSpec, read_extracted

@@ -52,9 +52,9 @@ from fmus.controller.params import ControllerParams
 from fmus.params import check_value
 from fmus.plant.params import PlantFmuParams
 from fmus.process import edge as E
-from fmus.process.model import ProcessParams
+from fmus.process.params import ProcessParams
 from fmus.sensors.params import SensorsParams
-from fmus.trajectory.model import TrajectoryParams
+from fmus.trajectory.params import TrajectoryParams
 from fmus.units import SCALE as _SCALE
 
 from ..errors import InputError

@@ -1,6 +1,6 @@
-/* The composite law of one sample in scalars (fmus/controller/fast.py, _step_scalar), in the
+/* The composite law of one sample in scalars (fmus/controller/scalar.py, _step_scalar), in the
  * same floating-point operation order; the nominal arm's M and C q' + G at a point are the
- * plant's (twolink.h: fmus/plant/fast.py, dynamics without tau). */
+ * plant's (twolink.h: fmus/plant/scalar.py, dynamics without tau). */
 #ifndef DEBURR_CONTROLLER_LAW_H
 #define DEBURR_CONTROLLER_LAW_H
 
@@ -20,9 +20,9 @@ typedef struct {
     double L, c1, c2, R;
 } EdgeGeometry;
 
-/* fmus/controller/fast.py FastConstants, in its field order */
+/* fmus/controller/scalar.py ScalarConstants, in its field order */
 typedef struct {
-    TwoLinkConstants arm;   /* the plant's fast.Constants of the nominal arm (twolink.h) */
+    TwoLinkConstants arm;   /* the plant's scalar.Constants of the nominal arm (twolink.h) */
     double l1, l2, phi11, phi12, phi21, phi22, dphi11, dphi12;
     EdgeGeometry edge;
     double K_r, K_p, lambda_d, K_dn, v_reg;

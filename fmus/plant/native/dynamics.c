@@ -1,6 +1,6 @@
 /* PlantNative: the arm's equations in scalars, two links with two modes each.
  *
- * Each function is the C form of the function of fmus/plant/fast.py named in its comment,
+ * Each function is the C form of the function of fmus/plant/scalar.py named in its comment,
  * written in the same floating-point operation order (Python evaluates a + b + c as
  * (a + b) + c, and a * b * c as (a * b) * c), so that both give the same doubles from the
  * same constants. cos and sin are the C library's, which is what Python's math module
@@ -12,9 +12,9 @@
 
 #include "model.h"
 
-/* fast.dynamics with tau: q'' from M q'' = [tau; 0] - h - D q' - K q by the Cholesky
+/* scalar.dynamics with tau: q'' from M q'' = [tau; 0] - h - D q' - K q by the Cholesky
  * factor of M in the order (d21, d22, t1, t2, d11, d12), its constant part in c->i4 ...
- * (fast.Factor). 2 where a pivot is not positive. */
+ * (scalar.Factor). 2 where a pivot is not positive. */
 TwoLinkStatus plant_forward_dynamics(const PlantConstants *c, const double q[6],
                                      const double dq[6], double F0, double F1,
                                      const double tau[2], double ddq[6])
@@ -89,7 +89,7 @@ TwoLinkStatus plant_forward_dynamics(const PlantConstants *c, const double q[6],
     return 0;
 }
 
-/* fast.tip_position_and_velocity */
+/* scalar.tip_position_and_velocity */
 void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], double xv[4])
 {
     const TwoLinkConstants *a = &c->arm;
@@ -113,14 +113,14 @@ void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], d
     xv[3] = sa1 * ux + ca1 * uy + sa2 * vx + ca2 * vy;
 }
 
-/* fast.root_strain */
+/* scalar.root_strain */
 void plant_root_strain(const PlantConstants *c, const double q[6], double strain[2])
 {
     strain[0] = c->half_thick1 * (c->dd11 * q[2] + c->dd12 * q[3]);
     strain[1] = c->half_thick2 * (c->dd21 * q[4] + c->dd22 * q[5]);
 }
 
-/* fast.kinetic_energy + fast.potential_energy; 1 where an angle is infinite */
+/* scalar.kinetic_energy + scalar.potential_energy; 1 where an angle is infinite */
 int plant_energy(const PlantConstants *c, const double q[6], const double dq[6], double *E)
 {
     static const double zero[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};

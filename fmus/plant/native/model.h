@@ -2,8 +2,8 @@
  * eq. 6-12 in De Luca & Siciliano's closed form) as plain C functions.
  *
  * setup.c builds the arm once from the parameters (modes, Gram matrices, the constants of
- * the scalar path: fmus/plant/{modes,arm}.py and fast.constants); dynamics.c is
- * fmus/plant/fast.py (M, C q' + G - J^T F, the Cholesky solve, the tip, the energies) in
+ * the scalar path: fmus/plant/{modes,arm}.py and scalar.constants); dynamics.c is
+ * fmus/plant/scalar.py (M, C q' + G - J^T F, the Cholesky solve, the tip, the energies) in
  * the same floating-point operation order; model.c the parameter record, the integrators
  * of fmus/plant/integrators.py and the functions the shared FMI layer calls
  * (fmus/native/role.h). readme.md maps them.
@@ -14,7 +14,7 @@
 #include "role.h"
 #include "twolink.h"
 
-/* fast.py Constants, field for field and in its order (77 doubles, no padding): what the
+/* scalar.py Constants, field for field and in its order (77 doubles, no padding): what the
  * scalar path needs of one arm; first the fields of its dynamics (twolink.h). */
 typedef struct {
     TwoLinkConstants arm;
@@ -89,14 +89,14 @@ void plant_gauge_strain(const GaugeConstants *g, const double x[12], double eps[
 
 /* ------------------------------------------------------------------ dynamics.c */
 
-/* fast.dynamics with tau: q'' (6), M q'' = [tau; 0] - h - D q' - K q solved by the Cholesky
+/* scalar.dynamics with tau: q'' (6), M q'' = [tau; 0] - h - D q' - K q solved by the Cholesky
  * factor of M (twolink.h: TWOLINK_INFINITE_ANGLE, TWOLINK_NOT_POSITIVE_DEFINITE). */
 TwoLinkStatus plant_forward_dynamics(const PlantConstants *c, const double q[6],
                                      const double dq[6], double F0, double F1,
                                      const double tau[2], double ddq[6]);
-/* fast.tip_position_and_velocity: (x, y) and, if dq is not NULL, (vx, vy) in xv[0..3]. */
+/* scalar.tip_position_and_velocity: (x, y) and, if dq is not NULL, (vx, vy) in xv[0..3]. */
 void plant_tip(const PlantConstants *c, const double q[6], const double dq[6], double xv[4]);
-/* fast.root_strain, fast.kinetic_energy + fast.potential_energy */
+/* scalar.root_strain, scalar.kinetic_energy + scalar.potential_energy */
 void plant_root_strain(const PlantConstants *c, const double q[6], double strain[2]);
 int plant_energy(const PlantConstants *c, const double q[6], const double dq[6], double *E);
 

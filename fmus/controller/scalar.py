@@ -1,80 +1,33 @@
-"""The sampled law in scalars: the same sample as ``law.step_reference`` (paper eq. 8-9,
-15, 25-29, 33-36, 39, 42), written out in plain floats for the two-link, two-mode arm
-(``tests/controller/test_controller_fast.py`` ties the two forms to 1e-12).
+"""The sampled law in plain floats: the sample of ``law.step_reference`` (paper eq. 8-9, 15,
+25-29, 33-36, 39, 42) written out for the two-link, two-mode arm, equal to it to 1e-12
+(``tests/controller/test_controller_scalar.py``).
 
-* :func:`step` is the law at one sample: ``(state, outputs) = step(state, inputs, d)``,
-  with all controller state in one flat vector (``law.STATE_LAYOUT``) so the FMU can
-  save and restore it;
-* :func:`step_flat` is the same in tuples of floats (what the FMU calls); None when the
-  arm is at a singular configuration (J_rq_r not invertible).
-
-Tip of the two-link arm with two modes per link (``plant/model.py``): with
-e_i = phi_i(l_i) . d_i (tip deflection of link i), alpha_1 = theta_1 and
-alpha_2 = theta_1 + theta_2 + phi_1'(l_1) . d_1::
-
-    x = X1 + X2,  X1 = R(alpha_1) [l_1; e_1],  X2 = R(alpha_2) [l_2; e_2]
-
-so with perp(X) = [-X_y; X_x] and n_i = R(alpha_i) e_2 the tip Jacobian columns are
-theta_1: perp(X1) + perp(X2), theta_2: perp(X2), d_1j: phi_1j(l_1) n_1 + phi'_1j(l_1)
-perp(X2), d_2j: phi_2j(l_2) n_2, and their rates follow from X_i' = w_i perp(X_i) + e_i' n_i,
-n_i' = -w_i R(alpha_i) e_1. The quasi-static deflection of eq. 15 needs no inverse of M:
-with H = M^-1 the block identity H_ff^-1 H_fr = -M_fr M_rr^-1 gives
-z_bar = Q_f - M_fr M_rr^-1 Q_r.
+:func:`step` ``(state, inputs, d) -> (state at k + 1, outputs)``: the state one flat vector
+(``law.STATE_LAYOUT``), the inputs a mapping of ``INPUTS``; :func:`step_flat` the same in
+tuples of floats (what the FMU calls), None at a singular configuration (J_rq_r not
+invertible); :func:`constants` the :class:`ScalarConstants` of a design. The tip
+kinematics written out: readme, "Module notes".
 """
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 
 from ..process import edge as _edge
 from ..plant import model as arm_model
 from ..plant.statics import static_sag_scalar
+from .constants import Design, ScalarConstants
 from .law import (INPUTS, N_F, N_Q, N_STATE, N_THETA, OUTPUTS, NoStaticSag,
                   no_sag_message)
-
-if TYPE_CHECKING:
-    from .design import Design
-
-
-class FastConstants(NamedTuple):
-    """The constants of :func:`step` as plain floats (from :func:`constants`)."""
-    arm: arm_model.Arm     # the nominal arm (its M and C q' + G at the slow point)
-    l1: float              # link lengths (m)
-    l2: float
-    phi11: float           # phi_ij(l_i): tip value of mode j of link i
-    phi12: float
-    phi21: float
-    phi22: float
-    dphi11: float          # phi'_1j(l_1): tip slope of mode j of link 1
-    dphi12: float
-    edge: _edge.Edge
-    K_r: float
-    K_p: float
-    lambda_d: float
-    K_dn: float
-    v_reg: float
-    fast_on: bool          # fast_enabled
-    deflected: bool        # deflected_kinematics
-    g: float               # nominal gravity (m/s2)
-    Kf: tuple              # 4 x 4 modal stiffness, rows
-    Ad: tuple              # 2 x 2 ZOH of eq. 39: tau_f[k+1] = Ad tau_f[k] + Bd eta[k]
-    Bd: tuple              # 2 x 8
-    Si1: tuple             # 4 x 4 inverse of the eta1 block of the design scaling S
-    Si2: tuple             # 4 x 4 inverse of the eta2 block of S
-    a1: float              # ZOH of eq. 36': theta1[k+1] = a1 theta1[k] + b1 (-w1 e_f)
-    b1: float
-    a2: float              # ZOH of eq. 29: theta2[k+1] = a2 theta2[k] + b2 (w2 s)
-    b2: float
-    delayed: bool          # compute_delay: the torque of sample k applied from k + 1
 
 
 def _rows(a) -> tuple:
     return tuple(map(tuple, np.asarray(a, float).tolist()))
 
 
-def constants(d: Design) -> FastConstants:
+def constants(d: Design) -> ScalarConstants:
     """The constants of :func:`step` from a design. Raises ``ValueError`` unless the
     nominal arm is the two-link, two-mode arm whose kinematics :func:`step` is written for
     (every arm of a ``ControllerParams`` record is)."""
@@ -93,7 +46,7 @@ def constants(d: Design) -> FastConstants:
         raise ValueError("the scalar law needs a block-diagonal design scaling S")
     p = d.p
     (p11, p12), (p21, p22) = (tuple(float(v) for v in arm.phiL[i]) for i in (0, 1))
-    return FastConstants(
+    return ScalarConstants(
         arm=arm, l1=float(arm.l[0]), l2=float(arm.l[1]), phi11=p11, phi12=p12, phi21=p21,
         phi22=p22, dphi11=s11, dphi12=s12, edge=d.edge, K_r=float(p.K_r), K_p=float(p.K_p),
         lambda_d=float(p.lambda_d), K_dn=float(p.K_dn), v_reg=float(p.v_reg),
@@ -176,7 +129,7 @@ def step_flat(state, inputs, d: Design) -> tuple[tuple, tuple] | None:
     ...), both tuples; None at a singular configuration. ``inputs``: a mapping as for
     :func:`step`, or a list of the 17 input values in the order of ``INPUTS`` element by
     element (the FMU's)."""
-    if d.fast is None:
+    if d.scalar is None:
         raise ValueError("the design has no scalar constants: make it with design.design()")
     x = _floats(state, N_STATE)
     if type(inputs) is list:
@@ -195,13 +148,13 @@ def step_flat(state, inputs, d: Design) -> tuple[tuple, tuple] | None:
         f_t = float(inputs["f_t"])
         r_td, dr_td, ddr_td = (float(inputs["r_td"]), float(inputs["dr_td"]),
                                float(inputs["ddr_td"]))
-    return _step_scalar(d.fast, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td)
+    return _step_scalar(d.scalar, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td, ddr_td)
 
 
-def _step_scalar(fc: FastConstants, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td,
+def _step_scalar(fc: ScalarConstants, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td, dr_td,
                  ddr_td):
     """The body of :func:`step_flat` (plain floats in, the state and outputs out)."""
-    # the constants as locals, in the order of FastConstants' fields
+    # the constants as locals, in the order of ScalarConstants' fields
     (arm, l1, l2, p11, p12, p21, p22, s11, s12, edge, K_r, K_p, lambda_d, K_dn, v_reg,
      fast_on, deflected, g, Kf, Ad, Bd, Si1, Si2, a1, b1, a2, b2, delayed) = fc
     th1 = x[1:1 + N_THETA]
@@ -269,7 +222,7 @@ def _step_scalar(fc: FastConstants, x, t1, t2, w1, w12, qf, dqf, lam, f_t, r_td,
     # sag with the rigid kinematics)
     gc1 = gc12 = 0.0
     if g:
-        sag = static_sag_scalar(arm.fast, t1, t2)
+        sag = static_sag_scalar(arm.scalar, t1, t2)
         if sag is None:
             raise NoStaticSag(no_sag_message(t1, t2))
         qg = [t1, t2, d11, d12, d21, d22] if deflected else [t1, t2, *sag]

@@ -85,13 +85,24 @@ def test_every_form_of_import_is_an_edge(tmp_path):
         tuple(graphlib.TopologicalSorter(graph("pkg", tmp_path)).static_order())
 
 
-@pytest.mark.parametrize("package", [
-    "fmus",
-    pytest.param("orchestration", marks=pytest.mark.xfail(strict=True,
-                                                          reason="components <-> wiring")),
-])
+@pytest.mark.parametrize("package", ["fmus", "orchestration"])
 def test_the_import_graph_has_no_cycle(package):
     try:
         tuple(graphlib.TopologicalSorter(graph(package)).static_order())
     except graphlib.CycleError as exc:
         pytest.fail(f"import cycle in {package}: {' -> '.join(exc.args[1])}")
+
+
+def test_the_subpackages_of_orchestration_have_no_cycle():
+    """One level up: ``orchestration``'s subpackages and top-level modules (``ssp``,
+    ``master``, ``errors``, ...) import each other without a cycle either, so they can be
+    read from the bottom up (docs/layout.md)."""
+    def top(m):
+        return m.split(".")[1] if m.count(".") else m
+    packages: dict[str, set[str]] = {}
+    for m, deps in graph("orchestration").items():
+        packages.setdefault(top(m), set()).update(top(d) for d in deps if top(d) != top(m))
+    try:
+        tuple(graphlib.TopologicalSorter(packages).static_order())
+    except graphlib.CycleError as exc:
+        pytest.fail(f"cycle among orchestration's subpackages: {' -> '.join(exc.args[1])}")

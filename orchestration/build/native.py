@@ -80,33 +80,48 @@ def role_folder(role: str) -> Path:
 def source_path(role: str, name: str) -> Path:
     """Where the file ``name`` of a native FMU's sources/ lives: the role's folder, else
     the shared layer."""
-    own = role_folder(role) / name
+    return _source(role_folder(role), name)
+
+
+def _source(folder: Path, name: str) -> Path:
+    """The file ``name`` in ``folder``, else in the shared layer."""
+    own = folder / name
     return own if own.exists() else SHARED / name
 
 
 def build_role(role: str, dest: Path, cc: list[str] | None = None) -> Path:
     """``dest/<Role>Native.fmu``: compile the role's C files with the shared layer (the
     SourceFiles of its modelDescription) into the binary and pack the source FMU."""
-    import fmpy
     if role not in NATIVE_ROLES:
         raise BuildError(f"no native FMU for the role {role!r}; known: "
                                f"{', '.join(NATIVE_ROLES)}")
-    name = NATIVE_ROLES[role]
-    folder = role_folder(role)
+    return build_folder(role_folder(role), NATIVE_ROLES[role], dest, cc)
+
+
+def build_folder(folder: Path, name: str, dest: Path, cc: list[str] | None = None,
+                 md: bytes | None = None) -> Path:
+    """``dest/<name>.fmu`` from the hooks of role.h in ``folder`` (config.h, model.h, the C
+    files) and the shared layer: the SourceFiles of the modelDescription (``md``, else
+    ``folder/modelDescription.xml``; its modelIdentifier is ``name``) compiled into the
+    binary, the sources and headers in sources/, ``folder/readme.md`` (if there) as its
+    documentation. The product's roles are built with it (:func:`build_role`), and so are
+    the test FMUs that stand for another vendor's C code on the same layer."""
+    import fmpy
     cc = cc or find_c_compiler()
     if cc is None:
         raise BuildError(f"{name}: {no_compiler_reason()}")
-    md = (folder / "modelDescription.xml").read_bytes()
+    if md is None:
+        md = (folder / "modelDescription.xml").read_bytes()
     sources = [f.get("name") for f in ET.fromstring(md).iter("File")]
     headers = sorted({p.name for d in (folder, SHARED) for p in d.glob("*.h")})
     lib = f"{name}{fmpy.sharedLibraryExtension}"
     dest.mkdir(parents=True, exist_ok=True)
-    with tempfile.TemporaryDirectory(prefix=f"deburr_{role}_native_") as tmp:
+    with tempfile.TemporaryDirectory(prefix=f"deburr_{name}_") as tmp:
         so = Path(tmp) / lib
         cmd = [*cc, *NATIVE_CFLAGS, f"-ffile-prefix-map={folder}=.",
                f"-ffile-prefix-map={SHARED}=.", f"-ffile-prefix-map={fmi2_headers()}=fmi2",
                "-I", str(fmi2_headers()), "-I", str(folder),
-               "-I", str(SHARED), *[str(source_path(role, s)) for s in sources],
+               "-I", str(SHARED), *[str(_source(folder, s)) for s in sources],
                "-o", str(so), "-lm"]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0 or not so.exists():
@@ -114,10 +129,11 @@ def build_role(role: str, dest: Path, cc: list[str] | None = None) -> Path:
             raise BuildError(f"compiling {name} failed (exit status {p.returncode}: "
                              f"{shlex.join(cmd)})" + (f":\n{said}" if said else ""))
         entries = {"modelDescription.xml": md,
-                   f"binaries/{fmpy.platform}/{lib}": so.read_bytes(),
-                   "documentation/readme.md": (folder / "readme.md").read_bytes()}
+                   f"binaries/{fmpy.platform}/{lib}": so.read_bytes()}
+        if (folder / "readme.md").exists():
+            entries["documentation/readme.md"] = (folder / "readme.md").read_bytes()
     for f in sources + headers:
-        entries[f"sources/{f}"] = source_path(role, f).read_bytes()
+        entries[f"sources/{f}"] = _source(folder, f).read_bytes()
     return write_zip(dest / f"{name}.fmu", entries)
 
 

@@ -144,45 +144,14 @@ def build_fault_fmu(dest: Path, cls: str, module: str | None = None, feedthrough
     return Path(out)
 
 
-_NATIVE_MD = """<?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="NativeFault"
-  guid="{8c4e810f-3df3-4a00-8276-176fa3c9f000}" generationTool="deburr fault tests"
-  variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="native_fault" canHandleVariableCommunicationStepSize="true"/>
-  <ModelVariables>
-    <ScalarVariable name="fail_at" valueReference="0" causality="parameter" variability="fixed"
-      initial="exact"><Real start="1e300"/></ScalarVariable>
-    <ScalarVariable name="u" valueReference="1" causality="input" variability="continuous">
-      <Real start="0"/></ScalarVariable>
-    <ScalarVariable name="y" valueReference="2" causality="output" variability="continuous"
-      initial="exact"><Real start="0"/></ScalarVariable>
-  </ModelVariables>
-  <ModelStructure>
-    <Outputs><Unknown index="3" dependencies=""/></Outputs>
-  </ModelStructure>
-</fmiModelDescription>
-"""
-
-
 def build_native_fmu(dest: Path) -> Path | None:
-    """The native fault FMU (``native_fault.c``, compiled with the C compiler found), whose
-    doStep returns fmi2Error from ``fail_at`` on; None without a C compiler."""
-    import subprocess
-    import zipfile
-
-    import fmpy
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None or not sys.platform.startswith("linux"):
+    """``dest/NativeFault.fmu``: the hooks of ``native_fault/`` (fmus/native/role.h) on the
+    product's FMI layer, built as the native roles are; its doStep returns fmi2Error from
+    ``fail_at`` on. None without a C compiler (or off Linux)."""
+    from orchestration.build import native
+    if native.find_c_compiler() is None or not sys.platform.startswith("linux"):
         return None
-    dest.mkdir(parents=True, exist_ok=True)
-    so = dest / "native_fault.so"
-    subprocess.run([cc, "-shared", "-fPIC", "-O1", "-I", str(Path(fmpy.__file__).parent / "c-code"),
-                    "-o", str(so), str(Path(__file__).with_name("native_fault.c"))], check=True)
-    fmu = dest / "NativeFault.fmu"
-    with zipfile.ZipFile(fmu, "w") as z:
-        z.writestr("modelDescription.xml", _NATIVE_MD)
-        z.write(so, "binaries/linux64/native_fault.so")
-    return fmu
+    return native.build_folder(Path(__file__).with_name("native_fault"), "NativeFault", dest)
 
 
 def lifecycle(log: Path) -> dict[str, list[str]]:

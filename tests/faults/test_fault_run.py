@@ -127,7 +127,8 @@ def test_fmu_that_returns_error(tmp_path, cli, fault_fmus, fmi_calls):
     code, err, res, js = simulate(cli, tmp_path, ssp)
     assert code == 4
     assert err == ("deburr: error: Native failed in doStep at t = 0.7 s (fmi2Error): "
-                   "native fault: doStep at t = 0.70000000000000007 returns fmi2Error\n")
+                   "NativeFault 'Native' failed at t = 0.7000000000000001 s: "
+                   "injected fault: doStep returns fmi2Error from fail_at = 0.7 s on\n")
     check_failure(js, res, "Native", 0.7, "fmu-status", rows=8)
     done = assert_all_freed(fmi_calls, expect=["Native", "Sink"])
     # after fmi2Error FMI 2.0 allows fmi2Reset or fmi2FreeInstance only (section 2.1.3)

@@ -1,0 +1,17 @@
+/* NativeFault: a first-order lag y' = u - y (explicit Euler over the step) whose step
+ * returns fmi2Error from t >= fail_at on (pythonfmu FMUs cannot return fmi2Error: a Python
+ * exception is fmi2Fatal, False is fmi2Discard). */
+#ifndef NATIVE_FAULT_MODEL_H
+#define NATIVE_FAULT_MODEL_H
+
+#include "role.h"
+
+struct ModelSetup {
+    double fail_at;
+};
+
+struct ModelState {
+    double y;
+};
+
+#endif

@@ -1,0 +1,24 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="NativeFault"
+  guid="{8c4e810f-3df3-4a00-8276-176fa3c9f000}" generationTool="deburr fault tests"
+  variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="NativeFault" canHandleVariableCommunicationStepSize="true"
+    canGetAndSetFMUstate="true" canSerializeFMUstate="true">
+    <SourceFiles>
+      <File name="model.c"/>
+      <File name="fmi2.c"/>
+      <File name="params.c"/>
+    </SourceFiles>
+  </CoSimulation>
+  <ModelVariables>
+    <ScalarVariable name="fail_at" valueReference="0" causality="parameter" variability="fixed"
+      initial="exact"><Real start="1e300"/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="1" causality="input" variability="continuous">
+      <Real start="0"/></ScalarVariable>
+    <ScalarVariable name="y" valueReference="2" causality="output" variability="continuous"
+      initial="exact"><Real start="0"/></ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs><Unknown index="3" dependencies=""/></Outputs>
+  </ModelStructure>
+</fmiModelDescription>

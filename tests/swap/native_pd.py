@@ -1,16 +1,13 @@
-"""Build pd_native.c (the tutorial's controller in C) into PDNative.fmu with the C
-compiler found; its modelDescription declares the Controller role's names and units."""
+"""Build pd_native/ (the tutorial's controller in C: the hooks of fmus/native/role.h) on the
+product's FMI layer into PDNative.fmu, as the native roles are built; its modelDescription
+declares the Controller role's names and units."""
 from __future__ import annotations
 
-import shutil
-import subprocess
 import sys
-import zipfile
 from pathlib import Path
 
-import fmpy
-
 from fmus.units import UNITS
+from orchestration.build import native
 
 PARAMETERS = [("l1", "m", 0.6), ("l2", "m", 0.6), ("L", "m", 0.85), ("lambda_d", "N", 2.0),
               ("K_f", None, 0.5), ("K_i", "1/s", 5.0), ("D_n", "N.s/m", 20.0),
@@ -28,7 +25,7 @@ def _real(unit, start=None):
 
 def model_description() -> str:
     rows = [f'<ScalarVariable name="{n}" valueReference="{vr}" causality="parameter" '
-            f'variability="tunable">{_real(u, s)}</ScalarVariable>'
+            f'variability="fixed">{_real(u, s)}</ScalarVariable>'
             for vr, (n, u, s) in enumerate(PARAMETERS)]
     rows += [f'<ScalarVariable name="{n}" valueReference="{len(PARAMETERS) + k}" '
              f'causality="input" variability="continuous">{_real(u, 0.0)}</ScalarVariable>'
@@ -47,7 +44,10 @@ def model_description() -> str:
 <fmiModelDescription fmiVersion="2.0" modelName="PDNative"
   guid="{{5d1f0c52-8a4e-4b55-9a1e-6b0c3f2d7e10}}" generationTool="deburr swap tests"
   variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="pd_native" canHandleVariableCommunicationStepSize="true"/>
+  <CoSimulation modelIdentifier="PDNative" canHandleVariableCommunicationStepSize="true"
+    canGetAndSetFMUstate="true" canSerializeFMUstate="true">
+    <SourceFiles><File name="model.c"/><File name="fmi2.c"/><File name="params.c"/></SourceFiles>
+  </CoSimulation>
   <UnitDefinitions>{unit_defs}</UnitDefinitions>
   <ModelVariables>{"".join(rows)}</ModelVariables>
   <ModelStructure>
@@ -60,17 +60,7 @@ def model_description() -> str:
 
 def build_pd_native(dest: Path) -> Path | None:
     """``dest/PDNative.fmu``; None without a C compiler (or off Linux)."""
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None or not sys.platform.startswith("linux"):
+    if native.find_c_compiler() is None or not sys.platform.startswith("linux"):
         return None
-    dest.mkdir(parents=True, exist_ok=True)
-    so = dest / "pd_native.so"
-    # no fused multiply-add: the same roundings as the Python form of the law
-    subprocess.run([cc, "-shared", "-fPIC", "-O1", "-ffp-contract=off", "-I",
-                    str(Path(fmpy.__file__).parent / "c-code"), "-o", str(so),
-                    str(Path(__file__).with_name("pd_native.c")), "-lm"], check=True)
-    fmu = dest / "PDNative.fmu"
-    with zipfile.ZipFile(fmu, "w") as z:
-        z.writestr("modelDescription.xml", model_description())
-        z.write(so, "binaries/linux64/pd_native.so")
-    return fmu
+    return native.build_folder(Path(__file__).with_name("pd_native"), "PDNative", dest,
+                               md=model_description().encode())

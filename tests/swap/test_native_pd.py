@@ -1,7 +1,8 @@
-"""A controller in C (pd_native.c, compiled here) swapped in with --use through a short
-paper scenario: it fits the Controller role with no error, `fmpy validate` finds no
-problem, and it computes the tutorial's law exactly as the Python FMU of docs/swap.md
-does (the same operations on the same doubles: the two runs' CSVs are identical)."""
+"""A controller in C (pd_native/: the hooks of fmus/native/role.h, compiled here on the
+product's FMI layer) swapped in with --use through a short paper scenario: it fits the
+Controller role with no error, `fmpy validate` finds no problem, and it computes the
+tutorial's law exactly as the Python FMU of docs/swap.md does (the same operations on the
+same doubles: the two runs' CSVs are identical)."""
 from __future__ import annotations
 
 from pathlib import Path

@@ -36,7 +36,11 @@ def run_cli(tree: Path, dist: Path, out: Path, stop_time: float | None,
             prefix: list[str] = ()) -> dict:
     """One ``deburr simulate`` of the paper scenario (the command line of ``tree``) in a
     fresh process: its wall time and the JSON's timings of the run."""
-    cmd = list(prefix) + [sys.executable, "-m", "orchestration.cli.main", "simulate", str(SCENARIO),
+    # the command line's module: orchestration.cli.main, or orchestration.cli in a tree laid
+    # out flat
+    cli = ("orchestration.cli.main" if (tree / "orchestration" / "cli" / "main.py").exists()
+           else "orchestration.cli")
+    cmd = list(prefix) + [sys.executable, "-m", cli, "simulate", str(SCENARIO),
                           "--no-ablations", "--quiet", "--out", str(out), "--dist", str(dist)]
     if stop_time is not None:
         cmd += ["--stop-time", repr(stop_time)]

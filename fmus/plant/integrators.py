@@ -7,11 +7,10 @@ same schemes in scalars on the two-link, two-mode right-hand side of :mod:`.scal
 """
 from __future__ import annotations
 
-from types import MappingProxyType
+from collections.abc import Mapping
 from typing import NamedTuple
 
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _dop853
 
 from .scalar import Constants, Kinematics, dynamics, tip_position_and_velocity
 
@@ -30,13 +29,40 @@ def _tableau(A, b) -> Tableau:
     return Tableau(A, b)
 
 
+def _rk4() -> Tableau:
+    return _tableau([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1.0, 0]],
+                    np.array([1, 2, 2, 1], float) / 6.0)
+
+
+def _dop853() -> Tableau:
+    # scipy.integrate costs a fraction of a second to import: only a DOP853 plant pays it
+    from scipy.integrate._ivp import dop853_coefficients as c
+    return _tableau(c.A[:c.N_STAGES, :c.N_STAGES], c.B)
+
+
+class _Tableaux(Mapping):
+    """The schemes by name, each built on first use."""
+
+    _MAKE = {"rk4": _rk4, "dop853": _dop853}
+
+    def __init__(self):
+        self._built: dict[str, Tableau] = {}
+
+    def __getitem__(self, method: str) -> Tableau:
+        if method not in self._built:
+            self._built[method] = self._MAKE[method]()
+        return self._built[method]
+
+    def __iter__(self):
+        return iter(self._MAKE)
+
+    def __len__(self) -> int:
+        return len(self._MAKE)
+
+
 #: the schemes by name: "rk4" (4 stages) and "dop853" (12 stages;
 #: ``scipy.integrate._ivp.dop853_coefficients``, present since scipy 1.4)
-TABLEAUX = MappingProxyType({
-    "rk4": _tableau([[0, 0, 0, 0], [0.5, 0, 0, 0], [0, 0.5, 0, 0], [0, 0, 1.0, 0]],
-                    np.array([1, 2, 2, 1], float) / 6.0),
-    "dop853": _tableau(_dop853.A[:_dop853.N_STAGES, :_dop853.N_STAGES], _dop853.B),
-})
+TABLEAUX = _Tableaux()
 #: the RK4 weights as floats, for the scalar scheme
 RK4_WEIGHTS = tuple(TABLEAUX["rk4"].b.tolist())
 

@@ -1,37 +1,6 @@
-"""Scenario files (TOML): which system, how long, master settings, parameter values.
-
-::
-
-    name = "paper_simulation"            # optional, default: the file stem
-    description = "..."
-    system = "DeburringSystem.ssp"       # optional, relative to --dist (default)
-
-    [experiment]
-    stop_time = 12.0                     # s
-
-    [master]
-    algorithm = "gauss-seidel"           # or "jacobi"
-    coupling_divisor = 10                # plant <-> process steps per controller period T
-    output_divisor = 1                   # rows per T (1: one row per T)
-
-    [Plant]                              # any parameter of any component
-    zeta = 0.01
-    [Controller]
-    lambda_d = 2.0
-
-    [start]                              # the tool's start on the edge (sets the plant's
-    r_t = -0.08                          # initial joint angles by inverse kinematics and
-    r_n = 0.0                            # the trajectory's r_t0); elbow = +1 or -1
-    elbow = 1
-
-    [summary]                            # figures of the JSON summary (orchestration/analysis/figures.py)
-    t_from = 2.0
-
-    [ablations.fast_off]                 # variants run beside the scenario
-    "Controller.fast_enabled" = 0
-
-    [components]                         # another FMU in a role (orchestration/scenario/swaps.py)
-    Controller = "MyController.fmu"      # relative to the scenario file
+"""Scenario files (TOML): which system, how long, master settings, parameter values, the
+tool's start on the edge, the summary's window, ablation variants and swapped parts; every
+key in docs/scenarios.md. :func:`load` reads one into a :class:`Scenario`.
 
 Every key is checked before anything runs: unknown keys, wrong types, unknown
 components or parameters and values outside a parameter's valid range are refused

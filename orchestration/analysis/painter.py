@@ -1,5 +1,4 @@
-"""The run's PNGs drawn by a child process that starts with the run (:class:`Painter`),
-when a core is free for it (:func:`idle_core`).
+"""The run's PNGs drawn by a child process that starts with the run (:class:`Painter`).
 
 While the FMUs step on one core, the child loads matplotlib and warms its caches (fonts,
 glyphs, the artists' machinery) on the other by drawing a small figure of the same kind;
@@ -26,17 +25,6 @@ from pathlib import Path
 JOBS = ("plot", "plot_compare")
 #: wall-clock seconds the pictures may take in the child before they are drawn in-process
 TIMEOUT = 300.0
-
-
-def idle_core() -> bool:
-    """Whether a core is free for the child: it pays off only on a core the run does not
-    use (on a busy machine it would take the run's own time). Free: the cores this process
-    may run on, less the load average of the last minute, leave at least one."""
-    try:
-        cores = len(os.sched_getaffinity(0))
-        return cores - os.getloadavg()[0] >= 1.0 and cores >= 2
-    except (AttributeError, OSError):
-        return False
 
 
 class Painter:

@@ -32,7 +32,7 @@ from pathlib import Path
 from ..analysis import figures as report
 from ..analysis import junit as junit_report
 from ..analysis import plots
-from ..analysis.painter import Painter, idle_core
+from ..analysis.painter import Painter
 from ..jsonsafe import jsonsafe
 from ..master.aborts import Interrupted, interrupt_handlers
 from ..master.master import Master, MasterError, StateError
@@ -371,9 +371,9 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
             contextlib.ExitStack() as stack:
         unpacked = Unpacked(Path(tmp))    # every variant runs the same extracted FMUs
         todo = prepare_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
-        # the deburring cell's PNGs: a child on a free core loads matplotlib while the FMUs step
+        # the deburring cell's PNGs: a child loads matplotlib while the FMUs step
         painter = (stack.enter_context(Painter())
-                   if all(c in todo[0].master.models for c in CELL) and idle_core() else None)
+                   if all(c in todo[0].master.models for c in CELL) else None)
         window, note = summary_window(sc)
         for k, (label, ov) in enumerate(variants):
             stem = sc.name if label == "full" else f"{sc.name}__{label}"

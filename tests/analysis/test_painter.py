@@ -66,12 +66,3 @@ def test_a_child_that_dies_leaves_the_drawing_here(tmp_path):
         p.proc.wait()
         p.draw(_jobs(tmp_path, res))
     assert (tmp_path / "run.png").stat().st_size > 0 and (tmp_path / "cmp.png").stat().st_size > 0
-
-
-def test_the_child_runs_only_on_a_free_core(monkeypatch):
-    """A core is free when the cores this process may use, less the last minute's load
-    average, leave one: with one core, or both busy, the PNGs are drawn in-process."""
-    for cores, load, free in ((2, 0.4, True), (2, 1.2, False), (1, 0.0, False), (4, 2.9, True)):
-        monkeypatch.setattr(painter.os, "sched_getaffinity", lambda pid, n=cores: set(range(n)))
-        monkeypatch.setattr(painter.os, "getloadavg", lambda load=load: (load, load, load))
-        assert painter.idle_core() is free, (cores, load)

@@ -32,7 +32,6 @@ from pathlib import Path
 from ..analysis import figures as report
 from ..analysis import junit as junit_report
 from ..analysis import plots
-from ..analysis.painter import Painter
 from ..jsonsafe import jsonsafe
 from ..master.aborts import Interrupted, interrupt_handlers
 from ..master.master import Master, MasterError, StateError
@@ -367,13 +366,9 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
         except (OSError, ValueError):
             pass
     cell, warned = True, set()
-    with interrupt_handlers(), tempfile.TemporaryDirectory(prefix="deburr_run_") as tmp, \
-            contextlib.ExitStack() as stack:
+    with interrupt_handlers(), tempfile.TemporaryDirectory(prefix="deburr_run_") as tmp:
         unpacked = Unpacked(Path(tmp))    # every variant runs the same extracted FMUs
         todo = prepare_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
-        # the deburring cell's PNGs: a child loads matplotlib while the FMUs step
-        painter = (stack.enter_context(Painter())
-                   if all(c in todo[0].master.models for c in CELL) else None)
         window, note = summary_window(sc)
         for k, (label, ov) in enumerate(variants):
             stem = sc.name if label == "full" else f"{sc.name}__{label}"
@@ -429,7 +424,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                 s["pacing"] = pacer.record()
             summary["variants"][label] = s
             _write_json(json_path, summary)
-        pngs = _plot(sc, out, summary["variants"], results, painter) if cell and results else []
+        pngs = _plot(sc, out, summary["variants"], results) if cell and results else []
     outcomes = expect.check(sc, summary["variants"])
     if outcomes:
         summary["expect"] = [o.record() for o in outcomes]
@@ -454,29 +449,20 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     return 0
 
 
-def _plot(sc: Scenario, out: Path, variants: dict, results: dict,
-          painter: Painter | None = None) -> list[str]:
+def _plot(sc: Scenario, out: Path, variants: dict, results: dict) -> list[str]:
     """The PNGs of the variants that ran: ``<name>.png`` of the scenario itself (if it
-    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one);
-    drawn by ``painter`` (:mod:`orchestration.analysis.painter`), else here."""
-    jobs, written = [], []
+    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one)."""
+    written = []
     first = variants["full"] if "full" in results else variants[next(iter(results))]
     if "full" in results:
-        jobs.append(("plot", (results["full"], out / f"{sc.name}.png", first["lambda_d"],
-                              first["f_td"]),
-                     dict(title=f"{sc.name}: {sc.description}", t_from=first["t_from"],
-                          b3=first["b3"])))
+        plots.plot(results["full"], out / f"{sc.name}.png", first["lambda_d"], first["f_td"],
+                   title=f"{sc.name}: {sc.description}", t_from=first["t_from"],
+                   b3=first["b3"])
         written.append(f"{sc.name}.png")
     if len(results) > 1:
-        jobs.append(("plot_compare", (results, out / f"{sc.name}_ablations.png",
-                                      first["lambda_d"], first["f_td"]),
-                     dict(title=f"{sc.name}: ablations", t_from=first["t_from"])))
+        plots.plot_compare(results, out / f"{sc.name}_ablations.png", first["lambda_d"],
+                           first["f_td"], title=f"{sc.name}: ablations", t_from=first["t_from"])
         written.append(f"{sc.name}_ablations.png")
-    if painter is not None:
-        painter.draw(jobs)
-    else:
-        for name, args, kwargs in jobs:
-            getattr(plots, name)(*args, **kwargs)
     return written
 
 

@@ -1,4 +1,4 @@
-/* What a native role provides to the shared FMI layer (fmi2.c), and what the layer
+/* What a native role provides to the shared FMI layer (fmi2.c, fmi3.c), and what the layer
  * offers the role (params.c: parameter checks and messages worded as the Python FMUs').
  *
  * A role is a folder fmus/<role>/native/ with
@@ -18,7 +18,8 @@
  * The layer calls them as fmus/slavebase.py calls a Python slave's configure, evaluate and
  * step: configure once the parameters are known, evaluate when an output is read after an
  * input was set (always for a feedthrough role, in initialization mode for every role),
- * step at fmi2DoStep.
+ * step at fmi2DoStep / fmi3DoStep. The same hooks drive the FMI 2.0 layer (fmi2.c) and the
+ * FMI 3.0 layer (fmi3.c).
  */
 #ifndef DEBURR_NATIVE_ROLE_H
 #define DEBURR_NATIVE_ROLE_H
@@ -122,6 +123,23 @@ int model_evaluate(const ModelSetup *m, double t, const double u[N_INPUTS], Mode
 #define MODEL_STEP_REFUSED (-2)
 int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS],
                ModelState *x, double y[N_OUTPUTS], char *msg, size_t len);
+
+#ifdef N_STATES
+/* A role with a continuous state (config.h: N_STATES, VR_DERIVATIVE0, MODEL_ME_IDENTIFIER,
+ * MODEL_ME_GUID) is also a Model Exchange FMU (fmi2me.c, fmi3me.c): the host integrates
+ * x' = f(t, x, u) and model_step is not called. Its state derivatives der(x_i) have the
+ * value references VR_DERIVATIVE0 + i. */
+/* the continuous state x of the role's state (N_STATES numbers), and back */
+void model_get_states(const ModelState *s, double x[N_STATES]);
+void model_set_states(ModelState *s, const double x[N_STATES]);
+/* der(x) at time t with the inputs u. 0: ok; else a message in msg. */
+int model_derivatives(const ModelSetup *m, double t, const double u[N_INPUTS],
+                      const ModelState *s, double dx[N_STATES], char *msg, size_t len);
+/* The outputs at time t from the state and the inputs at t (a Model Exchange instance
+ * calls it where co-simulation calls model_evaluate). 0: ok; else a message in msg. */
+int model_continuous_outputs(const ModelSetup *m, double t, const double u[N_INPUTS],
+                             ModelState *s, double y[N_OUTPUTS], char *msg, size_t len);
+#endif
 
 /* ------------------------------------------------------------------ offered to the role (params.c) */
 

@@ -55,4 +55,12 @@ enum {
 /* the outputs depend on the state only: the inputs are held over a step */
 #define MODEL_FEEDTHROUGH 0
 
+/* The plant as a Model Exchange FMU (model.c, its end): the continuous state x = [q; q'] of
+ * model.h (12), which are the outputs q_r, q_f, dq_r, dq_f; der(x_i) has the value reference
+ * VR_DERIVATIVE0 + i (after every variable of the co-simulation FMU) */
+#define MODEL_ME_IDENTIFIER "PlantNativeME"
+#define MODEL_ME_GUID "{76e1e52d-d791-5883-a4df-e8fc1e30c123}"
+#define N_STATES 12
+#define VR_DERIVATIVE0 80
+
 #endif

@@ -6,6 +6,8 @@
  * and DOP853 on the fixed grid (runge_kutta_scalar) with its stage sums in plain loops,
  * where Python sums them with numpy's BLAS in another order (readme.md, "Agreement").
  * The step is plant/slave.py's: ceil(h / h_max) equal substeps of exactly h / n_sub.
+ * At the end, the hooks of the Model Exchange FMU (PlantNativeME): the state, der(x), the
+ * outputs at an instant.
  */
 #include "fpcontract.h"
 
@@ -552,4 +554,56 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
     }
     drive_outputs(&m->d, x, y);
     return 0;
+}
+
+/* ------------------------------------------------------------------ Model Exchange (role.h) */
+
+/* The plant as a continuous-time model: the state x = [q; q'], der(x) = [q'; q''] with q''
+ * from the drives' dynamics (the torque saturated, the joint friction at the rates q'): the
+ * right-hand side the integrators above evaluate at every stage with the force held, so a
+ * host's RK4 on it with this plant's substeps gives the same doubles. The force Jacobian
+ * (force_jacobian) is a co-simulation device (a force held over a step, corrected for the
+ * tool's motion): here F_tip is the input at each instant. */
+
+void model_get_states(const ModelState *s, double x[N_STATES])
+{
+    memcpy(x, s->x, sizeof s->x);
+}
+
+void model_set_states(ModelState *s, const double x[N_STATES])
+{
+    memcpy(s->x, x, sizeof s->x);
+}
+
+int model_derivatives(const ModelSetup *m, double t, const double u[N_INPUTS],
+                      const ModelState *s, double dx[N_STATES], char *msg, size_t len)
+{
+    double tau[2];
+    int rc;
+    (void)t;
+    plant_saturate(&m->d, u + IN_TAU1, tau);
+    memcpy(dx, s->x + 6, 6 * sizeof(double));
+    rc = plant_drive_dynamics(&m->c, &m->d, s->x, s->x + 6, u[IN_F_TIP1], u[IN_F_TIP2], tau,
+                              dx + 6);
+    if (rc == TWOLINK_INFINITE_ANGLE) {
+        fmu_say(msg, len, "ValueError: math domain error");
+        return 1;
+    }
+    if (rc == TWOLINK_NOT_POSITIVE_DEFINITE) {
+        fmu_say(msg, len, "the mass matrix is not numerically positive definite (a pivot of "
+                "its Cholesky factor <= 0)");
+        return 1;
+    }
+    return 0;
+}
+
+/* the state describes the time t, and the torque is the input at t (the co-simulation
+ * plant's t_x and tau_held), then the outputs as model_evaluate gives them */
+int model_continuous_outputs(const ModelSetup *m, double t, const double u[N_INPUTS],
+                             ModelState *s, double y[N_OUTPUTS], char *msg, size_t len)
+{
+    s->t_x = t;
+    s->tau_held[0] = u[IN_TAU1];
+    s->tau_held[1] = u[IN_TAU2];
+    return model_evaluate(m, t, u, s, y, msg, len);
 }

@@ -9,6 +9,7 @@
  * The including layer defines, before the include:
  * - FMI_STATUS: its status type (fmi2Status, fmi3Status: the numbers of Status);
  * - EXIT_INIT_NAME: its fmiXExitInitializationMode, for the messages;
+ * - VR_TIME (FMI 3.0): the value reference of the independent variable time;
  * and after it:
  * - state_name(): the standard's name of a state in its version;
  * - emit(): the call of the host's logger of its version.
@@ -397,6 +398,16 @@ static int is_string(ValueRef r)
     return 0;
 #endif
 }
+/* the independent variable time (FMI 3.0 declares it) */
+static int is_time(ValueRef r)
+{
+#ifdef VR_TIME
+    return r == VR_TIME;
+#else
+    (void)r;
+    return 0;
+#endif
+}
 /* the index in der(x) of the state derivative r, -1 if r is none (Model Exchange) */
 static long derivative_index(ValueRef r)
 {
@@ -471,6 +482,8 @@ static Status get_real(Instance *c, const char *fn, const ValueRef vr[], size_t 
             }
             value[i] = dx[derivative_index(r)];
 #endif
+        } else if (is_time(r)) {
+            value[i] = v->time;
         } else {
             return fail(c, "%s: unknown value reference %u", fn, r);
         }
@@ -505,6 +518,9 @@ static Status set_real(Instance *c, const char *fn, const ValueRef vr[], size_t 
         } else if (derivative_index(r) >= 0) {
             return fail(c, "%s: value reference %u is a state derivative: it cannot be set",
                         fn, r);
+        } else if (is_time(r)) {
+            return fail(c, "%s: value reference %u is the independent variable time: it "
+                        "cannot be set", fn, r);
         } else {
             return fail(c, "%s: unknown value reference %u", fn, r);
         }

@@ -24,6 +24,7 @@ from pathlib import Path
 
 from ..errors import BuildError
 from ..reproducible import write_zip
+from . import native_md
 
 ROOT = Path(__file__).resolve().parents[2]
 FMUS = ROOT / "fmus"
@@ -67,7 +68,8 @@ def no_compiler_reason() -> str:
 
 
 def fmi2_headers() -> Path:
-    """The folder with the FMI 2.0 headers (fmi2Functions.h ...): the copy fmpy ships."""
+    """The folder with the FMI 2.0 and FMI 3.0 headers (fmi2Functions.h, fmi3Functions.h ...):
+    the copy fmpy ships."""
     import fmpy
     return Path(fmpy.__file__).parent / "c-code"
 
@@ -99,22 +101,30 @@ def build_role(role: str, dest: Path, cc: list[str] | None = None) -> Path:
 
 
 def build_folder(folder: Path, name: str, dest: Path, cc: list[str] | None = None,
-                 md: bytes | None = None) -> Path:
+                 md: bytes | None = None, sources: list[str] | None = None,
+                 fmi_version: int = 2) -> Path:
     """``dest/<name>.fmu`` from the hooks of role.h in ``folder`` (config.h, model.h, the C
-    files) and the shared layer: the SourceFiles of the modelDescription (``md``, else
-    ``folder/modelDescription.xml``; its modelIdentifier is ``name``) compiled into the
-    binary, the sources and headers in sources/, ``folder/readme.md`` (if there) as its
-    documentation. The product's roles are built with it (:func:`build_role`), and so are
-    the test FMUs that stand for another vendor's C code on the same layer."""
+    files) and the shared layer: the C files ``sources`` (default: the SourceFiles of the
+    modelDescription ``md``, else of ``folder/modelDescription.xml``; its modelIdentifier is
+    ``name``) compiled into the binary, the sources and headers in sources/ (with an FMI 3.0
+    buildDescription.xml for ``fmi_version`` 3), ``folder/readme.md`` (if there) as its
+    documentation. The product's roles are built with it (:func:`build_role`,
+    :func:`build_twin`), and so are the test FMUs that stand for another vendor's C code on
+    the same layer."""
     import fmpy
     cc = cc or find_c_compiler()
     if cc is None:
         raise BuildError(f"{name}: {no_compiler_reason()}")
     if md is None:
         md = (folder / "modelDescription.xml").read_bytes()
-    sources = [f.get("name") for f in ET.fromstring(md).iter("File")]
+    if sources is None:
+        sources = [f.get("name") for f in ET.fromstring(md).iter("File")]
     headers = sorted({p.name for d in (folder, SHARED) for p in d.glob("*.h")})
     lib = f"{name}{fmpy.sharedLibraryExtension}"
+    platform = fmpy.platform if fmi_version == 2 else fmpy.platform_tuple
+    # the layer's files a C file includes (fmi2me.c includes fmi2.c) travel with it
+    includes = {"fmi2me.c": ["fmi2.c"], "fmi3me.c": ["fmi3.c"]}
+    carried = sources + [f for s in sources for f in includes.get(s, [])]
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"deburr_{name}_") as tmp:
         so = Path(tmp) / lib
@@ -129,12 +139,38 @@ def build_folder(folder: Path, name: str, dest: Path, cc: list[str] | None = Non
             raise BuildError(f"compiling {name} failed (exit status {p.returncode}: "
                              f"{shlex.join(cmd)})" + (f":\n{said}" if said else ""))
         entries = {"modelDescription.xml": md,
-                   f"binaries/{fmpy.platform}/{lib}": so.read_bytes()}
+                   f"binaries/{platform}/{lib}": so.read_bytes()}
         if (folder / "readme.md").exists():
             entries["documentation/readme.md"] = (folder / "readme.md").read_bytes()
-    for f in sources + headers:
+    for f in dict.fromkeys(carried + headers):
         entries[f"sources/{f}"] = _source(folder, f).read_bytes()
+    if fmi_version == 3:
+        entries["sources/buildDescription.xml"] = native_md.build_description(name, sources)
     return write_zip(dest / f"{name}.fmu", entries)
+
+
+def build_twin(role: str, dest: Path, cc: list[str] | None = None, *, fmi_version: int = 3,
+               model_exchange: bool = False) -> Path:
+    """A native role as another FMU from the same C sources: ``dest/<Role>Native.fmu`` in
+    FMI 3.0 co-simulation (``fmi_version`` 3), or its Model Exchange FMU
+    ``dest/<Role>NativeME.fmu`` (FMI 2.0 or 3.0; roles of :data:`native_md.EXCHANGE`), the
+    modelDescription derived from the role's FMI 2.0 one (:mod:`.native_md`)."""
+    if role not in NATIVE_ROLES:
+        raise BuildError(f"no native FMU for the role {role!r}; known: "
+                         f"{', '.join(NATIVE_ROLES)}")
+    folder = role_folder(role)
+    md = (folder / "modelDescription.xml").read_bytes()
+    name = NATIVE_ROLES[role]
+    if model_exchange:
+        if role not in native_md.EXCHANGE:
+            raise BuildError(f"the role {role!r} has no Model Exchange FMU; those that have: "
+                             f"{', '.join(native_md.EXCHANGE)}")
+        md = native_md.model_exchange_description(md, folder, native_md.EXCHANGE[role])
+        name = native_md.config_value(folder, "MODEL_ME_IDENTIFIER")
+    sources = None
+    if fmi_version == 3:
+        md, sources = native_md.fmi3_description(md)
+    return build_folder(folder, name, dest, cc, md=md, sources=sources, fmi_version=fmi_version)
 
 
 def build_native(dest: Path, roles=None) -> list[Path]:
@@ -152,3 +188,22 @@ def build_native(dest: Path, roles=None) -> list[Path]:
               "FMUs need none", file=sys.stderr)
         return []
     return [build_role(r, dest, cc) for r in wanted]
+
+
+#: the folder of dist with the FMI 3.0 FMUs (dist/fmus holds the FMI 2.0 ones)
+FMI3_FOLDER = "fmi3"
+
+
+def build_twins(dist: Path, roles=None) -> list[Path]:
+    """The native roles' other FMUs, if a C compiler is found (else none, silently:
+    :func:`build_native` said so): each as FMI 3.0 co-simulation in ``dist/fmi3``, and the
+    Model Exchange FMUs in FMI 2.0 (``dist/fmus``) and FMI 3.0 (``dist/fmi3``)."""
+    wanted = [r for r in NATIVE_ROLES if roles is None or r in roles]
+    cc = find_c_compiler()
+    if cc is None or not wanted:
+        return []
+    out = [build_twin(r, dist / FMI3_FOLDER, cc) for r in wanted]
+    for r in (r for r in wanted if r in native_md.EXCHANGE):
+        out.append(build_twin(r, dist / "fmus", cc, fmi_version=2, model_exchange=True))
+        out.append(build_twin(r, dist / FMI3_FOLDER, cc, model_exchange=True))
+    return out

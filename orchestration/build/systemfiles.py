@@ -17,6 +17,7 @@ from ..ssp.cell import (COMPONENTS, CONNECTIONS, DEFAULT_COUPLING_DIVISOR, JACOB
 from ..ssp.wiring import read_model
 from ..validate.checks import ssp_schema_problems
 from .fmus import build_system_fmu
+from .native import FMI3_FOLDER
 
 
 def spec_from_scenario(sc, name: str = "DeburringSystem",
@@ -66,7 +67,7 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
               components: dict[str, str] | None = None,
               name: str = "DeburringSystem", use: dict[str, Path] | None = None,
               out: Path | None = None, strict: bool = False, connections=None,
-              parameters: dict | None = None) -> Path:
+              parameters: dict | None = None, fmu_dir: Path | None = None) -> Path:
     """``dist/<name>.ssp``: the four FMUs, their connections and the parameter values of
     the paper scenario. ``components`` (component -> FMU file in ``dist/fmus``, default
     :data:`COMPONENTS`) chooses the implementation of each role, e.g.
@@ -75,12 +76,13 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
     the system checked before it is written to ``out`` (default ``dist/<name>.ssp``);
     ``connections``: default :data:`CONNECTIONS` (:data:`SENSED_CONNECTIONS` for the sensed
     cell); ``parameters``: component -> values bound unless the scenario sets them
-    (:data:`SENSED_PARAMETERS` for the sensed cell)."""
+    (:data:`SENSED_PARAMETERS` for the sensed cell); ``fmu_dir``: where the FMU files are
+    (default ``dist/fmus``; ``dist/fmi3`` for the FMI 3.0 native cell)."""
     sc = load(scenario_path, use=use)
     components = components or COMPONENTS
     spec = spec_from_scenario(sc, name=name, components=components, connections=connections,
                               parameters=parameters)
-    fmus = {c: dist / "fmus" / f for c, f in components.items()}
+    fmus = {c: (fmu_dir or dist / "fmus") / f for c, f in components.items()}
     if use:
         fmus = place(spec, fmus, use, strict=strict)
     spec.connectors, spec.units = _connectors(fmus)
@@ -92,12 +94,17 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
 
 
 def build_system(dist: Path) -> list[Path]:
-    """Build the SSP, ``DeburringSystemNative.ssp`` when the four native FMUs were built,
+    """Build the SSP, ``DeburringSystemNative.ssp`` when the four native FMUs were built (and
+    ``fmi3/DeburringSystemNative.ssp`` when their FMI 3.0 twins were),
     ``DeburringSystemSensed.ssp`` when the Sensors FMU was, and the system FMU (after the
     four FMUs)."""
     out = [build_ssp(dist)]
     if all((dist / "fmus" / f).exists() for f in NATIVE_COMPONENTS.values()):
         out.append(build_ssp(dist, components=NATIVE_COMPONENTS, name="DeburringSystemNative"))
+    fmi3 = dist / FMI3_FOLDER
+    if all((fmi3 / f).exists() for f in NATIVE_COMPONENTS.values()):
+        out.append(build_ssp(dist, components=NATIVE_COMPONENTS, name="DeburringSystemNative",
+                             fmu_dir=fmi3, out=fmi3 / "DeburringSystemNative.ssp"))
     if (dist / "fmus" / SENSED_COMPONENTS["Sensors"]).exists():
         out.append(build_ssp(dist, components=SENSED_COMPONENTS, name="DeburringSystemSensed",
                              connections=SENSED_CONNECTIONS, parameters=SENSED_PARAMETERS))

@@ -26,7 +26,8 @@ from orchestration.reproducible import FALLBACK_EPOCH, source_epoch, write_zip
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ("fmus/Plant.fmu", "fmus/Process.fmu", "fmus/Trajectory.fmu", "fmus/Controller.fmu",
              "fmus/ProcessNative.fmu", "DeburringSystem.ssp", "DeburringSystemNative.ssp",
-             "DeburringSystem.fmu")
+             "DeburringSystem.fmu", "fmi3/PlantNative.fmu", "fmi3/ControllerNative.fmu",
+             "fmus/PlantNativeME.fmu", "fmi3/PlantNativeME.fmu", "fmi3/DeburringSystemNative.ssp")
 PYTHON_FMUS = ("fmus/Plant.fmu", "fmus/Process.fmu", "fmus/Trajectory.fmu",
                "fmus/Controller.fmu", "DeburringSystem.fmu")
 

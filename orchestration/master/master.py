@@ -1,4 +1,5 @@
-"""The Master life cycle: an SSP system of FMI 2.0 co-simulation FMUs stepped with fmpy.
+"""The Master life cycle: an SSP system of FMI 2.0 and FMI 3.0 co-simulation FMUs, in any
+mix, stepped with fmpy.
 
 :class:`Master` loads and checks the system (:mod:`.wiring`, :mod:`.pymodules`),
 instantiates the FMUs (:mod:`.instance`), binds parameters, initialises consistently
@@ -19,6 +20,11 @@ instance is kept in :attr:`Master.lifecycle`.
 State: :meth:`Master.get_state` serializes every FMU's state with the master's step index;
 :meth:`Master.set_state` restores it into freshly initialized instances, so a run paused
 and resumed equals one run.
+
+FMI 3.0's fmi3DoStep outputs (:meth:`Master._step_flags`): terminateSimulation ends the run
+cleanly at the end of that FMU's step (:attr:`Master.terminated`); earlyReturn and
+eventHandlingNeeded are refused (the master instantiates FMI 3.0 FMUs without early return
+and without event mode).
 """
 from __future__ import annotations
 
@@ -37,7 +43,7 @@ from ..ssp.ssd import SystemSpec
 from ..ssp.wiring import check_system, load_models, recorded_columns
 from . import pymodules
 from .aborts import PENDING, Abort, Alarm, StepTimeout, shield, stepping, take_pending
-from .instance import STATUS, Instance, Logger, status_error
+from .instance import Instance, Logger, open_instance, status_error, status_name
 from .plan import Plans, exchanges
 
 
@@ -105,12 +111,16 @@ class Master:
         for cname, _, vr in self.columns:
             self._record_vrs.setdefault(cname, []).append(vr)
         self._record_len = [len(v) for v in self._record_vrs.values()]
-        self._names = {c: {v.vr: v.name for v in m.vars.values() if v.type == "Real"}
+        self._names = {c: {v.key: v.name for v in m.vars.values() if v.type == "Real"}
                        for c, m in self.models.items()}
         #: life cycle of every instance (instantiated, terminated, freed, ...), kept after close
         self.lifecycle: dict[str, list[str]] = {}
         self.t = spec.start_time
         self.m = 0
+        #: (component, time) where an FMU asked to end the simulation (FMI 3.0's
+        #: terminateSimulation): the run stopped there; None: it did not
+        self.terminated: tuple[str, float] | None = None
+        self._stop_m: int | None = None
         #: the stepping loop's transfer plans (made afresh after initialization or a restore)
         self._plans: Plans | None = None
 
@@ -148,7 +158,7 @@ class Master:
                               kind="timeout") from None
         if pending is not None:
             raise pending from None
-        label = STATUS.get(status)
+        label = status_name(status, inst.version if inst is not None else "2.0")
         msg = self.logger.last(cname) or str(exc) or type(exc).__name__
         raise MasterError(f"{cname} failed in {what} at t = {t:.9g} s"
                           + (f" ({label})" if label else "") + f": {msg}", cname, t) from None
@@ -204,7 +214,7 @@ class Master:
         for c in self.spec.components:
             info = self.models[c.name]
             unzip = self.unpacked.folder(info.path, "FMU", c.name)
-            inst = self._guarded(c.name, "instantiate", t0, Instance, c.name, info, unzip,
+            inst = self._guarded(c.name, "instantiate", t0, open_instance, c.name, info, unzip,
                                  self.logger, alarm=alarm)
             self.instances[c.name] = inst
             pymodules.loaded(c.name, info.path)
@@ -252,13 +262,13 @@ class Master:
         in the buffers it fills; a set is skipped when none of its sources was read anew."""
         changes = self._plans.changes
         isfinite = math.isfinite
-        for is_read, a, component, fn in actions:
+        for is_read, a, fn in actions:
             if is_read:
                 n_src = changes[a.src]
                 if a.seen == n_src:
                     continue
                 try:
-                    status = fn(component, a.c_vrs, a.c_n, a.buf)
+                    status = fn(*a.args)
                     if status > fmi2Warning:
                         raise status_error("fmi2GetReal", status)
                 except Exception as exc:  # noqa: BLE001
@@ -273,7 +283,7 @@ class Master:
                     st.dirty = True
             elif a.dirty:
                 try:
-                    status = fn(component, a.c_vrs, a.c_n, a.buf)
+                    status = fn(*a.args)
                     if status > fmi2Warning:
                         raise status_error("fmi2SetReal", status)
                 except Exception as exc:  # noqa: BLE001
@@ -325,7 +335,7 @@ class Master:
     def get_parameter(self, component: str, name: str) -> float:
         """Current value of a Real variable of a component."""
         var = self.models[component].vars[name]
-        return self.instances[component].get_real([var.vr])[0]
+        return self.instances[component].get_real([var.key])[0]
 
     def time_at(self, m: int) -> float:
         return self.spec.start_time + m * self.h_micro
@@ -347,16 +357,38 @@ class Master:
                     row += r.vals[:k]
                 record(t, row)
         changes = self._plans.changes
-        for name, component, h, fn, real, no_prior in steps:
+        for name, component, h, fn, real, no_prior, extra, flags in steps:
             changes[name] += 1
             try:
-                status = fn(component, real(t), h, no_prior)
+                status = fn(component, real(t), h, no_prior, *extra)
                 if status > fmi2Warning:
                     raise status_error("fmi2DoStep", status)
             except Exception as exc:  # noqa: BLE001
                 self._fail(name, "doStep", exc, t)
+            if flags is not None and (flags[0].value or flags[1].value or flags[2].value):
+                self._step_flags(name, flags, t, m)
         self.m = m + 1
         self.t = self.time_at(self.m)
+
+    def _step_flags(self, name: str, flags, t: float, m: int):
+        """What an FMI 3.0 FMU's fmi3DoStep said besides its status (eventHandlingNeeded,
+        terminateSimulation, earlyReturn, lastSuccessfulTime): an early return and a need
+        of event handling stop the run with a MasterError; a request to terminate ends the
+        run at the end of this FMU's step (:attr:`terminated`)."""
+        event, terminate, early, last = (f.value for f in flags)
+        if early:
+            raise MasterError(f"{name} returned early from fmi3DoStep at t = {t:.9g} s "
+                              f"(lastSuccessfulTime = {last:.9g} s): the master does not "
+                              "support early return (it instantiates FMI 3.0 FMUs with "
+                              "earlyReturnAllowed = false)", name, t)
+        if event:
+            raise MasterError(f"{name} needs event handling after fmi3DoStep at t = {t:.9g} s "
+                              "(eventHandlingNeeded): the master steps co-simulation FMUs "
+                              "without event mode (eventModeUsed = false) and cannot handle "
+                              "events", name, t)
+        if terminate and self._stop_m is None:
+            self._stop_m = m + self.every[name]
+            self.terminated = (name, self.time_at(self._stop_m))
 
     def run(self, stop_time: float, recorder=None, output_every: int | None = None,
             progress=None):
@@ -376,6 +408,8 @@ class Master:
         with Alarm(self.step_timeout) as alarm, stepping():
             try:
                 while self.m < n_total:
+                    if self._stop_m is not None and self.m >= self._stop_m:
+                        break                   # an FMU asked to end the simulation
                     if pending:                 # an interruption requested (interrupt_handlers)
                         raise take_pending()
                     if self.m % N == 0:
@@ -410,8 +444,10 @@ class Master:
         for name, m in self.models.items():
             cs = m.md.coSimulation
             if not (cs.canGetAndSetFMUstate and cs.canSerializeFMUstate):
+                flags = "canGetAndSetFMUstate / canSerializeFMUstate" if m.fmi_version == "2.0" \
+                    else "canGetAndSetFMUState / canSerializeFMUState"
                 raise StateError(f"component {name} cannot save its state: its FMU declares "
-                                 "canGetAndSetFMUstate / canSerializeFMUstate false")
+                                 f"{flags} false")
 
     def get_state(self) -> bytes:
         """The state of the whole co-simulation at the current point: every FMU's

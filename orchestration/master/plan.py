@@ -1,5 +1,7 @@
 """The transfer-plan compiler: what each micro step of the stepping loop reads, sets and
-steps, as batched fmi2GetReal / fmi2SetReal calls into ctypes buffers made once.
+steps, as batched fmi2GetReal / fmi2SetReal (FMI 3.0: fmi3GetFloat64 / fmi3SetFloat64)
+calls into ctypes buffers made once; the calls themselves are compiled per FMI version by
+the instance layer (:class:`.instance.Calls2`, :class:`.instance.Calls3`).
 
 Per phase ``m mod N`` (components communicate every ``N / divisor`` micro steps) the plan
 holds one read per source and one set per destination, ordered so that each direct
@@ -18,12 +20,13 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from ..ssp.wiring import ModelInfo, levels
-from .instance import Calls
+from .instance import Batch, Calls2, Calls3
 
 
 @dataclass
 class Exchange:
-    """One connection group: outputs of ``src`` (vrs) to inputs of ``dst`` (vrs)."""
+    """One connection group: outputs of ``src`` to inputs of ``dst``, by their keys
+    (:attr:`Var.key`: value references; (vr, index) for an FMI 3.0 array's elements)."""
     src: str
     src_vrs: list[int]
     dst: str
@@ -38,58 +41,57 @@ def exchanges(spec, models: dict[str, ModelInfo]) -> list[Exchange]:
     groups = {}
     for sc, sv, ec, ev in spec.connections:
         g = groups.setdefault((lv[(sc, sv)], sc, ec), ([], []))
-        g[0].append(models[sc].vars[sv].vr)
-        g[1].append(models[ec].vars[ev].vr)
+        g[0].append(models[sc].vars[sv].key)
+        g[1].append(models[ec].vars[ev].key)
     return [Exchange(sc, s, ec, d, level) for (level, sc, ec), (s, d) in sorted(groups.items())]
 
 
 class Read:
-    """One batched fmi2GetReal of a source in the stepping loop: every output it gives at
-    that point (to the due destinations and, on a recorded point, to the recorder) in one
-    call; ``runs`` copy slices of the values into the destinations' input buffers."""
-    __slots__ = ("src", "vrs", "c_vrs", "buf", "n", "c_n", "runs", "seen", "vals")
+    """One batched read of a source in the stepping loop: every output it gives at that
+    point (to the due destinations and, on a recorded point, to the recorder) in one call,
+    ``fn(*args)``; ``vrs`` the keys of the values in ``buf``, in order; ``runs`` copy slices
+    of the values into the destinations' input buffers."""
+    __slots__ = ("src", "vrs", "fn", "args", "buf", "n", "runs", "seen", "vals")
 
-    def __init__(self, src: str, vrs: list[int], size=int):
-        self.src, self.vrs, self.n = src, list(vrs), len(vrs)
-        self.c_n = size(self.n)         # n as the source's functions take it (Calls.size)
-        self.c_vrs = (ctypes.c_uint * self.n)(*vrs)
-        self.buf = (ctypes.c_double * self.n)()
+    def __init__(self, src: str, batch: Batch):
+        self.src, self.vrs, self.n = src, batch.keys, len(batch.keys)
+        self.fn, self.args, self.buf = batch.fn, batch.args, batch.buf
         self.runs: list = []      # (Set, first index here, first index there, length)
         self.seen: int | None = None    # the source's change count at the last read
         self.vals: list[float] = []     # the values of the last read
 
 
 class Set:
-    """The batched fmi2SetReal of every connected input of one destination."""
-    __slots__ = ("dst", "vrs", "c_vrs", "buf", "n", "c_n", "dirty", "where")
+    """The batched set of every connected input of one destination, ``fn(*args)``."""
+    __slots__ = ("dst", "vrs", "fn", "args", "buf", "n", "dirty", "where")
 
-    def __init__(self, dst: str, vrs: list[int], size=int):
-        self.dst, self.vrs, self.n = dst, list(vrs), len(vrs)
-        self.c_n = size(self.n)
-        self.c_vrs = (ctypes.c_uint * self.n)(*vrs)
-        self.buf = (ctypes.c_double * self.n)()
-        self.where = {vr: i for i, vr in enumerate(vrs)}
+    def __init__(self, dst: str, batch: Batch):
+        self.dst, self.vrs, self.n = dst, batch.keys, len(batch.keys)
+        self.fn, self.args, self.buf = batch.fn, batch.args, batch.buf
+        self.where = {vr: i for i, vr in enumerate(self.vrs)}
         self.dirty = True         # a source's new values are in buf, not yet set
 
 
 class Action(NamedTuple):
-    """A plan entry: a read or a set, the instance's component and the FMI function."""
+    """A plan entry: a read or a set and its call, ``fn(*obj.args)``."""
     is_read: bool
     obj: Read | Set
-    component: object
     fn: object
 
 
 class Step(NamedTuple):
-    """A due component's fmi2DoStep: name, component, communication step, the function,
-    ``fn(component, real(t), h, no_prior)``, the step ``h`` and ``no_prior`` (True) made as
-    the function takes them (``Calls.real``, ``Calls.flag``)."""
+    """A due component's doStep: name, component, communication step, the function,
+    ``fn(component, real(t), h, no_prior, *extra)``, the step ``h`` and ``no_prior`` (True)
+    made as the function takes them, and FMI 3.0's doStep outputs (``flags``, None for an
+    FMI 2.0 FMU; see :class:`.instance.StepCall`)."""
     name: str
     component: object
     h: object
     fn: object
     real: object
     no_prior: object
+    extra: tuple
+    flags: tuple | None
 
 
 class Phase(NamedTuple):
@@ -122,7 +124,7 @@ class Plans:
     ``record_vrs``: component -> its recorded outputs (column order)."""
 
     def __init__(self, models: dict[str, ModelInfo], exchanges: list[Exchange],
-                 calls: dict[str, Calls], every: dict[str, int], h: dict[str, float],
+                 calls: dict[str, Calls2 | Calls3], every: dict[str, int], h: dict[str, float],
                  record_vrs: dict[str, list[int]], gauss_seidel: bool):
         self.models, self.exchanges, self.calls = models, exchanges, calls
         self.every, self.h, self.record_vrs = every, h, record_vrs
@@ -132,7 +134,12 @@ class Plans:
         into: dict[str, list[int]] = {}
         for ex in exchanges:
             into.setdefault(ex.dst, []).extend(ex.dst_vrs)
-        self._sets = {d: Set(d, vrs, calls[d].size) for d, vrs in into.items()}
+        self._sets = {}
+        for d, keys in into.items():
+            batch = calls[d].write(keys)
+            if sorted(batch.keys, key=repr) != sorted(keys, key=repr):
+                raise ValueError(f"{d}: an FMI 3.0 array input connected in part")
+            self._sets[d] = Set(d, batch)
         self._reads: dict[tuple, Read] = {}
         self._by_vr: dict[str, dict] = {}
         self._phases: dict[tuple[int, bool], Phase] = {}
@@ -157,22 +164,21 @@ class Plans:
         if plan is None:
             plan = self._level_plan(exs), None
         actions, rows = plan
-        steps = [Step(n, c.component, c.real(self.h[n]), c.do_step, c.real, c.flag(1))
-                 for n, c in self.calls.items() if n in due]
+        steps = [Step(n, *c.step(self.h[n])) for n, c in self.calls.items() if n in due]
         return Phase(actions, steps, rows)
 
     def _action(self, is_read: bool, obj) -> Action:
-        c = self.calls[obj.src if is_read else obj.dst]
-        return Action(is_read, obj, c.component, c.get_real if is_read else c.set_real)
+        return Action(is_read, obj, obj.fn)
 
     def _wire(self, need: dict[str, list[int]], exs):
         """The read objects of ``need`` (source -> outputs to read) with the runs that copy
         their values into the destinations' set objects, and those set objects."""
         runs: dict[str, list] = {src: [] for src in need}
+        slots = {src: self.calls[src].layout(keys) for src, keys in need.items()}
         sets = {}
         for ex in exs:
             st = sets[ex.dst] = self._sets[ex.dst]
-            idx = {vr: i for i, vr in enumerate(need[ex.src])}
+            idx = {vr: i for i, vr in enumerate(slots[ex.src])}
             runs[ex.src].extend((ex.dst, *r) for r in _runs(
                 [(idx[s], st.where[d]) for s, d in zip(ex.src_vrs, ex.dst_vrs)]))
         reads = {}
@@ -180,7 +186,7 @@ class Plans:
             key = (src, tuple(vrs), tuple(runs[src]))
             rd = self._reads.get(key)
             if rd is None:
-                rd = self._reads[key] = Read(src, vrs, self.calls[src].size)
+                rd = self._reads[key] = Read(src, self.calls[src].read(vrs))
                 rd.runs = [(self._sets[d], i, j, k) for d, i, j, k in runs[src]]
             reads[src] = rd
         return reads, sets
@@ -188,7 +194,7 @@ class Plans:
     def _depends_on(self, cname: str, out_vrs, in_vrs) -> bool:
         """Does any of the outputs ``out_vrs`` of ``cname`` depend on an input in ``in_vrs``?"""
         m = self.models[cname]
-        by_vr = self._by_vr.setdefault(cname, {v.vr: v for v in m.vars.values()
+        by_vr = self._by_vr.setdefault(cname, {v.key: v for v in m.vars.values()
                                                if v.type == "Real"})
         inputs = {by_vr[vr].name for vr in in_vrs}
         for vr in out_vrs:
@@ -231,6 +237,9 @@ class Plans:
             done.add(a)
             actions.append(self._action(a[0], reads[a[1]] if a[0] else sets[a[1]]))
         rows = [reads[c] for c in self.record_vrs] if record else None
+        if rows is not None and any(r.vrs[:len(self.record_vrs[r.src])] != self.record_vrs[r.src]
+                                    for r in rows):
+            rows = None           # an FMI 3.0 array read in part: the columns read apart
         return actions, rows
 
     def _level_plan(self, exs):

@@ -2,10 +2,17 @@
 the check of a system before it runs (:func:`check_system`): connections go from an output
 to an input of existing variables, types and units agree, every input is connected or bound
 to a value, and there is no algebraic loop among direct-feedthrough outputs (variable graph:
-connection edges output -> input, ModelStructure dependencies input -> output)."""
+connection edges output -> input, ModelStructure dependencies input -> output).
+
+FMI 2.0 and FMI 3.0 co-simulation FMUs are read into the same terms: an FMI 3.0 Float64 or
+Float32 is a Real, Int32 an Integer (:data:`FMI3_TYPES`), and an FMI 3.0 array is one
+variable per element, named as our arrays are (``tau[1]``, ``tau[2]``; ``A[1,2]``), each
+the array's value reference and the element's index in the flattened array
+(:attr:`Var.index`, row-major as fmi3GetFloat64 returns it)."""
 from __future__ import annotations
 
 import graphlib
+import itertools
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -13,6 +20,12 @@ from fmus.units import SCALE
 
 from .archive import SystemFileError, check_zip
 from .ssd import ComponentSpec, SystemSpec
+
+
+#: FMI 3.0 variable types -> the type a connection compares (FMI 2.0's names); types not
+#: listed keep their own name (Int8, UInt64, Binary, Clock, ...: no role connects one)
+FMI3_TYPES = {"Float64": "Real", "Float32": "Real", "Int32": "Integer", "Boolean": "Boolean",
+              "String": "String", "Enumeration": "Enumeration"}
 
 
 @dataclass
@@ -27,6 +40,16 @@ class Var:
     depends: list[str] | None = None     # inputs an output depends on (None: all)
     min: float | None = None             # declared range (None: none declared)
     max: float | None = None
+    #: an FMI 3.0 array's element: its index in the flattened array (None: a scalar)
+    index: int | None = None
+    #: the FMI 3.0 type as declared (Float64, Float32, ...; None: FMI 2.0)
+    fmi_type: str | None = None
+
+    @property
+    def key(self):
+        """What names this variable in the master's transfers: its value reference, or
+        (value reference, index) for an FMI 3.0 array's element."""
+        return self.vr if self.index is None else (self.vr, self.index)
 
 
 @dataclass
@@ -35,6 +58,20 @@ class ModelInfo:
     path: Path
     md: object
     vars: dict[str, Var] = field(default_factory=dict)
+
+    @property
+    def fmi_version(self) -> str:
+        """'2.0' or '3.0' (:func:`read_model` refuses others)."""
+        return self.md.fmiVersion
+
+    @property
+    def sizes(self) -> dict[int, int]:
+        """Value reference -> number of elements, of every FMI 3.0 array variable."""
+        out: dict[int, int] = {}
+        for v in self.vars.values():
+            if v.index is not None:
+                out[v.vr] = out.get(v.vr, 0) + 1
+        return out
 
     @property
     def inputs(self):
@@ -46,24 +83,82 @@ class ModelInfo:
 
 
 def read_model(path: Path) -> ModelInfo:
-    """Read an FMU's modelDescription into a :class:`ModelInfo` (safe extraction check)."""
+    """Read an FMU's modelDescription into a :class:`ModelInfo` (safe extraction check).
+    Refused: an FMI 1.0 FMU and one without co-simulation (Model Exchange only)."""
     check_zip(path, "FMU", "modelDescription.xml")
     try:
         from fmpy import read_model_description  # the FMI layer: once a file is read
         md = read_model_description(str(path), validate=False)
     except Exception as exc:  # noqa: BLE001
         raise SystemFileError(f"{path}: cannot read modelDescription.xml: {exc}") from None
+    version = str(md.fmiVersion)
+    if version not in ("2.0", "3.0"):
+        raise SystemFileError(f"{path}: an FMI {version} FMU; the master runs FMI 2.0 and "
+                              "FMI 3.0 co-simulation FMUs")
     if md.coSimulation is None:
+        if md.modelExchange is not None:
+            raise SystemFileError(f"{Path(path).name} is Model Exchange only; the master runs "
+                                  "co-simulation FMUs only (an FMU that brings its own solver)")
         raise SystemFileError(f"{path}: not a co-simulation FMU")
     info = ModelInfo(path=path, md=md)
+    fmi3 = version == "3.0"
     for v in md.modelVariables:
-        info.vars[v.name] = Var(v.name, v.valueReference, v.type, v.causality, v.variability,
-                                getattr(v, "unit", None) or (v.declaredType.unit if v.declaredType else None),
-                                v.start, min=_number(v, "min"), max=_number(v, "max"))
+        unit = getattr(v, "unit", None) or (v.declaredType.unit if v.declaredType else None)
+        lo, hi = _number(v, "min"), _number(v, "max")
+        if not fmi3:
+            info.vars[v.name] = Var(v.name, v.valueReference, v.type, v.causality,
+                                    v.variability, unit, v.start, min=lo, max=hi)
+            continue
+        typ = FMI3_TYPES.get(v.type, v.type)
+        shape = _shape(md, v)
+        if shape is None:
+            info.vars[v.name] = Var(v.name, v.valueReference, typ, v.causality, v.variability,
+                                    unit, v.start, min=lo, max=hi, fmi_type=v.type)
+            continue
+        names = _elements(v.name, shape)
+        starts = str(v.start).split() if v.start is not None else []
+        for i, name in enumerate(names):
+            start = starts[i] if len(starts) == len(names) else (starts[0] if starts else None)
+            info.vars[name] = Var(name, v.valueReference, typ, v.causality, v.variability,
+                                  unit, start, min=lo, max=hi, index=i, fmi_type=v.type)
     for u in md.outputs or []:
         if u.dependencies is not None:          # absent attribute: depends on every input
-            info.vars[u.variable.name].depends = [d.name for d in u.dependencies]
+            deps = [n for d in u.dependencies for n in _element_names(md, d)]
+            for n in _element_names(md, u.variable):
+                info.vars[n].depends = deps
     return info
+
+
+def _shape(md, v) -> tuple[int, ...] | None:
+    """An FMI 3.0 variable's array dimensions (None: a scalar); a dimension given by a
+    structural parameter takes that parameter's start value."""
+    dims = getattr(v, "dimensions", None) or []
+    if not dims:
+        return None
+    shape = []
+    for d in dims:
+        if d.start is not None:
+            shape.append(int(d.start))
+            continue
+        sp = d.variable or next((p for p in md.modelVariables
+                                 if p.valueReference == d.valueReference), None)
+        if sp is None or sp.start is None:
+            raise SystemFileError(f"{v.name}: an array dimension without a size")
+        shape.append(int(sp.start))
+    return tuple(shape)
+
+
+def _elements(name: str, shape: tuple[int, ...]) -> list[str]:
+    """The element names of an array, row-major (FMI 3.0's flattening): ``tau[1]``,
+    ``tau[2]``; ``A[1,1]``, ``A[1,2]``, ..."""
+    return [f"{name}[{','.join(str(i + 1) for i in idx)}]"
+            for idx in itertools.product(*(range(n) for n in shape))]
+
+
+def _element_names(md, v) -> list[str]:
+    """A model variable's names in :attr:`ModelInfo.vars` (its elements for an array)."""
+    shape = _shape(md, v) if str(md.fmiVersion) == "3.0" else None
+    return [v.name] if shape is None else _elements(v.name, shape)
 
 
 def _number(v, what):
@@ -141,7 +236,7 @@ def _switched(c, switches, overrides) -> bool:
 
 def recorded_columns(spec: SystemSpec, models: dict[str, ModelInfo],
                      overrides: dict | None = None) -> list[tuple]:
-    """(component, name, vr) of every Real output, in the order the master records them
+    """(component, name, key) of every Real output, in the order the master records them
     (but the outputs of :data:`RECORDED_WHEN_CONNECTED` that no connection reads, and those
     of :data:`RECORDED_WHEN_SWITCHED` whose switches are all off; ``overrides``: component ->
     parameter values the run sets over the system's)."""
@@ -156,7 +251,7 @@ def recorded_columns(spec: SystemSpec, models: dict[str, ModelInfo],
         if key in RECORDED_WHEN_SWITCHED:
             return _switched(c, RECORDED_WHEN_SWITCHED[key], overrides)
         return True
-    return [(c.name, o.name, o.vr) for c in spec.components for o in models[c.name].outputs
+    return [(c.name, o.name, o.key) for c in spec.components for o in models[c.name].outputs
             if o.type == "Real" and recorded(c, o)]
 
 
@@ -224,6 +319,28 @@ def levels(spec, models):
     return {(sc, sv): level[(sc, sv)] for sc, sv, _, _ in spec.connections}
 
 
+def _typename(v: Var) -> str:
+    """A variable's type as its FMU declares it: FMI 3.0's own name beside ours."""
+    if v.fmi_type is None or v.fmi_type == v.type:
+        return v.type
+    return f"{v.type} (FMI 3.0 {v.fmi_type})"
+
+
+def _partial_arrays(c: ComponentSpec, m: ModelInfo, connected) -> list[str]:
+    """FMI 3.0 array inputs of component ``c`` connected in part: fmi3SetFloat64 sets a
+    whole array, so each is connected in every element or in none."""
+    out, seen = [], {}
+    for v in m.inputs:
+        if v.index is not None:
+            seen.setdefault(v.vr, []).append((c.name, v.name) in connected)
+    for vr, flags in seen.items():
+        if any(flags) and not all(flags):
+            name = next(v.name for v in m.inputs if v.vr == vr).split("[", 1)[0]
+            out.append(f"component {c.name}: array input {name!r} is connected in "
+                       f"{sum(flags)} of its {len(flags)} elements: connect all or none")
+    return out
+
+
 def check_system(spec: SystemSpec, models: dict[str, ModelInfo] | None = None,
                  overrides: dict[str, dict] | None = None) -> list[str]:
     """Every problem of the system, as messages (empty list: fit to run); ``overrides``
@@ -261,7 +378,7 @@ def check_system(spec: SystemSpec, models: dict[str, ModelInfo] | None = None,
         if e.causality != "input":
             problems.append(f"{where}: end {ec}.{ev} is an {e.causality}, not an input")
         if s.type != e.type:
-            problems.append(f"{where}: types differ ({s.type} -> {e.type})")
+            problems.append(f"{where}: types differ ({_typename(s)} -> {_typename(e)})")
         unit = unit_problem(s, e) if s.type == "Real" else None
         if unit:
             problems.append(f"{where}: {unit}")
@@ -293,6 +410,7 @@ def check_system(spec: SystemSpec, models: dict[str, ModelInfo] | None = None,
         for switch, names in unused.items():
             problems.append(f"component {c.name}: inputs {', '.join(names)} are not "
                             f"connected, but {switch} = {values[switch]!r} uses them")
+        problems += _partial_arrays(c, m, connected)
         if c.step_divisor < 1:
             problems.append(f"component {c.name}: step divisor {c.step_divisor} must be >= 1")
     if not problems:

@@ -213,6 +213,8 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
                 raise
             ctx["stepping_wall_s"] = time.monotonic() - t_loop
             rec.close()
+            if m.terminated is not None:
+                _terminated(m, sc, ctx)
             figures = {}
             if all(c in m.instances for c in CELL):
                 figures = report.cell_figures(m, asked)
@@ -230,6 +232,17 @@ def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progre
             finally:
                 ctx["instances"] = {k: list(v) for k, v in m.lifecycle.items()}
         return rec, figures, algorithm_used
+
+
+def _terminated(m: Master, sc: Scenario, ctx: dict) -> None:
+    """An FMU asked to end the simulation (FMI 3.0's terminateSimulation): the run stopped
+    cleanly at the end of that FMU's step; say so once, keep it for the JSON."""
+    who, at = m.terminated
+    line = (f"{who} ({Path(m.models[who].path).name}) asked to end the simulation "
+            f"(fmi3DoStep's terminateSimulation): the run stopped at t = {at:.9g} s, before "
+            f"the stop time {sc.stop_time:g} s")
+    sys.stderr.write(f"deburr: warning: {line}\n")
+    ctx["terminated"] = {"component": who, "time": at, "message": line}
 
 
 def _failure(exc: BaseException, csv_path: Path, ctx: dict) -> dict:
@@ -425,6 +438,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                      stepping_wall_s=ctx["stepping_wall_s"],
                      instances=ctx.get("instances", {}),
                      components={r: str(p) for r, p in used.items()})
+            if "terminated" in ctx:
+                s["terminated"] = ctx["terminated"]
             if pacer is not None:
                 s["pacing"] = pacer.record()
             summary["variants"][label] = s

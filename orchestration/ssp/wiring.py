@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import graphlib
 import itertools
+import xml.etree.ElementTree as ET
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -86,15 +88,16 @@ def read_model(path: Path) -> ModelInfo:
     """Read an FMU's modelDescription into a :class:`ModelInfo` (safe extraction check).
     Refused: an FMI 1.0 FMU and one without co-simulation (Model Exchange only)."""
     check_zip(path, "FMU", "modelDescription.xml")
+    version = _fmi_version(path)
+    if version is not None and version not in ("2.0", "3.0"):
+        raise SystemFileError(f"{path}: an FMI {version} FMU; the master runs FMI 2.0 and "
+                              "FMI 3.0 co-simulation FMUs")
     try:
         from fmpy import read_model_description  # the FMI layer: once a file is read
         md = read_model_description(str(path), validate=False)
     except Exception as exc:  # noqa: BLE001
         raise SystemFileError(f"{path}: cannot read modelDescription.xml: {exc}") from None
     version = str(md.fmiVersion)
-    if version not in ("2.0", "3.0"):
-        raise SystemFileError(f"{path}: an FMI {version} FMU; the master runs FMI 2.0 and "
-                              "FMI 3.0 co-simulation FMUs")
     if md.coSimulation is None:
         if md.modelExchange is not None:
             raise SystemFileError(f"{Path(path).name} is Model Exchange only; the master runs "
@@ -127,6 +130,18 @@ def read_model(path: Path) -> ModelInfo:
             for n in _element_names(md, u.variable):
                 info.vars[n].depends = deps
     return info
+
+
+def _fmi_version(path: Path) -> str | None:
+    """The fmiVersion attribute of an FMU's modelDescription (None: unreadable; fmpy then
+    says why)."""
+    try:
+        with zipfile.ZipFile(path) as z, z.open("modelDescription.xml") as f:
+            for _, el in ET.iterparse(f, events=("start",)):
+                return el.get("fmiVersion")
+    except (OSError, KeyError, zipfile.BadZipFile, ET.ParseError):
+        return None
+    return None
 
 
 def _shape(md, v) -> tuple[int, ...] | None:

@@ -138,19 +138,21 @@ def test_a_pythonfmu3_controller_that_ends_the_simulation(dist_system, tmp_path,
         "        self.control(step_size)\n        return True",
         "        self.control(step_size)\n"
         "        return Fmi3StepResult(terminateSimulation=current_time >= 0.1)").replace(
-        "from pythonfmu3 import", "from pythonfmu3 import Fmi3StepResult,")
-    assert "Fmi3StepResult(terminateSimulation" in text
+        "from pythonfmu3 import", "from pythonfmu3 import Fmi3StepResult,").replace(
+        "class PDController3(", "class PDStop3(")
+    assert "Fmi3StepResult(terminateSimulation" in text and "PDStop3" in text
     where = tmp_path / "stop"
     where.mkdir()
-    (where / "pd_controller3.py").write_text(text)
-    subprocess.run([str(pd3.BIN / "pythonfmu3"), "build", "-f", "pd_controller3.py", "-d",
+    # a module name of its own: the tutorial's pd_controller3 is loaded in this process
+    (where / "pd_stop3.py").write_text(text)
+    subprocess.run([str(pd3.BIN / "pythonfmu3"), "build", "-f", "pd_stop3.py", "-d",
                     str(where)], cwd=where, check=True, capture_output=True)
-    fmu = where / "PDController3.fmu"
+    fmu = where / "PDStop3.fmu"
     assert main(["simulate", str(PAPER), "--use", f"Controller={fmu}", "--out",
                  str(tmp_path / "r"), "--dist", str(dist_system), "--quiet", "--no-ablations",
                  "--stop-time", "0.5"]) == 0
     err = capsys.readouterr().err
-    assert err.count("Controller (PDController3.fmu) asked to end the simulation "
+    assert err.count("Controller (PDStop3.fmu) asked to end the simulation "
                      "(fmi3DoStep's terminateSimulation): the run stopped at t = 0.103333333 s, "
                      "before the stop time 0.5 s") == 1
     rows = (tmp_path / "r" / "paper_simulation.csv").read_text().splitlines()

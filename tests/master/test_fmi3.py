@@ -159,3 +159,16 @@ def test_a_pythonfmu3_controller_that_ends_the_simulation(dist_system, tmp_path,
     assert len(rows) == 1 + 32 and rows[-1].startswith("0.10333333333333")
     full = json.loads((tmp_path / "r" / "paper_simulation.json").read_text())["variants"]["full"]
     assert full["status"] == "ok" and full["terminated"]["component"] == "Controller"
+
+
+def test_fmi3_types_a_role_does_not_take_are_named(flags3, tmp_path):
+    from orchestration.ssp.wiring import check_system
+    ints = _rewritten(flags3, tmp_path / "Ints3.fmu",
+                      [(r'<Float64 name="y" ', '<Int32 name="y" '),
+                       (r'<Float64 name="t" ', '<Int8 name="t" ')])
+    spec = _system([("A", ints, {"u": 0, "u32": 0}), ("B", flags3, {"u32": 0})],
+                   [("A", "y", "B", "u")])
+    assert check_system(spec) == ["connection A.y -> B.u: types differ "
+                                  "(Integer (FMI 3.0 Int32) -> Real (FMI 3.0 Float64))"]
+    spec.connections = [("A", "t", "B", "u")]
+    assert check_system(spec) == ["connection A.t -> B.u: types differ (Int8 -> Real (FMI 3.0 Float64))"]

@@ -119,3 +119,25 @@ def test_the_fmi3_section_runs_as_written(dist_system, tmp_path):
     assert "declares no unit" not in r.stderr
     assert validate_fmu(str(tmp_path / "PDController3.fmu")) == []
     assert (tmp_path / "PD3.ssp").stat().st_size > 0
+
+
+def test_pythonfmu3_beside_pythonfmu_in_one_process_exits_cleanly(dist_system, controllers,
+                                                                   tmp_path):
+    # the FMI 2.0 and FMI 3.0 controllers, each beside our pythonfmu FMUs, the FMI 2.0 one
+    # loaded twice, in one interpreter that then ends with its own teardown (pytest's process
+    # does not: tests/conftest.py)
+    import subprocess
+    import sys
+    script = (
+        "import sys\nfrom orchestration.cli.main import main\n"
+        f"for k, fmu in enumerate([{str(controllers['fmi2'])!r}, {str(controllers['fmi3'])!r}, "
+        f"{str(controllers['fmi2'])!r}]):\n"
+        f"    assert main(['simulate', {str(SCENARIOS / 'paper_simulation.toml')!r}, '--use', "
+        f"'Controller=' + fmu, '--dist', {str(dist_system)!r}, '--out', "
+        f"{str(tmp_path)!r} + f'/r{{k}}', '--quiet', '--no-ablations', '--stop-time', '0.1']) == 0\n")
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       timeout=600, cwd=Path(__file__).resolve().parents[2])
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "corrupted" not in r.stderr and "double free" not in r.stderr
+    assert (tmp_path / "r0" / "paper_simulation.csv").read_bytes() == \
+        (tmp_path / "r1" / "paper_simulation.csv").read_bytes()

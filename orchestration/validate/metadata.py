@@ -108,8 +108,9 @@ def _complete3(fmu: Path, root, theirs, known: dict, descriptions: dict) -> None
                     raise SystemFileError(f"{fmu}: variable {name}: {exc}") from None
                 el.set("unit", unit)
                 used.add(unit)
-        if not el.get("description") and descriptions.get(first):
-            el.set("description", descriptions[first])
+        if el.find("Dimension") is None and not el.get("description") \
+                and descriptions.get(name):     # an element's words do not fit its array
+            el.set("description", descriptions[name])
     variables = root.find("ModelVariables")
     if not any(e.get("causality") == "independent" for e in variables):
         free = max((int(e.get("valueReference")) for e in variables), default=-1) + 1

@@ -22,9 +22,9 @@ def build_flags3(dest: Path) -> Path | None:
         return None
     dest.mkdir(parents=True, exist_ok=True)
     so = dest / "Flags3.so"
-    subprocess.run([*cc, "-shared", "-fPIC", "-O1", "-I", str(Path(fmpy.__file__).parent / "c-code"),
-                    "-o", str(so), str(HERE / "flags3.c"), str(HERE / "stubs.c")],
-                   check=True, capture_output=True)
+    headers = Path(fmpy.__file__).parent / "c-code"         # fmi3Functions.h, as fmpy ships it
+    subprocess.run([*cc, "-shared", "-fPIC", "-O1", "-I", str(headers), "-o", str(so),
+                    str(HERE / "flags3.c"), str(HERE / "stubs.c")], check=True, capture_output=True)
     fmu = dest / "Flags3.fmu"
     with zipfile.ZipFile(fmu, "w") as z:
         z.write(HERE / "modelDescription.xml", "modelDescription.xml")

@@ -7,6 +7,7 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 from orchestration.master import plan as P
+from orchestration.master.instance import Calls2
 from orchestration.ssp import wiring as W
 
 
@@ -26,8 +27,11 @@ def _master(algorithm="gauss-seidel"):
     spec = SimpleNamespace(connections=[("S", "b", "D", "u"), ("D", "y", "S", "x")])
     models = {"S": S, "D": D}
     lv = W.levels(spec, models)
-    calls = {n: SimpleNamespace(component=f"fmu {n}", get_real=None, set_real=None, do_step=None,
-                                size=int, real=float, flag=int) for n in ("S", "D")}
+    # an instance's FMI 2.0 calls without an FMU: fmpy's per-call functions (a call logger is
+    # set), here None
+    calls = {n: Calls2(SimpleNamespace(fmiCallLogger=print, component=f"fmu {n}",
+                                       fmi2GetReal=None, fmi2SetReal=None, fmi2DoStep=None))
+             for n in ("S", "D")}
     exchanges = [P.Exchange("S", [2], "D", [0], lv[("S", "b")]),
                  P.Exchange("D", [1], "S", [0], lv[("D", "y")])]
     assert exchanges == P.exchanges(spec, models)
@@ -77,3 +81,36 @@ def test_jacobi_reads_every_source_before_any_set():
     actions, _, rows = m.phase(0, True)
     kinds = [k for k, _, _ in _order(actions)]
     assert kinds == ["get", "get", "set", "set"] and rows is None
+
+
+def test_an_fmi3_array_is_read_once_and_its_elements_copied_where_they_go():
+    """S (FMI 3.0): output array tau (vr 5, 2 elements); D: inputs p, q. tau[2] -> D.p and
+    tau[1] -> D.q: one fmi3GetFloat64 of vr 5 with 2 values, copied crosswise."""
+    from orchestration.master.instance import Calls3
+
+    def el(i):
+        return W.Var(f"tau[{i + 1}]", 5, "Real", "output", "continuous", None, None, [],
+                     index=i, fmi_type="Float64")
+    S = W.ModelInfo(path=None, md=None, vars={"tau[1]": el(0), "tau[2]": el(1)})
+    D = W.ModelInfo(path=None, md=None, vars={"p": _var("p", 0, "input"),
+                                              "q": _var("q", 1, "input")})
+    spec = SimpleNamespace(connections=[("S", "tau[2]", "D", "p"), ("S", "tau[1]", "D", "q")])
+    models = {"S": S, "D": D}
+    fmu3 = SimpleNamespace(fmiCallLogger=print, component="fmu S",
+                           **{n: None for n in ("fmi3GetFloat64", "fmi3SetFloat64",
+                                                "fmi3GetFloat32", "fmi3SetFloat32",
+                                                "fmi3DoStep")})
+    calls = {"S": Calls3(fmu3, S),
+             "D": Calls2(SimpleNamespace(fmiCallLogger=print, component="fmu D",
+                                         fmi2GetReal=None, fmi2SetReal=None, fmi2DoStep=None))}
+    exchanges = P.exchanges(spec, models)
+    assert exchanges[0].src_vrs == [(5, 1), (5, 0)]
+    m = P.Plans(models, exchanges, calls, every={"S": 1, "D": 1}, h={"S": 0.1, "D": 0.1},
+                record_vrs={"S": [(5, 0), (5, 1)]}, gauss_seidel=True)
+    actions, steps, rows = m.phase(0, True)
+    read = actions[0].obj
+    assert read.vrs == [(5, 0), (5, 1)] and list(read.args[1]) == [5]
+    assert (read.args[2], read.args[4]) == (1, 2)          # one value reference, two values
+    assert [(st.dst, i, j, k) for st, i, j, k in read.runs] == [("D", 1, 0, 1), ("D", 0, 1, 1)]
+    assert rows == [read]                                  # the recorded columns ride on it
+    assert steps[0].flags is not None and steps[1].flags is None

@@ -52,7 +52,8 @@ def test_the_tutorial_runs_as_written(dist_system, tmp_path):
     write_files(tmp_path)
     (tmp_path / "dist").symlink_to(dist_system)           # what `deburr build` made
     (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
-    build, check, complete, run, run_paper = [       # the FMI 2.0 controller's: test_fmi3.py
+    # the FMI 2.0 controller's commands (the FMI 3.0 ones: test_fmi3_controller.py)
+    build, check, complete, run, run_paper = [
         line for b in blocks("sh") for line in b.strip().splitlines()][:5]
     assert sh(build, tmp_path).returncode == 0
     fmu = tmp_path / "PDController.fmu"

@@ -134,7 +134,8 @@ def test_pythonfmu3_beside_pythonfmu_in_one_process_exits_cleanly(dist_system, c
         f"{str(controllers['fmi2'])!r}]):\n"
         f"    assert main(['simulate', {str(SCENARIOS / 'paper_simulation.toml')!r}, '--use', "
         f"'Controller=' + fmu, '--dist', {str(dist_system)!r}, '--out', "
-        f"{str(tmp_path)!r} + f'/r{{k}}', '--quiet', '--no-ablations', '--stop-time', '0.1']) == 0\n")
+        f"{str(tmp_path)!r} + f'/r{{k}}', '--quiet', '--no-ablations', '--stop-time', "
+        "'0.1']) == 0\n")
     r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                        timeout=600, cwd=Path(__file__).resolve().parents[2])
     assert r.returncode == 0, r.stderr[-2000:]

@@ -171,4 +171,5 @@ def test_fmi3_types_a_role_does_not_take_are_named(flags3, tmp_path):
     assert check_system(spec) == ["connection A.y -> B.u: types differ "
                                   "(Integer (FMI 3.0 Int32) -> Real (FMI 3.0 Float64))"]
     spec.connections = [("A", "t", "B", "u")]
-    assert check_system(spec) == ["connection A.t -> B.u: types differ (Int8 -> Real (FMI 3.0 Float64))"]
+    assert check_system(spec) == ["connection A.t -> B.u: types differ "
+                                  "(Int8 -> Real (FMI 3.0 Float64))"]

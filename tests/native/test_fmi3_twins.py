@@ -98,3 +98,31 @@ def test_the_fmi3_ssp_is_the_native_cell_with_fmi3_fmus(dist_system):
         for n in a.namelist():
             if n.endswith(".fmu"):
                 assert a.read(n) == (dist_system / "fmi3" / n.split("/")[-1]).read_bytes()
+
+
+@pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
+def test_the_fmi3_cell_in_our_master_is_the_fmi2_cell_bit_for_bit(dist_system, tmp_path,
+                                                                  algorithm):
+    """dist/fmi3/DeburringSystemNative.ssp (the four FMI 3.0 twins) run by our master gives
+    every column of dist/DeburringSystemNative.ssp (their FMI 2.0 twins) bit for bit: the
+    same C sources on the same layer core, stepped through fmi3DoStep and fmi3Get/SetFloat64
+    instead of their FMI 2.0 counterparts."""
+    from orchestration.scenario.scenario import load
+    from orchestration.simulate import run as simulate
+    from orchestration.ssp.cell import SCENARIOS
+    if not (dist_system / "fmi3" / "DeburringSystemNative.ssp").exists():
+        pytest.skip("the native FMUs were not built (no C compiler)")
+    out = {}
+    for label, ssp in (("fmi2", "DeburringSystemNative.ssp"),
+                       ("fmi3", "fmi3/DeburringSystemNative.ssp")):
+        sc = load(SCENARIOS / "paper_native.toml")
+        sc.stop_time = 1.0
+        rec, _, used = simulate.run_one(sc, dist_system / ssp, tmp_path / f"{label}.csv",
+                                        algorithm=algorithm)
+        assert used == algorithm
+        out[label] = rec.result()
+    a, b = out["fmi2"], out["fmi3"]
+    assert a.dtype.names == b.dtype.names and len(a) == len(b) == 301
+    for name in a.dtype.names:
+        assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name
+    assert (tmp_path / "fmi2.csv").read_bytes() == (tmp_path / "fmi3.csv").read_bytes()

@@ -424,11 +424,12 @@ def task_overhead(a):
         return g
 
     def counted(calls):
-        def wrapped():
+        def wrapped():             # an FMI 2.0 instance's batched calls (Calls2), counted
             c = calls()
-            return c._replace(get_real=counting("fmi2GetReal", c.get_real),
-                              set_real=counting("fmi2SetReal", c.set_real),
-                              do_step=counting("fmi2DoStep", c.do_step))
+            c._get = counting("fmi2GetReal", c._get)
+            c._set = counting("fmi2SetReal", c._set)
+            c._step = counting("fmi2DoStep", c._step)
+            return c
         return wrapped
     loops: dict = {"plain": [], "empty": []}
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:

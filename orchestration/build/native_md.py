@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 
@@ -25,10 +25,13 @@ class Exchange:
     ``rates``: the number of states whose derivative is itself a state (the first ones of a
     second-order system): ``der(states[i])`` then has the unit of ``states[i + rates]``.
     ``leaves_out``: variables with no meaning in continuous time (a step's integrator, the
-    force held over a step and its Jacobian)."""
+    force held over a step and its Jacobian). ``feedthrough``: the outputs that depend
+    directly on inputs (output -> those inputs); every other output depends on the state
+    and the time only (``dependencies=""``)."""
     states: tuple[str, ...]
     rates: int
     leaves_out: tuple[str, ...]
+    feedthrough: dict = field(default_factory=dict)
 
 
 #: the roles with a Model Exchange FMU
@@ -38,7 +41,9 @@ EXCHANGE: dict[str, Exchange] = {
                 "dq_r[1]", "dq_r[2]", "dq_f[1]", "dq_f[2]", "dq_f[3]", "dq_f[4]"),
         rates=6,
         leaves_out=("h_max", "integrator", "force_jacobian", "t_s",
-                    *(f"dF_dx[{i}]" for i in range(1, 5)), *(f"dF_dv[{i}]" for i in range(1, 5)))),
+                    *(f"dF_dx[{i}]" for i in range(1, 5)), *(f"dF_dv[{i}]" for i in range(1, 5))),
+        # the torque the drives apply now: the input's, saturated, less the friction
+        feedthrough={"tau_applied[1]": ("tau[1]",), "tau_applied[2]": ("tau[2]",)}),
 }
 
 
@@ -117,7 +122,9 @@ def model_exchange_description(md: bytes, folder: Path, ex: Exchange) -> bytes:
                        ("InitialUnknowns", sorted(initial + ders, key=index.get))):
         el = ET.SubElement(ms, tag)
         for n in names:
-            ET.SubElement(el, "Unknown", {"index": str(index[n])})
+            u = ET.SubElement(el, "Unknown", {"index": str(index[n])})
+            if tag == "Outputs":
+                u.set("dependencies", " ".join(str(index[i]) for i in ex.feedthrough.get(n, ())))
     return _write(root)
 
 

@@ -69,8 +69,12 @@ class Master:
 
     def __init__(self, spec: SystemSpec, overrides: dict[str, dict[str, object]] | None = None,
                  algorithm: str | None = None, unpacked: Unpacked | None = None,
-                 step_timeout: float | None = None, logger: Logger | None = None):
+                 step_timeout: float | None = None, logger: Logger | None = None,
+                 solvers: dict | None = None):
         self.spec = spec
+        #: component -> the solver the master integrates its Model Exchange FMU with
+        #: (:class:`~orchestration.scenario.swaps.Solver`); the others are co-simulation
+        self.solvers = dict(solvers or {})
         if step_timeout is not None and not (math.isfinite(step_timeout) and step_timeout >= 0):
             raise SystemFileError(f"step timeout {step_timeout!r} s must be >= 0 (0: none)")
         #: wall-clock seconds allowed per macro step and per initialization call (None/0: none)
@@ -82,6 +86,7 @@ class Master:
         self.models = load_models(spec)
         problems = check_system(spec, self.models, self.overrides) + pymodules.collisions(
             {c.name: self.models[c.name].path for c in spec.components})
+        problems += self._solver_problems()
         for cname, params in self.overrides.items():
             if cname not in self.models:
                 problems.append(f"scenario sets parameters of unknown component {cname!r}")
@@ -123,6 +128,21 @@ class Master:
         self._stop_m: int | None = None
         #: the stepping loop's transfer plans (made afresh after initialization or a restore)
         self._plans: Plans | None = None
+
+    def _solver_problems(self) -> list[str]:
+        """A Model Exchange FMU needs a solver, a co-simulation one takes none."""
+        out = []
+        for c in self.spec.components:
+            md = self.models[c.name].md
+            name = Path(self.models[c.name].path).name
+            if c.name in self.solvers and md.modelExchange is None:
+                out.append(f"{c.name}: {name} is not a Model Exchange FMU: it takes no solver "
+                           f"(give its path alone: [components] {c.name} = \"{name}\")")
+            elif c.name not in self.solvers and md.coSimulation is None:
+                out.append(f"{name} is Model Exchange only: the master integrates it with the "
+                           f"solver its role names, e.g. [components] {c.name} = "
+                           f"{{fmu = \"{name}\", solver = \"rk4\", substeps = 4}}")
+        return out
 
     # ------------------------------------------------------------------ lifecycle
     def __enter__(self):
@@ -215,7 +235,7 @@ class Master:
             info = self.models[c.name]
             unzip = self.unpacked.folder(info.path, "FMU", c.name)
             inst = self._guarded(c.name, "instantiate", t0, open_instance, c.name, info, unzip,
-                                 self.logger, alarm=alarm)
+                                 self.logger, self.solvers.get(c.name), alarm=alarm)
             self.instances[c.name] = inst
             pymodules.loaded(c.name, info.path)
         for c in self.spec.components:
@@ -443,6 +463,9 @@ class Master:
         """Raise StateError unless every FMU can get, set and serialize its state."""
         for name, m in self.models.items():
             cs = m.md.coSimulation
+            if name in self.solvers:
+                raise StateError(f"{name} is a Model Exchange FMU the master integrates: "
+                                 "saving and restoring its state is not supported")
             if not (cs.canGetAndSetFMUstate and cs.canSerializeFMUstate):
                 flags = "canGetAndSetFMUstate / canSerializeFMUstate" if m.fmi_version == "2.0" \
                     else "canGetAndSetFMUState / canSerializeFMUState"

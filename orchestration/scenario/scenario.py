@@ -118,6 +118,9 @@ class Scenario:
     #: role -> another FMU file in it (``[components]``, ``--use``); per ablation variant too
     components: dict[str, Path] = field(default_factory=dict)
     ablation_components: dict[str, dict[str, Path]] = field(default_factory=dict)
+    #: (role, FMU path) -> how the master integrates that Model Exchange FMU (a table
+    #: ``Role = {fmu = ..., solver = ...}`` in ``[components]``)
+    solvers: dict = field(default_factory=dict)
     #: parameter values the swapped FMU lacks are errors, not warnings
     strict: bool = False
     #: acceptance criteria by variant ("full": the scenario's [expect])
@@ -197,7 +200,8 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
           use: dict[str, Path] | None = None) -> Scenario:
     records = component_records()
     base = path.parent if path is not None else Path(".")
-    swaps = {**parse_table(data.get("components"), base), **(use or {})}
+    solvers: dict = {}
+    swaps = {**parse_table(data.get("components"), base, solvers=solvers), **(use or {})}
     components = set(components or ["Plant", "Process", "Trajectory", "Controller", "Sensors"])
     unknown = set(data) - TOP_KEYS - components
     if unknown:
@@ -206,7 +210,7 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
                             f"component name {sorted(components)}"
                             + did_you_mean(first, TOP_KEYS | components))
     sc = Scenario(name=_typed("name", data.get("name", name), str), path=path,
-                  components=swaps)
+                  components=swaps, solvers=solvers)
     sc.description = _typed("description", data.get("description", ""), str)
     sc.system = _typed("system", data.get("system", sc.system), str)
     for section, keys in (("experiment", EXPERIMENT_KEYS), ("master", MASTER_KEYS),
@@ -260,7 +264,8 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
         if variant == "full":
             raise ScenarioError("[ablations.full]: 'full' names the scenario itself; choose "
                                 "another variant name")
-        own = parse_table(table.get("components"), base, f"[ablations.{variant}.components]")
+        own = parse_table(table.get("components"), base, f"[ablations.{variant}.components]",
+                          solvers=sc.solvers)
         if own:
             sc.ablation_components[variant] = own
         crit = table.get("expect", {})

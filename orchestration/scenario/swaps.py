@@ -45,14 +45,94 @@ def _fmu_path(where: str, role, value, base: Path) -> tuple[str, Path]:
     return role, path.resolve()
 
 
-def parse_table(table, base: Path, where: str = "[components]") -> dict[str, Path]:
+#: the solvers the master integrates a Model Exchange FMU with: the fixed-step classical
+#: Runge-Kutta method and scipy.integrate's error-controlled ones
+FIXED_STEP = ("rk4",)
+VARIABLE_STEP = ("RK45", "DOP853", "Radau", "BDF", "LSODA")
+SOLVERS = FIXED_STEP + VARIABLE_STEP
+SOLVER_KEYS = ("fmu", "solver", "substeps", "rtol", "atol", "max_step", "event_tol")
+
+
+@dataclass(frozen=True)
+class Solver:
+    """How the master integrates a Model Exchange FMU in a role (``[components] Role =
+    {fmu = "...", solver = "rk4", substeps = 4}``): ``method`` one of :data:`SOLVERS`;
+    ``substeps`` per communication step (rk4); ``rtol``, ``atol``, ``max_step`` (s) of a
+    variable-step solver; ``event_tol`` (s, relative to max(1, |t|)): the width to which a
+    state event is located."""
+    method: str = "rk4"
+    substeps: int = 1
+    rtol: float = 1e-6
+    atol: float = 1e-9
+    max_step: float | None = None
+    event_tol: float = 1e-12
+
+
+def _positive(where: str, key: str, value, integer: bool = False):
+    ok = isinstance(value, int) if integer else isinstance(value, (int, float))
+    if isinstance(value, bool) or not ok or not math.isfinite(value) or value <= 0:
+        kind = "an integer >= 1" if integer else "a number > 0"
+        raise ComponentError(f"{where}.{key} = {value!r}: expected {kind}")
+    return value if integer else float(value)
+
+
+def parse_solver(where: str, table: dict) -> Solver:
+    """The :class:`Solver` of a role's table (``where``: ``[components] Plant``); its keys
+    and values checked, each refusal naming the key."""
+    unknown = sorted(set(table) - set(SOLVER_KEYS))
+    if unknown:
+        from ..suggest import did_you_mean
+        raise ComponentError(f"{where}: unknown key {unknown[0]!r}; known: "
+                             f"{', '.join(SOLVER_KEYS)}" + did_you_mean(unknown[0], SOLVER_KEYS))
+    if "solver" not in table:
+        raise ComponentError(f"{where}: no solver: a table names the FMU and its solver, "
+                             f"solver = one of {', '.join(SOLVERS)} (a co-simulation FMU "
+                             "needs none: give its path alone)")
+    method = table["solver"]
+    if method not in SOLVERS:
+        from ..suggest import did_you_mean
+        raise ComponentError(f"{where}.solver = {method!r}: expected one of "
+                             f"{', '.join(SOLVERS)}" + (did_you_mean(method, SOLVERS)
+                                                        if isinstance(method, str) else ""))
+    kw: dict = {"method": method}
+    fixed = method in FIXED_STEP
+    for key in ("substeps",) if fixed else ("rtol", "atol", "max_step"):
+        if key in table:
+            kw[key] = _positive(where, key, table[key], integer=key == "substeps")
+    wrong = sorted(k for k in (("rtol", "atol", "max_step") if fixed else ("substeps",))
+                   if k in table)
+    if wrong:
+        raise ComponentError(f"{where}.{wrong[0]}: not a setting of solver {method!r} ("
+                             + ("a fixed-step solver: substeps" if fixed else
+                                "a variable-step solver: rtol, atol, max_step") + ")")
+    if "event_tol" in table:
+        kw["event_tol"] = _positive(where, "event_tol", table["event_tol"])
+    return Solver(**kw)
+
+
+def parse_table(table, base: Path, where: str = "[components]",
+                solvers: dict | None = None) -> dict[str, Path]:
     """``{"Controller": "My.fmu"}`` -> ``{"Controller": Path(base / "My.fmu")}``; paths
-    relative to ``base`` (the scenario file's folder)."""
+    relative to ``base`` (the scenario file's folder). A role's value may be a table
+    ``{fmu = "My.fmu", solver = "rk4", substeps = 4}``: a Model Exchange FMU and the solver
+    the master integrates it with, put in ``solvers`` ((role, path) -> :class:`Solver`)."""
     if table is None:
         return {}
     if not isinstance(table, dict):
         raise ComponentError(f"{where} must be a table of Role = \"path/to/file.fmu\"")
-    return dict(_fmu_path(where, r, v, base) for r, v in table.items())
+    out = {}
+    for r, v in table.items():
+        if isinstance(v, dict):
+            solver = parse_solver(f"{where} {r}", v)
+            if "fmu" not in v:
+                raise ComponentError(f"{where} {r}: no fmu: expected fmu = \"path/to/file.fmu\"")
+            role, path = _fmu_path(where, r, v["fmu"], base)
+            if solvers is not None:
+                solvers[(role, path)] = solver
+        else:
+            role, path = _fmu_path(where, r, v, base)
+        out[role] = path
+    return out
 
 
 def parse_use(items, base: Path = Path(".")) -> dict[str, Path]:
@@ -111,11 +191,13 @@ def _settable(var) -> bool:
 
 
 def fit(spec: SystemSpec, params: dict[str, dict[str, object]], swaps: dict[str, Path],
-        strict: bool = False) -> Fitted:
+        strict: bool = False, unconnected: tuple = ()) -> Fitted:
     """Put the FMUs ``swaps`` (role -> file) in their roles of ``spec`` and keep, of the
     SSP's bindings and of ``params`` (component -> values, changed in place), the values
     each swapped FMU has; the others are listed in :attr:`Fitted.not_applied` (with
-    ``strict``: a :class:`ComponentError`)."""
+    ``strict``: a :class:`ComponentError`). ``unconnected``: roles (the Model Exchange
+    FMUs the master integrates) whose connections into inputs they lack are dropped with a
+    warning (the force's Jacobian and its stamp have no meaning in continuous time)."""
     # lazy: parsing a scenario's swaps loads no FMI layer; a run needs it anyway
     out = Fitted()
     names = [c.name for c in spec.components]
@@ -143,6 +225,12 @@ def fit(spec: SystemSpec, params: dict[str, dict[str, object]], swaps: dict[str,
                 mine[k] = _value(f"{role}.{k}", mine[k], var)
         if not dropped:
             del out.not_applied[role]
+        if role in unconnected:
+            gone = [cn for cn in spec.connections if cn[2] == role and cn[3] not in info.vars]
+            if gone:
+                spec.connections = [cn for cn in spec.connections if cn not in gone]
+                out.warnings.append(f"{role} ({path.name}) has no input "
+                                    f"{', '.join(cn[3] for cn in gone)}: not connected")
     for role, values in out.not_applied.items():
         out.warnings.append(f"{role} ({swaps[role].name}) has no parameter "
                             f"{', '.join(sorted(values))}: not applied")

@@ -150,11 +150,14 @@ def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorit
     sc2 = Scenario(**{**sc.__dict__, "parameters": params})
     _apply_master_settings(spec, sc2)
     asked = {c: dict(v) for c, v in sc2.parameters.items()}
-    fitted = swaps.fit(spec, sc2.parameters, sc.components if components is None
-                             else components, strict=sc.strict)
+    used = sc.components if components is None else components
+    solvers = {role: sc.solvers[(role, path)] for role, path in used.items()
+               if (role, path) in sc.solvers}
+    fitted = swaps.fit(spec, sc2.parameters, used, strict=sc.strict,
+                       unconnected=tuple(solvers))
     swaps.warn_once(fitted.warnings, set() if warned is None else warned, sys.stderr)
     m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
-               step_timeout=step_timeout)
+               step_timeout=step_timeout, solvers=solvers)
     return Prepared(m, spec, asked)
 
 

@@ -86,7 +86,8 @@ class ModelInfo:
 
 def read_model(path: Path) -> ModelInfo:
     """Read an FMU's modelDescription into a :class:`ModelInfo` (safe extraction check).
-    Refused: an FMI 1.0 FMU and one without co-simulation (Model Exchange only)."""
+    Refused: an FMI 1.0 FMU and one of neither co-simulation nor Model Exchange (a Model
+    Exchange FMU runs with a solver its role names: the master checks that)."""
     check_zip(path, "FMU", "modelDescription.xml")
     version = _fmi_version(path)
     if version is not None and version not in ("2.0", "3.0"):
@@ -98,11 +99,8 @@ def read_model(path: Path) -> ModelInfo:
     except Exception as exc:  # noqa: BLE001
         raise SystemFileError(f"{path}: cannot read modelDescription.xml: {exc}") from None
     version = str(md.fmiVersion)
-    if md.coSimulation is None:
-        if md.modelExchange is not None:
-            raise SystemFileError(f"{Path(path).name} is Model Exchange only; the master runs "
-                                  "co-simulation FMUs only (an FMU that brings its own solver)")
-        raise SystemFileError(f"{path}: not a co-simulation FMU")
+    if md.coSimulation is None and md.modelExchange is None:
+        raise SystemFileError(f"{path}: neither a co-simulation nor a Model Exchange FMU")
     info = ModelInfo(path=path, md=md)
     fmi3 = version == "3.0"
     for v in md.modelVariables:

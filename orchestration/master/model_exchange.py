@@ -11,8 +11,8 @@ restarted at each communication point (the inputs jump there).
 Events, as FMI 2.0 (section 3.1) and FMI 3.0 (section 3.1) define them:
 
 * time events: the integration stops at ``nextEventTime`` (from the last event iteration);
-* state events: after each accepted integrator step the event indicators are read; a sign
-  change (or a zero left) brackets an event, located by bisection (rk4: the substep taken
+* state events: after each accepted integrator step the event indicators are read; one
+  going from > 0 to <= 0 or from < 0 to >= 0 (FMI 3.0's definition) brackets an event, located by bisection (rk4: the substep taken
   again with a shorter step; variable step: the solver's dense output) to ``event_tol`` s;
   the integration goes on from the bracket's right end, where the indicator has changed;
 * step events: ``completedIntegratorStep`` after each accepted step, its ``enterEventMode``;
@@ -236,7 +236,9 @@ class _ModelExchange:
         return "step" if enter else None
 
     def _crossed(self, z0, z1) -> bool:
-        return bool(np.any((z0 > 0) != (z1 > 0)) or np.any((z0 != 0) & (z1 == 0))) \
+        """A state event between indicators z0 and z1 (FMI 3.0, section 3.1.1): some
+        indicator goes from > 0 to <= 0 or from < 0 to >= 0 (one leaving 0 is none)."""
+        return bool(np.any(((z0 > 0) & (z1 <= 0)) | ((z0 < 0) & (z1 >= 0)))) \
             if self.nz else False
 
     def _locate(self, ta: float, tb: float, za, state_at):

@@ -1,7 +1,7 @@
 """FMI 3.0 FMUs in the master: Float32 variables converted both ways; fmi3DoStep's outputs
 (terminateSimulation ends the run cleanly at that FMU's step end, earlyReturn and
-eventHandlingNeeded are refused, each naming the FMU); Model Exchange only and FMI 1.0
-FMUs refused in a co-simulation engineer's words; a run with an FMI 3.0 controller saved
+eventHandlingNeeded are refused, each naming the FMU); a Model Exchange only FMU without a
+solver and an FMI 1.0 FMU refused in a co-simulation engineer's words; a run with an FMI 3.0 controller saved
 and resumed (fmi3GetFMUState + fmi3SerializeFMUState) equals one run bit for bit."""
 from __future__ import annotations
 
@@ -105,14 +105,16 @@ def test_model_exchange_only_and_fmi1_are_refused_by_name(flags3, dist, tmp_path
                                                                    "</ModelExchange>")])
     fmi1 = _rewritten(flags3, tmp_path / "Old.fmu", [('fmiVersion="3.0"', 'fmiVersion="1.0"')])
     for fmu in (me3, me2):
-        with pytest.raises(SystemFileError, match=f"^{fmu.name} is Model Exchange only; the "
-                           "master runs co-simulation FMUs only"):
-            read_model(fmu)
+        assert read_model(fmu).md.coSimulation is None      # read: it may take a solver
+        spec = _system([("A", fmu, {})])
+        with pytest.raises(SystemFileError, match=f"{fmu.name} is Model Exchange only: the "
+                           "master integrates it with the solver its role names"):
+            Master(spec)
     with pytest.raises(SystemFileError, match="an FMI 1.0 FMU; the master runs FMI 2.0 and "
                        "FMI 3.0 co-simulation FMUs"):
         read_model(fmi1)
-    assert main(["check-interface", "--role", "Controller", str(me3), "--dist", str(dist)]) == 2
-    assert "ME3.fmu is Model Exchange only" in capsys.readouterr().err
+    # its interface is the role's: it fits (the run then names the solver it needs)
+    assert main(["check-interface", "--role", "Controller", str(me2), "--dist", str(dist)]) == 0
 
 
 def test_save_state_and_resume_with_an_fmi3_controller(dist_system, tmp_path):

@@ -19,6 +19,7 @@ has the rows but no deburring figures, and no plot is drawn.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import math
 import os
@@ -436,6 +437,10 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                      stepping_wall_s=ctx["stepping_wall_s"],
                      instances=ctx.get("instances", {}),
                      components={r: str(p) for r, p in used.items()})
+            solved = {r: dataclasses.asdict(sc.solvers[(r, p)]) for r, p in used.items()
+                      if (r, p) in sc.solvers}
+            if solved:
+                s["solvers"] = solved
             if "terminated" in ctx:
                 s["terminated"] = ctx["terminated"]
             if pacer is not None:

@@ -549,13 +549,7 @@ class Instance3(Instance):
         self.fmu.fmi3FreeInstance(self.fmu.component)
 
 
-def open_instance(name: str, info: ModelInfo, unzipdir: Path, logger: Logger,
-                  solver=None) -> Instance:
-    """Load and instantiate the FMU of component ``name`` in its FMI version; with a
-    ``solver``, as Model Exchange, integrated by the master (:mod:`.model_exchange`)."""
-    if solver is not None:
-        from .model_exchange import InstanceME2, InstanceME3
-        cls = InstanceME3 if info.fmi_version == "3.0" else InstanceME2
-        return cls(name, info, unzipdir, logger, solver)
+def open_instance(name: str, info: ModelInfo, unzipdir: Path, logger: Logger) -> Instance:
+    """Load and instantiate the FMU of component ``name`` in its FMI version."""
     cls = Instance3 if info.fmi_version == "3.0" else Instance2
     return cls(name, info, unzipdir, logger)

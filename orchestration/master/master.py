@@ -1,5 +1,6 @@
 """The Master life cycle: an SSP system of FMI 2.0 and FMI 3.0 co-simulation FMUs, in any
-mix, stepped with fmpy.
+mix, stepped with fmpy; a Model Exchange FMU among them is integrated by the master with the
+solver given for its component (``solvers``, :mod:`.model_exchange`) and stepped as the others.
 
 :class:`Master` loads and checks the system (:mod:`.wiring`, :mod:`.pymodules`),
 instantiates the FMUs (:mod:`.instance`), binds parameters, initialises consistently
@@ -44,6 +45,7 @@ from ..ssp.wiring import check_system, load_models, recorded_columns
 from . import pymodules
 from .aborts import PENDING, Abort, Alarm, StepTimeout, shield, stepping, take_pending
 from .instance import Instance, Logger, open_instance, status_error, status_name
+from .model_exchange import open_model_exchange
 from .plan import Plans, exchanges
 
 
@@ -234,8 +236,13 @@ class Master:
         for c in self.spec.components:
             info = self.models[c.name]
             unzip = self.unpacked.folder(info.path, "FMU", c.name)
-            inst = self._guarded(c.name, "instantiate", t0, open_instance, c.name, info, unzip,
-                                 self.logger, self.solvers.get(c.name), alarm=alarm)
+            solver = self.solvers.get(c.name)
+            if solver is None:
+                inst = self._guarded(c.name, "instantiate", t0, open_instance, c.name, info,
+                                     unzip, self.logger, alarm=alarm)
+            else:
+                inst = self._guarded(c.name, "instantiate", t0, open_model_exchange, c.name,
+                                     info, unzip, self.logger, solver, alarm=alarm)
             self.instances[c.name] = inst
             pymodules.loaded(c.name, info.path)
         for c in self.spec.components:

@@ -372,3 +372,11 @@ class InstanceME3(_ModelExchange, Instance3):
 
     def _get_derivatives(self):
         self.fmu.getContinuousStateDerivatives(self._pdx, self.nx)
+
+
+def open_model_exchange(name: str, info: ModelInfo, unzipdir: Path, logger: Logger,
+                        solver: Solver) -> Instance:
+    """Load and instantiate the Model Exchange FMU of component ``name`` in its FMI version,
+    to be integrated with ``solver``."""
+    cls = InstanceME3 if info.fmi_version == "3.0" else InstanceME2
+    return cls(name, info, unzipdir, logger, solver)

@@ -10,8 +10,8 @@ model_exchange.py), FMI 2.0 and FMI 3.0:
   40^4 times smaller) to 1e-5 of each column's largest magnitude (measured 4.3e-6, on the
   fastest modal velocity dq_f[4]);
 * events on a bouncing ball (tests/master/bouncing/): the bounce times and apex heights of
-  h0, g and the restitution e exactly (state events located by bisection to 1e-12 s), a
-  time event, terminateSimulation ending the run;
+  h0, g and the restitution e (state events located by bisection: within 1e-10 s, measured
+  1.1e-11 s, rk4 and DOP853), a time event, terminateSimulation ending the run;
 * bad solver settings refused, each naming its key."""
 from __future__ import annotations
 
@@ -148,7 +148,7 @@ def test_state_events_are_the_analytic_bounces(ball_fmu, solver):
     # the bounces only: the ball leaving the floor (h from 0 to > 0) is no event
     seen = [t for t, kind in log if kind == "state"]
     assert len(seen) == len(want) == 6
-    assert np.abs(np.array(seen) - np.array(want)).max() < 1e-9
+    assert np.abs(np.array(seen) - np.array(want)).max() < 1e-10     # measured 1.1e-11
     assert res["Ball.bounces"][-1] == len(want)
     # the apex between bounce k and k+1 (sampled every 10 ms: within g (5 ms)^2 / 2)
     for k in range(len(want) - 1):

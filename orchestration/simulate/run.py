@@ -19,6 +19,7 @@ has the rows but no deburring figures, and no plot is drawn.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import math
 import os
@@ -150,11 +151,14 @@ def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorit
     sc2 = Scenario(**{**sc.__dict__, "parameters": params})
     _apply_master_settings(spec, sc2)
     asked = {c: dict(v) for c, v in sc2.parameters.items()}
-    fitted = swaps.fit(spec, sc2.parameters, sc.components if components is None
-                             else components, strict=sc.strict)
+    used = sc.components if components is None else components
+    solvers = {role: sc.solvers[(role, path)] for role, path in used.items()
+               if (role, path) in sc.solvers}
+    fitted = swaps.fit(spec, sc2.parameters, used, strict=sc.strict,
+                       unconnected=tuple(solvers))
     swaps.warn_once(fitted.warnings, set() if warned is None else warned, sys.stderr)
     m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
-               step_timeout=step_timeout)
+               step_timeout=step_timeout, solvers=solvers)
     return Prepared(m, spec, asked)
 
 
@@ -433,6 +437,10 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                      stepping_wall_s=ctx["stepping_wall_s"],
                      instances=ctx.get("instances", {}),
                      components={r: str(p) for r, p in used.items()})
+            solved = {r: dataclasses.asdict(sc.solvers[(r, p)]) for r, p in used.items()
+                      if (r, p) in sc.solvers}
+            if solved:
+                s["solvers"] = solved
             if "terminated" in ctx:
                 s["terminated"] = ctx["terminated"]
             if pacer is not None:

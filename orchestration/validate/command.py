@@ -47,9 +47,11 @@ def validate(args) -> int:
 
 
 def built_files(dist: Path) -> list[Path]:
-    """What ``deburr validate`` checks by default: every FMU and SSP the build wrote."""
-    return sorted((dist / "fmus").glob("*.fmu")) + sorted(dist.glob("*.fmu")) + \
-        sorted(dist.glob("*.ssp"))
+    """What ``deburr validate`` checks by default: every FMU and SSP the build wrote (the
+    FMI 3.0 ones in ``fmi3/``)."""
+    return (sorted((dist / "fmus").glob("*.fmu")) + sorted(dist.glob("*.fmu"))
+            + sorted(dist.glob("*.ssp")) + sorted((dist / "fmi3").glob("*.fmu"))
+            + sorted((dist / "fmi3").glob("*.ssp")))
 
 
 def check_interface(args) -> int:

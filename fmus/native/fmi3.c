@@ -17,6 +17,17 @@
  *   step (the state StepDiscarded: the FMU cannot go on, as fmi2GetBooleanStatus(
  *   fmi2Terminated) says in FMI 2.0);
  * - the logger has no instance name: the messages name the instance where they did.
+ *
+ * Compiled with FMI_CLOCKED (fmi3clocked.c), a sampled role's samples t0 + k T are the
+ * activations of an input clock (config.h MODEL_CLOCK_VR): a fixed periodic Clock whose
+ * interval is the period parameter (MODEL_CLOCK_PERIOD), with no shift from the start time;
+ * the FMU has an event mode (hasEventMode = true). Instantiated with eventModeUsed, it is
+ * in Event Mode after fmi3ExitInitializationMode, the importer activates the clock there
+ * and in every Event Mode at a sample instant (fmi3SetClock), ends a communication step at
+ * each instant, and fmi3DoStep takes the sample of the activation at the step's start: the
+ * same samples, from the same inputs, as the unclocked FMU takes. A step that holds an
+ * instant the importer did not activate is refused. Instantiated without event mode (an
+ * importer that knows no clocks), it samples on its own, as the unclocked FMU.
  */
 #include "fpcontract.h"
 
@@ -108,12 +119,22 @@ enum {
     ALLOWED_fmi3SetUInt64 = SETTABLE,
     ALLOWED_fmi3SetBoolean = SETTABLE,
     ALLOWED_fmi3SetBinary = SETTABLE,
+#ifdef FMI_CLOCKED
+    /* the input clock: activated in Event Mode, its interval and shift known from
+     * initialization on; the rest is refused (with a message) in any state but fatal */
+    ALLOWED_fmi3GetClock = STATE_EVENT_MODE,
+    ALLOWED_fmi3SetClock = STATE_EVENT_MODE,
+    ALLOWED_fmi3GetIntervalDecimal = STATE_INITIALIZATION_MODE | STATE_EVENT_MODE
+                                     | STEPPING,
+    ALLOWED_fmi3GetShiftDecimal = ALLOWED_fmi3GetIntervalDecimal,
+#else
     /* the FMU has no clock: every clock function is refused, in any state but fatal */
     ALLOWED_fmi3GetClock = NOT_FATAL,
     ALLOWED_fmi3SetClock = NOT_FATAL,
     ALLOWED_fmi3GetIntervalDecimal = NOT_FATAL,
-    ALLOWED_fmi3GetIntervalFraction = NOT_FATAL,
     ALLOWED_fmi3GetShiftDecimal = NOT_FATAL,
+#endif
+    ALLOWED_fmi3GetIntervalFraction = NOT_FATAL,
     ALLOWED_fmi3GetShiftFraction = NOT_FATAL,
     ALLOWED_fmi3SetIntervalDecimal = NOT_FATAL,
     ALLOWED_fmi3SetIntervalFraction = NOT_FATAL,
@@ -256,6 +277,14 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
     (void)requiredIntermediateVariables;
     (void)nRequiredIntermediateVariables;
     (void)intermediateUpdate;
+#ifdef FMI_CLOCKED
+    {
+        Instance *c = instantiate(0, instanceName, instantiationToken, loggingOn,
+                                  instanceEnvironment, logMessage);
+        if (c != NULL) c->event_mode_used = eventModeUsed ? 1 : 0;
+        return c;
+    }
+#else
     if (eventModeUsed) {
         early_error(instanceEnvironment, logMessage,
                     FMU_IDENTIFIER " has no event mode (hasEventMode = false)");
@@ -263,6 +292,7 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String instanceName, fmi3String ins
     }
     return instantiate(0, instanceName, instantiationToken, loggingOn, instanceEnvironment,
                        logMessage);
+#endif
 }
 
 fmi3Instance fmi3InstantiateScheduledExecution(fmi3String instanceName,
@@ -296,6 +326,9 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean tolera
     BEGIN_FUNCTION(fmi3EnterInitializationMode);
     (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
     c->now.v.time = startTime;          /* no output can have been read before */
+#ifdef FMI_CLOCKED
+    c->now.v.t_start = startTime;
+#endif
     c->now.v.state = STATE_INITIALIZATION_MODE;
     return fmi3OK;
 }
@@ -306,6 +339,8 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
     if (exit_initialization(c) != STATUS_OK) return fmi3Error;
 #ifdef FMI_MODEL_EXCHANGE
     c->now.v.state = STATE_EVENT_MODE;
+#elif defined(FMI_CLOCKED)
+    c->now.v.state = c->event_mode_used ? STATE_EVENT_MODE : STATE_STEP_COMPLETE;
 #else
     c->now.v.state = STATE_STEP_COMPLETE;
 #endif
@@ -316,6 +351,12 @@ fmi3Status fmi3EnterEventMode(fmi3Instance instance)
 {
     BEGIN_FUNCTION(fmi3EnterEventMode);
 #ifdef FMI_MODEL_EXCHANGE
+    c->now.v.state = STATE_EVENT_MODE;
+    return fmi3OK;
+#elif defined(FMI_CLOCKED)
+    if (!c->event_mode_used)
+        return (fmi3Status)fail(c, "%s: the instance was instantiated without event mode "
+                                "(eventModeUsed = false)", __func__);
     c->now.v.state = STATE_EVENT_MODE;
     return fmi3OK;
 #else
@@ -436,7 +477,14 @@ fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference valueRe
     return (fmi3Status)fail(c, "%s: the FMU has no variables of this type", __func__);
 }
 
-/* ------------------------------------------------------------------ clocks: none */
+/* ------------------------------------------------------------------ clocks */
+
+#ifdef FMI_CLOCKED
+#define NO_CLOCKS_MESSAGE "%s: the FMU's clock is a fixed periodic clock with a decimal " \
+    "interval and shift (fmi3GetIntervalDecimal, fmi3GetShiftDecimal)"
+#else
+#define NO_CLOCKS_MESSAGE "%s: the FMU has no clocks"
+#endif
 
 #define NO_CLOCKS(F, PARAMS, UNUSED) \
     fmi3Status F PARAMS \
@@ -444,8 +492,133 @@ fmi3Status fmi3SetBinary(fmi3Instance instance, const fmi3ValueReference valueRe
         BEGIN_FUNCTION(F); \
         UNUSED; \
         if (nValueReferences == 0) return fmi3OK; \
-        return (fmi3Status)fail(c, "%s: the FMU has no clocks", __func__); \
+        return (fmi3Status)fail(c, NO_CLOCKS_MESSAGE, __func__); \
     }
+
+#ifdef FMI_CLOCKED
+#include "sampling.h"
+
+/* the clock's interval T: the period parameter; its activations t_start + k T */
+#define CLOCK_PERIOD(c) ((c)->now.v.p[MODEL_CLOCK_PERIOD])
+
+/* 1 if every value reference is the clock's; else 0 with a message */
+static int only_the_clock(Instance *c, const char *fn, const fmi3ValueReference vr[], size_t n)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (vr[i] != MODEL_CLOCK_VR) {
+            fail(c, "%s: value reference %u is not a clock (the FMU's clock '%s' is %u)", fn,
+                 (unsigned)vr[i], MODEL_CLOCK_NAME, (unsigned)MODEL_CLOCK_VR);
+            return 0;
+        }
+    return 1;
+}
+
+/* 1 if t is an activation instant t_start + k T (within SAMPLE_TOL T, sampling.h) */
+static int is_instant(const Instance *c, double t)
+{
+    const double T = CLOCK_PERIOD(c), t0 = c->now.v.t_start;
+    return fabs(sample_time(t0, T, first_sample(t0, T, t)) - t) <= SAMPLE_TOL * T;
+}
+
+fmi3Status fmi3GetClock(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                        size_t nValueReferences, fmi3Clock values[])
+{
+    size_t i;
+    BEGIN_FUNCTION(fmi3GetClock);
+    ARRAY(valueReferences, nValueReferences);
+    ARRAY(values, nValueReferences);
+    if (!only_the_clock(c, __func__, valueReferences, nValueReferences)) return fmi3Error;
+    for (i = 0; i < nValueReferences; i++)
+        values[i] = c->now.v.clock_active ? fmi3ClockActive : fmi3ClockInactive;
+    return fmi3OK;
+}
+
+fmi3Status fmi3SetClock(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                        size_t nValueReferences, const fmi3Clock values[])
+{
+    size_t i;
+    char t[40], T[40];
+    BEGIN_FUNCTION(fmi3SetClock);
+    ARRAY(valueReferences, nValueReferences);
+    ARRAY(values, nValueReferences);
+    if (!only_the_clock(c, __func__, valueReferences, nValueReferences)) return fmi3Error;
+    for (i = 0; i < nValueReferences; i++) {
+        if (!values[i]) {
+            c->now.v.clock_active = 0;
+            c->now.v.tick_time = NAN;
+            continue;
+        }
+        if (configure(c)) return fmi3Error;       /* the period is a valid parameter */
+        if (!is_instant(c, c->now.v.time))
+            return (fmi3Status)fail(c, "%s: the clock '%s' activates at the start time plus "
+                                    "a multiple of T = %s s; t = %s s is no such instant",
+                                    __func__, MODEL_CLOCK_NAME,
+                                    repr_time(CLOCK_PERIOD(c), T), repr_time(c->now.v.time, t));
+        c->now.v.clock_active = 1;
+        c->now.v.tick_time = c->now.v.time;
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3GetIntervalDecimal(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                                  size_t nValueReferences, fmi3Float64 intervals[],
+                                  fmi3IntervalQualifier qualifiers[])
+{
+    size_t i;
+    BEGIN_FUNCTION(fmi3GetIntervalDecimal);
+    ARRAY(valueReferences, nValueReferences);
+    ARRAY(intervals, nValueReferences);
+    ARRAY(qualifiers, nValueReferences);
+    if (!only_the_clock(c, __func__, valueReferences, nValueReferences)) return fmi3Error;
+    if (nValueReferences > 0 && configure(c)) return fmi3Error;
+    for (i = 0; i < nValueReferences; i++) {
+        intervals[i] = CLOCK_PERIOD(c);
+        /* known from initialization on, and fixed from its end */
+        qualifiers[i] = c->now.v.state == STATE_INITIALIZATION_MODE ? fmi3IntervalChanged
+                                                                     : fmi3IntervalUnchanged;
+    }
+    return fmi3OK;
+}
+
+fmi3Status fmi3GetShiftDecimal(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                               size_t nValueReferences, fmi3Float64 shifts[])
+{
+    size_t i;
+    BEGIN_FUNCTION(fmi3GetShiftDecimal);
+    ARRAY(valueReferences, nValueReferences);
+    ARRAY(shifts, nValueReferences);
+    if (!only_the_clock(c, __func__, valueReferences, nValueReferences)) return fmi3Error;
+    for (i = 0; i < nValueReferences; i++) shifts[i] = 0.0;   /* from the start time */
+    return fmi3OK;
+}
+
+/* With eventModeUsed: 1 if the step [t, t + h) holds no activation instant but one at t
+ * that the importer activated; else 0 with a message (a step the layer refuses anyway, a
+ * non-finite or negative one, is left to it). No loop: a huge step is answered at once. */
+static int activated_within(Instance *c, double t, double h)
+{
+    const double T = CLOCK_PERIOD(c), t0 = c->now.v.t_start, tol = SAMPLE_TOL * T;
+    long long k;
+    double first, next;
+    char a[40], b[40], d[40], e[40];
+    if (!c->event_mode_used || !isfinite(t) || !isfinite(h) || h < 0) return 1;
+    k = first_sample(t0, T, t);
+    first = sample_time(t0, T, k);
+    next = sample_time(t0, T, k + 1);
+    if (first >= t + h - tol) return 1;                     /* none in the step */
+    if (fabs(first - t) <= tol && fabs(c->now.v.tick_time - t) <= tol
+        && next >= t + h - tol)
+        return 1;                                           /* the activated one at t */
+    if (fabs(first - t) <= tol && fabs(c->now.v.tick_time - t) <= tol) first = next;
+    fail(c, "fmi3DoStep: the step from t = %s s to %s s holds the instant %s s of the clock "
+         "'%s', which was not activated: with eventModeUsed the importer activates it "
+         "(fmi3SetClock in Event Mode) at every instant of its interval T = %s s and ends a "
+         "communication step there", repr_time(t, a), repr_time(t + h, b), repr_time(first, d),
+         MODEL_CLOCK_NAME, repr_time(T, e));
+    return 0;
+}
+#else
 NO_CLOCKS(fmi3GetClock, (fmi3Instance instance, const fmi3ValueReference valueReferences[],
                          size_t nValueReferences, fmi3Clock values[]),
           (void)valueReferences; (void)values)
@@ -457,14 +630,15 @@ NO_CLOCKS(fmi3GetIntervalDecimal, (fmi3Instance instance,
                                    size_t nValueReferences, fmi3Float64 intervals[],
                                    fmi3IntervalQualifier qualifiers[]),
           (void)valueReferences; (void)intervals; (void)qualifiers)
+NO_CLOCKS(fmi3GetShiftDecimal, (fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                                size_t nValueReferences, fmi3Float64 shifts[]),
+          (void)valueReferences; (void)shifts)
+#endif
 NO_CLOCKS(fmi3GetIntervalFraction, (fmi3Instance instance,
                                     const fmi3ValueReference valueReferences[],
                                     size_t nValueReferences, fmi3UInt64 counters[],
                                     fmi3UInt64 resolutions[], fmi3IntervalQualifier qualifiers[]),
           (void)valueReferences; (void)counters; (void)resolutions; (void)qualifiers)
-NO_CLOCKS(fmi3GetShiftDecimal, (fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                size_t nValueReferences, fmi3Float64 shifts[]),
-          (void)valueReferences; (void)shifts)
 NO_CLOCKS(fmi3GetShiftFraction, (fmi3Instance instance,
                                  const fmi3ValueReference valueReferences[],
                                  size_t nValueReferences, fmi3UInt64 counters[],
@@ -638,6 +812,9 @@ fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance, fmi3Boolean *discrete
     *valuesOfContinuousStatesChanged = fmi3False;
     *nextEventTimeDefined = fmi3False;
     *nextEventTime = 0.0;
+#ifdef FMI_CLOCKED
+    c->now.v.clock_active = 0;          /* the clocks are deactivated */
+#endif
     return fmi3OK;
 }
 
@@ -752,8 +929,15 @@ fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance, size_t *nConti
 
 fmi3Status fmi3EnterStepMode(fmi3Instance instance)
 {
+#ifdef FMI_CLOCKED
+    BEGIN_FUNCTION(fmi3EnterStepMode);
+    c->now.v.clock_active = 0;
+    c->now.v.state = STATE_STEP_COMPLETE;
+    return fmi3OK;
+#else
     BEGIN_FUNCTION(fmi3EnterStepMode);      /* never allowed: no event mode */
     return fmi3Error;
+#endif
 }
 
 fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
@@ -769,8 +953,15 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     NOT_NULL(terminateSimulation);
     NOT_NULL(earlyReturn);
     NOT_NULL(lastSuccessfulTime);
-    status = do_step(c, currentCommunicationPoint, communicationStepSize);
     *eventHandlingNeeded = fmi3False;
+    *earlyReturn = fmi3False;
+    *terminateSimulation = fmi3False;
+    *lastSuccessfulTime = c->now.v.time;
+#ifdef FMI_CLOCKED
+    if (!activated_within(c, currentCommunicationPoint, communicationStepSize))
+        return fmi3Error;
+#endif
+    status = do_step(c, currentCommunicationPoint, communicationStepSize);
     *earlyReturn = fmi3False;
     /* after a discarded step the FMU cannot go on (a host then stops) */
     *terminateSimulation = c->now.v.state == STATE_STEP_FAILED ? fmi3True : fmi3False;

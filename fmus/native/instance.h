@@ -16,7 +16,11 @@
  *
  * A layer compiled with FMI_MODEL_EXCHANGE (fmi2me.c, fmi3me.c) is the role's Model
  * Exchange FMU: the identity MODEL_ME_IDENTIFIER, MODEL_ME_GUID and the continuous state of
- * role.h (N_STATES, VR_DERIVATIVE0, model_derivatives, model_continuous_outputs).
+ * role.h (N_STATES, VR_DERIVATIVE0, model_derivatives, model_continuous_outputs). One
+ * compiled with FMI_CLOCKED (fmi3clocked.c) is a sampled role's FMI 3.0 FMU whose samples
+ * are the activations of an input clock: the identity MODEL_CLOCKED_IDENTIFIER,
+ * MODEL_CLOCKED_GUID, the clock MODEL_CLOCK_VR whose interval is the parameter
+ * MODEL_CLOCK_PERIOD (fmi3.c says how the clock is driven).
  */
 #ifndef DEBURR_NATIVE_INSTANCE_H
 #define DEBURR_NATIVE_INSTANCE_H
@@ -39,6 +43,14 @@
 /* every output is a function of the time, the state and the inputs at that instant */
 #define EVALUATES_ALWAYS 1
 #define EVALUATE model_continuous_outputs
+#elif defined(FMI_CLOCKED)
+#ifndef MODEL_CLOCK_VR
+#error "a clocked FMU needs the role's clock (config.h: MODEL_CLOCK_VR, MODEL_CLOCK_PERIOD)"
+#endif
+#define FMU_IDENTIFIER MODEL_CLOCKED_IDENTIFIER
+#define FMU_GUID MODEL_CLOCKED_GUID
+#define EVALUATES_ALWAYS MODEL_FEEDTHROUGH
+#define EVALUATE model_evaluate
 #else
 #define FMU_IDENTIFIER MODEL_IDENTIFIER
 #define FMU_GUID MODEL_GUID
@@ -95,6 +107,13 @@ typedef struct {
     double time;
     int stale;                   /* an input (or the time or the state) was set since the
                                     outputs were evaluated */
+#ifdef FMI_CLOCKED
+    double t_start;              /* the start time: the clock's activations are at
+                                    t_start + k T */
+    double tick_time;            /* the time of the last activation (NaN: none yet) */
+    int clock_active;            /* the clock is active (Event Mode, until
+                                    fmi3UpdateDiscreteStates) */
+#endif
 } Values;
 
 /* an FMU state: the values, the Strings, the setup if the parameters were validated */
@@ -114,6 +133,10 @@ typedef struct {
     void *env;                   /* the host's componentEnvironment / instanceEnvironment */
     HostLogger logger;
     int logging_on;
+#ifdef FMI_CLOCKED
+    int event_mode_used;         /* instantiated with eventModeUsed: the host activates the
+                                    clock */
+#endif
 } Instance;
 
 /* the host's logger called with a message of this status and category */
@@ -224,6 +247,11 @@ static void defaults(Instance *c)
     v->time = 0.0;
     v->stale = 1;
     v->state = STATE_INSTANTIATED;
+#ifdef FMI_CLOCKED
+    v->t_start = 0.0;
+    v->tick_time = NAN;
+    v->clock_active = 0;
+#endif
     unconfigure(c);
 }
 

@@ -123,7 +123,7 @@ def build_folder(folder: Path, name: str, dest: Path, cc: list[str] | None = Non
     lib = f"{name}{fmpy.sharedLibraryExtension}"
     platform = fmpy.platform if fmi_version == 2 else fmpy.platform_tuple
     # the layer's files a C file includes (fmi2me.c includes fmi2.c) travel with it
-    includes = {"fmi2me.c": ["fmi2.c"], "fmi3me.c": ["fmi3.c"]}
+    includes = {"fmi2me.c": ["fmi2.c"], "fmi3me.c": ["fmi3.c"], "fmi3clocked.c": ["fmi3.c"]}
     carried = sources + [f for s in sources for f in includes.get(s, [])]
     dest.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"deburr_{name}_") as tmp:
@@ -150,11 +150,13 @@ def build_folder(folder: Path, name: str, dest: Path, cc: list[str] | None = Non
 
 
 def build_twin(role: str, dest: Path, cc: list[str] | None = None, *, fmi_version: int = 3,
-               model_exchange: bool = False) -> Path:
+               model_exchange: bool = False, clocked: bool = False) -> Path:
     """A native role as another FMU from the same C sources: ``dest/<Role>Native.fmu`` in
-    FMI 3.0 co-simulation (``fmi_version`` 3), or its Model Exchange FMU
-    ``dest/<Role>NativeME.fmu`` (FMI 2.0 or 3.0; roles of :data:`native_md.EXCHANGE`), the
-    modelDescription derived from the role's FMI 2.0 one (:mod:`.native_md`)."""
+    FMI 3.0 co-simulation (``fmi_version`` 3), its Model Exchange FMU
+    ``dest/<Role>NativeME.fmu`` (FMI 2.0 or 3.0; roles of :data:`native_md.EXCHANGE`), or its
+    clocked FMI 3.0 FMU ``dest/<Role>NativeClocked.fmu`` (roles of
+    :data:`native_md.CLOCKED`), the modelDescription derived from the role's FMI 2.0 one
+    (:mod:`.native_md`)."""
     if role not in NATIVE_ROLES:
         raise BuildError(f"no native FMU for the role {role!r}; known: "
                          f"{', '.join(NATIVE_ROLES)}")
@@ -167,9 +169,16 @@ def build_twin(role: str, dest: Path, cc: list[str] | None = None, *, fmi_versio
                              f"{', '.join(native_md.EXCHANGE)}")
         md = native_md.model_exchange_description(md, folder, native_md.EXCHANGE[role])
         name = native_md.config_value(folder, "MODEL_ME_IDENTIFIER")
+    if clocked and (fmi_version != 3 or role not in native_md.CLOCKED):
+        raise BuildError(f"the role {role!r} has no clocked FMU; those that have: "
+                         f"{', '.join(native_md.CLOCKED)} (FMI 3.0)")
     sources = None
     if fmi_version == 3:
         md, sources = native_md.fmi3_description(md)
+    if clocked:
+        md, _ = native_md.clocked_description(md, folder, native_md.CLOCKED[role])
+        name = native_md.config_value(folder, "MODEL_CLOCKED_IDENTIFIER")
+        sources = ["fmi3clocked.c" if f == "fmi3.c" else f for f in sources]
     return build_folder(folder, name, dest, cc, md=md, sources=sources, fmi_version=fmi_version)
 
 
@@ -196,8 +205,9 @@ FMI3_FOLDER = "fmi3"
 
 def build_twins(dist: Path, roles=None) -> list[Path]:
     """The native roles' other FMUs, if a C compiler is found (else none, silently:
-    :func:`build_native` said so): each as FMI 3.0 co-simulation in ``dist/fmi3``, and the
-    Model Exchange FMUs in FMI 2.0 (``dist/fmus``) and FMI 3.0 (``dist/fmi3``)."""
+    :func:`build_native` said so): each as FMI 3.0 co-simulation in ``dist/fmi3``, the
+    Model Exchange FMUs in FMI 2.0 (``dist/fmus``) and FMI 3.0 (``dist/fmi3``), and the
+    clocked FMI 3.0 FMUs (``dist/fmi3``)."""
     wanted = [r for r in NATIVE_ROLES if roles is None or r in roles]
     cc = find_c_compiler()
     if cc is None or not wanted:
@@ -206,4 +216,6 @@ def build_twins(dist: Path, roles=None) -> list[Path]:
     for r in (r for r in wanted if r in native_md.EXCHANGE):
         out.append(build_twin(r, dist / "fmus", cc, fmi_version=2, model_exchange=True))
         out.append(build_twin(r, dist / FMI3_FOLDER, cc, model_exchange=True))
+    for r in (r for r in wanted if r in native_md.CLOCKED):
+        out.append(build_twin(r, dist / FMI3_FOLDER, cc, clocked=True))
     return out

@@ -220,6 +220,37 @@ def fmi3_description(md: bytes) -> tuple[bytes, list[str]]:
     return _write(root), sources
 
 
+#: the roles with a clocked FMI 3.0 FMU (fmus/native/fmi3clocked.c): the description of
+#: their input clock
+CLOCKED: dict[str, str] = {
+    "controller": "the samples of the control law: a fixed periodic clock of interval T "
+                  "(300 Hz by default), activated by the importer",
+}
+
+
+def clocked_description(md3: bytes, folder: Path, clock_doc: str) -> tuple[bytes, list[str]]:
+    """The FMI 3.0 modelDescription of a sampled role's clocked FMU from its FMI 3.0 one
+    (:func:`fmi3_description`): the identity of config.h (MODEL_CLOCKED_IDENTIFIER,
+    MODEL_CLOCKED_GUID), an event mode, the input Clock MODEL_CLOCK_VR (``fixed``, no
+    ``intervalDecimal``: its interval is the period parameter, which the importer reads with
+    fmi3GetIntervalDecimal), and the layer fmi3clocked.c. The other variables are not
+    clocked: they keep their FMI 3.0 forms, so that a host may set and get them at any
+    communication point, and the outputs change only at the clock's activations."""
+    root = ET.fromstring(md3)
+    ident = config_value(folder, "MODEL_CLOCKED_IDENTIFIER")
+    root.set("modelName", ident)
+    root.set("instantiationToken", config_value(folder, "MODEL_CLOCKED_GUID"))
+    cs = root.find("CoSimulation")
+    cs.set("modelIdentifier", ident)
+    cs.set("hasEventMode", "true")
+    ET.SubElement(root.find("ModelVariables"), "Clock", {
+        "name": config_value(folder, "MODEL_CLOCK_NAME"),
+        "valueReference": config_value(folder, "MODEL_CLOCK_VR"),
+        "description": clock_doc, "causality": "input", "variability": "discrete",
+        "intervalVariability": "fixed"})
+    return _write(root), []
+
+
 def build_description(model_identifier: str, sources: list[str]) -> bytes:
     """sources/buildDescription.xml of an FMI 3.0 source FMU: its C files, C99."""
     root = ET.Element("fmiBuildDescription", {"fmiVersion": "3.0"})

@@ -21,6 +21,7 @@ from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFr
 from fmpy.fmi3 import FMU3Slave
 
 from ..ssp.wiring import ModelInfo
+from .clocks import MAX_UPDATES, Schedule, input_clocks, read_timing
 
 try:
     from fmpy.logging import addLoggerProxy
@@ -290,6 +291,10 @@ class Instance:
         self.initialized = False      # out of initialization mode: Terminate allowed
         self.events: list[str] = []   # life cycle: instantiated, terminated, freed, ...
         self.fmu = None
+        #: when its input clocks are active (FMI 3.0, :mod:`.clocks`); None: it has none
+        self.schedule: Schedule | None = None
+        self.in_event = False         # in Event Mode (a clocked FMU at an activation)
+        self.event_mode_used = False  # instantiated with eventModeUsed (FMI 3.0)
 
     def _load(self, cls, unzipdir: Path):
         md = self.info.md
@@ -452,8 +457,9 @@ _PY3 = {"Float64": float, "Float32": float, "Int8": int, "UInt8": int, "Int16": 
 
 
 class Instance3(Instance):
-    """An FMI 3.0 co-simulation FMU (fmpy's FMU3Slave), instantiated without event mode
-    and without early return: the master steps it as an FMI 2.0 one."""
+    """An FMI 3.0 co-simulation FMU (fmpy's FMU3Slave), instantiated without early return,
+    and without event mode unless it has input clocks (:mod:`.clocks`): the master steps it
+    as an FMI 2.0 one, entering Event Mode at its clocks' activations."""
     version = "3.0"
 
     def __init__(self, name: str, info: ModelInfo, unzipdir: Path, logger: Logger):
@@ -462,8 +468,9 @@ class Instance3(Instance):
         self._start_time = 0.0
         self._by_vr = {v.vr: v for v in info.vars.values()}
         self._sizes = info.sizes
-        self.fmu.instantiate(loggingOn=True, eventModeUsed=False, earlyReturnAllowed=False,
-                             logMessage=logger.fmi3_logger(name))
+        self.event_mode_used = bool(input_clocks(info))
+        self.fmu.instantiate(loggingOn=True, eventModeUsed=self.event_mode_used,
+                             earlyReturnAllowed=False, logMessage=logger.fmi3_logger(name))
         self.alive = True
         self.events.append("instantiated")
 
@@ -482,6 +489,33 @@ class Instance3(Instance):
     def exit_initialization_mode(self):
         self.fmu.exitInitializationMode()
         self.initialized = True
+        self.in_event = self.event_mode_used     # the initial Event Mode
+
+    # ------------------------------------------------------------ clocks
+    def clock_timing(self) -> tuple[list[float], list[float]]:
+        """In initialization mode: the intervals and shifts of its input clocks."""
+        return read_timing(self.fmu, input_clocks(self.info))
+
+    def activate(self, vrs: list[int]):
+        """Enter Event Mode (unless in it) and activate the clocks ``vrs``."""
+        if not self.in_event:
+            self.fmu.enterEventMode()
+            self.in_event = True
+        self.fmu.setClock(vrs, [True] * len(vrs))
+
+    def end_event(self) -> bool:
+        """Update the discrete states until no further update is needed, then enter Step
+        Mode; True if the FMU asked to end the simulation."""
+        for _ in range(MAX_UPDATES):
+            again, terminate, *_ = self.fmu.updateDiscreteStates()
+            if terminate or not again:
+                break
+        else:
+            raise RuntimeError(f"the discrete states did not settle within {MAX_UPDATES} "
+                               "updates at one event (discreteStatesNeedUpdate stays true)")
+        self.fmu.enterStepMode()
+        self.in_event = False
+        return bool(terminate)
 
     # ------------------------------------------------------------ values
     def _typed(self, keys) -> dict[str, list[int]]:

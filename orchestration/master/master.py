@@ -44,6 +44,7 @@ from ..ssp.ssd import SystemSpec
 from ..ssp.wiring import check_system, load_models, recorded_columns
 from . import pymodules
 from .aborts import PENDING, Abort, Alarm, StepTimeout, shield, stepping, take_pending
+from .clocks import clock_problems, make_schedule
 from .instance import Instance, Logger, open_instance, status_error, status_name
 from .model_exchange import open_model_exchange
 from .plan import Plans, exchanges
@@ -89,6 +90,8 @@ class Master:
         problems = check_system(spec, self.models, self.overrides) + pymodules.collisions(
             {c.name: self.models[c.name].path for c in spec.components})
         problems += self._solver_problems()
+        for c in spec.components:
+            problems += clock_problems(c.name, self.models[c.name], c.name in self.solvers)
         for cname, params in self.overrides.items():
             if cname not in self.models:
                 problems.append(f"scenario sets parameters of unknown component {cname!r}")
@@ -130,6 +133,8 @@ class Master:
         self._stop_m: int | None = None
         #: the stepping loop's transfer plans (made afresh after initialization or a restore)
         self._plans: Plans | None = None
+        #: (component, instance) of the FMUs with input clocks (:mod:`.clocks`)
+        self._clocked: list[tuple[str, Instance]] = []
 
     def _solver_problems(self) -> list[str]:
         """A Model Exchange FMU needs a solver, a co-simulation one takes none."""
@@ -254,12 +259,53 @@ class Master:
                           alarm=alarm)
             self._guarded(c.name, "enterInitializationMode", t0, inst.enter_initialization_mode,
                           alarm=alarm)
+            if inst.event_mode_used:
+                self._read_clocks(c.name, inst, t0, alarm)
         alarm.arm()
         self._initial_exchange(t0)
         alarm.disarm()
         for name, inst in self.instances.items():
             self._guarded(name, "exitInitializationMode", t0, inst.exit_initialization_mode,
                           alarm=alarm)
+
+    def _read_clocks(self, name: str, inst: Instance, t0: float, alarm):
+        """The schedule of an FMU's input clocks, read in initialization mode."""
+        intervals, shifts = self._guarded(name, "fmi3GetIntervalDecimal", t0, inst.clock_timing,
+                                          alarm=alarm)
+        try:
+            inst.schedule = make_schedule(name, self.models[name], intervals, shifts,
+                                          self.h[name])
+        except ValueError as exc:
+            raise MasterError(str(exc), name, t0) from None
+        self._clocked.append((name, inst))
+
+    def _activate(self, m: int, t: float):
+        """At micro step ``m``: Event Mode for every clocked FMU whose clocks are due at
+        this communication point of its own, and their activation (:mod:`.clocks`)."""
+        changes = self._plans.changes
+        for name, inst in self._clocked:
+            every = self.every[name]
+            due = inst.schedule.due(m // every) if m % every == 0 else None
+            if due:
+                try:
+                    inst.activate(due)
+                except Exception as exc:  # noqa: BLE001
+                    self._fail(name, "fmi3SetClock", exc, t)
+                changes[name] += 1          # its outputs are those of the activation
+
+    def _end_events(self, m: int, t: float):
+        """Leave Event Mode (the discrete states updated) before the FMUs step; an FMU
+        asking to end the simulation there ends it as fmi3DoStep's terminateSimulation."""
+        for name, inst in self._clocked:
+            if not inst.in_event:
+                continue
+            try:
+                terminate = inst.end_event()
+            except Exception as exc:  # noqa: BLE001
+                self._fail(name, "fmi3UpdateDiscreteStates", exc, t)
+            if terminate and self._stop_m is None:
+                self._stop_m = m
+                self.terminated = (name, t)
 
     def _initial_exchange(self, t0: float):
         """Exchange in dependency order until the initial values are consistent: in
@@ -374,6 +420,8 @@ class Master:
         if self._plans is None:
             self._make_plans()
         actions, steps, rows = self._plans.for_phase(m % self.N, record is not None)
+        if self._clocked:
+            self._activate(m, t)
         self._transfer(actions, t)
         if record is not None:
             if rows is None:
@@ -383,6 +431,10 @@ class Master:
                 for r, k in zip(rows, self._record_len):
                     row += r.vals[:k]
                 record(t, row)
+        if self._clocked:
+            self._end_events(m, t)
+            if self._stop_m == m:
+                return                      # a clocked FMU ended the simulation at t
         changes = self._plans.changes
         for name, component, h, fn, real, no_prior, extra, flags in steps:
             changes[name] += 1
@@ -410,9 +462,9 @@ class Master:
                               "earlyReturnAllowed = false)", name, t)
         if event:
             raise MasterError(f"{name} needs event handling after fmi3DoStep at t = {t:.9g} s "
-                              "(eventHandlingNeeded): the master steps co-simulation FMUs "
-                              "without event mode (eventModeUsed = false) and cannot handle "
-                              "events", name, t)
+                              "(eventHandlingNeeded): the master enters a co-simulation FMU's "
+                              "Event Mode only at the activations of its periodic input "
+                              "clocks, and cannot handle other events", name, t)
         if terminate and self._stop_m is None:
             self._stop_m = m + self.every[name]
             self.terminated = (name, self.time_at(self._stop_m))
@@ -461,6 +513,8 @@ class Master:
         outputs are those of the current instant (what the next step will also see)."""
         if self._plans is None:
             self._make_plans()
+        if self._clocked:
+            self._activate(self.m, self.t)
         self._transfer(self._plans.for_phase(self.m % self.N, False).actions, self.t)
 
     # ------------------------------------------------------------------ state

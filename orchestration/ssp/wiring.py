@@ -77,7 +77,9 @@ class ModelInfo:
 
     @property
     def inputs(self):
-        return [v for v in self.vars.values() if v.causality == "input"]
+        """The input signals (an FMI 3.0 input clock is none: the master activates it,
+        orchestration/master/clocks.py)."""
+        return [v for v in self.vars.values() if v.causality == "input" and v.type != "Clock"]
 
     @property
     def outputs(self):

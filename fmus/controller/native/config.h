@@ -81,4 +81,12 @@ enum { CALC_MARGIN = 0, CALC_VARIATION, CALC_RATIO, CALC_MAX_REAL, CALC_MAX_RHO 
 /* model_step refuses an input that is not finite itself (fmus/sampling.py check_step) */
 #define MODEL_STEP_CHECKS_INPUTS 1
 
+/* the clocked FMI 3.0 FMU (fmus/native/fmi3clocked.c): the samples t0 + k T are the
+ * activations of the input clock 'sample', whose interval is the parameter T */
+#define MODEL_CLOCKED_IDENTIFIER "ControllerNativeClocked"
+#define MODEL_CLOCKED_GUID "{1f0e3c52-7d3b-5b8e-9a40-3c1d2b6f8e71}"
+#define MODEL_CLOCK_VR 1000
+#define MODEL_CLOCK_NAME "sample"
+#define MODEL_CLOCK_PERIOD VR_T
+
 #endif

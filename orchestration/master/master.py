@@ -461,10 +461,13 @@ class Master:
                               "support early return (it instantiates FMI 3.0 FMUs with "
                               "earlyReturnAllowed = false)", name, t)
         if event:
+            why = ("the master enters its Event Mode only at the activations of its periodic "
+                   "input clocks, and cannot handle other events"
+                   if self.instances[name].event_mode_used else
+                   "the master steps co-simulation FMUs without event mode (eventModeUsed = "
+                   "false) but at their input clocks' activations, and cannot handle events")
             raise MasterError(f"{name} needs event handling after fmi3DoStep at t = {t:.9g} s "
-                              "(eventHandlingNeeded): the master enters a co-simulation FMU's "
-                              "Event Mode only at the activations of its periodic input "
-                              "clocks, and cannot handle other events", name, t)
+                              f"(eventHandlingNeeded): {why}", name, t)
         if terminate and self._stop_m is None:
             self._stop_m = m + self.every[name]
             self.terminated = (name, self.time_at(self._stop_m))

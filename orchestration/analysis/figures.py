@@ -50,6 +50,20 @@ def vibration(res, window: float = 0.25) -> np.ndarray:
     return np.hypot(*out)
 
 
+def summary_window(summary: dict, stop_time: float) -> tuple[dict, str]:
+    """The keyword arguments of :func:`summarize` for a run to ``stop_time``: a scenario's
+    ``[summary]`` with ``t_from`` at most half the stop time (a run shorter than twice
+    ``t_from`` is measured over its second half), and the note saying so ("" if not
+    shortened). The one rule of ``deburr simulate`` and of a study's cases."""
+    kw = dict(summary)
+    t_from = kw.get("t_from", DEFAULT_T_FROM)
+    if t_from <= stop_time / 2:
+        return kw, ""
+    kw["t_from"] = stop_time / 2
+    return kw, (f"deburr: note: the figures are measured over t >= {kw['t_from']:g} s (half "
+                f"the stop time {stop_time:g} s), not t >= {t_from:g} s ([summary] t_from)")
+
+
 def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFAULT_T_FROM,
               skip_after_change: float = 0.5) -> dict:
     """The figures of the paper scenario, measured over t >= t_from."""

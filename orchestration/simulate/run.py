@@ -326,19 +326,6 @@ def close_prepared(prepared) -> None:
         p.master.close()
 
 
-def summary_window(sc: Scenario) -> tuple[dict, str]:
-    """The keyword arguments of :func:`report.summarize`: the scenario's ``[summary]``
-    with ``t_from`` at most half the stop time (a run shorter than twice ``t_from`` is
-    measured over its second half), and the note saying so ("" if not shortened)."""
-    kw = dict(sc.summary)
-    t_from = kw.get("t_from", report.DEFAULT_T_FROM)
-    if t_from <= sc.stop_time / 2:
-        return kw, ""
-    kw["t_from"] = sc.stop_time / 2
-    return kw, (f"deburr: note: the figures are measured over t >= {kw['t_from']:g} s (half "
-                f"the stop time {sc.stop_time:g} s), not t >= {t_from:g} s ([summary] t_from)")
-
-
 class VariantsFailed(MasterError):
     """One or more variants of a scenario failed (the others ran): exit code 4."""
 
@@ -386,7 +373,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     with interrupt_handlers(), tempfile.TemporaryDirectory(prefix="deburr_run_") as tmp:
         unpacked = Unpacked(Path(tmp))    # every variant runs the same extracted FMUs
         todo = prepare_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
-        window, note = summary_window(sc)
+        window, note = report.summary_window(sc.summary, sc.stop_time)
         for k, (label, ov) in enumerate(variants):
             stem = sc.name if label == "full" else f"{sc.name}__{label}"
             csv_path = out / f"{stem}{suffix}"

@@ -16,6 +16,7 @@ import sys
 import time
 from pathlib import Path
 
+from ..analysis.figures import summary_window
 from ..master.aborts import Interrupted
 from ..scenario import scenario as scen
 from ..ssp.archive import SystemFileError
@@ -75,6 +76,9 @@ def run_study(study_path: Path, out: Path, dist: Path, workers: int | None = Non
     run_id = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
     print(f"{st.name}: {len(cases)} cases, {len(cases) - len(todo)} done before, "
           f"{len(todo)} to run", file=sys.stderr)
+    note = summary_window(cases[0].scenario.summary, cases[0].scenario.stop_time)[1]
+    if note:
+        print(note, file=sys.stderr)
     old_term = signal.signal(signal.SIGTERM, signal.default_int_handler)
     lost = 0
     try:

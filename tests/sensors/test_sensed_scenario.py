@@ -85,7 +85,7 @@ def test_the_delayed_experiment_holds_the_force_and_feeds(dist_system, tmp_path)
     crits = sc.expect["all_with_delay"]
     assert {c.key for c in crits} == {c.key for c in sc.expect["full"]}
     rec, fig, _ = run.run_one(sc, dist_system / sc.system, tmp_path / "d.npy", overrides=ov)
-    window, _ = run.summary_window(sc)
+    window, _ = report.summary_window(sc.summary, sc.stop_time)
     s = report.summarize(rec.result(), fig["Controller.lambda_d"], fig["Trajectory.f_td"],
                          fig["Trajectory.b3"], **window)
     outcomes = expect.check(sc, {"all_with_delay": {**s, "status": "ok"}})

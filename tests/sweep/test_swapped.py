@@ -1,0 +1,50 @@
+"""A study's cases against ``deburr simulate --set`` with the same values: a run shorter
+than twice ``[summary] t_from``, measured over the window of ``deburr simulate``."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from orchestration.cli import main as cli
+from orchestration.sweep import results as R
+from orchestration.sweep import run as command
+
+from .conftest import ROOT, write_study
+
+
+def _simulate(scenario: Path, out: Path, dist: Path, stop: str, *extra) -> tuple[dict, bytes]:
+    """``deburr simulate`` of one case: its figures and its CSV."""
+    assert cli.main(["simulate", str(scenario), "--out", str(out), "--dist", str(dist),
+                     "--no-ablations", "--quiet", "--stop-time", stop, *extra]) == 0
+    name = json.loads(next(out.glob("*.json")).read_text())
+    return name["variants"]["full"], next(out.glob("*.csv")).read_bytes()
+
+
+def _same_as_simulate(out: Path, row: dict, full: dict, csv: bytes | None = None) -> None:
+    """The case's figures are ``deburr simulate``'s, bit for bit (JSON floats are exact)."""
+    assert row["status"] == "ok", row["message"]
+    summary = json.loads((out / "cases" / f"{row['case']}.json").read_text())["summary"]
+    assert summary and set(summary) <= set(full)
+    for k, v in summary.items():
+        assert full[k] == v, k
+    if csv is not None:
+        assert (out / "cases" / f"{row['case']}.csv").read_bytes() == csv
+
+
+def test_short_study_measures_the_window_of_simulate(tmp_path, cell_system, dist_system,
+                                                      cluster):
+    # the paper scenario (t_from = 2 s) stopped at 3 s: both measure over t >= 1.5 s
+    text = (ROOT / "scenarios" / "paper_simulation.toml").read_text()
+    scenario = tmp_path / "paper.toml"
+    scenario.write_text(text if cell_system == "DeburringSystem.ssp"
+                        else f'system = "{cell_system}"\n' + text)
+    p = write_study(tmp_path, 'stop_time = 3.0\n[grid]\n"Controller.K_p" = [200.0]\n',
+                    scenario=scenario.name)
+    out = tmp_path / "out"
+    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                             quiet=True, plot=False) == 0
+    [row] = R.read_table(out / "study.csv")
+    full, _ = _simulate(scenario, tmp_path / "sim", dist_system, "3",
+                        "--set", "Controller.K_p=200.0")
+    assert full["t_from"] == 1.5
+    _same_as_simulate(out, row, full)

@@ -1,7 +1,7 @@
 """A study's cases: the expansion of its grid, zip and random tables, each case checked as
 ``deburr simulate --set`` checks its values, and each case's id: a hash of its full
-settings (the scenario as loaded with the case's values) and of the system file's
-contents, so that a case already computed is recognised whatever its place in the study."""
+settings (the scenario as loaded with the case's values), of the system file's contents
+and of each swapped FMU's, so that a case already computed is recognised whatever its place in the study."""
 from __future__ import annotations
 
 import dataclasses
@@ -13,8 +13,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..jsonsafe import jsonsafe
 from ..scenario import scenario as scen
 from ..scenario.scenario import Scenario, ScenarioError
+from ..ssp.archive import content_hash
 from .study import Study, StudyError
 
 
@@ -62,15 +64,22 @@ def combinations(st: Study) -> list[dict]:
 
 def settings(sc: Scenario) -> dict:
     """What a case computes from: every setting of the loaded scenario but its name, file,
-    description and ablations (a case runs the scenario alone)."""
+    description and ablations (a case runs the scenario alone), as JSON (a swapped FMU's
+    path as a string, a solver under ``"<role>=<path>"``)."""
     d = dataclasses.asdict(sc)
     for k in ("name", "path", "description", "ablations"):
         d.pop(k)
-    return d
+    d["solvers"] = {f"{r}={p}": dataclasses.asdict(s) for (r, p), s in sc.solvers.items()}
+    return jsonsafe(d)
 
 
-def settings_hash(sc: Scenario, system_hash: str) -> str:
-    blob = json.dumps({"settings": settings(sc), "system": system_hash}, sort_keys=True)
+def settings_hash(sc: Scenario, system_hash: str, fmus: dict[str, str] | None = None) -> str:
+    """The hash of a case's :func:`settings`, of its system file's hash and of ``fmus``
+    (each swapped FMU's path -> its content hash; none: the hash of a study without)."""
+    data = {"settings": settings(sc), "system": system_hash}
+    if fmus:
+        data["fmus"] = fmus
+    blob = json.dumps(data, sort_keys=True)
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -80,9 +89,10 @@ def expand(st: Study, system_hash: str) -> list[Case]:
     if not st.scenario.is_file():
         raise StudyError(f"{st.path}: scenario = {st.scenario}: no such file")
     try:
-        scen.load(st.scenario)
+        base = scen.load(st.scenario)
     except ScenarioError as exc:
         raise StudyError(f"{st.path}: base scenario: {exc}") from None
+    fmus = {str(p): content_hash(p) for p in base.components.values()}
     section = {k: s for s in ("grid", "zip", "random") for k in getattr(st, s)}
     checked: set = set()
     cases, ids = [], {}
@@ -104,7 +114,7 @@ def expand(st: Study, system_hash: str) -> list[Case]:
             sc.stop_time = st.stop_time
         if st.step_timeout is not None:
             sc.step_timeout = st.step_timeout
-        h = settings_hash(sc, system_hash)[:12]
+        h = settings_hash(sc, system_hash, fmus)[:12]
         if h in ids:
             raise StudyError(f"{st.path}: cases {ids[h]} and {i} have the same settings "
                              f"({', '.join(set_items(values))})")

@@ -1,15 +1,36 @@
-"""A study's cases against ``deburr simulate --set`` with the same values: a run shorter
-than twice ``[summary] t_from``, measured over the window of ``deburr simulate``."""
+"""A study's cases against ``deburr simulate --set`` with the same values: the PD
+controller of docs/swap.md in the Controller role by the scenario's ``[components]`` (the
+cases' ids); a run shorter than twice ``[summary] t_from``, measured over the window of
+``deburr simulate``."""
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
+import pytest
+
 from orchestration.cli import main as cli
+from orchestration.sweep import cases as C
 from orchestration.sweep import results as R
 from orchestration.sweep import run as command
+from orchestration.sweep import study as S
+from tests.swap.test_tutorial import build_tutorial_controller
 
 from .conftest import ROOT, write_study
+
+
+@pytest.fixture(scope="module")
+def pd(tmp_path_factory) -> Path:
+    """The PD controller of docs/swap.md, built with pythonfmu."""
+    return build_tutorial_controller(tmp_path_factory.mktemp("pd"))
+
+
+def _swapped(base: Path, pd: Path) -> Path:
+    """The base scenario with the PD controller in the Controller role (``[components]``)."""
+    p = base.with_name("swapped.toml")
+    p.write_text(base.read_text().split("[ablations")[0]
+                 + f'\n[components]\nController = "{pd}"\n')
+    return p
 
 
 def _simulate(scenario: Path, out: Path, dist: Path, stop: str, *extra) -> tuple[dict, bytes]:
@@ -29,6 +50,19 @@ def _same_as_simulate(out: Path, row: dict, full: dict, csv: bytes | None = None
         assert full[k] == v, k
     if csv is not None:
         assert (out / "cases" / f"{row['case']}.csv").read_bytes() == csv
+
+
+def test_case_ids_of_a_swapped_controller(tmp_path, base, pd):
+    fmu = tmp_path / "PD.fmu"
+    fmu.write_bytes(pd.read_bytes())
+    p = write_study(tmp_path, '[grid]\n"Controller.L" = [0.85, 0.851]\n',
+                    scenario=_swapped(base, fmu).name)
+    cases = C.expand(S.load(p), "0" * 64)
+    assert len({c.id for c in cases}) == 2
+    assert C.settings(cases[0].scenario)["components"] == {"Controller": str(fmu.resolve())}
+    # another FMU at the same path: other cases (a resumed study does not reuse their results)
+    fmu.write_bytes(pd.read_bytes() + b"\0")
+    assert not {c.id for c in C.expand(S.load(p), "0" * 64)} & {c.id for c in cases}
 
 
 def test_short_study_measures_the_window_of_simulate(tmp_path, cell_system, dist_system,

@@ -196,6 +196,13 @@ def _params_table(where, table, records):
     return out
 
 
+def value_records(sc: Scenario) -> dict:
+    """What a ``Component.parameter`` value of ``sc`` is checked against here: our
+    component's record, or :data:`SWAPPED` for a role another FMU takes (its values are
+    checked against that FMU when the run is set up)."""
+    return {**component_records(), **{r: SWAPPED for r in sc.components}}
+
+
 def parse(data: dict, name: str, path: Path | None = None, components=None,
           use: dict[str, Path] | None = None) -> Scenario:
     records = component_records()
@@ -355,8 +362,7 @@ def load(path: Path, overrides: list[str] = (), use: dict[str, Path] | None = No
         else:
             items.append((k, v))
     sc = parse(data, path.stem, path, use=use)
-    records = {**component_records(), **{r: SWAPPED for r in sc.components}}
-    for comp, vals in parse_overrides(items, records=records).items():
+    for comp, vals in parse_overrides(items, records=value_records(sc)).items():
         sc.parameters.setdefault(comp, {}).update(vals)
     return sc
 

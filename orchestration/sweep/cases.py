@@ -1,7 +1,9 @@
 """A study's cases: the expansion of its grid, zip and random tables, each case checked as
-``deburr simulate --set`` checks its values, and each case's id: a hash of its full
-settings (the scenario as loaded with the case's values), of the system file's contents
-and of each swapped FMU's, so that a case already computed is recognised whatever its place in the study."""
+``deburr simulate --set`` checks its values (the scenario's checks, then those against the
+FMUs the case runs: :func:`check_fmus`), and each case's id: a hash of its full settings
+(the scenario as loaded with the case's values), of the system file's contents and of each
+swapped FMU's, so that a case already computed is recognised whatever its place in the
+study."""
 from __future__ import annotations
 
 import dataclasses
@@ -9,13 +11,17 @@ import hashlib
 import itertools
 import json
 from dataclasses import dataclass
+
+import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..jsonsafe import jsonsafe
 from ..scenario import scenario as scen
 from ..scenario.scenario import Scenario, ScenarioError
+from ..scenario.swaps import ComponentError
 from ..ssp.archive import content_hash
 from .study import Study, StudyError
 
@@ -83,15 +89,24 @@ def settings_hash(sc: Scenario, system_hash: str, fmus: dict[str, str] | None = 
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
-def expand(st: Study, system_hash: str) -> list[Case]:
-    """The study's cases, each loaded and checked like ``deburr simulate --set``; the first
-    bad value is refused with a message naming the study file, the key and the value."""
+def load_base(st: Study, use: dict[str, Path] | None = None) -> Scenario:
+    """The study's base scenario as ``deburr simulate --use`` loads it (``use``: role ->
+    another FMU file)."""
     if not st.scenario.is_file():
         raise StudyError(f"{st.path}: scenario = {st.scenario}: no such file")
     try:
-        base = scen.load(st.scenario)
-    except ScenarioError as exc:
+        return scen.load(st.scenario, use=use)
+    except (ScenarioError, ComponentError) as exc:
         raise StudyError(f"{st.path}: base scenario: {exc}") from None
+
+
+def expand(st: Study, system_hash: str, use: dict[str, Path] | None = None,
+           strict: bool = False) -> list[Case]:
+    """The study's cases, each loaded and checked like ``deburr simulate --set`` (with
+    ``--use``, ``--strict``: ``use``, ``strict``); the first bad value is refused with a
+    message naming the study file, the key and the value."""
+    base = load_base(st, use)
+    records = scen.value_records(base)
     fmus = {str(p): content_hash(p) for p in base.components.values()}
     section = {k: s for s in ("grid", "zip", "random") for k in getattr(st, s)}
     checked: set = set()
@@ -101,15 +116,16 @@ def expand(st: Study, system_hash: str) -> list[Case]:
             if (k, repr(v)) in checked:
                 continue
             try:
-                scen.parse_overrides([(k, v)], where=f"[{section[k]}]")
+                scen.parse_overrides([(k, v)], records=records, where=f"[{section[k]}]")
             except ScenarioError as exc:
                 raise StudyError(f"{st.path}: {exc}") from None
             checked.add((k, repr(v)))
         try:
-            sc = scen.load(st.scenario, overrides=set_items(values))
-        except ScenarioError as exc:
+            sc = scen.load(st.scenario, overrides=set_items(values), use=use)
+        except (ScenarioError, ComponentError) as exc:
             raise StudyError(f"{st.path}: case {i} ({', '.join(set_items(values))}): {exc}") from None
         sc.ablations = {}
+        sc.strict = strict
         if st.stop_time is not None:
             sc.stop_time = st.stop_time
         if st.step_timeout is not None:
@@ -121,6 +137,25 @@ def expand(st: Study, system_hash: str) -> list[Case]:
         ids[h] = i
         cases.append(Case(id=h, index=i, values=values, scenario=sc))
     return cases
+
+
+def check_fmus(st: Study, cases: list[Case], ssp: Path) -> None:
+    """Every case's values checked against the FMUs it runs (those of the system file
+    ``ssp``, a swapped one in its role) by ``deburr simulate``'s own set-up
+    (:func:`orchestration.simulate.run.prepare`), before anything runs: the first
+    refusal names the study file and the case. What a swapped FMU lacks is said once."""
+    # the master and its FMI layer: once the study file and its cases are checked
+    from ..simulate import run
+    from ..ssp.archive import Unpacked
+    warned: set = set()
+    with tempfile.TemporaryDirectory(prefix="deburr_check_") as tmp:
+        unpacked = Unpacked(Path(tmp))
+        for c in cases:
+            try:
+                run.prepare(c.scenario, ssp, {}, unpacked, warned=warned).master.close()
+            except InputError as exc:
+                raise StudyError(f"{st.path}: case {c.index} "
+                                 f"({', '.join(set_items(c.values))}): {exc}") from None
 
 
 def system_path(sc: Scenario, dist: Path) -> Path:

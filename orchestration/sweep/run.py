@@ -38,7 +38,8 @@ def _check_same_study(out: Path, st: S.Study, text_hash: str, resume: bool) -> N
 
 
 def prepare(study_path: Path, dist: Path):
-    """The study, its cases and the system file's bytes and hash, all checked."""
+    """The study, its cases and the system file's bytes and hash, all checked: each case's
+    values against the FMUs it runs too, as ``deburr simulate`` checks them."""
     st = S.load(study_path)
     try:
         base = scen.load(st.scenario) if st.scenario.is_file() else None
@@ -52,7 +53,9 @@ def prepare(study_path: Path, dist: Path):
         raise SystemFileError(f"system file {ssp} not found: run `deburr build` first")
     data = ssp.read_bytes()
     ssp_hash = hashlib.sha256(data).hexdigest()
-    return st, C.expand(st, ssp_hash), data, ssp_hash
+    cases = C.expand(st, ssp_hash)
+    C.check_fmus(st, cases, ssp)
+    return st, cases, data, ssp_hash
 
 
 def run_study(study_path: Path, out: Path, dist: Path, workers: int | None = None,

@@ -1,6 +1,6 @@
 """A study's cases against ``deburr simulate --set`` with the same values: the PD
 controller of docs/swap.md in the Controller role by the scenario's ``[components]`` (the
-cases' ids); a run shorter than twice ``[summary] t_from``, measured over the window of
+cases' ids), a parameter of its own varied; a run shorter than twice ``[summary] t_from``, measured over the window of
 ``deburr simulate``."""
 from __future__ import annotations
 
@@ -63,6 +63,23 @@ def test_case_ids_of_a_swapped_controller(tmp_path, base, pd):
     # another FMU at the same path: other cases (a resumed study does not reuse their results)
     fmu.write_bytes(pd.read_bytes() + b"\0")
     assert not {c.id for c in C.expand(S.load(p), "0" * 64)} & {c.id for c in cases}
+
+
+def test_study_of_a_swapped_controller_equals_simulate(tmp_path, base, pd, dist_system,
+                                                       cluster):
+    scenario = _swapped(base, pd)
+    p = write_study(tmp_path, 'stop_time = 0.3\nkeep_csv = true\n[grid]\n'
+                              '"Controller.K_t" = [250.0, 600.0]\n', scenario=scenario.name)
+    out = tmp_path / "out"
+    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                             quiet=True) == 0
+    rows = R.read_table(out / "study.csv")
+    assert [r["Controller.K_t"] for r in rows] == ["250.0", "600.0"]
+    assert rows[0]["rms_f_t_error"] != rows[1]["rms_f_t_error"]      # K_t is applied
+    full, csv = _simulate(scenario, tmp_path / "sim", dist_system, "0.3",
+                          "--set", "Controller.K_t=600.0")
+    assert full["components"] == {"Controller": str(pd)}
+    _same_as_simulate(out, rows[1], full, csv)
 
 
 def test_short_study_measures_the_window_of_simulate(tmp_path, cell_system, dist_system,

@@ -1,6 +1,6 @@
 """The command-line options of a swap (``--use ROLE=FILE.fmu``, ``--strict``), shared by
-``deburr simulate`` and ``deburr system``; :func:`orchestration.scenario.swaps.parse_use`
-reads them."""
+``deburr simulate``, ``deburr system`` and ``deburr sweep``;
+:func:`orchestration.scenario.swaps.parse_use` reads them."""
 from __future__ import annotations
 
 

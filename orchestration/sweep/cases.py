@@ -156,8 +156,3 @@ def check_fmus(st: Study, cases: list[Case], ssp: Path) -> None:
             except InputError as exc:
                 raise StudyError(f"{st.path}: case {c.index} "
                                  f"({', '.join(set_items(c.values))}): {exc}") from None
-
-
-def system_path(sc: Scenario, dist: Path) -> Path:
-    """The system file a scenario runs (``system`` relative to ``dist`` unless absolute)."""
-    return Path(sc.system) if Path(sc.system).is_absolute() else Path(dist) / sc.system

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..scenario.options import add_use_options
+
 
 def add_parsers(sub) -> None:
     p = sub.add_parser("sweep", help="run a parameter study (STUDY.toml) on Dask")
@@ -19,12 +21,15 @@ def add_parsers(sub) -> None:
     p.add_argument("--tls-ca-file", metavar="FILE")
     p.add_argument("--tls-cert", metavar="FILE")
     p.add_argument("--tls-key", metavar="FILE")
+    add_use_options(p)
     p.set_defaults(func=sweep)
 
 
 def sweep(args) -> int:
+    from ..scenario.swaps import parse_use
     from . import run as command
     return command.run_study(Path(args.study), Path(args.out), dist=Path(args.dist),
                              workers=args.workers, scheduler=args.scheduler,
                              resume=args.resume, quiet=args.quiet,
-                             security=command.security(args))
+                             security=command.security(args), use=parse_use(args.use),
+                             strict=args.strict)

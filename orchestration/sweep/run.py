@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..analysis.figures import summary_window
 from ..master.aborts import Interrupted
-from ..scenario import scenario as scen
+from ..scenario.scenario import system_path
 from ..ssp.archive import SystemFileError
 from . import cases as C
 from . import results as R
@@ -37,31 +37,32 @@ def _check_same_study(out: Path, st: S.Study, text_hash: str, resume: bool) -> N
                            "give --resume to reuse its matching cases, or another --out")
 
 
-def prepare(study_path: Path, dist: Path):
-    """The study, its cases and the system file's bytes and hash, all checked: each case's
-    values against the FMUs it runs too, as ``deburr simulate`` checks them."""
+def prepare(study_path: Path, dist: Path, use: dict[str, Path] | None = None,
+            strict: bool = False):
+    """The study, its cases and the system file's bytes and hash, all checked: the system
+    file found, and each case's values checked against the FMUs it runs, as ``deburr
+    simulate`` does (``use``, ``strict``: its ``--use``, ``--strict``)."""
     st = S.load(study_path)
-    try:
-        base = scen.load(st.scenario) if st.scenario.is_file() else None
-    except scen.ScenarioError as exc:
-        raise S.StudyError(f"{st.path}: base scenario: {exc}") from None
-    if base is None:
-        raise S.StudyError(f"{st.path}: scenario = {st.scenario}: no such file")
-    ssp = C.system_path(base, dist)
+    base = C.load_base(st, use)
+    ssp, _ = system_path(base, dist)
     if not ssp.is_file():
-        C.expand(st, "")             # the study's own errors first
-        raise SystemFileError(f"system file {ssp} not found: run `deburr build` first")
+        C.expand(st, "", use, strict)      # the study's own errors first
+        # deburr simulate's refusal of a missing system file (the master, fmpy: only now)
+        from ..simulate.run import resolve_system
+        resolve_system(base, dist)
+        raise SystemFileError(f"system file {ssp} is not a file")
     data = ssp.read_bytes()
     ssp_hash = hashlib.sha256(data).hexdigest()
-    cases = C.expand(st, ssp_hash)
+    cases = C.expand(st, ssp_hash, use, strict)
     C.check_fmus(st, cases, ssp)
     return st, cases, data, ssp_hash
 
 
 def run_study(study_path: Path, out: Path, dist: Path, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False, quiet: bool = False,
-              security=None, plot: bool = True) -> int:
-    st, cases, ssp_bytes, ssp_hash = prepare(Path(study_path), Path(dist))
+              security=None, plot: bool = True, use: dict[str, Path] | None = None,
+              strict: bool = False) -> int:
+    st, cases, ssp_bytes, ssp_hash = prepare(Path(study_path), Path(dist), use, strict)
     if workers is not None and workers < 1:
         raise S.StudyError(f"--workers {workers}: must be >= 1")
     text_hash = hashlib.sha256(Path(study_path).read_bytes()).hexdigest()

@@ -1,7 +1,8 @@
-"""A study's cases against ``deburr simulate --set`` with the same values: the PD
-controller of docs/swap.md in the Controller role by the scenario's ``[components]`` (the
-cases' ids), a parameter of its own varied; a run shorter than twice ``[summary] t_from``, measured over the window of
-``deburr simulate``."""
+"""Studies of swapped parts and of short runs, each case against ``deburr simulate --set``
+with the same values: the PD controller of docs/swap.md in the Controller role by the
+scenario's ``[components]``, by ``deburr sweep --use`` and inside a system file written by
+``deburr system``, a parameter of its own varied; and a run shorter than twice ``[summary]
+t_from``, measured over the window of ``deburr simulate``."""
 from __future__ import annotations
 
 import json
@@ -65,6 +66,31 @@ def test_case_ids_of_a_swapped_controller(tmp_path, base, pd):
     assert not {c.id for c in C.expand(S.load(p), "0" * 64)} & {c.id for c in cases}
 
 
+def test_swapped_values_are_checked_against_that_fmu(tmp_path, base, pd, dist_system,
+                                                     capsys):
+    scenario = _swapped(base, pd)
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_t" = [400.0, "x"]\n',
+                    scenario=scenario.name)
+    with pytest.raises(S.StudyError, match=r"case 1 \(Controller.K_t=\"x\"\): Controller.K_t "
+                                           r"= 'x': expected a finite number \(Real\)"):
+        command.prepare(p, dist_system)
+    # deburr simulate refuses the value with the same words
+    assert cli.main(["simulate", str(scenario), "--out", str(tmp_path / "s"), "--dist",
+                     str(dist_system), "--quiet", "--set", 'Controller.K_t="x"']) == 2
+    assert "Controller.K_t = 'x': expected a finite number (Real)" in capsys.readouterr().err
+    # --strict as deburr simulate means it: the scenario's values the PD controller lacks
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_t" = [400.0]\n',
+                    name="strict.toml", scenario=scenario.name)
+    with pytest.raises(S.StudyError, match=r"--strict: Controller \(PDController.fmu\) has "
+                                           r"no parameter K_p, K_r, T, edge_kind"):
+        command.prepare(p, dist_system, strict=True)
+    assert cli.main(["sweep", str(p), "--out", str(tmp_path / "o"), "--dist",
+                     str(dist_system), "--strict"]) == 2
+    err = capsys.readouterr().err
+    assert "--strict: Controller (PDController.fmu)" in err and "Traceback" not in err
+    assert not (tmp_path / "o").exists()
+
+
 def test_study_of_a_swapped_controller_equals_simulate(tmp_path, base, pd, dist_system,
                                                        cluster):
     scenario = _swapped(base, pd)
@@ -80,6 +106,37 @@ def test_study_of_a_swapped_controller_equals_simulate(tmp_path, base, pd, dist_
                           "--set", "Controller.K_t=600.0")
     assert full["components"] == {"Controller": str(pd)}
     _same_as_simulate(out, rows[1], full, csv)
+
+
+def test_system_of_deburr_system_and_use_as_simulate(tmp_path, base, pd, dist_system,
+                                                     cluster, capsys):
+    # a system file written by `deburr system`, beside the scenario that names it
+    assert cli.main(["system", "--use", f"Controller={pd}", "-o", str(tmp_path / "M.ssp"),
+                     "--dist", str(dist_system)]) == 0
+    text = (ROOT / "scenarios" / "paper_simulation.toml").read_text().split("[ablations")[0]
+    # no values for our Controller, nor its period (the master sets T of both): its own
+    text = text.split("[Controller]")[0] + "[summary]" + text.split("[summary]")[1]
+    text = 'system = "M.ssp"\n' + text.replace("T = 0.0033333333333333335\n", "")
+    (tmp_path / "m.toml").write_text(text.replace("t_from = 2.0", "t_from = 0.1"))
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.L" = [0.8501]\n',
+                    name="m_study.toml", scenario="m.toml")
+    assert command.run_study(p, tmp_path / "m", dist_system,
+                             scheduler=cluster.scheduler_address, quiet=True) == 0
+    [row] = R.read_table(tmp_path / "m" / "study.csv")
+    full, _ = _simulate(tmp_path / "m.toml", tmp_path / "sim_m", dist_system, "0.3",
+                        "--set", "Controller.L=0.8501")
+    _same_as_simulate(tmp_path / "m", row, full)
+    # deburr sweep --use: the role swapped for every case, its own parameter varied
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_t" = [450.0]\n',
+                    name="use_study.toml")
+    assert cli.main(["sweep", str(p), "--out", str(tmp_path / "u"), "--dist", str(dist_system),
+                     "--scheduler", cluster.scheduler_address, "--quiet",
+                     "--use", f"Controller={pd}"]) == 0
+    assert "Controller (PDController.fmu) has no parameter K_p" in capsys.readouterr().err
+    [row] = R.read_table(tmp_path / "u" / "study.csv")
+    full, _ = _simulate(base, tmp_path / "sim_u", dist_system, "0.3", "--use",
+                        f"Controller={pd}", "--set", "Controller.K_t=450.0")
+    _same_as_simulate(tmp_path / "u", row, full)
 
 
 def test_short_study_measures_the_window_of_simulate(tmp_path, cell_system, dist_system,

@@ -91,7 +91,9 @@ def client(workers: int | None = None, scheduler: str | None = None, security=No
     if scheduler:
         try:
             c = distributed.Client(scheduler, security=security, timeout="20s")
-        except (OSError, TimeoutError, TypeError, ValueError) as exc:
+        except Exception as exc:  # noqa: BLE001
+            # whatever connecting raised: a refused TLS handshake surfaces as an OSError, or,
+            # on a loaded machine, as a bare AssertionError from within distributed
             tls = " (a TLS scheduler needs --tls-ca-file, --tls-cert, --tls-key)" \
                 if scheduler.startswith("tls://") and security is None else ""
             raise EngineError(f"cannot use the Dask scheduler at {scheduler}{tls}: "

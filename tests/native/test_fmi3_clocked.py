@@ -222,3 +222,21 @@ def test_instants_between_communication_points_are_refused(clocked):
         make_schedule("Controller", info, [0.005], [0.0], T)
     with pytest.raises(ValueError, match=r"the shift 0\.001 s of its clock 'sample'"):
         make_schedule("Controller", info, [T], [0.001], T)
+
+
+def test_the_swap_tutorials_clocked_controller_runs_as_written(dist_system, tmp_path):
+    """docs/swap.md's command with the clocked controller gives the CSV of the same command
+    with the unclocked FMI 3.0 controller."""
+    from tests.swap.test_tutorial import ROOT, blocks, sh
+    if not (dist_system / "fmi3" / "ControllerNativeClocked.fmu").exists():
+        pytest.skip("the native FMUs were not built (no C compiler)")
+    (tmp_path / "dist").symlink_to(dist_system)
+    (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
+    (line,) = [line for b in blocks("sh") for line in b.strip().splitlines()
+               if "ControllerNativeClocked" in line]
+    for label, cmd in (("clocked", line),
+                       ("twin", line.replace("ControllerNativeClocked", "ControllerNative"))):
+        r = sh(cmd + f" --out {label}", tmp_path)
+        assert r.returncode == 0, r.stderr
+    assert (tmp_path / "clocked" / "paper_native.csv").read_bytes() == \
+        (tmp_path / "twin" / "paper_native.csv").read_bytes()

@@ -109,7 +109,7 @@ def test_the_fmi3_section_runs_as_written(dist_system, tmp_path):
     write_files(tmp_path)
     (tmp_path / "dist").symlink_to(dist_system)
     (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
-    lines = [line for b in blocks("sh") for line in b.strip().splitlines()][5:]
+    lines = [line for b in blocks("sh") for line in b.strip().splitlines()][5:10]
     assert [line.split()[:2] for line in lines] == [
         ["pythonfmu3", "build"], ["deburr", "check-interface"], ["deburr", "fmu-metadata"],
         ["deburr", "simulate"], ["deburr", "system"]]

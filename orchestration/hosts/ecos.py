@@ -81,16 +81,19 @@ def ecos_steps(ssp_path, base_step: float) -> dict[str, float]:
 
 
 def _outputs(ssp_path) -> list[tuple[str, str]]:
-    """(component, variable) of every Real output of every component, in the SSP's order of
-    components and each modelDescription's order of variables."""
+    """(component, variable) of every Real output (FMI 3.0: Float64) of every component, in
+    the SSP's order of components and each modelDescription's order of variables."""
     with zipfile.ZipFile(ssp_path) as z:
         root = ET.fromstring(z.read("SystemStructure.ssd"))
         cols = []
         for comp in root.findall("ssd:System/ssd:Elements/ssd:Component", NS):
             with zipfile.ZipFile(z.open(comp.get("source"))) as fmu:
                 md = ET.fromstring(fmu.read("modelDescription.xml"))
-            cols += [(comp.get("name"), v.get("name")) for v in md.iter("ScalarVariable")
-                     if v.get("causality") == "output" and v.find("Real") is not None]
+            real = [v for v in md.find("ModelVariables")
+                    if (v.tag == "ScalarVariable" and v.find("Real") is not None)
+                    or v.tag == "Float64"]
+            cols += [(comp.get("name"), v.get("name")) for v in real
+                     if v.get("causality") == "output"]
     return cols
 
 

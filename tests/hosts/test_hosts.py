@@ -424,6 +424,20 @@ def test_ecos_runs_the_standard_ssp_with_the_paper_expectations(dist_system):
         assert a[key] == pytest.approx(b[key], rel=1e-7), key
 
 
+def test_ecos_runs_the_fmi3_cell_as_the_fmi2_cell_bit_for_bit(dist_system):
+    """dist/fmi3/DeburringSystemNative.ssp (the native twins as FMI 3.0 FMUs) in ecos gives
+    every output of dist/DeburringSystemNative.ssp in ecos bit for bit over the whole 12 s:
+    the same C sources, driven through FMI 3.0 by another host. docs/hosts.md's runs."""
+    if not (dist_system / "fmi3" / "DeburringSystemNative.ssp").exists():
+        pytest.skip("the native FMUs were not built (no C compiler)")
+    a = hostruns.run(dist_system, "ecos", "DeburringSystemNative.ssp")
+    b = hostruns.run(dist_system, "ecos", "fmi3/DeburringSystemNative.ssp")
+    assert not isinstance(b, hostruns.Refused), str(b)
+    assert a.dtype.names == b.dtype.names and len(a) == len(b) == 3601
+    for n in a.dtype.names:
+        assert np.array_equal(a[n].view(np.uint64), b[n].view(np.uint64)), n
+
+
 def test_ecos_applies_the_standard_ssps_parameters(dist_system, tmp_path):
     """DeburringSystem.ssp in ecos: init(parameter_set=PARAMETER_SET) applies every value
     the SSP binds, in every component (K_p = 200, not the FMU's default); with no set named,

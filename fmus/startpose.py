@@ -35,6 +35,7 @@ INPUTS = {
     "Process": {"x_tip": X_TIP, "v_tip": _Z2, "t_x": T_0},
     "Trajectory": {"r_t": R_T, "dr_t": 0.0, "f_t": 0.0, "t_s": T_0},
     "Controller": {"q_r": Q_R, "dq_r": _Z2, "q_f": _Z4, "dq_f": _Z4, "lambda": 0.0,
-                   "f_t": 0.0, "r_td": R_TD, "dr_td": 0.0, "ddr_td": 0.0},
+                   "f_t": 0.0, "r_td": R_TD, "dr_td": 0.0, "ddr_td": 0.0,
+                   "x_tip": X_TIP, "v_tip": _Z2},
     "Sensors": {"eps": _Z4, "q_r_true": Q_R, "lambda_true": 0.0, "f_t_true": 0.0, "t_s": T_0},
 }

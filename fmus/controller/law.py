@@ -194,6 +194,15 @@ INPUTS = (
     ("ddr_td", None, "m/s2", "desired tangential acceleration"),
 )
 
+#: inputs of the Controller role that the law does not use: the measured tool tip, for a
+#: controller without a model of the arm (the law has the tip from q_r, q_f: eq. 8-10)
+TIP_INPUTS = (
+    ("x_tip", 2, "m", "measured tool tip position, world frame (the plant's x_tip; not used "
+                      "by this law)"),
+    ("v_tip", 2, "m/s", "measured tool tip velocity, world frame (the plant's v_tip; not "
+                        "used by this law)"),
+)
+
 #: output names, sizes, units and meanings (keys of the dict returned by
 #: :func:`step_reference`)
 OUTPUTS = (

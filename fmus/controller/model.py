@@ -19,7 +19,7 @@ from .design import (closed_loop_matrix, design, fast_matrices, lyapunov_margin,
 from .kinematics import inverse_kinematics, workspace_configurations
 from .scalar import N_INPUTS, step, step_flat
 from .law import (INPUTS, N_F, N_Q, N_R, N_STATE, N_THETA, OUTPUTS, STATE_LAYOUT,
-                  THETA_NAMES, THETA_UNITS, curved_kinematics, initial_state, joint_regressor,
+                  THETA_NAMES, TIP_INPUTS, THETA_UNITS, curved_kinematics, initial_state, joint_regressor,
                   quasi_static_z, regressors, rigid_coriolis, rigid_gravity, rigid_mass,
                   rigid_parameters, slow_jacobian, slow_matrices, step_reference, unpack)
 from .params import NOMINAL_SKIP, ControllerParams
@@ -30,7 +30,7 @@ __all__ = [
     "workspace_configurations", "fast_matrices", "closed_loop_matrix", "lyapunov_margin",
     "model_variation", "sampled_spectral_radius", "theorem33",
     "N_R", "N_F", "N_Q", "N_THETA", "N_STATE", "N_INPUTS", "THETA_NAMES", "THETA_UNITS",
-    "STATE_LAYOUT", "INPUTS", "OUTPUTS", "initial_state", "unpack",
+    "STATE_LAYOUT", "INPUTS", "TIP_INPUTS", "OUTPUTS", "initial_state", "unpack",
     "rigid_parameters", "rigid_mass", "rigid_coriolis", "rigid_gravity", "joint_regressor",
     "curved_kinematics", "slow_jacobian", "slow_matrices", "regressors", "quasi_static_z",
     "step_reference", "step", "step_flat",

@@ -43,11 +43,16 @@ class Controller(SampledSlave):
         for name, size, unit, doc in model.OUTPUTS:
             self.add_real(name, "output", _UNIT.get(name, unit or "1"), doc, size=size,
                           discrete=True)
-        # the outputs in yv are model.step_flat's, in that order (model.OUTPUTS)
+        # the measured tool tip, which the law does not use: after every other variable
+        for name, size, unit, doc in model.TIP_INPUTS:
+            self.add_real(name, "input", unit, doc, size=size, discrete=True,
+                          start=_STARTS["Controller"][name])
+        # the outputs in yv are model.step_flat's, in that order (model.OUTPUTS); the law's
+        # inputs are the first N_INPUTS of uv (model.INPUTS)
         assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)
-        assert len(self.uv) == sum(size or 1 for _, size, _, _ in model.INPUTS)
+        assert len(self.uv) == model.N_INPUTS + sum(s for _, s, _, _ in model.TIP_INPUTS)
         self.state = None
-        self._start_clock(model.ControllerParams().T, model.INPUTS)
+        self._start_clock(model.ControllerParams().T, model.INPUTS + model.TIP_INPUTS)
 
     def configure(self):
         self.design = model.design(self.params)
@@ -62,7 +67,8 @@ class Controller(SampledSlave):
         """``model.step_flat`` at the current state and inputs (``self.uv``, in the order of
         model.INPUTS element by element), computed once for each state and input values:
         the torque read evaluates it, doStep commits the state it computed."""
-        return self._memo(lambda: model.step_flat(self.state, self.uv, self.design))
+        return self._memo(lambda: model.step_flat(self.state, self.uv[:model.N_INPUTS],
+                                                  self.design))
 
     def _singular(self) -> ModelError:
         return ModelError(f"the arm is at a singular configuration (q_r = "

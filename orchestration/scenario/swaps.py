@@ -22,6 +22,7 @@ from fmus.units import SCALE, UNITS, UnitError
 
 from ..errors import InputError
 from ..ssp.archive import SystemFileError
+from ..ssp.cell import TIP_CONNECTIONS as OFFERED
 from ..ssp.ssd import SystemSpec
 from ..ssp.wiring import check_system, read_model, unit_warnings
 
@@ -225,6 +226,10 @@ def fit(spec: SystemSpec, params: dict[str, dict[str, object]], swaps: dict[str,
                 mine[k] = _value(f"{role}.{k}", mine[k], var)
         if not dropped:
             del out.not_applied[role]
+        # the inputs the system offers (the measured tool tip): connected only where the
+        # FMU has them, silently (check-interface lists those it lacks)
+        spec.connections = [cn for cn in spec.connections
+                            if not (cn[2] == role and cn in OFFERED and cn[3] not in info.vars)]
         if role in unconnected:
             gone = [cn for cn in spec.connections if cn[2] == role and cn[3] not in info.vars]
             if gone:

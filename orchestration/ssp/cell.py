@@ -26,6 +26,12 @@ def _vec(a: str, b: str, name: str, n: int, name_b: str | None = None):
     return [(a, f"{name}[{i}]", b, f"{name_b or name}[{i}]") for i in range(1, n + 1)]
 
 
+#: the measured tool tip, offered to a controller without a model of the arm (ours does not
+#: use it: it has the deflected kinematics of q_r, q_f); a controller may lack these inputs,
+#: and a swap leaves the connections out then (orchestration/scenario/swaps.py)
+TIP_CONNECTIONS = tuple(_vec("Plant", "Controller", "x_tip", 2)
+                        + _vec("Plant", "Controller", "v_tip", 2))
+
 #: (start component, output, end component, input)
 CONNECTIONS = (
     # physical coupling: the tool tip and the process force
@@ -40,6 +46,7 @@ CONNECTIONS = (
     + [("Process", "lambda", "Controller", "lambda"), ("Process", "f_t", "Controller", "f_t"),
        ("Trajectory", "r_td", "Controller", "r_td"), ("Trajectory", "dr_td", "Controller", "dr_td"),
        ("Trajectory", "ddr_td", "Controller", "ddr_td")]
+    + list(TIP_CONNECTIONS)
     # the actuators
     + _vec("Controller", "Plant", "tau", 2)
 )
@@ -57,6 +64,8 @@ SENSED_CONNECTIONS = (
     + [("Process", "lambda", "Sensors", "lambda_true"), ("Process", "f_t", "Sensors", "f_t_true")]
     + _vec("Sensors", "Controller", "q_r", 2) + _vec("Sensors", "Controller", "dq_r", 2)
     + _vec("Sensors", "Controller", "q_f", 4) + _vec("Sensors", "Controller", "dq_f", 4)
+    # the experiment measured no tool position: the tip goes to the controller as it is
+    + list(TIP_CONNECTIONS)
     + [("Sensors", "lambda", "Controller", "lambda"), ("Sensors", "f_t", "Controller", "f_t"),
        ("Sensors", "f_t", "Trajectory", "f_t")]
 )

@@ -83,7 +83,10 @@ def contract_text(role: str, fmu: Path) -> str:
             f"[swap.md](swap.md)):\n\n"
             f"- connected inputs, required with these names, types and units: {_names(ins)}\n"
             f"- connected outputs, required likewise: {_names(outs)}\n"
-            f"- diagnostic outputs, optional (recorded when present): "
+            + (f"- offered inputs, optional (connected when the FMU has them, with these "
+               f"names, types and units): {_names(c.offered.items())}\n"
+               if c.offered else "")
+            + f"- diagnostic outputs, optional (recorded when present): "
             f"{_names(c.diagnostic.items())}\n"
             + (f"- coupling ports, optional (connected, and recorded, in a cell that uses "
                f"them: the force Jacobians `dF_dx`, `dF_dv` where the Plant has "

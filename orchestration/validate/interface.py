@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..ssp.cell import CONNECTIONS, COUPLING_CONNECTIONS, SENSED_CONNECTIONS
+from ..ssp.cell import CONNECTIONS, COUPLING_CONNECTIONS, SENSED_CONNECTIONS, TIP_CONNECTIONS
 from ..ssp.wiring import read_model
 
 #: the causalities that make up a role's interface
@@ -135,6 +135,9 @@ class Contract:
     #: the ports of the coupling connections: the force Jacobians and the stamps of the tool
     #: state (a cell whose plant has force_jacobian = 1 or whose trajectory has stamped = 1)
     jacobian: dict[str, Port] = field(default_factory=dict)
+    #: the inputs the system offers (the measured tool tip, cell.TIP_CONNECTIONS): connected
+    #: when the FMU has them
+    offered: dict[str, Port] = field(default_factory=dict)
 
 
 def _connections(role: str):
@@ -152,13 +155,15 @@ def contract(role: str, ours: Path) -> Contract:
              if c == role}
     jac = {v for sc, sv, ec, ev in COUPLING_CONNECTIONS for c, v in ((sc, sv), (ec, ev))
            if c == role}
+    offered = {ev for sc, sv, ec, ev in TIP_CONNECTIONS if ec == role}
     return Contract(role,
-                    {n: p for n, p in ports.items() if n in wired},
+                    {n: p for n, p in ports.items() if n in wired and n not in offered},
                     {n: p for n, p in ports.items() if p.causality == "output"
                      and n not in wired and n not in jac},
                     {n: p for n, p in ports.items() if p.causality in
                      ("parameter", "calculatedParameter")},
-                    {n: p for n, p in ports.items() if n in jac})
+                    {n: p for n, p in ports.items() if n in jac},
+                    {n: p for n, p in ports.items() if n in offered})
 
 
 def check_role(role: str, fmu: Path, ours: Path) -> Findings:
@@ -206,13 +211,30 @@ def check_role(role: str, fmu: Path, ours: Path) -> Findings:
     if lacks:
         out.info.append(f"parameters of {ours_name} it lacks (a value set for one is not "
                         f"applied): {', '.join(lacks)}")
+    for n, p in c.offered.items():
+        q = theirs.get(n)
+        if q is None:
+            continue
+        for what in ("causality", "type"):
+            if getattr(q, what) != getattr(p, what):
+                out.errors.append(f"{n}: {what} {getattr(q, what)}, the role's is "
+                                  f"{getattr(p, what)}")
+        if q.unit is None and p.unit is not None:
+            out.warnings.append(f"{n}: no unit declared (the role's is {p.unit}): connected "
+                                "unchecked")
+        elif q.unit != p.unit:
+            _unit_finding(out, n, q.unit, p.unit, name, ours_name)
+    lacks = [n for n in c.offered if n not in theirs]
+    if lacks:
+        out.info.append(f"offered inputs it lacks (not connected; the measured tool tip, for a "
+                        f"controller without a model of the arm): {', '.join(lacks)}")
     lacks = [n for n in c.jacobian if n not in theirs]
     if lacks:
         out.info.append(f"coupling ports it lacks (the force Jacobians and the stamps of the "
                         f"tool state, which a cell with Plant.force_jacobian = 1 or "
                         f"Trajectory.stamped = 1 connects): {', '.join(lacks)}")
     own = [n for n in theirs if n not in c.connected and n not in c.diagnostic
-           and n not in c.parameters and n not in c.jacobian]
+           and n not in c.parameters and n not in c.jacobian and n not in c.offered]
     if own:
         out.info.append(f"variables of its own: {', '.join(own)}")
     for n in theirs.keys() & c.parameters.keys():

@@ -61,7 +61,7 @@ def complete(fmu: Path, role: str, ours: Path, out: Path | None = None) -> Path:
         raise SystemFileError(f"{fmu}: modelDescription.xml is not valid XML: {exc}") from None
     c = contract(role, ours)
     theirs = read_model(fmu)
-    known = {**c.parameters, **c.diagnostic, **c.connected}
+    known = {**c.parameters, **c.diagnostic, **c.offered, **c.connected}
     descriptions = {v.name: v.description for v in read_model(ours).md.modelVariables}
     if theirs.fmi_version == "3.0":
         _complete3(fmu, root, theirs, known, descriptions)

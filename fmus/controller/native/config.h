@@ -63,9 +63,12 @@ enum {
 enum { CALC_MARGIN = 0, CALC_VARIATION, CALC_RATIO, CALC_MAX_REAL, CALC_MAX_RHO };
 
 /* inputs (Real, discrete): q_r[2], dq_r[2], q_f[4], dq_f[4], lambda, f_t, r_td, dr_td,
- * ddr_td (fmus/controller/law.py INPUTS) */
+ * ddr_td (fmus/controller/law.py INPUTS), then the measured tool tip x_tip[2], v_tip[2]
+ * (law.py TIP_INPUTS: not used by the law), declared after every other variable */
 #define VR_INPUT0 46
-#define N_INPUTS 17
+#define N_INPUTS 21
+#define VR_INPUT_TAIL 91
+#define N_INPUTS_TAIL 4
 
 /* outputs (Real, discrete), fmus/controller/law.py OUTPUTS element by element */
 #define VR_OUTPUT0 63

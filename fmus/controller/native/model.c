@@ -146,7 +146,8 @@ const char *const MODEL_CALCULATED_NAMES[N_CALCULATED] = {
  * (fmus/startpose.py INPUTS["Controller"]) */
 const double MODEL_INPUT_START[N_INPUTS] = {
     -0.8730586630652782, 1.5584349008718834, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-    0.0, 0.0, 0.0, -0.07998333333333335, 0.0, 0.0};
+    0.0, 0.0, 0.0, -0.07998333333333335, 0.0, 0.0,
+    0.8499999999999999, -0.08000000000000002, 0.0, 0.0};
 
 const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "tau", "tau", "tau_bar", "tau_bar", "tau_f", "tau_f",
@@ -202,7 +203,8 @@ static long long step_end(const ModelSetup *m, const ModelState *x, double t, do
  * taken (t or h not finite, h < 0, an input not finite); the inputs as slave.py names them */
 const char *const MODEL_INPUT_NAMES[N_INPUTS] = {
     "q_r[1]", "q_r[2]", "dq_r[1]", "dq_r[2]", "q_f[1]", "q_f[2]", "q_f[3]", "q_f[4]",
-    "dq_f[1]", "dq_f[2]", "dq_f[3]", "dq_f[4]", "lambda", "f_t", "r_td", "dr_td", "ddr_td"};
+    "dq_f[1]", "dq_f[2]", "dq_f[3]", "dq_f[4]", "lambda", "f_t", "r_td", "dr_td", "ddr_td",
+    "x_tip[1]", "x_tip[2]", "v_tip[1]", "v_tip[2]"};
 
 static int check_step(double t, double h, const double u[N_INPUTS], char *msg, size_t len)
 {

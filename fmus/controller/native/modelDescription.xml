@@ -354,37 +354,49 @@
     <ScalarVariable name="eta_norm" valueReference="90" description="|xi_eta|: vibration energy about z_bar over fast_E_max, sqrt" causality="output" variability="discrete">
       <Real />
     </ScalarVariable>
+    <ScalarVariable name="x_tip[1]" valueReference="91" description="measured tool tip position, world frame (the plant's x_tip; not used by this law)" causality="input" variability="discrete">
+      <Real start="0.8499999999999999" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="x_tip[2]" valueReference="92" description="measured tool tip position, world frame (the plant's x_tip; not used by this law)" causality="input" variability="discrete">
+      <Real start="-0.08000000000000002" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="v_tip[1]" valueReference="93" description="measured tool tip velocity, world frame (the plant's v_tip; not used by this law)" causality="input" variability="discrete">
+      <Real start="0.0" unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="v_tip[2]" valueReference="94" description="measured tool tip velocity, world frame (the plant's v_tip; not used by this law)" causality="input" variability="discrete">
+      <Real start="0.0" unit="m/s" />
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="64" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="65" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="66" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="67" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="68" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="69" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="70" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="71" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="72" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="73" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="74" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="75" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="76" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="77" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="78" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="79" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="80" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="81" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="82" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="83" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="84" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="85" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="86" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="87" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="88" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="89" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="90" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
-      <Unknown index="91" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63" />
+      <Unknown index="64" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="65" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="66" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="67" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="68" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="69" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="70" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="71" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="72" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="73" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="74" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="75" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="76" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="77" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="78" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="79" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="80" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="81" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="82" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="83" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="84" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="85" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="86" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="87" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="88" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="89" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="90" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
+      <Unknown index="91" dependencies="47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 92 93 94 95" />
     </Outputs>
     <InitialUnknowns>
       <Unknown index="42" />

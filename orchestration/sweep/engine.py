@@ -1,6 +1,6 @@
 """The study's engine on Dask: an embedded :class:`distributed.LocalCluster` of worker
-processes (one thread each, on 127.0.0.1 only) or a running cluster (``--scheduler``); one
-task per case.
+processes (one thread each; every server, dashboards included, on 127.0.0.1 and a free
+port) or a running cluster (``--scheduler``); one task per case.
 
 The system file travels with the work: its bytes are scattered to the workers once, and
 each machine keeps it, and its extraction, in a cache folder named by content hash
@@ -87,7 +87,8 @@ def has_dashboard() -> bool:
 @contextlib.contextmanager
 def client(workers: int | None = None, scheduler: str | None = None, security=None):
     """A Dask client: of ``scheduler`` (a running cluster) or of an embedded LocalCluster of
-    ``workers`` processes (default: one per core), listening on 127.0.0.1 only."""
+    ``workers`` processes (default: one per core), listening on 127.0.0.1 only, on free ports
+    (two studies on one machine do not meet)."""
     if scheduler:
         try:
             c = distributed.Client(scheduler, security=security, timeout="20s")
@@ -102,10 +103,14 @@ def client(workers: int | None = None, scheduler: str | None = None, security=No
             yield c
         return
     n = workers or os.cpu_count() or 1
-    dash = "127.0.0.1:0" if has_dashboard() else None
     protocol = "tls://" if security is not None else None
+    # every server on 127.0.0.1 (``host``) and a free port: the scheduler's HTTP server (the
+    # dashboard with bokeh, its health and metrics routes without) takes 8787 unless given
+    # an address, with or without a dashboard; the workers' HTTP servers (no dashboard) take
+    # a free port of ``host``
     with distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", dashboard_address=dash,
+                                  host="127.0.0.1", scheduler_port=0,
+                                  dashboard_address="127.0.0.1:0",
                                   worker_dashboard_address=None, silence_logs=logging.CRITICAL,
                                   security=security, protocol=protocol) as cluster, \
             distributed.Client(cluster, security=security) as c:

@@ -11,10 +11,11 @@ from orchestration.build import native
 
 PARAMETERS = [("l1", "m", 0.6), ("l2", "m", 0.6), ("L", "m", 0.85), ("lambda_d", "N", 2.0),
               ("K_f", None, 0.5), ("K_i", "1/s", 5.0), ("D_n", "N.s/m", 20.0),
-              ("K_t", "N/m", 400.0), ("D_t", "N.s/m", 40.0)]
+              ("K_t", "N/m", 4000.0), ("D_t", "N.s/m", 200.0), ("K_ti", None, 20000.0)]
 INPUTS = [("q_r[1]", "rad"), ("q_r[2]", "rad"), ("dq_r[1]", "rad/s"), ("dq_r[2]", "rad/s")] \
     + [(f"q_f[{i}]", None) for i in range(1, 5)] + [(f"dq_f[{i}]", None) for i in range(1, 5)] \
-    + [("lambda", "N"), ("f_t", "N"), ("r_td", "m"), ("dr_td", "m/s"), ("ddr_td", "m/s2")]
+    + [("lambda", "N"), ("f_t", "N"), ("r_td", "m"), ("dr_td", "m/s"), ("ddr_td", "m/s2")] \
+    + [("x_tip[1]", "m"), ("x_tip[2]", "m"), ("v_tip[1]", "m/s"), ("v_tip[2]", "m/s")]
 OUTPUTS = [("tau[1]", "N.m"), ("tau[2]", "N.m")]
 
 

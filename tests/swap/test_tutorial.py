@@ -43,7 +43,8 @@ def sh(line: str, where: Path) -> subprocess.CompletedProcess:
     """One command of the page, run in ``where`` with this environment's tools."""
     args = shlex.split(line)
     if args[:2] == ["deburr", "simulate"]:
-        args += ["--stop-time", "4" if "pd_vs_paper" in line else "0.2", "--quiet"]
+        # the tutorial's own scenario as written (the whole cut); the others shortened
+        args += ([] if "pd_vs_paper" in line else ["--stop-time", "0.2"]) + ["--quiet"]
     env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
     return subprocess.run(args, cwd=where, env=env, capture_output=True, text=True)
 
@@ -81,8 +82,11 @@ def test_the_tutorial_runs_as_written(dist_system, tmp_path):
     figures = {k: {f: v[f] for f in ("rms_lambda_error", "rms_f_t_error", "rms_r_t_error",
                                       "rms_tip_vibration", "tool_left_edge")}
                for k, v in summary.items()}
-    print("tutorial figures (t >= 2 s of 4 s):", json.dumps(figures))
-    # the PD controller holds contact at the desired force, worse than the paper's
-    assert not pd["tool_left_edge"]
-    assert pd["rms_lambda_error"] < 0.1 * pd["lambda_d"]
-    assert pd["rms_lambda_error"] > full["rms_lambda_error"]
+    print("tutorial figures (t >= 1 s of 12 s):", json.dumps(figures))
+    # the PD/PI controller completes the cut: on the edge, every burr section at its feed
+    # (f_td - b3) / b1 within 10 %
+    for v in (full, pd):
+        assert not v["tool_left_edge"]
+        assert v["n_sections"] == 3
+        assert [round(s["expected_feed"], 6) for s in v["sections"]] == [0.02, 0.01, 0.005]
+        assert max(abs(s["feed_error_rel"]) for s in v["sections"]) < 0.10

@@ -9,9 +9,10 @@ struct ModelSetup {
     double p[N_PARAMS];
 };
 
-/* the integral of the force error */
+/* the integrals of the force error and of the position error along the edge */
 struct ModelState {
     double integral;
+    double integral_t;
 };
 
 #endif

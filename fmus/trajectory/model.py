@@ -116,10 +116,38 @@ def sample(state: TrajectoryState, inputs, k: int, p: TrajectoryParams,
     else:
         age = p.input_age
     r_t_base = anchor(r_t, age, state, p) - pe_term(t_k, p)[0]
-    r_tc, adapt = command(r_t_base, dr_t, f_t, p)
-    r_td_k = r_tc if state.k < 0 else state.r_tc
+    r_tc, adapt = command(bounded_anchor(r_t_base, state, p), dr_t, f_t, p)
+    if state.k < 0:
+        r_td_k = r_tc
+    else:
+        r_td_k = state.r_tc
+        r_tc = bounded_end(r_td_k, r_tc, p)
     return TrajectoryState(k=int(k), r_td_k=r_td_k, r_tc=r_tc, v_c=(r_tc - r_t_base) / p.T,
                            adapting=int(adapt))
+
+
+def bounded_anchor(r_t: float, state: TrajectoryState, p: TrajectoryParams) -> float:
+    """The position eq. 4 anchors on: the measured r_t, but at most e_max from the reference
+    r_td(kT) = ``state.r_tc`` (readme: bounds). The hold starts each period from the
+    measured position, so a steady offset e of the tool on its reference is a feed bias
+    e / T, which a controller that does not track would feed on."""
+    if state.k < 0:
+        return r_t
+    if r_t - state.r_tc > p.e_max:
+        return state.r_tc + p.e_max
+    if r_t - state.r_tc < -p.e_max:
+        return state.r_tc - p.e_max
+    return r_t
+
+
+def bounded_end(r_td_k: float, r_tc: float, p: TrajectoryParams) -> float:
+    """The end r_tc of the hold interval starting at ``r_td_k``, moved back so that its
+    slope |dr_td| is at most v_max (readme: bounds)."""
+    if r_tc - r_td_k > p.v_max * p.T:
+        return r_td_k + p.v_max * p.T
+    if r_tc - r_td_k < -p.v_max * p.T:
+        return r_td_k - p.v_max * p.T
+    return r_tc
 
 
 def hold(state: TrajectoryState, t: float, p: TrajectoryParams,

@@ -49,6 +49,12 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
     {"stamped", "1", "1: the inputs' age at a sample is the sample instant less their stamp "
      "t_s (any host's coupling order); 0: input_age",
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
+    {"v_max", "m/s", "largest feed the hold commands, |dr_td| <= v_max (the end of eq. 5's "
+     "interval moved back to it)",
+     0.1, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"e_max", "m", "largest lead or lag of the tool on its reference that eq. 4 anchors on, "
+     "|r_t - r_td| <= e_max at a sample",
+     5e-4, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
 };
 
 /* ------------------------------------------------------------------ validation (params.validate) */
@@ -165,6 +171,23 @@ double trajectory_command(const double p[N_PARAMS], double r_t, double dr_t, dou
     return r_t + p[VR_V0] * p[VR_T];
 }
 
+/* model.py bounded_anchor: r_t at most e_max from the reference r_td(kT) = x->r_tc */
+static double bounded_anchor(const double p[N_PARAMS], const ModelState *x, double r_t)
+{
+    if (x->k < 0) return r_t;
+    if (r_t - x->r_tc > p[VR_E_MAX]) return x->r_tc + p[VR_E_MAX];
+    if (r_t - x->r_tc < -p[VR_E_MAX]) return x->r_tc - p[VR_E_MAX];
+    return r_t;
+}
+
+/* model.py bounded_end: the end of the hold from r_td_k, its slope at most v_max */
+static double bounded_end(const double p[N_PARAMS], double r_td_k, double r_tc)
+{
+    if (r_tc - r_td_k > p[VR_V_MAX] * p[VR_T]) return r_td_k + p[VR_V_MAX] * p[VR_T];
+    if (r_tc - r_td_k < -p[VR_V_MAX] * p[VR_T]) return r_td_k - p[VR_V_MAX] * p[VR_T];
+    return r_tc;
+}
+
 int trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                       long long k, char *msg, size_t len)
 {
@@ -182,8 +205,14 @@ int trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_
     /* the excitation the tool follows is removed from the measured r_t before eq. 4 */
     trajectory_pe_term(p, t_k, w);
     r_t_base = anchor(p, x, u[IN_R_T], age) - w[0];
-    r_tc = trajectory_command(p, r_t_base, u[IN_DR_T], u[IN_F_T], &adapting);
-    x->r_td_k = x->k < 0 ? r_tc : x->r_tc;
+    r_tc = trajectory_command(p, bounded_anchor(p, x, r_t_base), u[IN_DR_T], u[IN_F_T],
+                              &adapting);
+    if (x->k < 0)
+        x->r_td_k = r_tc;
+    else {
+        x->r_td_k = x->r_tc;
+        r_tc = bounded_end(p, x->r_td_k, r_tc);
+    }
     x->k = k;
     x->r_tc = r_tc;
     x->v_c = (r_tc - r_t_base) / p[VR_T];

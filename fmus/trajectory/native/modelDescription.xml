@@ -69,53 +69,59 @@
     <ScalarVariable name="stamped" valueReference="10" description="1: the inputs' age at a sample is the sample instant less their stamp t_s (any host's coupling order); 0: input_age [source: 0: eq. 4 as published (readme: hosts that pass on old inputs)]" causality="parameter" variability="fixed">
       <Real start="0.0" />
     </ScalarVariable>
-    <ScalarVariable name="r_t" valueReference="11" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">
+    <ScalarVariable name="v_max" valueReference="11" description="largest feed the hold commands, |dr_td| &lt;= v_max (the end of eq. 5's interval moved back to it) [source: chosen: 5x the fastest feed of the paper's burr sections (20 mm/s at b1 = 20 N.s/m), 2.5x the fastest transient of the shipped scenarios (40 mm/s); readme: bounds]" causality="parameter" variability="fixed">
+      <Real start="0.1" unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="e_max" valueReference="12" description="largest lead or lag of the tool on its reference that eq. 4 anchors on, |r_t - r_td| &lt;= e_max at a sample [source: chosen: 4.5x the largest of the shipped scenarios (0.111 mm, the Jacobi start); readme: bounds]" causality="parameter" variability="fixed">
+      <Real start="0.0005" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="r_t" valueReference="13" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">
       <Real start="-0.08000000000000002" unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="dr_t" valueReference="12" description="measured tangential tool velocity (process output dr_t)" causality="input" variability="discrete">
+    <ScalarVariable name="dr_t" valueReference="14" description="measured tangential tool velocity (process output dr_t)" causality="input" variability="discrete">
       <Real start="0.0" unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="f_t" valueReference="13" description="measured tangential cutting force (process output f_t)" causality="input" variability="discrete">
+    <ScalarVariable name="f_t" valueReference="15" description="measured tangential cutting force (process output f_t)" causality="input" variability="discrete">
       <Real start="0.0" unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="t_s" valueReference="14" description="time of the tool state r_t, dr_t, f_t describe (process output t_s; used with stamped = 1)" causality="input" variability="discrete">
+    <ScalarVariable name="t_s" valueReference="16" description="time of the tool state r_t, dr_t, f_t describe (process output t_s; used with stamped = 1)" causality="input" variability="discrete">
       <Real start="0.0" unit="s" />
     </ScalarVariable>
-    <ScalarVariable name="r_td" valueReference="15" description="desired tangential position r_td' = r_td + PE term (eq. 5, Remark 1)" causality="output" variability="continuous">
+    <ScalarVariable name="r_td" valueReference="17" description="desired tangential position r_td' = r_td + PE term (eq. 5, Remark 1)" causality="output" variability="continuous">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="dr_td" valueReference="16" description="desired tangential velocity: slope of the hold + PE term" causality="output" variability="continuous">
+    <ScalarVariable name="dr_td" valueReference="18" description="desired tangential velocity: slope of the hold + PE term" causality="output" variability="continuous">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="ddr_td" valueReference="17" description="desired tangential acceleration: 0 inside a hold interval + PE term (the slope jumps at the samples are not output)" causality="output" variability="continuous">
+    <ScalarVariable name="ddr_td" valueReference="19" description="desired tangential acceleration: 0 inside a hold interval + PE term (the slope jumps at the samples are not output)" causality="output" variability="continuous">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="r_tc" valueReference="18" description="position command of the last sample, eq. 4" causality="output" variability="discrete">
+    <ScalarVariable name="r_tc" valueReference="20" description="position command of the last sample, eq. 4" causality="output" variability="discrete">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="v_c" valueReference="19" description="commanded feed (r_tc(kT) - r_t(kT)) / T of the last sample" causality="output" variability="discrete">
+    <ScalarVariable name="v_c" valueReference="21" description="commanded feed (r_tc(kT) - r_t(kT)) / T of the last sample" causality="output" variability="discrete">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="adapting" valueReference="20" description="1 if the last sample used the force-adaptive branch of eq. 4, else 0" causality="output" variability="discrete">
+    <ScalarVariable name="adapting" valueReference="22" description="1 if the last sample used the force-adaptive branch of eq. 4, else 0" causality="output" variability="discrete">
       <Real />
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="16" dependencies="" />
-      <Unknown index="17" dependencies="" />
       <Unknown index="18" dependencies="" />
       <Unknown index="19" dependencies="" />
       <Unknown index="20" dependencies="" />
       <Unknown index="21" dependencies="" />
+      <Unknown index="22" dependencies="" />
+      <Unknown index="23" dependencies="" />
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="16" />
-      <Unknown index="17" />
       <Unknown index="18" />
       <Unknown index="19" />
       <Unknown index="20" />
       <Unknown index="21" />
+      <Unknown index="22" />
+      <Unknown index="23" />
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

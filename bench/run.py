@@ -215,7 +215,9 @@ def plot_convergence(acc: dict, path: Path, lambda_d: float) -> None:
 
 # ------------------------------------------------------------------------- main
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    # the first paragraph of the docstring, whole (its first line alone ends mid-sentence)
+    ap = argparse.ArgumentParser(prog="python -m bench.run",
+                                 description=" ".join(__doc__.split("\n\n")[0].split()))
     ap.add_argument("--stop-time", type=float, default=12.0,
                     help="simulated seconds of the timed runs and the accuracy study (>= 10)")
     ap.add_argument("--reps", type=int, default=5, help="repetitions of each timed run")
@@ -234,8 +236,10 @@ def main(argv=None) -> int:
                     help="core to pin the timed runs to (default: the last one)")
     ap.add_argument("--dist", type=Path, default=None,
                     help="use FMUs already built there (default: build into a temp folder)")
-    ap.add_argument("--out", type=Path, default=BENCH / "results.json")
-    ap.add_argument("--plot", type=Path, default=BENCH / "convergence.png")
+    ap.add_argument("--out", type=Path, default=BENCH / "results.json",
+                    help="the figures as JSON (default: bench/results.json)")
+    ap.add_argument("--plot", type=Path, default=BENCH / "convergence.png",
+                    help="the convergence plot (default: bench/convergence.png)")
     ap.add_argument("--quick", action="store_true",
                     help="a smoke run: 2 s simulated, 1 repetition, sweep 1,10, long run 20 s")
     ap.add_argument("--skip", default="",

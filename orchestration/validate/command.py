@@ -12,8 +12,10 @@ def add_parsers(sub) -> None:
     p.add_argument("files", nargs="*", help="FMU or SSP files (default: everything in DIST)")
     p.add_argument("--dist", default="dist")
     p.set_defaults(func=validate)
-    p = sub.add_parser("check-interface", help="compare the interfaces of two FMUs of the same "
-                       "role (inputs, outputs, parameters: causality, variability, units)")
+    p = sub.add_parser("check-interface", help="check an FMU against a role, or two FMUs' "
+                       "interfaces", description="Compare the interfaces of two FMUs of the "
+                       "same role (inputs, outputs, parameters: causality, variability, "
+                       "units), or check one FMU against a role's contract (--role).")
     p.add_argument("a", metavar="A.fmu")
     p.add_argument("b", metavar="B.fmu", nargs="?")
     p.add_argument("--role", help="check A.fmu against the contract of this role "
@@ -22,8 +24,9 @@ def add_parsers(sub) -> None:
     p.add_argument("--starts", action="store_true",
                    help="also compare the start values of parameters and inputs")
     p.set_defaults(func=check_interface)
-    p = sub.add_parser("fmu-metadata", help="add a role's units, descriptions and "
-                       "ModelStructure to a plain pythonfmu FMU")
+    p = sub.add_parser("fmu-metadata", help="add a role's units and ModelStructure to an FMU",
+                       description="Add a role's units, descriptions and ModelStructure to a "
+                       "plain pythonfmu FMU.")
     p.add_argument("fmu", metavar="FILE.fmu")
     p.add_argument("--role", required=True, help="Plant, Process, Trajectory or Controller")
     p.add_argument("-o", "--output", metavar="OUT.fmu", help="default: FILE.fmu, replaced")

@@ -166,7 +166,8 @@ def check_role(role: str, fmu: Path, ours: Path) -> Findings:
     variable missing, of another causality or type, a declared unit that differs, or an
     output that depends directly on inputs where the role's does not (an algebraic loop in
     the system) are errors; no unit declared and a diagnostic output missing are warnings;
-    parameters of ours it lacks and variables of its own are information."""
+    parameters of ours it lacks (not the calculated ones) and variables of its own are
+    information."""
     c, theirs = contract(role, ours), interface(fmu)
     name, ours_name = Path(fmu).name, f"our {role}"
     out = Findings()
@@ -202,7 +203,10 @@ def check_role(role: str, fmu: Path, ours: Path) -> Findings:
             out.warnings.append(f"{n}: no unit declared (the role's is {p.unit})")
         elif q.unit != p.unit:
             _unit_finding(out, n, q.unit, p.unit, name, ours_name)
-    lacks = [n for n in c.parameters if n not in theirs]
+    # a calculated parameter is the FMU's own result, never a value a scenario sets: one it
+    # lacks is not a value left unapplied
+    lacks = [n for n, p in c.parameters.items() if n not in theirs
+             and p.causality == "parameter"]
     if lacks:
         out.info.append(f"parameters of {ours_name} it lacks (a value set for one is not "
                         f"applied): {', '.join(lacks)}")

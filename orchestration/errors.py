@@ -51,3 +51,16 @@ class CliError(Exception):
     def __init__(self, message: str, code: int = Exit.INPUT):
         super().__init__(message)
         self.code = code
+
+
+def output_file(path, option: str):
+    """``path``, a file a command is to write (``-o FILE``), as a ``Path``; refuses one whose
+    folder does not exist (a mistyped folder is not made): exit code 2, before any work.
+    A results folder (``simulate --out DIR``, ``build --dist DIR``) is made instead."""
+    from pathlib import Path
+    path = Path(path)
+    folder = path.parent
+    if not folder.is_dir():
+        what = "is not a folder" if folder.exists() else "does not exist"
+        raise CliError(f"{option} {path}: the folder {folder} {what}")
+    return path

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import CliError, Exit
+from ..errors import CliError, Exit, output_file
 from ..scenario.options import add_use_options
 
 
@@ -42,9 +42,10 @@ def system(args) -> int:
     from ..scenario.swaps import parse_use
     from ..ssp.cell import PAPER_SCENARIO
     from . import systemfiles
+    output = output_file(args.output, "-o")
     out = systemfiles.build_ssp(Path(args.dist), Path(args.scenario) if args.scenario else
-                                PAPER_SCENARIO, name=Path(args.output).stem,
-                                use=parse_use(args.use), out=Path(args.output),
+                                PAPER_SCENARIO, name=output.stem,
+                                use=parse_use(args.use), out=output,
                                 strict=args.strict)
     print(f"wrote {out}")
     return Exit.OK

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import CliError, Exit
+from ..errors import CliError, Exit, output_file
 
 
 def add_parsers(sub) -> None:
@@ -84,8 +84,8 @@ def check_interface(args) -> int:
 
 def fmu_metadata(args) -> int:
     from ..validate.metadata import complete
-    out = complete(Path(args.fmu), args.role, _our_fmu(args.role, args.dist),
-                   Path(args.output) if args.output else None)
+    output = output_file(args.output, "-o") if args.output else None
+    out = complete(Path(args.fmu), args.role, _our_fmu(args.role, args.dist), output)
     print(f"wrote {out}")
     return Exit.OK
 

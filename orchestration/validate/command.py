@@ -31,6 +31,9 @@ def add_parsers(sub) -> None:
     p.add_argument("--role", required=True, help="Plant, Process, Trajectory or Controller")
     p.add_argument("-o", "--output", metavar="OUT.fmu", help="default: FILE.fmu, replaced")
     p.add_argument("--dist", default="dist")
+    p.add_argument("--force", action="store_true",
+                   help="complete an FMU that does not fit the role (check-interface finds "
+                        "errors) all the same")
     p.set_defaults(func=fmu_metadata)
 
 
@@ -84,8 +87,15 @@ def check_interface(args) -> int:
 
 def fmu_metadata(args) -> int:
     from ..validate.metadata import complete
+    from ..validate import interface
     output = output_file(args.output, "-o") if args.output else None
-    out = complete(Path(args.fmu), args.role, _our_fmu(args.role, args.dist), output)
+    ours = _our_fmu(args.role, args.dist)
+    errors = interface.check_role(args.role, Path(args.fmu), ours).errors
+    if errors and not args.force:
+        raise CliError(f"{args.fmu} does not fit the role {args.role} ({len(errors)} "
+                       f"error(s), the first: {errors[0]}): `deburr check-interface --role "
+                       f"{args.role} {args.fmu}` lists them; --force completes it all the same")
+    out = complete(Path(args.fmu), args.role, ours, output)
     print(f"wrote {out}")
     return Exit.OK
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -118,6 +119,8 @@ class Scenario:
     #: role -> another FMU file in it (``[components]``, ``--use``); per ablation variant too
     components: dict[str, Path] = field(default_factory=dict)
     ablation_components: dict[str, dict[str, Path]] = field(default_factory=dict)
+    #: the swaps of the command line (``--use``), also in ``components``: they name the results
+    use: dict[str, Path] = field(default_factory=dict)
     #: (role, FMU path) -> how the master integrates that Model Exchange FMU (a table
     #: ``Role = {fmu = ..., solver = ...}`` in ``[components]``)
     solvers: dict = field(default_factory=dict)
@@ -217,7 +220,7 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
                             f"component name {sorted(components)}"
                             + did_you_mean(first, TOP_KEYS | components))
     sc = Scenario(name=_typed("name", data.get("name", name), str), path=path,
-                  components=swaps, solvers=solvers)
+                  components=swaps, solvers=solvers, use=dict(use or {}))
     sc.description = _typed("description", data.get("description", ""), str)
     sc.system = _typed("system", data.get("system", sc.system), str)
     for section, keys in (("experiment", EXPERIMENT_KEYS), ("master", MASTER_KEYS),
@@ -390,6 +393,16 @@ def system_path(sc: Scenario, dist: Path) -> tuple[Path, bool]:
         if local.exists():
             return local, False
     return Path(dist) / system, system in BUILT_SYSTEMS
+
+
+def results_stem(sc: Scenario) -> str:
+    """The stem of a run's results files: the scenario's name, then ``+Role=Name`` for each
+    ``--use`` swap in role order (Name: the FMU file's name without ``.fmu``, any character
+    but a letter, a digit, ``.``, ``_`` or ``-`` as ``_``): ``paper_simulation`` and
+    ``paper_simulation+Controller=PDController`` side by side in one folder."""
+    tags = "".join(f"+{role}={re.sub(r'[^A-Za-z0-9._-]', '_', Path(path).stem)}"
+                   for role, path in sorted(sc.use.items()))
+    return sc.name + tags
 
 
 def apply_start(sc: Scenario) -> None:

@@ -1,6 +1,7 @@
 """``deburr simulate``: run a scenario (and its ablations) through the master, write
 ``<out>/<name>.csv`` (streamed; ``<name>.npy`` with ``[output] format = "npy"`` or
-``--format npy``), ``<name>.json`` (summary figures or the failure) and ``<name>.png``
+``--format npy``; ``<name>``: the scenario's name, then ``+Role=FMU`` per ``--use`` swap,
+:func:`.scenario.results_stem`), ``<name>.json`` (summary figures or the failure) and ``<name>.png``
 (the paper's Fig. 3 panels; ``<name>_ablations.png`` beside it). The JSON's ``csv`` names
 the results file of a variant, whichever its format.
 
@@ -39,7 +40,7 @@ from ..master.master import Master, MasterError, StateError
 from ..master.recorder import FORMATS, OutputError, recorder_for
 from ..scenario import expect
 from ..scenario import swaps
-from ..scenario.scenario import DIST_PREFIX, Scenario, ScenarioError, system_path
+from ..scenario.scenario import DIST_PREFIX, Scenario, ScenarioError, results_stem, system_path
 from ..ssp.archive import SystemFileError, Unpacked
 from ..ssp.ssd import read_extracted
 from .progress import Pacer
@@ -351,19 +352,20 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     ssp_path = resolve_system(sc, dist)
     check_output_dir(out)
     suffix = FORMATS[sc.output_format][1]
+    name = results_stem(sc)      # the scenario's name, and its --use swaps
     blob = None
     if resume is not None:
         try:
             blob = Path(resume).read_bytes()
         except OSError as exc:
             raise StateError(f"cannot read the state file {resume}: {exc.strerror or exc}") from None
-        if not (out / f"{sc.name}{suffix}").exists():
-            raise StateError(f"--resume continues {out / (sc.name + suffix)}, which does not exist")
+        if not (out / f"{name}{suffix}").exists():
+            raise StateError(f"--resume continues {out / (name + suffix)}, which does not exist")
     variants = [("full", {})] + ([] if (save_state or resume) else list(sc.ablations.items()))
     summary = {"scenario": sc.name, "description": sc.description, "variants": {}}
     results = {}
     failed: dict[str, BaseException] = {}
-    json_path = out / f"{sc.name}.json"
+    json_path = out / f"{name}.json"
     if resume is not None and json_path.exists():
         try:
             summary["resumed_from"] = json.loads(json_path.read_text()).get("variants", {})
@@ -375,7 +377,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
         todo = prepare_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
         window, note = report.summary_window(sc.summary, sc.stop_time)
         for k, (label, ov) in enumerate(variants):
-            stem = sc.name if label == "full" else f"{sc.name}__{label}"
+            stem = name if label == "full" else f"{name}__{label}"
             csv_path = out / f"{stem}{suffix}"
             bar = progress_line(stem) if progress else None
             pacer = Pacer(pace, sc.stop_time, bar) if pace else None
@@ -434,7 +436,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                 s["pacing"] = pacer.record()
             summary["variants"][label] = s
             _write_json(json_path, summary)
-        pngs = _plot(sc, out, summary["variants"], results) if cell and results else []
+        pngs = _plot(sc, name, out, summary["variants"], results) if cell and results else []
     outcomes = expect.check(sc, summary["variants"])
     if outcomes:
         summary["expect"] = [o.record() for o in outcomes]
@@ -448,7 +450,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     csvs = [s["csv"] for s in summary["variants"].values() if s.get("csv")]
     written = csvs + [json_path.name] + pngs
     if junit is not None:
-        junit_report.write(junit, sc.name, summary["variants"], outcomes)
+        junit_report.write(junit, name, summary["variants"], outcomes)
         written.append(str(junit))
     print(f"wrote {out / written[0]}, " + ", ".join(written[1:])
           + (f", state {save_state}" if save_state else ""))
@@ -459,20 +461,21 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     return 0
 
 
-def _plot(sc: Scenario, out: Path, variants: dict, results: dict) -> list[str]:
+def _plot(sc: Scenario, name: str, out: Path, variants: dict, results: dict) -> list[str]:
     """The PNGs of the variants that ran: ``<name>.png`` of the scenario itself (if it
-    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one)."""
+    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one);
+    ``name``: the stem of the results (:func:`.scenario.results_stem`)."""
     written = []
     first = variants["full"] if "full" in results else variants[next(iter(results))]
     if "full" in results:
-        plots.plot(results["full"], out / f"{sc.name}.png", first["lambda_d"], first["f_td"],
-                   title=f"{sc.name}: {sc.description}", t_from=first["t_from"],
+        plots.plot(results["full"], out / f"{name}.png", first["lambda_d"], first["f_td"],
+                   title=f"{name}: {sc.description}", t_from=first["t_from"],
                    b3=first["b3"])
-        written.append(f"{sc.name}.png")
+        written.append(f"{name}.png")
     if len(results) > 1:
-        plots.plot_compare(results, out / f"{sc.name}_ablations.png", first["lambda_d"],
-                           first["f_td"], title=f"{sc.name}: ablations", t_from=first["t_from"])
-        written.append(f"{sc.name}_ablations.png")
+        plots.plot_compare(results, out / f"{name}_ablations.png", first["lambda_d"],
+                           first["f_td"], title=f"{name}: ablations", t_from=first["t_from"])
+        written.append(f"{name}_ablations.png")
     return written
 
 

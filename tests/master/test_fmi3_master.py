@@ -128,8 +128,8 @@ def test_save_state_and_resume_with_an_fmi3_controller(dist_system, tmp_path):
                  "--save-state", str(state), *args]) == 0
     assert main(["simulate", str(PAPER), "--out", str(part), "--stop-time", "1.0",
                  "--resume", str(state), *args]) == 0
-    a = (whole / "paper_simulation.csv").read_bytes()
-    b = (part / "paper_simulation.csv").read_bytes()
+    a = (whole / f"paper_simulation+Controller={pd3.stem}.csv").read_bytes()
+    b = (part / f"paper_simulation+Controller={pd3.stem}.csv").read_bytes()
     assert a.count(b"\n") == 1 + 301 and a == b
 
 
@@ -157,9 +157,10 @@ def test_a_pythonfmu3_controller_that_ends_the_simulation(dist_system, tmp_path,
     assert err.count("Controller (PDStop3.fmu) asked to end the simulation "
                      "(fmi3DoStep's terminateSimulation): the run stopped at t = 0.103333333 s, "
                      "before the stop time 0.5 s") == 1
-    rows = (tmp_path / "r" / "paper_simulation.csv").read_text().splitlines()
+    rows = (tmp_path / "r" / "paper_simulation+Controller=PDStop3.csv").read_text().splitlines()
     assert len(rows) == 1 + 32 and rows[-1].startswith("0.10333333333333")
-    full = json.loads((tmp_path / "r" / "paper_simulation.json").read_text())["variants"]["full"]
+    full = json.loads((tmp_path / "r" / "paper_simulation+Controller=PDStop3.json")
+                      .read_text())["variants"]["full"]
     assert full["status"] == "ok" and full["terminated"]["component"] == "Controller"
 
 

@@ -53,7 +53,7 @@ def test_fmi3_controller_gives_the_fmi2_csv_bit_for_bit(dist_system, controllers
         assert main(["simulate", str(SCENARIOS / f"{scenario}.toml"), "--use",
                      f"Controller={fmu}", "--out", str(tmp_path / label), "--dist",
                      str(dist_system), "--quiet", "--no-ablations", "--stop-time", "0.5"]) == 0
-        csv[label] = (tmp_path / label / f"{scenario}.csv").read_bytes()
+        csv[label] = (tmp_path / label / f"{scenario}+Controller={fmu.stem}.csv").read_bytes()
     assert csv["fmi3"] == csv["fmi2"]
     assert csv["arrays"] == csv["fmi2"]
     header = csv["fmi3"].split(b"\n", 1)[0]
@@ -140,5 +140,6 @@ def test_pythonfmu3_beside_pythonfmu_in_one_process_exits_cleanly(dist_system, c
                        timeout=600, cwd=Path(__file__).resolve().parents[2])
     assert r.returncode == 0, r.stderr[-2000:]
     assert "corrupted" not in r.stderr and "double free" not in r.stderr
-    assert (tmp_path / "r0" / "paper_simulation.csv").read_bytes() == \
-        (tmp_path / "r1" / "paper_simulation.csv").read_bytes()
+    name = "paper_simulation+Controller={}.csv".format
+    assert (tmp_path / "r0" / name(controllers["fmi2"].stem)).read_bytes() == \
+        (tmp_path / "r1" / name(controllers["fmi3"].stem)).read_bytes()

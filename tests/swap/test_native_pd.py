@@ -35,12 +35,13 @@ def test_c_controller_swapped_in(dist_system, tmp_path, capsys):
         assert main(["simulate", str(PAPER), "--use", f"Controller={fmu}", "--out",
                      str(tmp_path / label / "res"), "--dist", str(dist_system), "--quiet",
                      "--no-ablations", "--stop-time", "0.5"]) == 0
-        csv[label] = (tmp_path / label / "res" / "paper_simulation.csv").read_bytes()
+        csv[label] = (tmp_path / label / "res" /
+                      f"paper_simulation+Controller={fmu.stem}.csv").read_bytes()
         err = capsys.readouterr().err
         assert err.count(f"Controller ({fmu.name}) has no parameter K_p, K_r, T,") == 1
         # the C FMU declares its units; the plain pythonfmu one connects unchecked
         assert ("declares no unit" in err) == (label == "py")
     assert csv["c"] == csv["py"]
-    res = read_csv(str(tmp_path / "c" / "res" / "paper_simulation.csv"))
+    res = read_csv(str(tmp_path / "c" / "res" / f"paper_simulation+Controller={native.stem}.csv"))
     assert np.max(np.abs(res["Controller.tau[1]"])) > 0.1        # it does control the arm
     assert np.max(res["Process.lambda"]) > 1.0                    # pressing on the edge

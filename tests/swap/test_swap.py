@@ -77,7 +77,7 @@ def test_use_our_own_controller_again_changes_nothing(dist_system, tmp_path):
     assert simulate(dist_system, tmp_path / "b", "--use", f"Controller={copy}",
                     "--set", 'Controller.L={value = 850, unit = "mm"}') == 0
     assert (tmp_path / "a" / "paper_simulation.csv").read_bytes() == \
-        (tmp_path / "b" / "paper_simulation.csv").read_bytes()
+        (tmp_path / "b" / "paper_simulation+Controller=Copy.csv").read_bytes()
 
 
 def test_values_it_lacks_are_not_applied_or_errors_with_strict(dist_system, tmp_path, capsys):
@@ -137,5 +137,5 @@ def test_figures_of_a_controller_without_lambda_d(dist_system, tmp_path, capsys)
                  str(dist_system), "--quiet", "--stop-time", "0.1", "--use",
                  f"Controller={other}"]) == 0
     assert "lambda_d" in capsys.readouterr().err.split("has no parameter")[1].split("\n")[0]
-    full = json.loads((tmp_path / "r" / "paper_simulation.json").read_text())["variants"]["full"]
-    assert full["lambda_d"] == 1.5
+    full = json.loads((tmp_path / "r" / "paper_simulation+Controller=NoLd.json").read_text())
+    assert full["variants"]["full"]["lambda_d"] == 1.5

@@ -65,6 +65,9 @@ def test_the_tutorial_runs_as_written(dist_system, tmp_path):
     r = sh(run_paper, tmp_path)
     assert r.returncode == 0, r.stderr
     assert r.stderr.count("Controller.tau[1] declares no unit") == 1
+    # named after its swap, as the page says
+    assert (tmp_path / "results" / "paper_simulation+Controller=PDController.csv").exists()
+    assert not (tmp_path / "results" / "paper_simulation.csv").exists()
     assert sh(complete, tmp_path).returncode == 0
     assert validate_fmu(str(fmu)) == []
     r = sh(check, tmp_path)

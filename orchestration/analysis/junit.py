@@ -1,6 +1,7 @@
 """A scenario's acceptance checks as a JUnit XML report (``deburr simulate --junit FILE``),
 the format CI systems read (GitLab, Jenkins, GitHub test reporters): one ``<testsuite>``
-per scenario; a ``<testcase>`` per variant run (an ``<error>`` if it failed) and one per
+per scenario; a ``<testcase>`` per variant (an ``<error>`` if it failed, ``<skipped>`` if
+it was skipped) and one per
 criterion (a ``<failure>`` if it is not met), ``classname`` ``<scenario>.<variant>``."""
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from ..master.recorder import OutputError
 def document(scenario: str, variants: dict, outcomes) -> ET.ElementTree:
     """The report: ``variants`` the JSON's records, ``outcomes`` :func:`.expect.check`'s."""
     suite = ET.Element("testsuite", name=scenario)
-    n = failures = errors = 0
+    n = failures = errors = skipped = 0
     total_time = 0.0
     for label, rec in variants.items():
         t = float(rec.get("wall_time_s") or 0.0)
@@ -21,7 +22,10 @@ def document(scenario: str, variants: dict, outcomes) -> ET.ElementTree:
         case = ET.SubElement(suite, "testcase", classname=f"{scenario}.{label}", name="run",
                              time=f"{t:.3f}")
         n += 1
-        if rec.get("status") != "ok":
+        if rec.get("status") == "skipped":
+            skipped += 1
+            ET.SubElement(case, "skipped", message=rec.get("message") or "")
+        elif rec.get("status") != "ok":
             errors += 1
             ET.SubElement(case, "error", type=rec.get("category") or "failed",
                           message=rec.get("message") or "").text = rec.get("message")
@@ -37,7 +41,7 @@ def document(scenario: str, variants: dict, outcomes) -> ET.ElementTree:
     suite.set("tests", str(n))
     suite.set("failures", str(failures))
     suite.set("errors", str(errors))
-    suite.set("skipped", "0")
+    suite.set("skipped", str(skipped))
     suite.set("time", f"{total_time:.3f}")
     root = ET.Element("testsuites", name="deburr", tests=str(n), failures=str(failures),
                       errors=str(errors), time=f"{total_time:.3f}")

@@ -159,15 +159,17 @@ def _value(record: dict, key: str):
 
 def check(sc, variants: dict) -> list[Outcome]:
     """Every criterion of the scenario checked on the variants' records (the JSON's
-    ``variants``); a criterion of a variant that did not run (``--no-ablations``) is not
-    checked, nor one relative to such a variant; one of a variant that failed fails."""
+    ``variants``); a criterion of a variant that did not run (``--no-ablations``, or
+    skipped: its status ``skipped``) is not checked, nor one relative to such a variant;
+    one of a variant that failed fails."""
     out = []
+    ran = {k for k, v in variants.items() if v.get("status") != "skipped"}
     for label, crits in getattr(sc, "expect", {}).items():
         rec = variants.get(label)
-        if rec is None:
+        if rec is None or label not in ran:
             continue
         for c in crits:
-            if c.relative_to is None or c.relative_to in variants:
+            if c.relative_to is None or c.relative_to in ran:
                 out.append(_check_one(label, c, rec, variants))
     return out
 

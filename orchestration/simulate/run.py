@@ -6,7 +6,8 @@
 the results file of a variant, whichever its format.
 
 Failures keep what was computed: the CSV holds every row up to the failure, and the JSON
-records, per variant, ``status`` (``ok``, ``failed``, ``interrupted``), ``category``
+records, per variant, ``status`` (``ok``, ``failed``, ``interrupted``; ``skipped``, with
+its ``message``, for an ablation its swapped FMU cannot make), ``category``
 (``fmu-status``, ``non-finite``, ``timeout``, ``output``, ``interrupted``), ``message``,
 ``component``, ``time``, ``rows`` (on disk), ``last_time`` and ``instances`` (the life cycle
 of every FMU instance: instantiated, terminated, freed). A variant that ran to its stop time
@@ -132,6 +133,8 @@ class Prepared:
     master: Master
     spec: object
     asked: dict = field(default_factory=dict)
+    #: component -> parameter -> value set for a swapped FMU that lacks it (not applied)
+    not_applied: dict = field(default_factory=dict)
 
 
 def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorithm=None,
@@ -160,7 +163,7 @@ def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorit
     swaps.warn_once(fitted.warnings, set() if warned is None else warned, sys.stderr)
     m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
                step_timeout=step_timeout, solvers=solvers)
-    return Prepared(m, spec, asked)
+    return Prepared(m, spec, asked, fitted.not_applied)
 
 
 def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progress=None,
@@ -301,20 +304,31 @@ def prepare_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
     """Every variant checked as its run will be (its master settings, its parameter values
     against the FMUs) before the first one starts, so that bad input is refused before
     anything runs: each variant's :class:`Prepared`, in order, for its run. The message of
-    an ablation's problem names it, ``[ablations.<variant>] ...``."""
+    an ablation's problem names it, ``[ablations.<variant>] ...``. An ablation that sets a
+    parameter its swapped FMU lacks would not be the variant it names (with none of its
+    values applied, it would run as the scenario itself): it is skipped, its entry the
+    one-line note why (a ``str``); ``sc.strict`` refuses it (the values not applied)."""
     out = []
     try:
         for label, ov in variants:
+            used = {**sc.components, **sc.ablation_components.get(label, {})}
             try:
-                out.append(prepare(sc, ssp_path, ov, unpacked=unpacked,
-                                   step_timeout=step_timeout,
-                                   components={**sc.components,
-                                               **sc.ablation_components.get(label, {})},
-                                   warned=warned))
+                p = prepare(sc, ssp_path, ov, unpacked=unpacked, step_timeout=step_timeout,
+                            components=used, warned=warned)
             except (ScenarioError, SystemFileError) as exc:
                 if label == "full":
                     raise
                 raise type(exc)(f"[ablations.{label}] {exc}") from None
+            lacks = [f"{c}.{n}" for c, values in (ov or {}).items() for n in values
+                     if n in p.not_applied.get(c, {})]
+            if label != "full" and lacks:
+                p.master.close()
+                roles = sorted({n.split(".")[0] for n in lacks})
+                fmus = ", ".join(f"{Path(used[r]).name} ({r})" for r in roles)
+                out.append(f"[ablations.{label}] skipped: it sets {', '.join(lacks)}, which "
+                           f"{fmus} does not have (it would run as the scenario itself)")
+                continue
+            out.append(p)
     except BaseException:
         close_prepared(out)
         raise
@@ -324,7 +338,8 @@ def prepare_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
 def close_prepared(prepared) -> None:
     """Free the masters of variants that will not run."""
     for p in prepared:
-        p.master.close()
+        if isinstance(p, Prepared):
+            p.master.close()
 
 
 class VariantsFailed(MasterError):
@@ -377,6 +392,11 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
         todo = prepare_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
         window, note = report.summary_window(sc.summary, sc.stop_time)
         for k, (label, ov) in enumerate(variants):
+            if isinstance(todo[k], str):      # an ablation its swapped FMU cannot make
+                print(f"deburr: note: {todo[k]}", file=sys.stderr)
+                summary["variants"][label] = {"status": "skipped", "overrides": ov,
+                                              "message": todo[k].split("skipped: ", 1)[1]}
+                continue
             stem = name if label == "full" else f"{name}__{label}"
             csv_path = out / f"{stem}{suffix}"
             bar = progress_line(stem) if progress else None
@@ -484,6 +504,8 @@ def _fmt(x, scale=1.0) -> str:
 
 
 def _console_line(label: str, s: dict, cell: bool) -> str:
+    if s.get("status") == "skipped":              # the note on stderr says why
+        return f"{label:>16}: skipped"
     if s.get("status") != "ok":
         return f"{label:>16}: {s['status']}: {s['message']}"
     if cell and "rms_lambda_error" in s:

@@ -68,6 +68,9 @@ def test_the_tutorial_runs_as_written(dist_system, tmp_path):
     # named after its swap, as the page says
     assert (tmp_path / "results" / "paper_simulation+Controller=PDController.csv").exists()
     assert not (tmp_path / "results" / "paper_simulation.csv").exists()
+    # its ablation fast_off sets a parameter the PD controller lacks: skipped, as the page says
+    assert "deburr: note: [ablations.fast_off] skipped: it sets Controller.fast_enabled" \
+        in r.stderr
     assert sh(complete, tmp_path).returncode == 0
     assert validate_fmu(str(fmu)) == []
     r = sh(check, tmp_path)

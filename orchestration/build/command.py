@@ -18,7 +18,8 @@ def add_parsers(sub) -> None:
     p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP")
     p.add_argument("-o", "--output", required=True, metavar="FILE.ssp")
     p.add_argument("--scenario", help="the parameter values to bind (default: the paper's)")
-    p.add_argument("--dist", default="dist")
+    p.add_argument("--dist", metavar="DIR", help="our built FMUs (default: the dist/ in the "
+                   "folder of --scenario or -o or a parent, else in the working folder)")
     add_use_options(p)
     p.set_defaults(func=system)
 
@@ -42,8 +43,12 @@ def system(args) -> int:
     from ..scenario.swaps import parse_use
     from ..ssp.cell import PAPER_SCENARIO
     from . import systemfiles
+    from ..distdir import find_dist
     output = output_file(args.output, "-o")
-    out = systemfiles.build_ssp(Path(args.dist), Path(args.scenario) if args.scenario else
+    dist, looked = find_dist(args.dist, args.scenario, output)
+    if looked:
+        raise CliError(f"our built FMUs not found: {looked}")
+    out = systemfiles.build_ssp(dist, Path(args.scenario) if args.scenario else
                                 PAPER_SCENARIO, name=output.stem,
                                 use=parse_use(args.use), out=output,
                                 strict=args.strict)

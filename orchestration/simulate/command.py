@@ -19,9 +19,10 @@ def add_parsers(sub) -> None:
     p.add_argument("--out", default="results", metavar="DIR",
                    help="folder of the results: <name>.csv, <name>__<variant>.csv, "
                         "<name>.json, <name>.png, <name>_ablations.png (default: results)")
-    p.add_argument("--dist", default="dist", metavar="DIR",
+    p.add_argument("--dist", metavar="DIR",
                    help="folder of the built system files, where a scenario's `system` is "
-                        "looked up when it is not beside the scenario (default: dist)")
+                        "looked up when it is not beside the scenario (default: the dist/ "
+                        "in the scenario's folder or a parent, else in the working folder)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="override a scenario value: Component.parameter=value "
                         "(Controller.fast_enabled=0) or section.key=value (start.r_n=-0.002, "
@@ -61,6 +62,8 @@ def simulate(args) -> int:
     sc = scen.load(Path(args.scenario), overrides=args.set or [], use=parse_use(args.use))
     sc.strict = args.strict
     unchecked = ""
+    from ..distdir import find_dist
+    dist, looked = find_dist(args.dist, args.scenario)
     from ..simulate import run  # the master and its FMI layer: once the scenario is fit to run
     if args.no_ablations:
         sc.ablations = {}
@@ -83,7 +86,8 @@ def simulate(args) -> int:
         timeout = sc.step_timeout if sc.step_timeout is not None else run.DEFAULT_STEP_TIMEOUT
     if not (timeout >= 0 and timeout != float("inf")):
         raise CliError(f"--step-timeout {timeout!r}: must be >= 0 s (0: no timeout)")
-    return run.run_scenario(sc, Path(args.out), dist=Path(args.dist), progress=not args.quiet,
+    return run.run_scenario(sc, Path(args.out), dist=dist, dist_looked=looked,
+                            progress=not args.quiet,
                             step_timeout=timeout, junit=Path(args.junit) if args.junit else None,
                             log_level=args.log_level or ("debug" if args.debug else None),
                             pace=args.pace, unchecked=unchecked,

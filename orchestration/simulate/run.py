@@ -350,7 +350,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                  step_timeout: float | None = DEFAULT_STEP_TIMEOUT,
                  save_state: Path | None = None, resume: Path | None = None,
                  junit: Path | None = None, log_level: str | None = None,
-                 pace: float | None = None, unchecked: str = "") -> int:
+                 pace: float | None = None, unchecked: str = "", dist_looked: str = "") -> int:
     """Run the scenario and its ablations; write CSV, JSON and PNG files into ``out``.
     ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations).
 
@@ -363,8 +363,10 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     ``log_level`` (one of :data:`LOG_LEVELS`): print the FMUs' own log messages of at least
     that level on stderr after each variant. ``pace``: run each variant at that many times
     real time (:class:`.progress.Pacer`), its record in the variant's JSON (``pacing``).
-    ``unchecked``: why the criteria are not checked, printed where their lines would be."""
-    ssp_path = resolve_system(sc, dist)
+    ``unchecked``: why the criteria are not checked, printed where their lines would be.
+    ``dist_looked``: where ``dist`` was looked for and not found (:func:`..distdir.find_dist`),
+    for the message of a missing system file."""
+    ssp_path = resolve_system(sc, dist, dist_looked)
     check_output_dir(out)
     suffix = FORMATS[sc.output_format][1]
     name = results_stem(sc)      # the scenario's name, and its --use swaps
@@ -530,18 +532,21 @@ def _variants_failed(failed: dict, variants: dict) -> MasterError:
                           + "\n  ".join(named(k) for k in failed))
 
 
-def resolve_system(sc: Scenario, dist: Path) -> Path:
+def resolve_system(sc: Scenario, dist: Path, looked: str = "") -> Path:
     """The scenario's system file (see :func:`.scenario.system_path`); refuses a missing
-    one, saying to run ``deburr build`` only for a file that the build writes."""
+    one, saying to run ``deburr build`` only for a file that the build writes, and where
+    ``dist`` was looked for (``looked``) if it was not found."""
     ssp_path, built = system_path(sc, dist)
     if not ssp_path.exists():
         where = ""
         if sc.path is not None and not Path(sc.system).is_absolute() \
                 and not sc.system.startswith(DIST_PREFIX):
-            where = f" (nor {Path(sc.path).parent / sc.system})"
+            where = f" (nor {Path(sc.path).resolve().parent / sc.system})"
         hint = ": run `deburr build` first" if built else ""
         if built and "Native" in ssp_path.name:       # the C twins: built with a C compiler
             hint += " (it needs a C compiler: docs/design.md, \"Native FMUs\")"
+        if looked and not Path(sc.system).is_absolute():
+            hint += f" ({looked})"
         raise SystemFileError(f"system file {ssp_path} not found{where}{hint}")
     return ssp_path
 

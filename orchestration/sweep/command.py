@@ -11,7 +11,8 @@ def add_parsers(sub) -> None:
     p = sub.add_parser("sweep", help="run a parameter study (STUDY.toml) on Dask")
     p.add_argument("study", metavar="STUDY.toml")
     p.add_argument("--out", required=True, metavar="DIR")
-    p.add_argument("--dist", default="dist")
+    p.add_argument("--dist", metavar="DIR", help="the built system files (default: the dist/ "
+                   "in the study's folder or a parent, else in the working folder)")
     p.add_argument("--workers", type=int, metavar="N",
                    help="worker processes of the embedded cluster (default: one per core)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="use a running Dask cluster")
@@ -27,8 +28,10 @@ def add_parsers(sub) -> None:
 
 def sweep(args) -> int:
     from ..scenario.swaps import parse_use
+    from ..distdir import find_dist
     from . import run as command
-    return command.run_study(Path(args.study), Path(args.out), dist=Path(args.dist),
+    dist, looked = find_dist(args.dist, args.study)
+    return command.run_study(Path(args.study), Path(args.out), dist=dist, dist_looked=looked,
                              workers=args.workers, scheduler=args.scheduler,
                              resume=args.resume, quiet=args.quiet,
                              security=command.security(args), use=parse_use(args.use),

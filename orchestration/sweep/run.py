@@ -38,7 +38,7 @@ def _check_same_study(out: Path, st: S.Study, text_hash: str, resume: bool) -> N
 
 
 def prepare(study_path: Path, dist: Path, use: dict[str, Path] | None = None,
-            strict: bool = False):
+            strict: bool = False, dist_looked: str = ""):
     """The study, its cases and the system file's bytes and hash, all checked: the system
     file found, and each case's values checked against the FMUs it runs, as ``deburr
     simulate`` does (``use``, ``strict``: its ``--use``, ``--strict``)."""
@@ -49,7 +49,7 @@ def prepare(study_path: Path, dist: Path, use: dict[str, Path] | None = None,
         C.expand(st, "", use, strict)      # the study's own errors first
         # deburr simulate's refusal of a missing system file (the master, fmpy: only now)
         from ..simulate.run import resolve_system
-        resolve_system(base, dist)
+        resolve_system(base, dist, dist_looked)
         raise SystemFileError(f"system file {ssp} is not a file")
     data = ssp.read_bytes()
     ssp_hash = hashlib.sha256(data).hexdigest()
@@ -61,8 +61,9 @@ def prepare(study_path: Path, dist: Path, use: dict[str, Path] | None = None,
 def run_study(study_path: Path, out: Path, dist: Path, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False, quiet: bool = False,
               security=None, plot: bool = True, use: dict[str, Path] | None = None,
-              strict: bool = False) -> int:
-    st, cases, ssp_bytes, ssp_hash = prepare(Path(study_path), Path(dist), use, strict)
+              strict: bool = False, dist_looked: str = "") -> int:
+    st, cases, ssp_bytes, ssp_hash = prepare(Path(study_path), Path(dist), use, strict,
+                                             dist_looked)
     if workers is not None and workers < 1:
         raise S.StudyError(f"--workers {workers}: must be >= 1")
     text_hash = hashlib.sha256(Path(study_path).read_bytes()).hexdigest()

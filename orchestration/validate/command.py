@@ -7,10 +7,15 @@ from pathlib import Path
 from ..errors import CliError, Exit, output_file
 
 
+_DIST_HELP = ("our built FMUs, the role's contract (default: the dist/ in the FMU's folder or "
+              "a parent, else in the working folder)")
+
+
 def add_parsers(sub) -> None:
     p = sub.add_parser("validate", help="check FMUs / SSP files and report every problem")
     p.add_argument("files", nargs="*", help="FMU or SSP files (default: everything in DIST)")
-    p.add_argument("--dist", default="dist")
+    p.add_argument("--dist", metavar="DIST", help="the built files (default: the dist/ in the "
+                   "working folder, else in the package's checkout)")
     p.set_defaults(func=validate)
     p = sub.add_parser("check-interface", help="check an FMU against a role, or two FMUs' "
                        "interfaces", description="Compare the interfaces of two FMUs of the "
@@ -20,7 +25,7 @@ def add_parsers(sub) -> None:
     p.add_argument("b", metavar="B.fmu", nargs="?")
     p.add_argument("--role", help="check A.fmu against the contract of this role "
                    "(docs/interfaces.md) instead of comparing two FMUs")
-    p.add_argument("--dist", default="dist")
+    p.add_argument("--dist", metavar="DIR", help=_DIST_HELP)
     p.add_argument("--starts", action="store_true",
                    help="also compare the start values of parameters and inputs")
     p.set_defaults(func=check_interface)
@@ -30,7 +35,7 @@ def add_parsers(sub) -> None:
     p.add_argument("fmu", metavar="FILE.fmu")
     p.add_argument("--role", required=True, help="Plant, Process, Trajectory or Controller")
     p.add_argument("-o", "--output", metavar="OUT.fmu", help="default: FILE.fmu, replaced")
-    p.add_argument("--dist", default="dist")
+    p.add_argument("--dist", metavar="DIR", help=_DIST_HELP)
     p.add_argument("--force", action="store_true",
                    help="complete an FMU that does not fit the role (check-interface finds "
                         "errors) all the same")
@@ -38,9 +43,13 @@ def add_parsers(sub) -> None:
 
 
 def validate(args) -> int:
+    from ..distdir import find_dist
     from ..validate import checks
-    files = [Path(f) for f in args.files] or built_files(Path(args.dist))
-    problems = checks.validate_paths(files or None, dist=Path(args.dist))
+    dist, looked = find_dist(args.dist)
+    if looked and not args.files:
+        raise CliError(f"nothing to validate: {looked}")
+    files = [Path(f) for f in args.files] or built_files(dist)
+    problems = checks.validate_paths(files or None, dist=dist)
     for f in files:
         print(f"checked {f}")
     for p in problems:
@@ -65,7 +74,7 @@ def check_interface(args) -> int:
     if args.role:
         if args.b is not None:
             raise CliError("check-interface --role ROLE takes one FMU")
-        ours = _our_fmu(args.role, args.dist)
+        ours = _our_fmu(args.role, args.dist, args.a)
         found = interface.check_role(args.role, Path(args.a), ours)
     else:
         if args.b is None:
@@ -89,7 +98,7 @@ def fmu_metadata(args) -> int:
     from ..validate.metadata import complete
     from ..validate import interface
     output = output_file(args.output, "-o") if args.output else None
-    ours = _our_fmu(args.role, args.dist)
+    ours = _our_fmu(args.role, args.dist, args.fmu)
     errors = interface.check_role(args.role, Path(args.fmu), ours).errors
     if errors and not args.force:
         raise CliError(f"{args.fmu} does not fit the role {args.role} ({len(errors)} "
@@ -100,13 +109,16 @@ def fmu_metadata(args) -> int:
     return Exit.OK
 
 
-def _our_fmu(role: str, dist: str) -> Path:
-    """Our FMU of ``role`` in ``dist`` (the role's contract is made from it)."""
+def _our_fmu(role: str, dist: str | None, fmu: str) -> Path:
+    """Our FMU of ``role`` in ``dist`` (``--dist``; None: found from ``fmu``'s folder,
+    :func:`..distdir.find_dist`): the role's contract is made from it."""
+    from ..distdir import find_dist
     from ..scenario.swaps import ROLES
     if role not in ROLES:
         raise CliError(f"--role {role!r}: unknown role; known: {', '.join(ROLES)}")
-    ours = Path(dist) / "fmus" / f"{role}.fmu"
+    found, looked = find_dist(dist, fmu)
+    ours = found / "fmus" / f"{role}.fmu"
     if not ours.exists():
         raise CliError(f"{ours} not found (the role's contract is made from it): run "
-                       "`deburr build` first")
+                       "`deburr build` first" + (f" ({looked})" if looked else ""))
     return ours

@@ -238,5 +238,6 @@ def test_the_swap_tutorials_clocked_controller_runs_as_written(dist_system, tmp_
                        ("twin", line.replace("ControllerNativeClocked", "ControllerNative"))):
         r = sh(cmd + f" --out {label}", tmp_path)
         assert r.returncode == 0, r.stderr
-    assert (tmp_path / "clocked" / "paper_native.csv").read_bytes() == \
-        (tmp_path / "twin" / "paper_native.csv").read_bytes()
+    assert (tmp_path / "clocked" / "paper_native+Controller=ControllerNativeClocked.csv"
+            ).read_bytes() == \
+        (tmp_path / "twin" / "paper_native+Controller=ControllerNative.csv").read_bytes()

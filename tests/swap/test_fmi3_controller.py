@@ -105,11 +105,11 @@ def test_tools_on_the_fmi3_controller(dist_system, controllers, tmp_path, capsys
 
 def test_the_fmi3_section_runs_as_written(dist_system, tmp_path):
     # docs/swap.md's FMI 3.0 commands, after the FMI 2.0 ones (test_tutorial.py)
-    from tests.swap.test_tutorial import ROOT, blocks, sh, write_files
+    from tests.swap.test_tutorial import ROOT, commands, sh, write_files
     write_files(tmp_path)
     (tmp_path / "dist").symlink_to(dist_system)
     (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
-    lines = [line for b in blocks("sh") for line in b.strip().splitlines()][5:10]
+    lines = commands()[5:10]
     assert [line.split()[:2] for line in lines] == [
         ["pythonfmu3", "build"], ["deburr", "check-interface"], ["deburr", "fmu-metadata"],
         ["deburr", "simulate"], ["deburr", "system"]]

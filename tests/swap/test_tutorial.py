@@ -39,13 +39,36 @@ def build_tutorial_controller(where: Path) -> Path:
     return where / "PDController.fmu"
 
 
+#: the page's first command: the environment of the README's first command, activated
+ACTIVATE = ". .venv/bin/activate"
+
+
+def commands() -> list[str]:
+    """The page's shell commands, one a line, after its first (:data:`ACTIVATE`), which
+    :func:`sh` runs before each."""
+    lines = [line for b in blocks("sh") for line in b.strip().splitlines()]
+    assert lines[0] == ACTIVATE
+    return lines[1:]
+
+
 def sh(line: str, where: Path) -> subprocess.CompletedProcess:
-    """One command of the page, run in ``where`` with this environment's tools."""
+    """One command of the page, run in ``where`` by a shell that first runs the page's
+    ``. .venv/bin/activate`` (``where/.venv``: this environment), from a PATH without this
+    environment's tools: the page's commands find them as it says."""
     args = shlex.split(line)
     if args[:2] == ["deburr", "simulate"]:
         args += ["--stop-time", "4" if "pd_vs_paper" in line else "0.2", "--quiet"]
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
-    return subprocess.run(args, cwd=where, env=env, capture_output=True, text=True)
+    path = os.pathsep.join(p for p in os.environ.get("PATH", "").split(os.pathsep)
+                           if p and Path(p).resolve() != BIN.resolve())
+    env = {k: v for k, v in os.environ.items() if k != "VIRTUAL_ENV"}
+    if not (BIN / "activate").exists():        # not a venv: its tools first on the PATH
+        env["PATH"] = f"{BIN}{os.pathsep}{path}"
+        return subprocess.run(args, cwd=where, env=env, capture_output=True, text=True)
+    env["PATH"] = path
+    if not (where / ".venv").exists():
+        (where / ".venv").symlink_to(BIN.parent)
+    return subprocess.run(["bash", "-c", f'{ACTIVATE} && exec "$@"', "sh", *args], cwd=where,
+                          env=env, capture_output=True, text=True)
 
 
 def test_the_tutorial_runs_as_written(dist_system, tmp_path):
@@ -53,8 +76,7 @@ def test_the_tutorial_runs_as_written(dist_system, tmp_path):
     (tmp_path / "dist").symlink_to(dist_system)           # what `deburr build` made
     (tmp_path / "scenarios").symlink_to(ROOT / "scenarios")
     # the FMI 2.0 controller's commands (the FMI 3.0 ones: test_fmi3_controller.py)
-    build, check, complete, run, run_paper = [
-        line for b in blocks("sh") for line in b.strip().splitlines()][:5]
+    build, check, complete, run, run_paper = commands()[:5]
     assert sh(build, tmp_path).returncode == 0
     fmu = tmp_path / "PDController.fmu"
     assert validate_fmu(str(fmu)) != []                   # pythonfmu writes no InitialUnknowns

@@ -1,11 +1,13 @@
 """``deburr simulate``: run a scenario (and its ablations) through the master, write
 ``<out>/<name>.csv`` (streamed; ``<name>.npy`` with ``[output] format = "npy"`` or
-``--format npy``), ``<name>.json`` (summary figures or the failure) and ``<name>.png``
+``--format npy``; ``<name>``: the scenario's name, then ``+Role=FMU`` per ``--use`` swap,
+:func:`.scenario.results_stem`), ``<name>.json`` (summary figures or the failure) and ``<name>.png``
 (the paper's Fig. 3 panels; ``<name>_ablations.png`` beside it). The JSON's ``csv`` names
 the results file of a variant, whichever its format.
 
 Failures keep what was computed: the CSV holds every row up to the failure, and the JSON
-records, per variant, ``status`` (``ok``, ``failed``, ``interrupted``), ``category``
+records, per variant, ``status`` (``ok``, ``failed``, ``interrupted``; ``skipped``, with
+its ``message``, for an ablation its swapped FMU cannot make), ``category``
 (``fmu-status``, ``non-finite``, ``timeout``, ``output``, ``interrupted``), ``message``,
 ``component``, ``time``, ``rows`` (on disk), ``last_time`` and ``instances`` (the life cycle
 of every FMU instance: instantiated, terminated, freed). A variant that ran to its stop time
@@ -39,7 +41,7 @@ from ..master.master import Master, MasterError, StateError
 from ..master.recorder import FORMATS, OutputError, recorder_for
 from ..scenario import expect
 from ..scenario import swaps
-from ..scenario.scenario import DIST_PREFIX, Scenario, ScenarioError, system_path
+from ..scenario.scenario import DIST_PREFIX, Scenario, ScenarioError, results_stem, system_path
 from ..ssp.archive import SystemFileError, Unpacked
 from ..ssp.ssd import read_extracted
 from .progress import Pacer
@@ -131,6 +133,8 @@ class Prepared:
     master: Master
     spec: object
     asked: dict = field(default_factory=dict)
+    #: component -> parameter -> value set for a swapped FMU that lacks it (not applied)
+    not_applied: dict = field(default_factory=dict)
 
 
 def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorithm=None,
@@ -159,7 +163,7 @@ def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorit
     swaps.warn_once(fitted.warnings, set() if warned is None else warned, sys.stderr)
     m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
                step_timeout=step_timeout, solvers=solvers)
-    return Prepared(m, spec, asked)
+    return Prepared(m, spec, asked, fitted.not_applied)
 
 
 def run_one(sc: Scenario, ssp_path: Path, csv_path: Path, overrides=None, progress=None,
@@ -300,20 +304,31 @@ def prepare_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
     """Every variant checked as its run will be (its master settings, its parameter values
     against the FMUs) before the first one starts, so that bad input is refused before
     anything runs: each variant's :class:`Prepared`, in order, for its run. The message of
-    an ablation's problem names it, ``[ablations.<variant>] ...``."""
+    an ablation's problem names it, ``[ablations.<variant>] ...``. An ablation that sets a
+    parameter its swapped FMU lacks would not be the variant it names (with none of its
+    values applied, it would run as the scenario itself): it is skipped, its entry the
+    one-line note why (a ``str``); ``sc.strict`` refuses it (the values not applied)."""
     out = []
     try:
         for label, ov in variants:
+            used = {**sc.components, **sc.ablation_components.get(label, {})}
             try:
-                out.append(prepare(sc, ssp_path, ov, unpacked=unpacked,
-                                   step_timeout=step_timeout,
-                                   components={**sc.components,
-                                               **sc.ablation_components.get(label, {})},
-                                   warned=warned))
+                p = prepare(sc, ssp_path, ov, unpacked=unpacked, step_timeout=step_timeout,
+                            components=used, warned=warned)
             except (ScenarioError, SystemFileError) as exc:
                 if label == "full":
                     raise
                 raise type(exc)(f"[ablations.{label}] {exc}") from None
+            lacks = [f"{c}.{n}" for c, values in (ov or {}).items() for n in values
+                     if n in p.not_applied.get(c, {})]
+            if label != "full" and lacks:
+                p.master.close()
+                roles = sorted({n.split(".")[0] for n in lacks})
+                fmus = ", ".join(f"{Path(used[r]).name} ({r})" for r in roles)
+                out.append(f"[ablations.{label}] skipped: it sets {', '.join(lacks)}, which "
+                           f"{fmus} does not have (it would run as the scenario itself)")
+                continue
+            out.append(p)
     except BaseException:
         close_prepared(out)
         raise
@@ -323,7 +338,8 @@ def prepare_variants(sc: Scenario, ssp_path: Path, variants, unpacked: Unpacked,
 def close_prepared(prepared) -> None:
     """Free the masters of variants that will not run."""
     for p in prepared:
-        p.master.close()
+        if isinstance(p, Prepared):
+            p.master.close()
 
 
 class VariantsFailed(MasterError):
@@ -334,7 +350,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                  step_timeout: float | None = DEFAULT_STEP_TIMEOUT,
                  save_state: Path | None = None, resume: Path | None = None,
                  junit: Path | None = None, log_level: str | None = None,
-                 pace: float | None = None, unchecked: str = "") -> int:
+                 pace: float | None = None, unchecked: str = "", dist_looked: str = "") -> int:
     """Run the scenario and its ablations; write CSV, JSON and PNG files into ``out``.
     ``save_state`` / ``resume``: see :func:`run_one` (the scenario only, no ablations).
 
@@ -347,23 +363,26 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     ``log_level`` (one of :data:`LOG_LEVELS`): print the FMUs' own log messages of at least
     that level on stderr after each variant. ``pace``: run each variant at that many times
     real time (:class:`.progress.Pacer`), its record in the variant's JSON (``pacing``).
-    ``unchecked``: why the criteria are not checked, printed where their lines would be."""
-    ssp_path = resolve_system(sc, dist)
+    ``unchecked``: why the criteria are not checked, printed where their lines would be.
+    ``dist_looked``: where ``dist`` was looked for and not found (:func:`..distdir.find_dist`),
+    for the message of a missing system file."""
+    ssp_path = resolve_system(sc, dist, dist_looked)
     check_output_dir(out)
     suffix = FORMATS[sc.output_format][1]
+    name = results_stem(sc)      # the scenario's name, and its --use swaps
     blob = None
     if resume is not None:
         try:
             blob = Path(resume).read_bytes()
         except OSError as exc:
             raise StateError(f"cannot read the state file {resume}: {exc.strerror or exc}") from None
-        if not (out / f"{sc.name}{suffix}").exists():
-            raise StateError(f"--resume continues {out / (sc.name + suffix)}, which does not exist")
+        if not (out / f"{name}{suffix}").exists():
+            raise StateError(f"--resume continues {out / (name + suffix)}, which does not exist")
     variants = [("full", {})] + ([] if (save_state or resume) else list(sc.ablations.items()))
     summary = {"scenario": sc.name, "description": sc.description, "variants": {}}
     results = {}
     failed: dict[str, BaseException] = {}
-    json_path = out / f"{sc.name}.json"
+    json_path = out / f"{name}.json"
     if resume is not None and json_path.exists():
         try:
             summary["resumed_from"] = json.loads(json_path.read_text()).get("variants", {})
@@ -375,7 +394,12 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
         todo = prepare_variants(sc, ssp_path, variants, unpacked, step_timeout, warned)
         window, note = report.summary_window(sc.summary, sc.stop_time)
         for k, (label, ov) in enumerate(variants):
-            stem = sc.name if label == "full" else f"{sc.name}__{label}"
+            if isinstance(todo[k], str):      # an ablation its swapped FMU cannot make
+                print(f"deburr: note: {todo[k]}", file=sys.stderr)
+                summary["variants"][label] = {"status": "skipped", "overrides": ov,
+                                              "message": todo[k].split("skipped: ", 1)[1]}
+                continue
+            stem = name if label == "full" else f"{name}__{label}"
             csv_path = out / f"{stem}{suffix}"
             bar = progress_line(stem) if progress else None
             pacer = Pacer(pace, sc.stop_time, bar) if pace else None
@@ -434,7 +458,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                 s["pacing"] = pacer.record()
             summary["variants"][label] = s
             _write_json(json_path, summary)
-        pngs = _plot(sc, out, summary["variants"], results) if cell and results else []
+        pngs = _plot(sc, name, out, summary["variants"], results) if cell and results else []
     outcomes = expect.check(sc, summary["variants"])
     if outcomes:
         summary["expect"] = [o.record() for o in outcomes]
@@ -448,7 +472,7 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     csvs = [s["csv"] for s in summary["variants"].values() if s.get("csv")]
     written = csvs + [json_path.name] + pngs
     if junit is not None:
-        junit_report.write(junit, sc.name, summary["variants"], outcomes)
+        junit_report.write(junit, name, summary["variants"], outcomes)
         written.append(str(junit))
     print(f"wrote {out / written[0]}, " + ", ".join(written[1:])
           + (f", state {save_state}" if save_state else ""))
@@ -459,20 +483,21 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
     return 0
 
 
-def _plot(sc: Scenario, out: Path, variants: dict, results: dict) -> list[str]:
+def _plot(sc: Scenario, name: str, out: Path, variants: dict, results: dict) -> list[str]:
     """The PNGs of the variants that ran: ``<name>.png`` of the scenario itself (if it
-    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one)."""
+    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one);
+    ``name``: the stem of the results (:func:`.scenario.results_stem`)."""
     written = []
     first = variants["full"] if "full" in results else variants[next(iter(results))]
     if "full" in results:
-        plots.plot(results["full"], out / f"{sc.name}.png", first["lambda_d"], first["f_td"],
-                   title=f"{sc.name}: {sc.description}", t_from=first["t_from"],
+        plots.plot(results["full"], out / f"{name}.png", first["lambda_d"], first["f_td"],
+                   title=f"{name}: {sc.description}", t_from=first["t_from"],
                    b3=first["b3"])
-        written.append(f"{sc.name}.png")
+        written.append(f"{name}.png")
     if len(results) > 1:
-        plots.plot_compare(results, out / f"{sc.name}_ablations.png", first["lambda_d"],
-                           first["f_td"], title=f"{sc.name}: ablations", t_from=first["t_from"])
-        written.append(f"{sc.name}_ablations.png")
+        plots.plot_compare(results, out / f"{name}_ablations.png", first["lambda_d"],
+                           first["f_td"], title=f"{name}: ablations", t_from=first["t_from"])
+        written.append(f"{name}_ablations.png")
     return written
 
 
@@ -481,6 +506,8 @@ def _fmt(x, scale=1.0) -> str:
 
 
 def _console_line(label: str, s: dict, cell: bool) -> str:
+    if s.get("status") == "skipped":              # the note on stderr says why
+        return f"{label:>16}: skipped"
     if s.get("status") != "ok":
         return f"{label:>16}: {s['status']}: {s['message']}"
     if cell and "rms_lambda_error" in s:
@@ -505,18 +532,21 @@ def _variants_failed(failed: dict, variants: dict) -> MasterError:
                           + "\n  ".join(named(k) for k in failed))
 
 
-def resolve_system(sc: Scenario, dist: Path) -> Path:
+def resolve_system(sc: Scenario, dist: Path, looked: str = "") -> Path:
     """The scenario's system file (see :func:`.scenario.system_path`); refuses a missing
-    one, saying to run ``deburr build`` only for a file that the build writes."""
+    one, saying to run ``deburr build`` only for a file that the build writes, and where
+    ``dist`` was looked for (``looked``) if it was not found."""
     ssp_path, built = system_path(sc, dist)
     if not ssp_path.exists():
         where = ""
         if sc.path is not None and not Path(sc.system).is_absolute() \
                 and not sc.system.startswith(DIST_PREFIX):
-            where = f" (nor {Path(sc.path).parent / sc.system})"
+            where = f" (nor {Path(sc.path).resolve().parent / sc.system})"
         hint = ": run `deburr build` first" if built else ""
         if built and "Native" in ssp_path.name:       # the C twins: built with a C compiler
             hint += " (it needs a C compiler: docs/design.md, \"Native FMUs\")"
+        if looked and not Path(sc.system).is_absolute():
+            hint += f" ({looked})"
         raise SystemFileError(f"system file {ssp_path} not found{where}{hint}")
     return ssp_path
 

@@ -49,14 +49,14 @@ class TrajectoryParams:
                          lo=0, hi=1, source="0: eq. 4 as published (readme: hosts that pass on "
                                             "old inputs)")
 
-    v_max: float = param(0.1, "m/s", "largest feed the hold commands, |dr_td| <= v_max (the "
+    v_max: float = param(0.1, "m/s", "largest feed the hold commands, abs(dr_td) <= v_max (the "
                                      "end of eq. 5's interval moved back to it)",
                          lo=0.0, lo_open=True,
                          source="chosen: 5x the fastest feed of the paper's burr sections "
                                 "(20 mm/s at b1 = 20 N.s/m), 2.5x the fastest transient of "
                                 "the shipped scenarios (40 mm/s); readme: bounds")
     e_max: float = param(5e-4, "m", "largest lead or lag of the tool on its reference that "
-                                    "eq. 4 anchors on, |r_t - r_td| <= e_max at a sample",
+                                    "eq. 4 anchors on, abs(r_t - r_td) <= e_max at a sample",
                          lo=0.0, lo_open=True,
                          source="chosen: 4.5x the largest of the shipped scenarios "
                                 "(0.111 mm, the Jacobi start); readme: bounds")

@@ -64,6 +64,36 @@ def summary_window(summary: dict, stop_time: float) -> tuple[dict, str]:
                 f"the stop time {stop_time:g} s), not t >= {t_from:g} s ([summary] t_from)")
 
 
+def tracking(res, v_max: float = TrajectoryParams.v_max,
+             e_max: float = TrajectoryParams.e_max) -> dict:
+    """How far the tool strays from its reference over the whole run (after the first
+    sample), and how often the trajectory's bounds held its command (fmus/trajectory
+    readme: bounds): ``max_tool_lead`` and ``max_tool_lag`` (m, of r_t - r_td),
+    ``feed_bound_samples`` (rows whose feed |dr_td| is at v_max) and ``offset_bound_samples``
+    (rows whose |r_t - r_td| exceeds e_max, where eq. 4 anchors on the bound)."""
+    e = (res["Process.r_t"] - res["Trajectory.r_td"])[1:]
+    feed = np.abs(res["Trajectory.dr_td"][1:])
+    return {"max_tool_lead": float(max(np.max(e), 0.0)) if len(e) else 0.0,
+            "max_tool_lag": float(max(-np.min(e), 0.0)) if len(e) else 0.0,
+            "feed_bound_samples": int(np.count_nonzero(feed >= v_max * (1.0 - 1e-9))),
+            "offset_bound_samples": int(np.count_nonzero(np.abs(e) > e_max)),
+            "v_max": v_max, "e_max": e_max}
+
+
+def tracking_warning(tr: dict) -> str | None:
+    """The physical warning of a run that reached the trajectory's bounds (None: it did
+    not): the tool did not follow its reference, and the feed was the bound's."""
+    if not (tr["feed_bound_samples"] or tr["offset_bound_samples"]):
+        return None
+    lead = tr["max_tool_lead"] >= tr["max_tool_lag"]
+    e = tr["max_tool_lead"] if lead else tr["max_tool_lag"]
+    return (f"the tool {'leads' if lead else 'lags'} its reference by up to {1e3 * e:.3g} mm: "
+            f"the controller does not track it; the trajectory held its feed at "
+            f"{1e3 * tr['v_max']:g} mm/s in {tr['feed_bound_samples']} samples and its anchor "
+            f"at {1e3 * tr['e_max']:g} mm from the reference in {tr['offset_bound_samples']} "
+            f"(Trajectory.v_max, e_max)")
+
+
 def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFAULT_T_FROM,
               skip_after_change: float = 0.5) -> dict:
     """The figures of the paper scenario, measured over t >= t_from."""
@@ -118,7 +148,8 @@ def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFA
 
 #: the task's figures the summary needs, with our records' defaults
 _TASK = {"Controller.lambda_d": ControllerParams.lambda_d, "Trajectory.f_td": TrajectoryParams.f_td,
-         "Trajectory.b3": TrajectoryParams.b3}
+         "Trajectory.b3": TrajectoryParams.b3, "Trajectory.v_max": TrajectoryParams.v_max,
+         "Trajectory.e_max": TrajectoryParams.e_max}
 
 
 def cell_figures(master, settings: dict[str, dict[str, object]]) -> dict[str, float]:

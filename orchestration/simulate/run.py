@@ -440,6 +440,11 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                 res = results[label] = rec.result()
                 s = report.summarize(res, fig["Controller.lambda_d"], fig["Trajectory.f_td"],
                                      fig["Trajectory.b3"], **window)
+                s["tracking"] = report.tracking(res, fig["Trajectory.v_max"],
+                                                fig["Trajectory.e_max"])
+                said = report.tracking_warning(s["tracking"])
+                if said:
+                    print(f"deburr: warning: {stem}: {said}", file=sys.stderr)
             else:
                 s = {}
             s.update(status="ok", csv=csv_path.name, algorithm=algorithm, rows=rec.rows_flushed,

@@ -136,7 +136,9 @@ def _ideal_loop(age_of_inputs: float, input_age: float, b1: float = 20.0, n_samp
     stamped with the time of that state, stepping it at that coupling step (T for age 0).
     Returns the settled feed: the command's advance over the last two samples / 2T (at age
     T, eq. 4 alternates about its mean); ``commands``: filled with r_tc of every sample."""
-    p = dataclasses.replace(P, input_age=input_age, stamped=stamped)
+    # eq. 4 as published: the bounds out of reach (at age T its command alternates with a
+    # growing amplitude, which v_max would cut: readme, bounds)
+    p = dataclasses.replace(P, input_age=input_age, stamped=stamped, v_max=1e9, e_max=1e9)
     h = age_of_inputs or T
     m = round(T / h)
     st = tm.init((p.r_t0, 0.0, 0.0, 0.0), p)
@@ -187,7 +189,8 @@ def test_stamped_ages_beyond_minus_T_to_2T_are_refused(t_s, ok):
     """An age within the sample tolerance counts as 0 (the anchor is r_t itself), one
     within [-T, 2T] moves the anchor along the hold's slope, one beyond (an unconnected
     stamp, here 0 at t = 1 s) is a refused step naming the stamp."""
-    p = dataclasses.replace(P, stamped=1)
+    # the anchor of eq. 4 alone: the bounds out of reach of this made-up state
+    p = dataclasses.replace(P, stamped=1, v_max=1e9, e_max=1e9)
     k = round(1.0 / T)
     st = tm.sample(tm.init((0.0, 0.01, 0.3, 0.0), p), (0.001, 0.01, 0.3, 0.0), 1, p)
     st = st._replace(k=k - 1)          # the running interval ends at sample k, t = kT

@@ -49,11 +49,11 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
     {"stamped", "1", "1: the inputs' age at a sample is the sample instant less their stamp "
      "t_s (any host's coupling order); 0: input_age",
      0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
-    {"v_max", "m/s", "largest feed the hold commands, |dr_td| <= v_max (the end of eq. 5's "
+    {"v_max", "m/s", "largest feed the hold commands, abs(dr_td) <= v_max (the end of eq. 5's "
      "interval moved back to it)",
      0.1, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
     {"e_max", "m", "largest lead or lag of the tool on its reference that eq. 4 anchors on, "
-     "|r_t - r_td| <= e_max at a sample",
+     "abs(r_t - r_td) <= e_max at a sample",
      5e-4, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
 };
 

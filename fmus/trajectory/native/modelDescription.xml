@@ -69,10 +69,10 @@
     <ScalarVariable name="stamped" valueReference="10" description="1: the inputs' age at a sample is the sample instant less their stamp t_s (any host's coupling order); 0: input_age [source: 0: eq. 4 as published (readme: hosts that pass on old inputs)]" causality="parameter" variability="fixed">
       <Real start="0.0" />
     </ScalarVariable>
-    <ScalarVariable name="v_max" valueReference="11" description="largest feed the hold commands, |dr_td| &lt;= v_max (the end of eq. 5's interval moved back to it) [source: chosen: 5x the fastest feed of the paper's burr sections (20 mm/s at b1 = 20 N.s/m), 2.5x the fastest transient of the shipped scenarios (40 mm/s); readme: bounds]" causality="parameter" variability="fixed">
+    <ScalarVariable name="v_max" valueReference="11" description="largest feed the hold commands, abs(dr_td) &lt;= v_max (the end of eq. 5's interval moved back to it) [source: chosen: 5x the fastest feed of the paper's burr sections (20 mm/s at b1 = 20 N.s/m), 2.5x the fastest transient of the shipped scenarios (40 mm/s); readme: bounds]" causality="parameter" variability="fixed">
       <Real start="0.1" unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="e_max" valueReference="12" description="largest lead or lag of the tool on its reference that eq. 4 anchors on, |r_t - r_td| &lt;= e_max at a sample [source: chosen: 4.5x the largest of the shipped scenarios (0.111 mm, the Jacobi start); readme: bounds]" causality="parameter" variability="fixed">
+    <ScalarVariable name="e_max" valueReference="12" description="largest lead or lag of the tool on its reference that eq. 4 anchors on, abs(r_t - r_td) &lt;= e_max at a sample [source: chosen: 4.5x the largest of the shipped scenarios (0.111 mm, the Jacobi start); readme: bounds]" causality="parameter" variability="fixed">
       <Real start="0.0005" unit="m" />
     </ScalarVariable>
     <ScalarVariable name="r_t" valueReference="13" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">

@@ -405,16 +405,22 @@ def results_stem(sc: Scenario) -> str:
     return sc.name + tags
 
 
+def process_edge(sc: Scenario) -> E.Edge:
+    """The workpiece edge of the scenario: the Process's ``edge_kind, L, c1, c2, R`` as
+    set in ``[Process]``, else its record's defaults (ValueError: not an edge)."""
+    pp = dataclasses.replace(ProcessParams(), **_ours(sc, "Process", ProcessParams))
+    return E.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
+
+
 def apply_start(sc: Scenario) -> None:
     """Put the tool at (r_n, r_t) on the scenario's edge: the plant's initial joint angles
     by rigid inverse kinematics, the trajectory's r_t0. Refuses an edge out of reach."""
     elbow = sc.start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ScenarioError(f"[start] elbow = {elbow!r} must be 1 or -1")
-    pp = dataclasses.replace(ProcessParams(), **_ours(sc, "Process", ProcessParams))
     plant = dataclasses.replace(PlantFmuParams(), **_ours(sc, "Plant", PlantFmuParams))
     try:
-        edge = E.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
+        edge = process_edge(sc)
     except ValueError as exc:
         raise ScenarioError(f"[Process] edge: {exc}") from None
     r_t, r_n = sc.start.get("r_t", 0.0), sc.start.get("r_n", 0.0)

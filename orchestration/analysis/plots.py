@@ -1,9 +1,10 @@
 """The PNGs of a deburring run, drawn from the structured result array (``time`` plus
 ``Component.variable`` columns, as fmpy's utilities use): :func:`plot`, the paper's Fig. 3
 panels (a)-(f) with the tracking error, the joint motion, the tip deflection and
-vibration and the feed against the feed the burr size calls for; :func:`plot_compare`,
-the variants of a scenario side by side. The time before the figures' window (t <
-t_from) is shaded grey in every panel.
+vibration and the feed against the feed the burr size calls for; :func:`plot_xy`, the
+edge, the tool path and the normal force in the plane (:func:`xy_data`, what it draws);
+:func:`plot_compare`, the variants of a scenario as small multiples, a column each. The
+time before the figures' window (t < t_from) is shaded grey in every time panel.
 
 Both are drawn on matplotlib's Agg canvas without pyplot (no global figure state, no GUI
 backend) with a fixed layout; a line longer than :data:`MAX_POINTS` samples is thinned to
@@ -23,14 +24,24 @@ FIGSIZE, DPI = (12.0, 15.0), 90
 #: the panels' margins and gaps, fractions of the figure: room for the tick labels, the
 #: y labels of both columns and the title (fixed: no layout pass at draw time)
 LAYOUT = dict(left=0.07, right=0.98, bottom=0.04, top=0.952, wspace=0.2, hspace=0.28)
-#: the variants' figure: 10 x 11 inches, 4 rows
-COMPARE_FIGSIZE = (10.0, 11.0)
-COMPARE_LAYOUT = dict(left=0.085, right=0.98, bottom=0.05, top=0.93, hspace=0.24)
+#: the variants' figure: a column of 4 panels per variant, each COMPARE_PANEL inches (w, h),
+#: with COMPARE_MARGINS inches (left, right, bottom, top: the y labels, the x label, the
+#: title, the column titles and the legend above them)
+COMPARE_PANEL = (2.3, 2.05)
+COMPARE_MARGINS = (0.85, 0.15, 0.5, 1.05)
+#: the x-y figure: 11 x 5.6 inches, (a) the plane at equal aspect, (b) r_n against r_t
+XY_FIGSIZE = (11.0, 5.6)
+XY_LAYOUT = dict(left=0.075, right=0.985, bottom=0.1, top=0.86, wspace=0.3)
+#: force arrows in the x-y figure: their number, and the longest as a fraction of the span
+#: of the path
+XY_ARROWS, XY_ARROW_SPAN = 8, 0.12
 #: lines of up to this many samples are drawn whole: Agg draws them at little cost, and
 #: the legends' "best" places are found among all their points
 MAX_POINTS = 5000
 #: the shading of t < t_from
 WINDOW_GREY = "0.9"
+#: the PNGs' zlib level: 1 encodes in about 60 % of the default's time, for 10 % more bytes
+PNG = {"compress_level": 1}
 
 
 def envelope(t, y, buckets: int):
@@ -57,21 +68,25 @@ def envelope(t, y, buckets: int):
     return t[idx], y[idx]
 
 
-def _canvas(figsize, layout, rows, cols):
+def _canvas(figsize, layout, rows, cols, sharey=False):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     fig = Figure(figsize=figsize, dpi=DPI)
     FigureCanvasAgg(fig)
     fig.subplots_adjust(**layout)
-    ax = fig.subplots(rows, cols, sharex=True)
+    ax = fig.subplots(rows, cols, sharex=True, sharey="row" if sharey else False)
     # two runs per pixel column of a panel
     width = figsize[0] * DPI * (layout["right"] - layout["left"]) / cols
     return fig, np.ravel(ax), 2 * int(width / 2)
 
 
 def _drawer(t, buckets):
+    """Draws a line of ``t``: thinned (:func:`envelope`) when it has more samples than
+    :data:`MAX_POINTS` or than the ``4 * buckets`` its envelope keeps."""
+    thin = len(t) > min(MAX_POINTS, 4 * buckets)
+
     def line(a, y, *fmt, **kw):
-        a.plot(*(envelope(t, y, buckets) if len(t) > MAX_POINTS else (t, y)), *fmt, **kw)
+        a.plot(*(envelope(t, y, buckets) if thin else (t, y)), *fmt, **kw)
     return line
 
 
@@ -82,6 +97,30 @@ def _window(ax, t, t_from, label_on=None):
     for a in ax:
         a.axvspan(t[0], t_from, color=WINDOW_GREY, lw=0, zorder=0,
                   label=f"t < {t_from:g} s: not in the figures" if a is label_on else None)
+
+
+def _grid_only(panels, which: str, like):
+    """Hide the ``which`` ("x" or "y") axis of ``panels`` (their tick labels hidden anyway,
+    by the shared axis of ``like``): no tick objects to make and draw, the most of a
+    panel's cost; their grid lines, one collection each at ``like``'s ticks. Freezes the
+    limits of ``like`` (shared with the panels) as they are."""
+    import matplotlib
+    from matplotlib.collections import LineCollection
+    axis = like.xaxis if which == "x" else like.yaxis
+    lim = like.get_xlim() if which == "x" else like.get_ylim()
+    (like.set_xlim if which == "x" else like.set_ylim)(lim)
+    lo, hi = min(lim), max(lim)
+    locs = [v for v in axis.get_majorticklocs() if lo <= v <= hi]
+    for a in panels:
+        if which == "x":
+            a.xaxis.set_visible(False)
+            segs, tr = [((v, 0.0), (v, 1.0)) for v in locs], a.get_xaxis_transform()
+        else:
+            a.yaxis.set_visible(False)
+            segs, tr = [((0.0, v), (1.0, v)) for v in locs], a.get_yaxis_transform()
+        a.add_collection(LineCollection(segs, transform=tr, linewidths=0.3, zorder=0.5,
+                                        colors=matplotlib.rcParams["grid.color"]),
+                         autolim=False)
 
 
 def _finish(fig, ax, title, legend_size=7):
@@ -103,7 +142,7 @@ def expected_feed(b1, f_td: float, b3: float):
 def plot(res, path, lambda_d: float, f_td: float, title: str = "", t_from: float | None = None,
          b3: float | None = None):
     """The run's PNG (:func:`figure`) written to ``path``."""
-    figure(res, lambda_d, f_td, title, t_from, b3).savefig(path, dpi=DPI)
+    figure(res, lambda_d, f_td, title, t_from, b3).savefig(path, dpi=DPI, pil_kwargs=PNG)
 
 
 def figure(res, lambda_d: float, f_td: float, title: str = "", t_from: float | None = None,
@@ -158,7 +197,9 @@ def figure(res, lambda_d: float, f_td: float, title: str = "", t_from: float | N
     a.set_ylabel("mm"); a.set_title("(j) tip vibration", y=1.0)
     _window(ax, t, t_from, label_on=ax[0])
     ax[8].set_xlabel("t (s)"); ax[9].set_xlabel("t (s)")
-    return _finish(fig, ax, title)
+    _finish(fig, ax, title)
+    _grid_only(ax[:8], "x", ax[8])
+    return fig
 
 
 def _label_sections(a, t, b1, expected):
@@ -175,28 +216,182 @@ def _label_sections(a, t, b1, expected):
 def plot_compare(results: dict, path, lambda_d: float, f_td: float, title: str = "",
                  t_from: float | None = None):
     """The variants' PNG (:func:`compare_figure`) written to ``path``."""
-    compare_figure(results, lambda_d, f_td, title, t_from).savefig(path, dpi=DPI)
+    compare_figure(results, lambda_d, f_td, title, t_from).savefig(path, dpi=DPI, pil_kwargs=PNG)
+
+
+#: the variants' rows: title, unit, the plotted signal of a result, the reference's name
+COMPARE_ROWS = (
+    ("(a) normal force lambda", "N", lambda r: r["Process.lambda"], "lambda_d"),
+    ("(b) cutting force f_t", "N", lambda r: r["Process.f_t"], "f_td"),
+    ("(c) tip vibration", "mm", lambda r: 1e3 * vibration(r), None),
+    ("(d) feed rate dr_t", "mm/s", lambda r: 1e3 * r["Process.dr_t"], None),
+)
 
 
 def compare_figure(results: dict, lambda_d: float, f_td: float, title: str = "",
                    t_from: float | None = None):
-    """The variants compared (``results``: label -> result array): normal force, cutting
-    force, tip vibration, feed; the references lambda_d and f_td dashed; t < ``t_from``
-    shaded."""
-    t0 = next(iter(results.values()))["time"]
-    fig, ax, buckets = _canvas(COMPARE_FIGSIZE, COMPARE_LAYOUT, 4, 1)
-    for label, r in results.items():
-        line = _drawer(r["time"], buckets)
-        line(ax[0], r["Process.lambda"], lw=0.8, label=label)
-        line(ax[1], r["Process.f_t"], lw=0.8, label=label)
-        line(ax[2], 1e3 * vibration(r), lw=0.8, label=label)
-        line(ax[3], 1e3 * r["Process.dr_t"], lw=0.8, label=label)
-    ax[0].axhline(lambda_d, color="k", ls="--", lw=0.8, label="lambda_d")
-    ax[1].axhline(f_td, color="k", ls="--", lw=0.8, label="f_td")
-    titles = ["(a) normal contact force lambda", "(b) tangential cutting force f_t",
-              "(c) tip vibration |deflection - 0.25 s mean|", "(d) feed rate dr_t"]
-    for a, unit, name in zip(ax, ["N", "N", "mm", "mm/s"], titles):
-        a.set_ylabel(unit); a.set_title(name, y=1.0)
-    _window(ax, t0, t_from, label_on=ax[0])
-    ax[-1].set_xlabel("t (s)")
-    return _finish(fig, ax, title)
+    """The variants compared as small multiples (``results``: label -> result array): a
+    column per variant, titled with its label, and a row per signal (normal force,
+    cutting force, tip vibration about its 0.25 s mean, feed), the axes shared (time by
+    all, values along a row); the references lambda_d and f_td dashed; t < ``t_from``
+    shaded; one legend for the figure, above the panels."""
+    labels = list(results)
+    n, rows = len(labels), len(COMPARE_ROWS)
+    (pw, ph), (ml, mr, mb, mt) = COMPARE_PANEL, COMPARE_MARGINS
+    size = (ml + mr + pw * n, mb + mt + ph * rows)
+    layout = dict(left=ml / size[0], right=1 - mr / size[0], bottom=mb / size[1],
+                  top=1 - mt / size[1], wspace=0.08, hspace=0.32)
+    fig, ax, buckets = _canvas(size, layout, rows, n, sharey=True)
+    ax = ax.reshape(rows, n)
+    from matplotlib.ticker import MaxNLocator
+    refs = {"lambda_d": lambda_d, "f_td": f_td}
+    times = [r["time"] for r in results.values()]
+    signals = [[signal(r) for r in results.values()] for _, _, signal, _ in COMPARE_ROWS]
+    # the limits set before drawing: no autoscaling over the 24 shared panels per artist
+    t_lo, t_hi = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
+    ax[0, 0].set_xlim(t_lo, t_hi)
+    ax[0, 0].xaxis.set_major_locator(MaxNLocator(4))
+    for i, (name, unit, _, ref) in enumerate(COMPARE_ROWS):
+        lim = _window_range(signals[i], times, t_from, [refs[ref]] if ref else [])
+        if lim is not None:
+            ax[i, 0].set_ylim(*lim)
+        ax[i, 0].yaxis.set_major_locator(MaxNLocator(5))
+        ax[i, 0].set_ylabel(f"{name}\n({unit})", fontsize=8)
+        for j, t in enumerate(times):
+            a = ax[i, j]
+            _drawer(t, buckets)(a, signals[i][j], lw=0.6, color=f"C{j % 10}")
+            if ref is not None:
+                a.plot([t_lo, t_hi], [refs[ref]] * 2, "k--", lw=0.8,
+                       label="reference (lambda_d, f_td)")
+    for j, label in enumerate(labels):
+        ax[0, j].set_title(label, fontsize=9, color=f"C{j % 10}", y=1.0)
+        ax[-1, j].set_xlabel("t (s)", fontsize=8)
+        ax[-1, j].tick_params(axis="x", labelsize=7)
+    for a in ax[:, 0]:
+        a.tick_params(axis="y", labelsize=7)
+    _window(ax.ravel(), times[0], t_from, label_on=ax[0, 0])
+    _grid_only(ax[:-1].ravel(), "x", ax[-1, 0])
+    for i in range(rows):
+        _grid_only(ax[i, 1:], "y", ax[i, 0])
+    for a in ax[-1]:
+        a.grid(True, axis="x", lw=0.3)
+    for a in ax[:, 0]:
+        a.grid(True, axis="y", lw=0.3)
+    handles, names = ax[0, 0].get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, names, loc="upper center", ncol=len(handles), fontsize=8,
+                   frameon=False, bbox_to_anchor=(0.5, 1 - 0.42 / size[1]))
+    fig.suptitle(title, y=1 - 0.08 / size[1], va="top")
+    return fig
+
+
+def _window_range(ys, ts, t_from, extra):
+    """The y limits of a row of panels: the range of its lines over the window t >= t_from
+    (the start-up transient before it runs off the panel) and its references, 8 % more on
+    each side; None with no window or no finite value in it."""
+    if t_from is None:
+        return None
+    vals = [y[(t >= t_from) & np.isfinite(y)] for y, t in zip(ys, ts)] + [np.asarray(extra, float)]
+    vals = np.concatenate(vals)
+    if not vals.size:
+        return None
+    lo, hi = float(vals.min()), float(vals.max())
+    pad = 0.08 * (hi - lo) if hi > lo else 0.05 * max(abs(hi), 1e-12)
+    return lo - pad, hi + pad
+
+
+def plot_xy(res, path, edge, title: str = "", t_from: float | None = None):
+    """The x-y PNG (:func:`xy_figure`) written to ``path``."""
+    xy_figure(res, edge, title, t_from).savefig(path, dpi=DPI, pil_kwargs=PNG)
+
+
+def _stride(n: int, most: int) -> np.ndarray:
+    """Indices of ``n`` samples, every k-th with the last one, at most about ``most``."""
+    k = max(1, -(-n // most))
+    idx = np.arange(0, n, k)
+    return idx if idx[-1] == n - 1 else np.append(idx, n - 1)
+
+
+def xy_data(res, edge, t_from: float | None = None, arrows: int = XY_ARROWS) -> dict:
+    """What the x-y figure draws, in mm (world frame x1, x2 of the plant):
+
+    - ``path``: (N, 2), the tool tip ``Plant.x_tip[1], [2]`` (every sample up to
+      :data:`MAX_POINTS`, an even subset of them beyond);
+    - ``edge``: (M, 2), points on ``edge`` (:class:`fmus.process.edge.Edge`, r_n = 0) over
+      the arc lengths the run's ``Process.r_t`` spans, and 5 % of that beyond each end;
+    - ``arrows``: (K, 4) rows (x1, x2, d1, d2): from the tool tip at ``arrows`` instants
+      in contact (t >= ``t_from``, evenly spaced), the normal force on the tool,
+      -lambda n (n the edge's normal into the workpiece at the tip), ``scale`` mm per N;
+    - ``scale``: mm per N, the longest arrow :data:`XY_ARROW_SPAN` of the path's span;
+    - ``r_t`` (mm), ``r_n`` (µm): the tool relative to the edge, ``Process.r_t`` and
+      ``Process.r_n`` (same samples as ``path``)."""
+    from fmus.process import edge as E
+    n = len(res["time"])
+    idx = _stride(n, MAX_POINTS)
+    path = 1e3 * np.column_stack([res["Plant.x_tip[1]"][idx], res["Plant.x_tip[2]"][idx]])
+    r_t = res["Process.r_t"]
+    lo, hi = float(np.min(r_t)), float(np.max(r_t))
+    pad = 0.05 * (hi - lo) if hi > lo else 1e-3
+    lo, hi = lo - pad, hi + pad
+    if edge.kind == E.ARC:      # at most the half circle on either side of its start
+        lo, hi = max(lo, -np.pi * edge.R), min(hi, np.pi * edge.R)
+    s = np.linspace(lo, hi, 200 if edge.kind == E.ARC else 2)
+    drawn = 1e3 * np.array([E.point(edge, 0.0, v) for v in s])
+    lam = res["Process.lambda"]
+    ok = (res["Process.in_contact"] > 0.5) & (lam > 0)
+    if t_from is not None:
+        ok &= res["time"] >= t_from
+    cand = np.nonzero(ok)[0]
+    pick = cand[np.linspace(0, len(cand) - 1, arrows).round().astype(int)] if len(cand) else cand
+    span = float(np.max(np.ptp(path, axis=0))) if n else 0.0
+    big = float(np.max(lam[pick])) if len(pick) else 0.0
+    scale = XY_ARROW_SPAN * span / big if big > 0 and span > 0 else 0.0
+    rows = []
+    for i in pick:
+        x = (float(res["Plant.x_tip[1]"][i]), float(res["Plant.x_tip[2]"][i]))
+        nrm = E.frame(edge, x)[0]
+        rows.append([1e3 * x[0], 1e3 * x[1], *(-lam[i] * scale * nrm)])
+    return {"path": path, "edge": drawn, "arrows": np.array(rows).reshape(-1, 4),
+            "scale": scale, "r_t": 1e3 * r_t[idx], "r_n": 1e6 * res["Process.r_n"][idx]}
+
+
+def xy_figure(res, edge, title: str = "", t_from: float | None = None):
+    """The edge and the tool in the plane (:func:`xy_data`): (a) the workpiece (shaded),
+    its edge, the tool-tip path and the normal force on the tool at a few instants, equal
+    aspect, mm; (b) the tool relative to the edge, r_n (µm) against r_t (mm)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle, Rectangle
+    from fmus.process import edge as E
+    d = xy_data(res, edge, t_from)
+    fig = Figure(figsize=XY_FIGSIZE, dpi=DPI)
+    FigureCanvasAgg(fig)
+    fig.subplots_adjust(**XY_LAYOUT)
+    a, b = fig.subplots(1, 2)
+    kind = "arc" if edge.kind == E.ARC else "straight"
+    a.plot(d["edge"][:, 0], d["edge"][:, 1], "k-", lw=1.2, label=f"edge ({kind})")
+    a.plot(d["path"][:, 0], d["path"][:, 1], "C0-", lw=1.0, label="tool tip x_tip")
+    for k, (x1, x2, d1, d2) in enumerate(d["arrows"]):
+        a.arrow(x1, x2, d1, d2, color="C3", width=0, head_width=0.15 * np.hypot(d1, d2),
+                length_includes_head=True, lw=1.0,
+                label=f"normal force on the tool, -lambda n ({d['scale']:.3g} mm/N)"
+                if k == 0 else None)
+    a.set_aspect("equal", adjustable="datalim")
+    # the workpiece as an artist, not a patch: the limits are the path's and the edge's
+    big = 1e3 * (abs(edge.L) + abs(edge.c1) + abs(edge.c2) + edge.R + 10.0)
+    work = (Circle((1e3 * edge.c1, 1e3 * edge.c2), 1e3 * edge.R) if edge.kind == E.ARC
+            else Rectangle((1e3 * edge.L, -big), 2 * big, 2 * big))
+    work.set(color=WINDOW_GREY, lw=0, zorder=0, label="workpiece")
+    a.add_artist(work)
+    a.set_xlabel("x1 (mm)"); a.set_ylabel("x2 (mm)")
+    a.set_title("(a) edge, tool path and normal force (world frame)", y=1.0)
+    b.plot(d["r_t"], d["r_n"], "C0-", lw=0.8, label="r_n (into the workpiece)")
+    b.axhline(0.0, color="k", lw=1.2, label="edge (r_n = 0)")
+    b.set_xlabel("r_t, arc length along the edge (mm)"); b.set_ylabel("r_n (µm)")
+    b.set_title("(b) tool relative to the edge", y=1.0)
+    for p, where in ((a, "lower left"), (b, "center right")):
+        p.grid(True, lw=0.3)
+        p.legend(loc=where, fontsize=7)
+    note = f" (force arrows at t >= {t_from:g} s)" if t_from is not None else ""
+    fig.suptitle(f"{title}{note}")
+    return fig

@@ -41,7 +41,8 @@ from ..master.master import Master, MasterError, StateError
 from ..master.recorder import FORMATS, OutputError, recorder_for
 from ..scenario import expect
 from ..scenario import swaps
-from ..scenario.scenario import DIST_PREFIX, Scenario, ScenarioError, results_stem, system_path
+from ..scenario.scenario import (DIST_PREFIX, Scenario, ScenarioError, process_edge,
+                                  results_stem, system_path)
 from ..ssp.archive import SystemFileError, Unpacked
 from ..ssp.ssd import read_extracted
 from .progress import Pacer
@@ -489,9 +490,10 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
 
 
 def _plot(sc: Scenario, name: str, out: Path, variants: dict, results: dict) -> list[str]:
-    """The PNGs of the variants that ran: ``<name>.png`` of the scenario itself (if it
-    ran), ``<name>_ablations.png`` comparing every variant that ran (if more than one);
-    ``name``: the stem of the results (:func:`.scenario.results_stem`)."""
+    """The PNGs of the variants that ran: ``<name>.png`` and ``<name>_xy.png`` (the edge and
+    the tool path in the plane) of the scenario itself (if it ran), ``<name>_ablations.png``
+    comparing every variant that ran (if more than one); ``name``: the stem of the results
+    (:func:`.scenario.results_stem`)."""
     written = []
     first = variants["full"] if "full" in results else variants[next(iter(results))]
     if "full" in results:
@@ -499,6 +501,9 @@ def _plot(sc: Scenario, name: str, out: Path, variants: dict, results: dict) -> 
                    title=f"{name}: {sc.description}", t_from=first["t_from"],
                    b3=first["b3"])
         written.append(f"{name}.png")
+        plots.plot_xy(results["full"], out / f"{name}_xy.png", process_edge(sc),
+                      title=f"{name}: the edge and the tool", t_from=first["t_from"])
+        written.append(f"{name}_xy.png")
     if len(results) > 1:
         plots.plot_compare(results, out / f"{name}_ablations.png", first["lambda_d"],
                            first["f_td"], title=f"{name}: ablations", t_from=first["t_from"])

@@ -117,14 +117,28 @@ def test_the_figure_shows_what_the_summary_measures():
     assert "t < 1.5 s: not in the figures" in _labels(ax[0])
 
 
-def test_the_variants_figure_labels_its_references():
-    res = {"full": _result(1200), "off": _result(1200)}
+def test_the_variants_figure_is_a_column_per_variant():
+    """Small multiples: a panel per variant and signal, the variant's label over its column,
+    one trace per panel, the y axes shared along a row, one legend outside the panels."""
+    res = {"full": _result(600), "off": _result(600), "slow": _result(600)}
+    res["off"]["Process.lambda"] += 1.0
     fig = plots.compare_figure(res, 2.0, 0.5, title="x", t_from=1.0)
-    ax = fig.axes
-    assert [a.get_title()[:3] for a in ax] == ["(a)", "(b)", "(c)", "(d)"]
-    assert _labels(ax[0]) == ["full", "off", "lambda_d", "t < 1 s: not in the figures"]
-    assert _labels(ax[1]) == ["full", "off", "f_td"]
-    assert all(a.get_ylabel() for a in ax)
+    ax = np.array(fig.axes).reshape(4, 3)
+    assert [a.get_title() for a in ax[0]] == ["full", "off", "slow"]
+    assert all(a.get_ylabel() for a in ax[:, 0])
+    for i in range(4):
+        assert all(a.get_shared_y_axes().joined(ax[i, 0], a) for a in ax[i])
+        assert all(len([ln for ln in a.get_lines() if ln.get_linestyle() == "-"]) == 1
+                   for a in ax[i])
+    assert np.allclose(ax[0, 1].get_lines()[0].get_ydata(), res["off"]["Process.lambda"])
+    assert all(a.get_legend() is None for a in fig.axes)
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "reference (lambda_d, f_td)", "t < 1 s: not in the figures"]
+    # the legend lies above the panels, not on the data
+    fig.canvas.draw()
+    top = max(a.get_window_extent().y1 for a in fig.axes)
+    assert legend.get_window_extent().y0 >= top
 
 
 @pytest.mark.parametrize("code, absent", [

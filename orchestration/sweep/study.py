@@ -34,17 +34,25 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ..scenario import expect as _expect
 from ..scenario.scenario import ScenarioError, read_toml
 
 TOP_KEYS = {"name", "description", "scenario", "stop_time", "figures", "keep_csv",
             "case_timeout", "step_timeout", "grid", "zip", "random"}
 DISTRIBUTIONS = {"uniform": ("low", "high"), "normal": ("mean", "std"), "choice": ("values",)}
-#: figures a study may collect (orchestration/analysis/figures.py's summary, and the derived scalars
-#: of :func:`orchestration.sweep.results.figures`)
-FIGURES = ("rms_lambda_error", "rms_lambda_error_rel", "rms_f_t_error", "rms_f_t_error_rel",
-           "rms_r_t_error", "rms_tip_deflection", "rms_tip_vibration",
-           "rms_tip_vibration_whole_run", "tool_left_edge", "feed_error_rel_max",
-           "max_abs_tau_1", "max_abs_tau_2")
+#: figures a study may collect: name -> (SI unit, meaning); those of
+#: orchestration/analysis/figures.py's summary as the scenario's criteria name them
+#: (orchestration/scenario/expect.py), and the derived scalars of
+#: :func:`orchestration.sweep.results.figures`. The plots take their units from here.
+FIGURES = {
+    **{k: _expect.FIGURES[k] for k in (
+        "rms_lambda_error", "rms_lambda_error_rel", "rms_f_t_error", "rms_f_t_error_rel",
+        "rms_r_t_error", "rms_tip_deflection", "rms_tip_vibration",
+        "rms_tip_vibration_whole_run", "tool_left_edge")},
+    "feed_error_rel_max": ("1", "max over the burr sections of |relative feed error|"),
+    "max_abs_tau_1": ("N.m", "largest |joint torque 1| after t_from"),
+    "max_abs_tau_2": ("N.m", "largest |joint torque 2| after t_from"),
+}
 DEFAULT_FIGURES = ("rms_lambda_error", "rms_f_t_error", "feed_error_rel_max", "tool_left_edge")
 DEFAULT_CASE_TIMEOUT = 600.0
 

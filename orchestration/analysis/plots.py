@@ -6,10 +6,13 @@ edge, the tool path and the normal force in the plane (:func:`xy_data`, what it 
 :func:`plot_compare`, the variants of a scenario as small multiples, a column each. The
 time before the figures' window (t < t_from) is shaded grey in every time panel.
 
-Both are drawn on matplotlib's Agg canvas without pyplot (no global figure state, no GUI
-backend) with a fixed layout; a line longer than :data:`MAX_POINTS` samples is thinned to
-the samples that decide its pixels (:func:`envelope`), so a long run costs no more to draw
-than a short one. matplotlib is imported by the drawing functions only: it is needed for
+All are drawn on matplotlib's Agg canvas without pyplot (no global figure state, no GUI
+backend) with a fixed layout; a line longer than :data:`MAX_POINTS` samples, or than its
+panel's pixel columns call for, is thinned to the samples that decide its pixels
+(:func:`envelope`), so a long run costs no more to draw than a short one. Their cost is
+mostly matplotlib's per Axes and per tick: the variants' panels of a row share one Axes,
+the panels whose x tick labels are hidden draw their grid without tick objects
+(:func:`_grid_only`), and the PNGs are written at zlib level 1 (:data:`PNG`). matplotlib is imported by the drawing functions only: it is needed for
 the pictures alone, and a run that draws none (a system other than the deburring cell)
 does not load it.
 """
@@ -25,13 +28,15 @@ FIGSIZE, DPI = (12.0, 15.0), 90
 #: y labels of both columns and the title (fixed: no layout pass at draw time)
 LAYOUT = dict(left=0.07, right=0.98, bottom=0.04, top=0.952, wspace=0.2, hspace=0.28)
 #: the variants' figure: a column of 4 panels per variant, each COMPARE_PANEL inches (w, h),
-#: with COMPARE_MARGINS inches (left, right, bottom, top: the y labels, the x label, the
-#: title, the column titles and the legend above them)
+#: COMPARE_GAP of a panel's width between the columns, with COMPARE_MARGINS inches (left,
+#: right, bottom, top: the y labels, the x label, the title, the column titles and the
+#: legend above them)
 COMPARE_PANEL = (2.3, 2.05)
+COMPARE_GAP = 0.1
 COMPARE_MARGINS = (0.85, 0.15, 0.5, 1.05)
-#: the x-y figure: 11 x 5.6 inches, (a) the plane at equal aspect, (b) r_n against r_t
-XY_FIGSIZE = (11.0, 5.6)
-XY_LAYOUT = dict(left=0.075, right=0.985, bottom=0.1, top=0.86, wspace=0.3)
+#: the x-y figure: 7 x 6.6 inches (630 x 594 pixels), the plane at equal aspect
+XY_FIGSIZE = (7.0, 6.6)
+XY_LAYOUT = dict(left=0.11, right=0.97, bottom=0.09, top=0.9)
 #: force arrows in the x-y figure: their number, and the longest as a fraction of the span
 #: of the path
 XY_ARROWS, XY_ARROW_SPAN = 8, 0.12
@@ -68,13 +73,13 @@ def envelope(t, y, buckets: int):
     return t[idx], y[idx]
 
 
-def _canvas(figsize, layout, rows, cols, sharey=False):
+def _canvas(figsize, layout, rows, cols):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     fig = Figure(figsize=figsize, dpi=DPI)
     FigureCanvasAgg(fig)
     fig.subplots_adjust(**layout)
-    ax = fig.subplots(rows, cols, sharex=True, sharey="row" if sharey else False)
+    ax = fig.subplots(rows, cols, sharex=True)
     # two runs per pixel column of a panel
     width = figsize[0] * DPI * (layout["right"] - layout["left"]) / cols
     return fig, np.ravel(ax), 2 * int(width / 2)
@@ -228,56 +233,90 @@ COMPARE_ROWS = (
 )
 
 
+def compare_offsets(results: dict) -> tuple[float, float, dict]:
+    """Where each variant's panels lie on the shared time axis of the variants' figure:
+    ``(t_lo, t_hi, {label: offset})``, the panels side by side in the order of
+    ``results``, each over [t_lo, t_hi] + its offset, :data:`COMPARE_GAP` of a panel
+    apart."""
+    times = [r["time"] for r in results.values()]
+    t_lo, t_hi = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
+    step = (t_hi - t_lo) * (1.0 + COMPARE_GAP) if t_hi > t_lo else 1.0
+    return t_lo, t_hi, {label: j * step for j, label in enumerate(results)}
+
+
 def compare_figure(results: dict, lambda_d: float, f_td: float, title: str = "",
                    t_from: float | None = None):
     """The variants compared as small multiples (``results``: label -> result array): a
-    column per variant, titled with its label, and a row per signal (normal force,
-    cutting force, tip vibration about its 0.25 s mean, feed), the axes shared (time by
-    all, values along a row); the references lambda_d and f_td dashed; t < ``t_from``
-    shaded; one legend for the figure, above the panels."""
+    column of panels per variant, titled with its label, a row per signal (normal force,
+    cutting force, tip vibration about its 0.25 s mean, feed); the y axis shared along a
+    row, the time scale by all; the references lambda_d and f_td dashed; t < ``t_from``
+    shaded; one legend for the figure, above the panels. A row is one matplotlib Axes
+    with its variants' panels side by side on its time axis (:func:`compare_offsets`):
+    the panels of a row cost one Axes, not one each."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Rectangle
+    from matplotlib.ticker import FixedFormatter, FixedLocator, MaxNLocator
+    import matplotlib
     labels = list(results)
     n, rows = len(labels), len(COMPARE_ROWS)
     (pw, ph), (ml, mr, mb, mt) = COMPARE_PANEL, COMPARE_MARGINS
-    size = (ml + mr + pw * n, mb + mt + ph * rows)
+    width = pw * (n + COMPARE_GAP * (n - 1))
+    size = (ml + mr + width, mb + mt + ph * rows)
     layout = dict(left=ml / size[0], right=1 - mr / size[0], bottom=mb / size[1],
-                  top=1 - mt / size[1], wspace=0.08, hspace=0.32)
-    fig, ax, buckets = _canvas(size, layout, rows, n, sharey=True)
-    ax = ax.reshape(rows, n)
-    from matplotlib.ticker import MaxNLocator
+                  top=1 - mt / size[1], hspace=0.32)
+    fig, ax, _ = _canvas(size, layout, rows, 1)
+    buckets = 2 * int(pw * DPI / 2)                 # two runs per pixel column of a panel
     refs = {"lambda_d": lambda_d, "f_td": f_td}
     times = [r["time"] for r in results.values()]
-    signals = [[signal(r) for r in results.values()] for _, _, signal, _ in COMPARE_ROWS]
-    # the limits set before drawing: no autoscaling over the 24 shared panels per artist
-    t_lo, t_hi = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
-    ax[0, 0].set_xlim(t_lo, t_hi)
-    ax[0, 0].xaxis.set_major_locator(MaxNLocator(4))
-    for i, (name, unit, _, ref) in enumerate(COMPARE_ROWS):
-        lim = _window_range(signals[i], times, t_from, [refs[ref]] if ref else [])
+    t_lo, t_hi, offsets = compare_offsets(results)
+    off = [offsets[label] for label in labels]
+    ax[0].set_xlim(t_lo, off[-1] + t_hi)
+    ticks = [v for v in MaxNLocator(4).tick_values(t_lo, t_hi) if t_lo <= v <= t_hi]
+    ax[-1].xaxis.set_major_locator(FixedLocator([o + v for o in off for v in ticks]))
+    ax[-1].xaxis.set_major_formatter(FixedFormatter([f"{v:g}" for _ in off for v in ticks]))
+    ax[-1].tick_params(axis="x", labelsize=7)
+    grid = dict(linewidths=0.3, zorder=0.5, colors=matplotlib.rcParams["grid.color"])
+    for i, (name, unit, signal, ref) in enumerate(COMPARE_ROWS):
+        a = ax[i]
+        ys = [signal(r) for r in results.values()]
+        lim = _window_range(ys, times, t_from, [refs[ref]] if ref else [])
         if lim is not None:
-            ax[i, 0].set_ylim(*lim)
-        ax[i, 0].yaxis.set_major_locator(MaxNLocator(5))
-        ax[i, 0].set_ylabel(f"{name}\n({unit})", fontsize=8)
-        for j, t in enumerate(times):
-            a = ax[i, j]
-            _drawer(t, buckets)(a, signals[i][j], lw=0.6, color=f"C{j % 10}")
-            if ref is not None:
-                a.plot([t_lo, t_hi], [refs[ref]] * 2, "k--", lw=0.8,
-                       label="reference (lambda_d, f_td)")
-    for j, label in enumerate(labels):
-        ax[0, j].set_title(label, fontsize=9, color=f"C{j % 10}", y=1.0)
-        ax[-1, j].set_xlabel("t (s)", fontsize=8)
-        ax[-1, j].tick_params(axis="x", labelsize=7)
-    for a in ax[:, 0]:
+            a.set_ylim(*lim)
+        for j, (t, y) in enumerate(zip(times, ys)):
+            _drawer(off[j] + t, buckets)(a, y, lw=0.6, color=f"C{j % 10}")
+        if ref is not None:
+            a.add_collection(LineCollection(
+                [((o + t_lo, refs[ref]), (o + t_hi, refs[ref])) for o in off], colors="k",
+                linestyles="--", linewidths=0.8, label="reference (lambda_d, f_td)"),
+                autolim=False)
+        a.yaxis.set_major_locator(MaxNLocator(5))
         a.tick_params(axis="y", labelsize=7)
-    _window(ax.ravel(), times[0], t_from, label_on=ax[0, 0])
-    _grid_only(ax[:-1].ravel(), "x", ax[-1, 0])
-    for i in range(rows):
-        _grid_only(ax[i, 1:], "y", ax[i, 0])
-    for a in ax[-1]:
-        a.grid(True, axis="x", lw=0.3)
-    for a in ax[:, 0]:
-        a.grid(True, axis="y", lw=0.3)
-    handles, names = ax[0, 0].get_legend_handles_labels()
+        a.set_ylabel(f"{name}\n({unit})", fontsize=8)
+        # each panel framed, its grid inside it; the row's own frame and grid off
+        for sp in a.spines.values():
+            sp.set_visible(False)
+        lo, hi = a.get_ylim()
+        a.set_ylim(lo, hi)
+        yt = [v for v in a.yaxis.get_majorticklocs() if min(lo, hi) <= v <= max(lo, hi)]
+        tr = a.get_xaxis_transform()
+        segs = [((o + v, 0.0), (o + v, 1.0)) for o in off for v in ticks]
+        a.add_collection(LineCollection(segs, transform=tr, **grid), autolim=False)
+        a.add_collection(LineCollection(
+            [((o + t_lo, v), (o + t_hi, v)) for o in off for v in yt], **grid), autolim=False)
+        for o in off:
+            a.add_artist(Rectangle((o + t_lo, 0.0), t_hi - t_lo, 1.0, transform=tr,
+                                   fill=False, lw=0.8, color="k", zorder=2.5))
+            if t_from is not None and t_from > t_lo:
+                a.axvspan(o + t_lo, o + min(t_from, t_hi), color=WINDOW_GREY, lw=0,
+                          zorder=0, label=(f"t < {t_from:g} s: not in the figures"
+                                           if i == 0 and o == off[0] else None))
+        if i < rows - 1:
+            a.xaxis.set_visible(False)
+    for j, label in enumerate(labels):
+        ax[0].text(off[j] + 0.5 * (t_lo + t_hi), 1.03, label, transform=ax[0].get_xaxis_transform(),
+                   ha="center", va="bottom", fontsize=9, color=f"C{j % 10}")
+    ax[-1].set_xlabel("t (s), each panel from its start", fontsize=8)
+    handles, names = ax[0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, names, loc="upper center", ncol=len(handles), fontsize=8,
                    frameon=False, bbox_to_anchor=(0.5, 1 - 0.42 / size[1]))
@@ -322,9 +361,7 @@ def xy_data(res, edge, t_from: float | None = None, arrows: int = XY_ARROWS) -> 
     - ``arrows``: (K, 4) rows (x1, x2, d1, d2): from the tool tip at ``arrows`` instants
       in contact (t >= ``t_from``, evenly spaced), the normal force on the tool,
       -lambda n (n the edge's normal into the workpiece at the tip), ``scale`` mm per N;
-    - ``scale``: mm per N, the longest arrow :data:`XY_ARROW_SPAN` of the path's span;
-    - ``r_t`` (mm), ``r_n`` (µm): the tool relative to the edge, ``Process.r_t`` and
-      ``Process.r_n`` (same samples as ``path``)."""
+    - ``scale``: mm per N, the longest arrow :data:`XY_ARROW_SPAN` of the path's span."""
     from fmus.process import edge as E
     n = len(res["time"])
     idx = _stride(n, MAX_POINTS)
@@ -352,13 +389,14 @@ def xy_data(res, edge, t_from: float | None = None, arrows: int = XY_ARROWS) -> 
         nrm = E.frame(edge, x)[0]
         rows.append([1e3 * x[0], 1e3 * x[1], *(-lam[i] * scale * nrm)])
     return {"path": path, "edge": drawn, "arrows": np.array(rows).reshape(-1, 4),
-            "scale": scale, "r_t": 1e3 * r_t[idx], "r_n": 1e6 * res["Process.r_n"][idx]}
+            "scale": scale}
 
 
 def xy_figure(res, edge, title: str = "", t_from: float | None = None):
-    """The edge and the tool in the plane (:func:`xy_data`): (a) the workpiece (shaded),
-    its edge, the tool-tip path and the normal force on the tool at a few instants, equal
-    aspect, mm; (b) the tool relative to the edge, r_n (µm) against r_t (mm)."""
+    """The edge and the tool in the plane (:func:`xy_data`): the workpiece (shaded), its
+    edge, the tool-tip path and the normal force on the tool at a few instants, equal
+    aspect, mm (the tool's depth into the workpiece, lambda / k_e, is panel (a) of the
+    run's figure)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.patches import Circle, Rectangle
@@ -367,7 +405,7 @@ def xy_figure(res, edge, title: str = "", t_from: float | None = None):
     fig = Figure(figsize=XY_FIGSIZE, dpi=DPI)
     FigureCanvasAgg(fig)
     fig.subplots_adjust(**XY_LAYOUT)
-    a, b = fig.subplots(1, 2)
+    a = fig.subplots()
     kind = "arc" if edge.kind == E.ARC else "straight"
     a.plot(d["edge"][:, 0], d["edge"][:, 1], "k-", lw=1.2, label=f"edge ({kind})")
     a.plot(d["path"][:, 0], d["path"][:, 1], "C0-", lw=1.0, label="tool tip x_tip")
@@ -384,14 +422,8 @@ def xy_figure(res, edge, title: str = "", t_from: float | None = None):
     work.set(color=WINDOW_GREY, lw=0, zorder=0, label="workpiece")
     a.add_artist(work)
     a.set_xlabel("x1 (mm)"); a.set_ylabel("x2 (mm)")
-    a.set_title("(a) edge, tool path and normal force (world frame)", y=1.0)
-    b.plot(d["r_t"], d["r_n"], "C0-", lw=0.8, label="r_n (into the workpiece)")
-    b.axhline(0.0, color="k", lw=1.2, label="edge (r_n = 0)")
-    b.set_xlabel("r_t, arc length along the edge (mm)"); b.set_ylabel("r_n (µm)")
-    b.set_title("(b) tool relative to the edge", y=1.0)
-    for p, where in ((a, "lower left"), (b, "center right")):
-        p.grid(True, lw=0.3)
-        p.legend(loc=where, fontsize=7)
-    note = f" (force arrows at t >= {t_from:g} s)" if t_from is not None else ""
-    fig.suptitle(f"{title}{note}")
+    a.grid(True, lw=0.3)
+    a.legend(loc="lower left", fontsize=7)
+    note = f"\nforce arrows at t >= {t_from:g} s" if t_from is not None else ""
+    a.set_title(f"{title}{note}", y=1.0)
     return fig

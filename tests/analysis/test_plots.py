@@ -118,27 +118,33 @@ def test_the_figure_shows_what_the_summary_measures():
 
 
 def test_the_variants_figure_is_a_column_per_variant():
-    """Small multiples: a panel per variant and signal, the variant's label over its column,
-    one trace per panel, the y axes shared along a row, one legend outside the panels."""
+    """Small multiples: a row per signal, in it a panel per variant side by side on the
+    shared time axis (disjoint spans, the variant's label over its panel), one trace per
+    panel, the same y scale along the row, one legend above the panels."""
     res = {"full": _result(600), "off": _result(600), "slow": _result(600)}
     res["off"]["Process.lambda"] += 1.0
     fig = plots.compare_figure(res, 2.0, 0.5, title="x", t_from=1.0)
-    ax = np.array(fig.axes).reshape(4, 3)
-    assert [a.get_title() for a in ax[0]] == ["full", "off", "slow"]
-    assert all(a.get_ylabel() for a in ax[:, 0])
-    for i in range(4):
-        assert all(a.get_shared_y_axes().joined(ax[i, 0], a) for a in ax[i])
-        assert all(len([ln for ln in a.get_lines() if ln.get_linestyle() == "-"]) == 1
-                   for a in ax[i])
-    assert np.allclose(ax[0, 1].get_lines()[0].get_ydata(), res["off"]["Process.lambda"])
-    assert all(a.get_legend() is None for a in fig.axes)
+    ax = fig.axes
+    assert len(ax) == 4 and all(a.get_ylabel() for a in ax)
+    assert [t.get_text() for t in ax[0].texts] == ["full", "off", "slow"]
+    t_lo, t_hi, off = plots.compare_offsets(res)
+    spans = []
+    for a in ax:
+        traces = [ln for ln in a.get_lines() if ln.get_linestyle() == "-"]
+        assert len(traces) == 3
+        for ln, (label, r) in zip(traces, res.items()):
+            assert np.array_equal(ln.get_xdata(), r["time"] + off[label])
+            spans.append((ln.get_xdata().min(), ln.get_xdata().max()))
+    assert np.array_equal(ax[0].get_lines()[1].get_ydata(), res["off"]["Process.lambda"])
+    spans = sorted(set(spans))
+    assert len(spans) == 3 and all(b[0] > a[1] for a, b in zip(spans, spans[1:]))
+    assert all(a.get_legend() is None for a in ax)
     (legend,) = fig.legends
     assert [t.get_text() for t in legend.get_texts()] == [
         "reference (lambda_d, f_td)", "t < 1 s: not in the figures"]
-    # the legend lies above the panels, not on the data
     fig.canvas.draw()
-    top = max(a.get_window_extent().y1 for a in fig.axes)
-    assert legend.get_window_extent().y0 >= top
+    top = max(a.get_window_extent().y1 for a in ax)
+    assert legend.get_window_extent().y0 >= top          # above the panels, off the data
 
 
 @pytest.mark.parametrize("code, absent", [

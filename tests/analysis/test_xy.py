@@ -73,10 +73,9 @@ def test_xy_draws_the_path_the_edge_and_the_normal_force(name):
 def test_xy_figure_has_equal_aspect_and_mm(tmp_path):
     res, edge, _ = _run("arc_edge")
     fig = plots.xy_figure(res, edge, title="x", t_from=0.5)
-    a, b = fig.axes
+    (a,) = fig.axes
     assert a.get_aspect() == 1.0
     assert a.get_xlabel() == "x1 (mm)" and a.get_ylabel() == "x2 (mm)"
-    assert b.get_ylabel() == "r_n (µm)"
     path = tmp_path / "xy.png"
     plots.plot_xy(res, path, edge, title="x", t_from=0.5)
     assert path.stat().st_size > 0

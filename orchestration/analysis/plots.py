@@ -1,14 +1,18 @@
 """The PNGs of a deburring run, drawn from the structured result array (``time`` plus
 ``Component.variable`` columns, as fmpy's utilities use): :func:`plot`, the paper's Fig. 3
 panels (a)-(f) with the tracking error, the joint motion, the tip deflection and
-vibration and the feed against the feed the burr size calls for; :func:`plot_compare`,
-the variants of a scenario side by side. The time before the figures' window (t <
-t_from) is shaded grey in every panel.
+vibration and the feed against the feed the burr size calls for; :func:`plot_xy`, the
+edge, the tool path and the normal force in the plane (:func:`xy_data`, what it draws);
+:func:`plot_compare`, the variants of a scenario as small multiples, a column each. The
+time before the figures' window (t < t_from) is shaded grey in every time panel.
 
-Both are drawn on matplotlib's Agg canvas without pyplot (no global figure state, no GUI
-backend) with a fixed layout; a line longer than :data:`MAX_POINTS` samples is thinned to
-the samples that decide its pixels (:func:`envelope`), so a long run costs no more to draw
-than a short one. matplotlib is imported by the drawing functions only: it is needed for
+All are drawn on matplotlib's Agg canvas without pyplot (no global figure state, no GUI
+backend) with a fixed layout; a line longer than :data:`MAX_POINTS` samples, or than its
+panel's pixel columns call for, is thinned to the samples that decide its pixels
+(:func:`envelope`), so a long run costs no more to draw than a short one. Their cost is
+mostly matplotlib's per Axes and per tick: the variants' panels of a row share one Axes,
+the panels whose x tick labels are hidden draw their grid without tick objects
+(:func:`_grid_only`), and the PNGs are written at zlib level 1 (:data:`PNG`). matplotlib is imported by the drawing functions only: it is needed for
 the pictures alone, and a run that draws none (a system other than the deburring cell)
 does not load it.
 """
@@ -23,14 +27,26 @@ FIGSIZE, DPI = (12.0, 15.0), 90
 #: the panels' margins and gaps, fractions of the figure: room for the tick labels, the
 #: y labels of both columns and the title (fixed: no layout pass at draw time)
 LAYOUT = dict(left=0.07, right=0.98, bottom=0.04, top=0.952, wspace=0.2, hspace=0.28)
-#: the variants' figure: 10 x 11 inches, 4 rows
-COMPARE_FIGSIZE = (10.0, 11.0)
-COMPARE_LAYOUT = dict(left=0.085, right=0.98, bottom=0.05, top=0.93, hspace=0.24)
+#: the variants' figure: a column of 4 panels per variant, each COMPARE_PANEL inches (w, h),
+#: COMPARE_GAP of a panel's width between the columns, with COMPARE_MARGINS inches (left,
+#: right, bottom, top: the y labels, the x label, the title, the column titles and the
+#: legend above them)
+COMPARE_PANEL = (2.3, 2.05)
+COMPARE_GAP = 0.1
+COMPARE_MARGINS = (0.85, 0.15, 0.5, 1.05)
+#: the x-y figure: 7 x 6.6 inches (630 x 594 pixels), the plane at equal aspect
+XY_FIGSIZE = (7.0, 6.6)
+XY_LAYOUT = dict(left=0.11, right=0.97, bottom=0.09, top=0.9)
+#: force arrows in the x-y figure: their number, and the longest as a fraction of the span
+#: of the path
+XY_ARROWS, XY_ARROW_SPAN = 8, 0.12
 #: lines of up to this many samples are drawn whole: Agg draws them at little cost, and
 #: the legends' "best" places are found among all their points
 MAX_POINTS = 5000
 #: the shading of t < t_from
 WINDOW_GREY = "0.9"
+#: the PNGs' zlib level: 1 encodes in about 60 % of the default's time, for 10 % more bytes
+PNG = {"compress_level": 1}
 
 
 def envelope(t, y, buckets: int):
@@ -70,8 +86,12 @@ def _canvas(figsize, layout, rows, cols):
 
 
 def _drawer(t, buckets):
+    """Draws a line of ``t``: thinned (:func:`envelope`) when it has more samples than
+    :data:`MAX_POINTS` or than the ``4 * buckets`` its envelope keeps."""
+    thin = len(t) > min(MAX_POINTS, 4 * buckets)
+
     def line(a, y, *fmt, **kw):
-        a.plot(*(envelope(t, y, buckets) if len(t) > MAX_POINTS else (t, y)), *fmt, **kw)
+        a.plot(*(envelope(t, y, buckets) if thin else (t, y)), *fmt, **kw)
     return line
 
 
@@ -82,6 +102,30 @@ def _window(ax, t, t_from, label_on=None):
     for a in ax:
         a.axvspan(t[0], t_from, color=WINDOW_GREY, lw=0, zorder=0,
                   label=f"t < {t_from:g} s: not in the figures" if a is label_on else None)
+
+
+def _grid_only(panels, which: str, like):
+    """Hide the ``which`` ("x" or "y") axis of ``panels`` (their tick labels hidden anyway,
+    by the shared axis of ``like``): no tick objects to make and draw, the most of a
+    panel's cost; their grid lines, one collection each at ``like``'s ticks. Freezes the
+    limits of ``like`` (shared with the panels) as they are."""
+    import matplotlib
+    from matplotlib.collections import LineCollection
+    axis = like.xaxis if which == "x" else like.yaxis
+    lim = like.get_xlim() if which == "x" else like.get_ylim()
+    (like.set_xlim if which == "x" else like.set_ylim)(lim)
+    lo, hi = min(lim), max(lim)
+    locs = [v for v in axis.get_majorticklocs() if lo <= v <= hi]
+    for a in panels:
+        if which == "x":
+            a.xaxis.set_visible(False)
+            segs, tr = [((v, 0.0), (v, 1.0)) for v in locs], a.get_xaxis_transform()
+        else:
+            a.yaxis.set_visible(False)
+            segs, tr = [((0.0, v), (1.0, v)) for v in locs], a.get_yaxis_transform()
+        a.add_collection(LineCollection(segs, transform=tr, linewidths=0.3, zorder=0.5,
+                                        colors=matplotlib.rcParams["grid.color"]),
+                         autolim=False)
 
 
 def _finish(fig, ax, title, legend_size=7):
@@ -103,7 +147,7 @@ def expected_feed(b1, f_td: float, b3: float):
 def plot(res, path, lambda_d: float, f_td: float, title: str = "", t_from: float | None = None,
          b3: float | None = None):
     """The run's PNG (:func:`figure`) written to ``path``."""
-    figure(res, lambda_d, f_td, title, t_from, b3).savefig(path, dpi=DPI)
+    figure(res, lambda_d, f_td, title, t_from, b3).savefig(path, dpi=DPI, pil_kwargs=PNG)
 
 
 def figure(res, lambda_d: float, f_td: float, title: str = "", t_from: float | None = None,
@@ -158,7 +202,9 @@ def figure(res, lambda_d: float, f_td: float, title: str = "", t_from: float | N
     a.set_ylabel("mm"); a.set_title("(j) tip vibration", y=1.0)
     _window(ax, t, t_from, label_on=ax[0])
     ax[8].set_xlabel("t (s)"); ax[9].set_xlabel("t (s)")
-    return _finish(fig, ax, title)
+    _finish(fig, ax, title)
+    _grid_only(ax[:8], "x", ax[8])
+    return fig
 
 
 def _label_sections(a, t, b1, expected):
@@ -175,28 +221,209 @@ def _label_sections(a, t, b1, expected):
 def plot_compare(results: dict, path, lambda_d: float, f_td: float, title: str = "",
                  t_from: float | None = None):
     """The variants' PNG (:func:`compare_figure`) written to ``path``."""
-    compare_figure(results, lambda_d, f_td, title, t_from).savefig(path, dpi=DPI)
+    compare_figure(results, lambda_d, f_td, title, t_from).savefig(path, dpi=DPI, pil_kwargs=PNG)
+
+
+#: the variants' rows: title, unit, the plotted signal of a result, the reference's name
+COMPARE_ROWS = (
+    ("(a) normal force lambda", "N", lambda r: r["Process.lambda"], "lambda_d"),
+    ("(b) cutting force f_t", "N", lambda r: r["Process.f_t"], "f_td"),
+    ("(c) tip vibration", "mm", lambda r: 1e3 * vibration(r), None),
+    ("(d) feed rate dr_t", "mm/s", lambda r: 1e3 * r["Process.dr_t"], None),
+)
+
+
+def compare_offsets(results: dict) -> tuple[float, float, dict]:
+    """Where each variant's panels lie on the shared time axis of the variants' figure:
+    ``(t_lo, t_hi, {label: offset})``, the panels side by side in the order of
+    ``results``, each over [t_lo, t_hi] + its offset, :data:`COMPARE_GAP` of a panel
+    apart."""
+    times = [r["time"] for r in results.values()]
+    t_lo, t_hi = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
+    step = (t_hi - t_lo) * (1.0 + COMPARE_GAP) if t_hi > t_lo else 1.0
+    return t_lo, t_hi, {label: j * step for j, label in enumerate(results)}
 
 
 def compare_figure(results: dict, lambda_d: float, f_td: float, title: str = "",
                    t_from: float | None = None):
-    """The variants compared (``results``: label -> result array): normal force, cutting
-    force, tip vibration, feed; the references lambda_d and f_td dashed; t < ``t_from``
-    shaded."""
-    t0 = next(iter(results.values()))["time"]
-    fig, ax, buckets = _canvas(COMPARE_FIGSIZE, COMPARE_LAYOUT, 4, 1)
-    for label, r in results.items():
-        line = _drawer(r["time"], buckets)
-        line(ax[0], r["Process.lambda"], lw=0.8, label=label)
-        line(ax[1], r["Process.f_t"], lw=0.8, label=label)
-        line(ax[2], 1e3 * vibration(r), lw=0.8, label=label)
-        line(ax[3], 1e3 * r["Process.dr_t"], lw=0.8, label=label)
-    ax[0].axhline(lambda_d, color="k", ls="--", lw=0.8, label="lambda_d")
-    ax[1].axhline(f_td, color="k", ls="--", lw=0.8, label="f_td")
-    titles = ["(a) normal contact force lambda", "(b) tangential cutting force f_t",
-              "(c) tip vibration |deflection - 0.25 s mean|", "(d) feed rate dr_t"]
-    for a, unit, name in zip(ax, ["N", "N", "mm", "mm/s"], titles):
-        a.set_ylabel(unit); a.set_title(name, y=1.0)
-    _window(ax, t0, t_from, label_on=ax[0])
-    ax[-1].set_xlabel("t (s)")
-    return _finish(fig, ax, title)
+    """The variants compared as small multiples (``results``: label -> result array): a
+    column of panels per variant, titled with its label, a row per signal (normal force,
+    cutting force, tip vibration about its 0.25 s mean, feed); the y axis shared along a
+    row, the time scale by all; the references lambda_d and f_td dashed; t < ``t_from``
+    shaded; one legend for the figure, above the panels. A row is one matplotlib Axes
+    with its variants' panels side by side on its time axis (:func:`compare_offsets`):
+    the panels of a row cost one Axes, not one each."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.patches import Rectangle
+    from matplotlib.ticker import FixedFormatter, FixedLocator, MaxNLocator
+    import matplotlib
+    labels = list(results)
+    n, rows = len(labels), len(COMPARE_ROWS)
+    (pw, ph), (ml, mr, mb, mt) = COMPARE_PANEL, COMPARE_MARGINS
+    width = pw * (n + COMPARE_GAP * (n - 1))
+    size = (ml + mr + width, mb + mt + ph * rows)
+    layout = dict(left=ml / size[0], right=1 - mr / size[0], bottom=mb / size[1],
+                  top=1 - mt / size[1], hspace=0.32)
+    fig, ax, _ = _canvas(size, layout, rows, 1)
+    buckets = 2 * int(pw * DPI / 2)                 # two runs per pixel column of a panel
+    refs = {"lambda_d": lambda_d, "f_td": f_td}
+    times = [r["time"] for r in results.values()]
+    t_lo, t_hi, offsets = compare_offsets(results)
+    off = [offsets[label] for label in labels]
+    ax[0].set_xlim(t_lo, off[-1] + t_hi)
+    ticks = [v for v in MaxNLocator(4).tick_values(t_lo, t_hi) if t_lo <= v <= t_hi]
+    ax[-1].xaxis.set_major_locator(FixedLocator([o + v for o in off for v in ticks]))
+    ax[-1].xaxis.set_major_formatter(FixedFormatter([f"{v:g}" for _ in off for v in ticks]))
+    ax[-1].tick_params(axis="x", labelsize=7)
+    grid = dict(linewidths=0.3, zorder=0.5, colors=matplotlib.rcParams["grid.color"])
+    for i, (name, unit, signal, ref) in enumerate(COMPARE_ROWS):
+        a = ax[i]
+        ys = [signal(r) for r in results.values()]
+        lim = _window_range(ys, times, t_from, [refs[ref]] if ref else [])
+        if lim is not None:
+            a.set_ylim(*lim)
+        for j, (t, y) in enumerate(zip(times, ys)):
+            _drawer(off[j] + t, buckets)(a, y, lw=0.6, color=f"C{j % 10}")
+        if ref is not None:
+            a.add_collection(LineCollection(
+                [((o + t_lo, refs[ref]), (o + t_hi, refs[ref])) for o in off], colors="k",
+                linestyles="--", linewidths=0.8, label="reference (lambda_d, f_td)"),
+                autolim=False)
+        a.yaxis.set_major_locator(MaxNLocator(5))
+        a.tick_params(axis="y", labelsize=7)
+        a.set_ylabel(f"{name}\n({unit})", fontsize=8)
+        # each panel framed, its grid inside it; the row's own frame and grid off
+        for sp in a.spines.values():
+            sp.set_visible(False)
+        lo, hi = a.get_ylim()
+        a.set_ylim(lo, hi)
+        yt = [v for v in a.yaxis.get_majorticklocs() if min(lo, hi) <= v <= max(lo, hi)]
+        tr = a.get_xaxis_transform()
+        segs = [((o + v, 0.0), (o + v, 1.0)) for o in off for v in ticks]
+        a.add_collection(LineCollection(segs, transform=tr, **grid), autolim=False)
+        a.add_collection(LineCollection(
+            [((o + t_lo, v), (o + t_hi, v)) for o in off for v in yt], **grid), autolim=False)
+        for o in off:
+            a.add_artist(Rectangle((o + t_lo, 0.0), t_hi - t_lo, 1.0, transform=tr,
+                                   fill=False, lw=0.8, color="k", zorder=2.5))
+            if t_from is not None and t_from > t_lo:
+                a.axvspan(o + t_lo, o + min(t_from, t_hi), color=WINDOW_GREY, lw=0,
+                          zorder=0, label=(f"t < {t_from:g} s: not in the figures"
+                                           if i == 0 and o == off[0] else None))
+        if i < rows - 1:
+            a.xaxis.set_visible(False)
+    for j, label in enumerate(labels):
+        ax[0].text(off[j] + 0.5 * (t_lo + t_hi), 1.03, label, transform=ax[0].get_xaxis_transform(),
+                   ha="center", va="bottom", fontsize=9, color=f"C{j % 10}")
+    ax[-1].set_xlabel("t (s), each panel from its start", fontsize=8)
+    handles, names = ax[0].get_legend_handles_labels()
+    if handles:
+        fig.legend(handles, names, loc="upper center", ncol=len(handles), fontsize=8,
+                   frameon=False, bbox_to_anchor=(0.5, 1 - 0.42 / size[1]))
+    fig.suptitle(title, y=1 - 0.08 / size[1], va="top")
+    return fig
+
+
+def _window_range(ys, ts, t_from, extra):
+    """The y limits of a row of panels: the range of its lines over the window t >= t_from
+    (the start-up transient before it runs off the panel) and its references, 8 % more on
+    each side; None with no window or no finite value in it."""
+    if t_from is None:
+        return None
+    vals = [y[(t >= t_from) & np.isfinite(y)] for y, t in zip(ys, ts)] + [np.asarray(extra, float)]
+    vals = np.concatenate(vals)
+    if not vals.size:
+        return None
+    lo, hi = float(vals.min()), float(vals.max())
+    pad = 0.08 * (hi - lo) if hi > lo else 0.05 * max(abs(hi), 1e-12)
+    return lo - pad, hi + pad
+
+
+def plot_xy(res, path, edge, title: str = "", t_from: float | None = None):
+    """The x-y PNG (:func:`xy_figure`) written to ``path``."""
+    xy_figure(res, edge, title, t_from).savefig(path, dpi=DPI, pil_kwargs=PNG)
+
+
+def _stride(n: int, most: int) -> np.ndarray:
+    """Indices of ``n`` samples, every k-th with the last one, at most about ``most``."""
+    k = max(1, -(-n // most))
+    idx = np.arange(0, n, k)
+    return idx if idx[-1] == n - 1 else np.append(idx, n - 1)
+
+
+def xy_data(res, edge, t_from: float | None = None, arrows: int = XY_ARROWS) -> dict:
+    """What the x-y figure draws, in mm (world frame x1, x2 of the plant):
+
+    - ``path``: (N, 2), the tool tip ``Plant.x_tip[1], [2]`` (every sample up to
+      :data:`MAX_POINTS`, an even subset of them beyond);
+    - ``edge``: (M, 2), points on ``edge`` (:class:`fmus.process.edge.Edge`, r_n = 0) over
+      the arc lengths the run's ``Process.r_t`` spans, and 5 % of that beyond each end;
+    - ``arrows``: (K, 4) rows (x1, x2, d1, d2): from the tool tip at ``arrows`` instants
+      in contact (t >= ``t_from``, evenly spaced), the normal force on the tool,
+      -lambda n (n the edge's normal into the workpiece at the tip), ``scale`` mm per N;
+    - ``scale``: mm per N, the longest arrow :data:`XY_ARROW_SPAN` of the path's span."""
+    from fmus.process import edge as E
+    n = len(res["time"])
+    idx = _stride(n, MAX_POINTS)
+    path = 1e3 * np.column_stack([res["Plant.x_tip[1]"][idx], res["Plant.x_tip[2]"][idx]])
+    r_t = res["Process.r_t"]
+    lo, hi = float(np.min(r_t)), float(np.max(r_t))
+    pad = 0.05 * (hi - lo) if hi > lo else 1e-3
+    lo, hi = lo - pad, hi + pad
+    if edge.kind == E.ARC:      # at most the half circle on either side of its start
+        lo, hi = max(lo, -np.pi * edge.R), min(hi, np.pi * edge.R)
+    s = np.linspace(lo, hi, 200 if edge.kind == E.ARC else 2)
+    drawn = 1e3 * np.array([E.point(edge, 0.0, v) for v in s])
+    lam = res["Process.lambda"]
+    ok = (res["Process.in_contact"] > 0.5) & (lam > 0)
+    if t_from is not None:
+        ok &= res["time"] >= t_from
+    cand = np.nonzero(ok)[0]
+    pick = cand[np.linspace(0, len(cand) - 1, arrows).round().astype(int)] if len(cand) else cand
+    span = float(np.max(np.ptp(path, axis=0))) if n else 0.0
+    big = float(np.max(lam[pick])) if len(pick) else 0.0
+    scale = XY_ARROW_SPAN * span / big if big > 0 and span > 0 else 0.0
+    rows = []
+    for i in pick:
+        x = (float(res["Plant.x_tip[1]"][i]), float(res["Plant.x_tip[2]"][i]))
+        nrm = E.frame(edge, x)[0]
+        rows.append([1e3 * x[0], 1e3 * x[1], *(-lam[i] * scale * nrm)])
+    return {"path": path, "edge": drawn, "arrows": np.array(rows).reshape(-1, 4),
+            "scale": scale}
+
+
+def xy_figure(res, edge, title: str = "", t_from: float | None = None):
+    """The edge and the tool in the plane (:func:`xy_data`): the workpiece (shaded), its
+    edge, the tool-tip path and the normal force on the tool at a few instants, equal
+    aspect, mm (the tool's depth into the workpiece, lambda / k_e, is panel (a) of the
+    run's figure)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Circle, Rectangle
+    from fmus.process import edge as E
+    d = xy_data(res, edge, t_from)
+    fig = Figure(figsize=XY_FIGSIZE, dpi=DPI)
+    FigureCanvasAgg(fig)
+    fig.subplots_adjust(**XY_LAYOUT)
+    a = fig.subplots()
+    kind = "arc" if edge.kind == E.ARC else "straight"
+    a.plot(d["edge"][:, 0], d["edge"][:, 1], "k-", lw=1.2, label=f"edge ({kind})")
+    a.plot(d["path"][:, 0], d["path"][:, 1], "C0-", lw=1.0, label="tool tip x_tip")
+    for k, (x1, x2, d1, d2) in enumerate(d["arrows"]):
+        a.arrow(x1, x2, d1, d2, color="C3", width=0, head_width=0.15 * np.hypot(d1, d2),
+                length_includes_head=True, lw=1.0,
+                label=f"normal force on the tool, -lambda n ({d['scale']:.3g} mm/N)"
+                if k == 0 else None)
+    a.set_aspect("equal", adjustable="datalim")
+    # the workpiece as an artist, not a patch: the limits are the path's and the edge's
+    big = 1e3 * (abs(edge.L) + abs(edge.c1) + abs(edge.c2) + edge.R + 10.0)
+    work = (Circle((1e3 * edge.c1, 1e3 * edge.c2), 1e3 * edge.R) if edge.kind == E.ARC
+            else Rectangle((1e3 * edge.L, -big), 2 * big, 2 * big))
+    work.set(color=WINDOW_GREY, lw=0, zorder=0, label="workpiece")
+    a.add_artist(work)
+    a.set_xlabel("x1 (mm)"); a.set_ylabel("x2 (mm)")
+    a.grid(True, lw=0.3)
+    a.legend(loc="lower left", fontsize=7)
+    note = f"\nforce arrows at t >= {t_from:g} s" if t_from is not None else ""
+    a.set_title(f"{title}{note}", y=1.0)
+    return fig

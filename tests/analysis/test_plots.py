@@ -117,14 +117,34 @@ def test_the_figure_shows_what_the_summary_measures():
     assert "t < 1.5 s: not in the figures" in _labels(ax[0])
 
 
-def test_the_variants_figure_labels_its_references():
-    res = {"full": _result(1200), "off": _result(1200)}
+def test_the_variants_figure_is_a_column_per_variant():
+    """Small multiples: a row per signal, in it a panel per variant side by side on the
+    shared time axis (disjoint spans, the variant's label over its panel), one trace per
+    panel, the same y scale along the row, one legend above the panels."""
+    res = {"full": _result(600), "off": _result(600), "slow": _result(600)}
+    res["off"]["Process.lambda"] += 1.0
     fig = plots.compare_figure(res, 2.0, 0.5, title="x", t_from=1.0)
     ax = fig.axes
-    assert [a.get_title()[:3] for a in ax] == ["(a)", "(b)", "(c)", "(d)"]
-    assert _labels(ax[0]) == ["full", "off", "lambda_d", "t < 1 s: not in the figures"]
-    assert _labels(ax[1]) == ["full", "off", "f_td"]
-    assert all(a.get_ylabel() for a in ax)
+    assert len(ax) == 4 and all(a.get_ylabel() for a in ax)
+    assert [t.get_text() for t in ax[0].texts] == ["full", "off", "slow"]
+    t_lo, t_hi, off = plots.compare_offsets(res)
+    spans = []
+    for a in ax:
+        traces = [ln for ln in a.get_lines() if ln.get_linestyle() == "-"]
+        assert len(traces) == 3
+        for ln, (label, r) in zip(traces, res.items()):
+            assert np.array_equal(ln.get_xdata(), r["time"] + off[label])
+            spans.append((ln.get_xdata().min(), ln.get_xdata().max()))
+    assert np.array_equal(ax[0].get_lines()[1].get_ydata(), res["off"]["Process.lambda"])
+    spans = sorted(set(spans))
+    assert len(spans) == 3 and all(b[0] > a[1] for a, b in zip(spans, spans[1:]))
+    assert all(a.get_legend() is None for a in ax)
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "reference (lambda_d, f_td)", "t < 1 s: not in the figures"]
+    fig.canvas.draw()
+    top = max(a.get_window_extent().y1 for a in ax)
+    assert legend.get_window_extent().y0 >= top          # above the panels, off the data
 
 
 @pytest.mark.parametrize("code, absent", [

@@ -18,9 +18,10 @@ RIGID_TIP = 'x2 = self.l1 * s1 + self.l2 * s12'
 def test_a_controller_blind_to_the_bending_is_held_at_the_bounds_and_warned(dist_system,
                                                                           tmp_path, capsys):
     write_files(tmp_path)
-    src = tmp_path / "pd_controller.py"
-    code = src.read_text()
+    code = (tmp_path / "pd_controller.py").read_text()
     assert code.count('x2 = u["x_tip[2]"]') == 1
+    # a module of its own name: the tutorial's pd_controller may be loaded in this process
+    src = tmp_path / "pd_rigid_tip.py"
     src.write_text(code.replace('x2 = u["x_tip[2]"]', RIGID_TIP))
     subprocess.run([str(BIN / "pythonfmu"), "build", "-f", src.name, "-d", str(tmp_path)],
                    cwd=tmp_path, check=True, capture_output=True)

@@ -335,7 +335,8 @@ def test_libcosim_runs_the_standard_ssp_with_the_paper_expectations(dist_system,
     whole 12 s meet every [expect] criterion of the paper scenario, the stamps connected in
     the file (Plant.t_x -> Process.t_x, Process.t_s -> Plant.t_s and Trajectory.t_s) and no
     parameter set for the host. The same cell without the stamps, with input_age = T (the
-    setting a Jacobi host needed before), diverges at 7.23 s in the b1 = 80 N s/m section."""
+    setting a Jacobi host needed before), diverges at 7.67 s in the b1 = 80 N s/m section (the
+    trajectory's bounds slow the runaway: 7.23 s without them)."""
     pytest.importorskip("libcosimpy")
     lc = hostruns.run(dist_system, "libcosim", "DeburringSystem.ssp")   # docs/hosts.md's run
     assert not isinstance(lc, hostruns.Refused), str(lc)
@@ -343,7 +344,7 @@ def test_libcosim_runs_the_standard_ssp_with_the_paper_expectations(dist_system,
     spec = S.read_ssp(dist_system / "DeburringSystem.ssp", tmp_path / "standard")
     assert {c for c in cell.COUPLING_CONNECTIONS if c[2] != "Sensors"} <= set(spec.connections)
     _, path = _cell_ssp(dist_system, tmp_path, 1, round(1e9 * T) * 1e-9)
-    with pytest.raises(interop.LibcosimStepError, match=r"Plant 'Plant' failed at t = 7\.2"):
+    with pytest.raises(interop.LibcosimStepError, match=r"Plant 'Plant' failed at t = 7\.67"):
         _libcosim_run(path, 3333333e-9, 1)
 
 

@@ -104,7 +104,8 @@ def test_the_coupling_signals_are_connected_and_recorded_only_where_a_cell_uses_
 
 def test_algebraic_loop_is_found(spec):
     def change(s):
-        s.connections = [c for c in s.connections if c[3] != "v_tip[1]"]
+        s.connections = [c for c in s.connections
+                         if (c[2], c[3]) != ("Process", "v_tip[1]")]
         s.connections.append(("Process", "dr_n", "Process", "v_tip[1]"))
     p = _broken(spec, change)
     assert any(x.startswith("algebraic loop") and "Process.dr_n" in x for x in p), p

@@ -46,8 +46,12 @@ def test_the_sensed_ssp_is_valid_and_wires_the_sensors(dist_system):
         into_controller = {(sv, ev) for sc, sv, ec, ev in spec.connections
                            if ec == "Controller" and sc == "Sensors"}
         assert {e for _, e in into_controller} >= {"q_r[1]", "dq_f[4]", "lambda", "f_t"}
-        assert not [c for c in spec.connections if c[2] == "Controller"
-                    and c[0] in ("Plant", "Process")]
+        # the experiment measured no tool position: only the tip reaches the controller unsensed
+        assert sorted(c[3] for c in spec.connections if c[2] == "Controller"
+                      and c[0] in ("Plant", "Process")) == ["v_tip[1]", "v_tip[2]",
+                                                            "x_tip[1]", "x_tip[2]"]
+        assert all(c[0] == "Plant" and c[1] == c[3] for c in spec.connections
+                   if c[2] == "Controller" and c[0] in ("Plant", "Process"))
         assert ("Sensors", "f_t", "Trajectory", "f_t") in spec.connections
 
 

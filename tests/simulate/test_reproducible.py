@@ -34,7 +34,7 @@ def test_a_scenario_run_twice(dist_system, tmp_path):
     a = sorted(f.name for f in (tmp_path / "a").iterdir())
     assert a == sorted(f.name for f in (tmp_path / "b").iterdir())
     same = [f for f in a if f.endswith((".csv", ".png"))]
-    assert len(same) == 5        # the scenario's CSV and PNG, two ablations' CSVs, their plot
+    assert len(same) == 6        # the scenario's CSV, PNG and x-y PNG, two ablations' CSVs, their plot
     for f in same:
         assert (tmp_path / "a" / f).read_bytes() == (tmp_path / "b" / f).read_bytes(), f
     json_a, json_b = (tmp_path / r / "paper_simulation.json" for r in "ab")

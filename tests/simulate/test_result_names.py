@@ -25,7 +25,7 @@ def test_a_swapped_run_keeps_the_baseline_results(dist_system, tmp_path, capsys)
     swapped = "paper_simulation+Controller=My_Ctl"
     assert sorted(f.name for f in out.iterdir()) == sorted(
         [*baseline, f"{swapped}.csv", f"{swapped}__fast_off.csv", f"{swapped}.json",
-         f"{swapped}.png", f"{swapped}_ablations.png"])
+         f"{swapped}.png", f"{swapped}_xy.png", f"{swapped}_ablations.png"])
     assert {f: (out / f).read_bytes() for f in baseline} == baseline   # untouched
     assert f"wrote {out / swapped}.csv, {swapped}__fast_off.csv, {swapped}.json" in stdout
     record = json.loads((out / f"{swapped}.json").read_text())

@@ -35,7 +35,7 @@ def test_an_ablation_the_swapped_fmu_cannot_make_is_skipped(dist_system, tmp_pat
     stem = "paper_simulation+Controller=NoFast"
     assert sorted(f.name for f in out.iterdir()) == sorted(
         [f"{stem}.csv", f"{stem}__stiff.csv", f"{stem}.json", f"{stem}.png",
-         f"{stem}_ablations.png"])
+         f"{stem}_xy.png", f"{stem}_ablations.png"])
     variants = json.loads((out / f"{stem}.json").read_text())["variants"]
     assert variants["fast_off"]["status"] == "skipped"
     assert "Controller.fast_enabled" in variants["fast_off"]["message"]

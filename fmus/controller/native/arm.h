@@ -26,9 +26,6 @@ typedef struct {
 /* Build the arm. 0: ok; -1: a mode could not be found (message in msg). */
 int ctl_arm_build(const ArmRecord *p, NominalArm *a, char *msg, size_t len);
 
-/* Gauss-Legendre points (ascending) and weights of order n on [0, l] (n <= 256) */
-void ctl_gauss_legendre(int n, double l, double *x, double *w);
-
 /* M(q) of the arm at q (6 x 6, symmetric) */
 void ctl_mass_matrix(const NominalArm *a, const double q[6], double M[36]);
 

@@ -8,6 +8,8 @@ those inputs (feedthrough: read after setting the inputs at t_k they are sample 
 the controller takes at the same instant), held until the next sample."""
 from __future__ import annotations
 
+import math
+
 from ..sampledslave import SampledSlave
 from ..slavebase import alone
 from ..startpose import INPUTS as _STARTS
@@ -67,6 +69,8 @@ class Sensors(SampledSlave):
         """``stamped``: StepError if the first sample of the step [t, t + h) gets force
         signals older than its instant, as a Jacobi-type host passes them (readme, hosts)."""
         p = self.params
+        if not (math.isfinite(t) and math.isfinite(h) and h >= 0.0):
+            return              # no such step: check_step refuses it (an infinite h: no end)
         due = samples_in(self.k_next, t, h, p.T, self.t0)
         if not due:
             return

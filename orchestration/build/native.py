@@ -33,7 +33,8 @@ SHARED = FMUS / "native"
 
 #: role -> model identifier of its native FMU (the C files in fmus/<role>/native)
 NATIVE_ROLES: dict[str, str] = {"process": "ProcessNative", "trajectory": "TrajectoryNative",
-                               "plant": "PlantNative", "controller": "ControllerNative"}
+                               "plant": "PlantNative", "controller": "ControllerNative",
+                               "sensors": "SensorsNative"}
 
 #: C99, no fused multiply-add: the same doubles as the Python model
 NATIVE_CFLAGS = ("-std=c99", "-O2", "-fPIC", "-shared", "-ffp-contract=off",

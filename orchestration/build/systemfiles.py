@@ -1,5 +1,6 @@
 """The standard system files built from the cell (:mod:`orchestration.ssp.cell`):
-``dist/DeburringSystem.ssp``, its native and sensed variants, and ``dist/DeburringSystem.fmu``.
+``dist/DeburringSystem.ssp``, its native and sensed variants (and the sensed one native), and
+``dist/DeburringSystem.fmu``.
 """
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from ..scenario.swaps import place
 from ..ssp import ssd as _ssp
 from ..ssp.cell import (COMPONENTS, CONNECTIONS, DEFAULT_COUPLING_DIVISOR, JACOBIAN_CONNECTIONS,
                         NATIVE_COMPONENTS, PAPER_SCENARIO, SENSED_COMPONENTS, SENSED_CONNECTIONS,
-                        SENSED_PARAMETERS, SENSED_STAMP_CONNECTIONS, STAMP_CONNECTIONS)
+                        SENSED_NATIVE_COMPONENTS, SENSED_PARAMETERS, SENSED_STAMP_CONNECTIONS, STAMP_CONNECTIONS)
 from ..ssp.wiring import read_model
 from ..validate.checks import ssp_schema_problems
 from .fmus import build_system_fmu
@@ -96,8 +97,9 @@ def build_ssp(dist: Path, scenario_path: Path = PAPER_SCENARIO,
 def build_system(dist: Path) -> list[Path]:
     """Build the SSP, ``DeburringSystemNative.ssp`` when the four native FMUs were built (and
     ``fmi3/DeburringSystemNative.ssp`` when their FMI 3.0 twins were),
-    ``DeburringSystemSensed.ssp`` when the Sensors FMU was, and the system FMU (after the
-    four FMUs)."""
+    ``DeburringSystemSensed.ssp`` when the Sensors FMU was, ``DeburringSystemSensedNative.ssp``
+    when the five native FMUs were (and ``fmi3/DeburringSystemSensedNative.ssp``), and the
+    system FMU (after the four FMUs)."""
     out = [build_ssp(dist)]
     if all((dist / "fmus" / f).exists() for f in NATIVE_COMPONENTS.values()):
         out.append(build_ssp(dist, components=NATIVE_COMPONENTS, name="DeburringSystemNative"))
@@ -108,5 +110,11 @@ def build_system(dist: Path) -> list[Path]:
     if (dist / "fmus" / SENSED_COMPONENTS["Sensors"]).exists():
         out.append(build_ssp(dist, components=SENSED_COMPONENTS, name="DeburringSystemSensed",
                              connections=SENSED_CONNECTIONS, parameters=SENSED_PARAMETERS))
+    for fmu_dir, folder in ((dist / "fmus", dist), (fmi3, fmi3)):
+        if all((fmu_dir / f).exists() for f in SENSED_NATIVE_COMPONENTS.values()):
+            out.append(build_ssp(dist, components=SENSED_NATIVE_COMPONENTS,
+                                 name="DeburringSystemSensedNative", connections=SENSED_CONNECTIONS,
+                                 parameters=SENSED_PARAMETERS, fmu_dir=fmu_dir,
+                                 out=folder / "DeburringSystemSensedNative.ssp"))
     out.append(build_system_fmu(dist))
     return out

@@ -86,7 +86,7 @@ OUTPUT_KEYS = {k: v.type for k, v in KEYS["output"].items()}
 OUTPUT_FORMATS = ("csv", "npy")
 #: the system files `deburr build` writes into dist/
 BUILT_SYSTEMS = ("DeburringSystem.ssp", "DeburringSystemNative.ssp", "DeburringSystemSensed.ssp",
-                 "DeburringSystem.fmu")
+                 "DeburringSystemSensedNative.ssp", "DeburringSystem.fmu")
 #: the prefix of a `system` taken in --dist only
 DIST_PREFIX = "dist:"
 

@@ -54,6 +54,10 @@ CONNECTIONS = (
 #: the sensed cell (DeburringSystemSensed.ssp): the standard cell with the Sensors FMU
 #: between the arm and the controller (fmus/sensors/readme.md)
 SENSED_COMPONENTS = {**COMPONENTS, "Sensors": "Sensors.fmu"}
+#: the sensed cell with the C twin of every role (DeburringSystemSensedNative.ssp): no Python
+#: in the host
+SENSED_NATIVE_COMPONENTS = {c: f.replace(".fmu", "Native.fmu")
+                            for c, f in SENSED_COMPONENTS.items()}
 #: what the controller measures comes from the Sensors FMU: strain gauges (Plant.eps), the
 #: encoders (Plant.q_r) and the force sensor (Process.lambda, f_t); the trajectory
 #: modification takes the force sensor's f_t too (eq. 4 runs on the measured cutting force)

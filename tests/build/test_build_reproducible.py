@@ -27,7 +27,8 @@ ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ("fmus/Plant.fmu", "fmus/Process.fmu", "fmus/Trajectory.fmu", "fmus/Controller.fmu",
              "fmus/ProcessNative.fmu", "DeburringSystem.ssp", "DeburringSystemNative.ssp",
              "DeburringSystem.fmu", "fmi3/PlantNative.fmu", "fmi3/ControllerNative.fmu",
-             "fmus/PlantNativeME.fmu", "fmi3/PlantNativeME.fmu", "fmi3/DeburringSystemNative.ssp")
+             "fmus/PlantNativeME.fmu", "fmi3/PlantNativeME.fmu", "fmi3/DeburringSystemNative.ssp",
+             "fmus/SensorsNative.fmu", "fmi3/SensorsNative.fmu", "DeburringSystemSensedNative.ssp")
 PYTHON_FMUS = ("fmus/Plant.fmu", "fmus/Process.fmu", "fmus/Trajectory.fmu",
                "fmus/Controller.fmu", "DeburringSystem.fmu")
 

@@ -17,7 +17,8 @@ from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi2 import FMU2Slave, fmi2Error
 
 PYTHON = ("Plant", "Process", "Trajectory", "Controller", "Sensors")
-NATIVE = ("PlantNative", "ProcessNative", "TrajectoryNative", "ControllerNative")
+NATIVE = ("PlantNative", "ProcessNative", "TrajectoryNative", "ControllerNative",
+          "SensorsNative")
 T = 1.0 / 300.0
 
 

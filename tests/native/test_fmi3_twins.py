@@ -16,10 +16,12 @@ from twin_drive import bits, run
 import controller_native_drive
 import native_drive
 import plant_drive
+import sensors_native_drive
 import trajectory_drive
 
 T = 1.0 / 300.0
-NATIVE = ("ProcessNative", "TrajectoryNative", "PlantNative", "ControllerNative")
+NATIVE = ("ProcessNative", "TrajectoryNative", "PlantNative", "ControllerNative",
+          "SensorsNative")
 #: every FMU the FMI 3.0 and Model Exchange build adds (dist-relative)
 NEW = tuple(f"fmi3/{n}.fmu" for n in NATIVE) + ("fmi3/PlantNativeME.fmu",
                                                   "fmus/PlantNativeME.fmu")
@@ -75,6 +77,8 @@ def _tables(rng):
         "PlantNative": (plant_drive.INPUTS, plant_drive.random_table(rng, 100), T),
         "ControllerNative": (controller_native_drive.INPUTS,
                              controller_native_drive.random_inputs(rng, 100), T),
+        "SensorsNative": (sensors_native_drive.INPUTS, sensors_native_drive.random_table(rng, 100),
+                          T),
     }
 
 
@@ -88,10 +92,14 @@ def test_the_fmi3_twin_gives_the_fmi2_outputs_bit_for_bit(built, name):
     assert (bits(y3) == bits(y2)).all()
 
 
-def test_the_fmi3_ssp_is_the_native_cell_with_fmi3_fmus(dist_system):
+@pytest.mark.parametrize("ssp", ["DeburringSystemNative.ssp", "DeburringSystemSensedNative.ssp"])
+def test_the_fmi3_ssp_is_the_native_cell_with_fmi3_fmus(dist_system, ssp):
     """dist/fmi3/DeburringSystemNative.ssp: the SSD of dist/DeburringSystemNative.ssp (the
-    same connections and parameter bindings), the FMI 3.0 FMUs inside."""
-    fmi3, fmi2 = dist_system / "fmi3" / "DeburringSystemNative.ssp", dist_system / "DeburringSystemNative.ssp"
+    same connections and parameter bindings), the FMI 3.0 FMUs inside; the same for the
+    sensed cell."""
+    if not (dist_system / "fmi3" / ssp).exists():
+        pytest.skip("the native FMUs were not built (no C compiler)")
+    fmi3, fmi2 = dist_system / "fmi3" / ssp, dist_system / ssp
     with zipfile.ZipFile(fmi3) as a, zipfile.ZipFile(fmi2) as b:
         assert a.read("SystemStructure.ssd") == b.read("SystemStructure.ssd")
         assert sorted(a.namelist()) == sorted(b.namelist())

@@ -19,7 +19,8 @@ from fmpy.fmi2 import fmi2Error, fmi2Terminated
 from native_drive import slave
 
 T = 1.0 / 300.0
-NATIVE = ("ProcessNative", "TrajectoryNative", "PlantNative", "ControllerNative")
+NATIVE = ("ProcessNative", "TrajectoryNative", "PlantNative", "ControllerNative",
+          "SensorsNative")
 
 I, M, C, F, TE, E = ("instantiated", "initializationMode", "stepComplete", "stepFailed",
                      "terminated", "error")

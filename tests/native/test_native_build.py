@@ -17,7 +17,8 @@ import pytest
 from orchestration.build import native
 
 ROOT = Path(__file__).resolve().parents[2]
-NATIVE = ["ProcessNative.fmu", "TrajectoryNative.fmu", "PlantNative.fmu", "ControllerNative.fmu"]
+NATIVE = ["ProcessNative.fmu", "TrajectoryNative.fmu", "PlantNative.fmu", "ControllerNative.fmu",
+          "SensorsNative.fmu"]
 
 
 def _deburr(args, env, cwd):

@@ -26,7 +26,7 @@ from fmpy import read_model_description
 from native_drive import write_table
 from native_host import run_host
 
-ROLES = ("Process", "Trajectory", "Plant", "Controller")
+ROLES = ("Process", "Trajectory", "Plant", "Controller", "Sensors")
 #: the FMI Library checker's defaults (for an FMU without a DefaultExperiment)
 STOP, N_STEPS = 1.0, 500
 T = 1.0 / 300.0
@@ -39,6 +39,8 @@ INPUTS = {
     "Controller": {"q_r[1]": (-0.87, 0.0), "q_r[2]": (1.9, 0.0), "dq_r[1]": (0.01, 0.0),
                    "q_f[1]": (1e-4, 0.0), "lambda": (1.8, 0.0), "f_t": (0.4, 0.0),
                    "r_td": (-0.079, 0.0), "dr_td": (0.01, 0.0)},
+    "Sensors": {"eps[1]": (2e-5, 1e-4), "eps[3]": (-1e-5, 0.0), "q_r_true[1]": (-0.87, 0.05),
+                "q_r_true[2]": (1.55, 0.0), "lambda_true": (1.0, 0.2), "f_t_true": (0.2, 0.0)},
 }
 MEMCHECK = ("--error-exitcode=99", "--leak-check=full", "--errors-for-leak-kinds=definite",
             "-q")

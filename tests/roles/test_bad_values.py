@@ -25,7 +25,7 @@ from fmus.trajectory.params import TrajectoryParams
 RECORDS = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams,
            "Controller": ControllerParams, "Sensors": SensorsParams}
 FMUS = ["Plant", "Process", "Trajectory", "Controller", "Sensors", "PlantNative",
-        "ProcessNative", "TrajectoryNative", "ControllerNative"]
+        "ProcessNative", "TrajectoryNative", "ControllerNative", "SensorsNative"]
 NOT_FINITE = (math.nan, math.inf, -math.inf)
 
 

@@ -35,7 +35,7 @@ def test_fmpy_reads_our_ssp_against_the_schema(dist_system, name, tmp_path):
         assert values == ours.component(e.name).parameters
 
 
-@pytest.mark.parametrize("name", SSPS + ("DeburringSystemSensed.ssp",))
+@pytest.mark.parametrize("name", SSPS + ("DeburringSystemSensed.ssp", "DeburringSystemSensedNative.ssp"))
 def test_every_parameter_set_carries_the_one_shared_name(dist_system, name):
     """One name for every component's ParameterSet: a host that applies one named set at
     initialization (ecos, tests/hosts/test_hosts.py) applies all of them."""

@@ -37,18 +37,18 @@ for name, (stop, h, start) in runs.items():
 '''
 
 
-def _run_all(python, folder, out, cwd, package: bool):
+def _run_all(python, folder, out, cwd, package: bool, runs=RUNS):
     """SCRIPT run by ``python`` (isolated: no PYTHONPATH, no user site, not the checkout on
-    sys.path) from ``cwd``, on the FMUs of RUNS in ``folder``, where our package is
+    sys.path) from ``cwd``, on the FMUs of ``runs`` in ``folder``, where our package is
     importable or not (``package``); the results by name."""
     out.mkdir()
     script = cwd / "run_fmus.py"
     script.write_text(SCRIPT)
-    p = subprocess.run([str(python), "-I", str(script), str(folder), str(out), json.dumps(RUNS)],
+    p = subprocess.run([str(python), "-I", str(script), str(folder), str(out), json.dumps(runs)],
                        cwd=cwd, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stdout + p.stderr
     assert f"our package: {package}" in p.stdout
-    return {name: np.load(out / f"{name}.npy") for name in RUNS}
+    return {name: np.load(out / f"{name}.npy") for name in runs}
 
 
 @pytest.fixture
@@ -78,6 +78,30 @@ def test_every_fmu_runs_without_our_package_as_it_runs_here(plain_python, fmu_fo
         assert len(plain[name]) == round(stop / h) + 1, name
         _assert_equal(plain[name], ours[name], name)
     assert plain["DeburringSystem"]["lambda"].max() > 1.0         # in contact: a real run
+
+
+def test_sensors_native_runs_without_our_package_as_it_runs_here(plain_python, dist, tmp_path):
+    """The C twin of the Sensors FMU in the plain environment: what it gives here, and the
+    Python FMU's encoders, rates and forces bit for bit (its modal coordinates to the
+    calibration's rounding: tests/native/test_sensors_native.py)."""
+    if not (dist / "fmus" / "SensorsNative.fmu").exists():
+        pytest.skip("SensorsNative.fmu was not built (no C compiler)")
+    folder = tmp_path / "fmus"
+    folder.mkdir()
+    for name in ("Sensors", "SensorsNative"):
+        (folder / f"{name}.fmu").write_bytes((dist / "fmus" / f"{name}.fmu").read_bytes())
+    runs = {"SensorsNative": RUNS["Sensors"], "Sensors": RUNS["Sensors"]}
+    cwd = tmp_path / "cwd"
+    cwd.mkdir()
+    plain = _run_all(plain_python, folder, tmp_path / "plain", cwd, package=False, runs=runs)
+    ours = _run_all(sys.executable, folder, tmp_path / "ours", cwd, package=True, runs=runs)
+    _assert_equal(plain["SensorsNative"], ours["SensorsNative"], "SensorsNative")
+    c, py = plain["SensorsNative"], plain["Sensors"]
+    assert c.dtype.names == py.dtype.names and len(c) == 31
+    for n in c.dtype.names:
+        if not n.startswith(("q_f", "dq_f")):
+            np.testing.assert_array_equal(c[n], py[n], err_msg=n)
+    assert np.ptp(c["lambda"]) > 0                     # the force sensor's noise
 
 
 def _cli(python, fmu, out, cwd):

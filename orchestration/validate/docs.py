@@ -59,13 +59,14 @@ IMPLEMENTATIONS = {
            f"`deburr build` when a C compiler is found; it needs no Python). It declares this "
            f"table exactly (value references and descriptions too); `deburr check-interface "
            f"dist/fmus/{role}.fmu dist/fmus/{role}Native.fmu --starts` finds no difference, "
-           f"and `tests/native` keeps it so. `DeburringSystemNative.ssp` is the cell with the "
-           "four C twins." + extra)
+           f"and `tests/native` keeps it so. " + extra)
     for role, extra in (
-        ("Plant", ""),
-        ("Process", ""),
-        ("Trajectory", ""),
-        ("Controller", ""),
+        ("Plant", "`DeburringSystemNative.ssp` is the cell with the four C twins."),
+        ("Process", "`DeburringSystemNative.ssp` is the cell with the four C twins."),
+        ("Trajectory", "`DeburringSystemNative.ssp` is the cell with the four C twins."),
+        ("Controller", "`DeburringSystemNative.ssp` is the cell with the four C twins."),
+        ("Sensors", "`DeburringSystemSensedNative.ssp` is the sensed cell with the five C "
+                    "twins."),
     )
 }
 

@@ -33,7 +33,7 @@ from orchestration.validate.checks import ssp_schema_problems
 SENSED = cell.SCENARIOS / "paper_experiment_sensed.toml"
 NATIVE = cell.SCENARIOS / "paper_experiment_sensed_native.toml"
 #: the largest |native - Python| of a recorded column over its largest |Python| (measured
-#: 4.6e-11 over 2 s, 6.7e-11 over 12 s, in Plant.dq_f[4]; tests/native/cell_figures.py RTOL)
+#: 5.0e-11 over 2 s, 6.2e-11 over 12 s, in Plant.dq_f[4]; tests/native/cell_figures.py RTOL)
 RTOL = 1e-9
 
 

@@ -198,7 +198,8 @@ static int strain_to_modes(const double p[N_PARAMS], const LinkModes md[2], doub
             char a[40], b[40], cv[40];
             fmu_repr(x[0], a, sizeof a);
             fmu_repr(x[1], b, sizeof b);
-            fmu_say(cv, sizeof cv, "%.3g", cond);
+            if (isfinite(cond)) fmu_say(cv, sizeof cv, "%.3g", cond);
+            else fmu_repr(cond, cv, sizeof cv);     /* Python's format: nan, inf */
             fmu_say(msg, len, "the gauges x_g_%d = %s m and x_g_%d = %s m cannot tell link "
                     "%d's two modes apart (condition number %s of their curvatures)",
                     2 * i + 1, a, 2 * i + 2, b, i + 1, cv);

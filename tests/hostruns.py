@@ -69,6 +69,10 @@ PLAN = (
     ("deburr simulate, Jacobi", "DeburringSystemSensed.ssp"),
     ("libcosim", "DeburringSystemSensed.ssp"),
     ("ecos", "DeburringSystemSensed.ssp"),
+    ("deburr simulate, Gauss-Seidel", "DeburringSystemSensedNative.ssp"),
+    ("deburr simulate, Jacobi", "DeburringSystemSensedNative.ssp"),
+    ("libcosim", "DeburringSystemSensedNative.ssp"),
+    ("ecos", "DeburringSystemSensedNative.ssp"),
 )
 
 

@@ -62,3 +62,18 @@ def test_trajectory_sources_compile_into_the_same_model(dist, needs_cmake, tmp_p
     params = {"pe_amp": 1e-4}
     np.testing.assert_array_equal(drive(rebuilt, u, times, params),
                                   drive(dist / "fmus" / "Trajectory.fmu", u, times, params))
+
+
+def test_sensors_sources_compile_into_the_same_model(dist, needs_cmake, tmp_path):
+    """The rebuilt SensorsNative gives the built one's outputs bit for bit (noise, samples and
+    its calibration: tests/native/test_sensors_native.py compares that with the Python FMU)."""
+    import sensors_native_drive as sd
+    native = dist / "fmus" / "SensorsNative.fmu"
+    if not native.exists():
+        pytest.skip("SensorsNative.fmu was not built (no C compiler)")
+    rebuilt = _rebuilt(native, tmp_path)
+    rng = np.random.default_rng(5)
+    u, steps = sd.random_table(rng, 200), sd.random_steps(rng, 200)
+    a = sd.drive(sd.FmuDrive(rebuilt), u, steps, {"seed": 4})
+    b = sd.drive(sd.FmuDrive(native), u, steps, {"seed": 4})
+    assert np.isfinite(a).all() and (sd.bits(a) == sd.bits(b)).all()

@@ -134,3 +134,24 @@ def test_the_fmi3_cell_in_our_master_is_the_fmi2_cell_bit_for_bit(dist_system, t
     for name in a.dtype.names:
         assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name
     assert (tmp_path / "fmi2.csv").read_bytes() == (tmp_path / "fmi3.csv").read_bytes()
+
+
+def test_the_fmi3_sensed_cell_in_our_master_is_the_fmi2_cell_bit_for_bit(dist_system, tmp_path):
+    """dist/fmi3/DeburringSystemSensedNative.ssp (the five FMI 3.0 twins) gives every column of
+    dist/DeburringSystemSensedNative.ssp bit for bit, the sensed experiment's first second."""
+    from orchestration.scenario.scenario import load
+    from orchestration.simulate import run as simulate
+    from orchestration.ssp.cell import SCENARIOS
+    if not (dist_system / "fmi3" / "DeburringSystemSensedNative.ssp").exists():
+        pytest.skip("the native FMUs were not built (no C compiler)")
+    out = {}
+    for label in ("fmi2", "fmi3"):
+        sc = load(SCENARIOS / "paper_experiment_sensed_native.toml")
+        sc.stop_time = 1.0
+        ssp = ("fmi3/" if label == "fmi3" else "") + "DeburringSystemSensedNative.ssp"
+        rec, _, _ = simulate.run_one(sc, dist_system / ssp, tmp_path / f"{label}.csv")
+        out[label] = rec.result()
+    a, b = out["fmi2"], out["fmi3"]
+    assert a.dtype.names == b.dtype.names and len(a) == 301 and "Sensors.q_f[1]" in a.dtype.names
+    for name in a.dtype.names:
+        assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name

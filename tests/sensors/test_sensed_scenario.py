@@ -46,8 +46,11 @@ def test_the_sensed_ssp_is_valid_and_wires_the_sensors(dist_system):
         into_controller = {(sv, ev) for sc, sv, ec, ev in spec.connections
                            if ec == "Controller" and sc == "Sensors"}
         assert {e for _, e in into_controller} >= {"q_r[1]", "dq_f[4]", "lambda", "f_t"}
+        # no measurement bypasses the Sensors; the tool tip, which the experiment did not
+        # measure, goes to the controller as it is (cell.TIP_CONNECTIONS)
         assert not [c for c in spec.connections if c[2] == "Controller"
-                    and c[0] in ("Plant", "Process")]
+                    and c[0] in ("Plant", "Process") and c not in cell.TIP_CONNECTIONS]
+        assert set(cell.TIP_CONNECTIONS) <= set(spec.connections)
         assert ("Sensors", "f_t", "Trajectory", "f_t") in spec.connections
 
 

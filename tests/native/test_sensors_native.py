@@ -1,5 +1,6 @@
 """SensorsNative against the Python Sensors FMU.
 
+* The interface: the Python FMU's variables, value references, starts, units, descriptions.
 * The noise: noise.c (compiled alone) draws numpy's numbers bit for bit:
   ``numpy.random.default_rng([seed, k]).standard_normal(n)`` for seeds and sample indices of
   one, two and more 32-bit words, and along a stream long enough to take the ziggurat's
@@ -22,10 +23,12 @@ from unittest import mock
 
 import numpy as np
 import pytest
+from fmpy import read_model_description
 
 import sensors_native_drive as sd
 from fmus.sensors import model
 from orchestration.build import native
+from orchestration.validate import interface
 
 #: the ziggurat's tail starts at r (numpy's ziggurat_nor_r)
 ZIGGURAT_R = 3.6541528853610087963519472518
@@ -67,6 +70,15 @@ def noise_lib(tmp_path_factory):
                                   ctypes.POINTER(ctypes.c_double)]
     lib.noise_normals.restype = None
     return lib
+
+
+def test_the_interface_is_the_python_fmus(c_fmu, py_fmu):
+    """The same variables, starts, units (deburr check-interface --starts), and the same value
+    references and descriptions."""
+    assert interface.compare(py_fmu, c_fmu, starts=True) == []
+    a, b = (read_model_description(str(f)) for f in (py_fmu, c_fmu))
+    assert [(v.name, v.valueReference, v.description) for v in a.modelVariables] == \
+        [(v.name, v.valueReference, v.description) for v in b.modelVariables]
 
 
 def _normals(lib, seed, k, n):

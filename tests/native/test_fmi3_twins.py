@@ -16,10 +16,12 @@ from twin_drive import bits, run
 import controller_native_drive
 import native_drive
 import plant_drive
+import sensors_native_drive
 import trajectory_drive
 
 T = 1.0 / 300.0
-NATIVE = ("ProcessNative", "TrajectoryNative", "PlantNative", "ControllerNative")
+NATIVE = ("ProcessNative", "TrajectoryNative", "PlantNative", "ControllerNative",
+          "SensorsNative")
 #: every FMU the FMI 3.0 and Model Exchange build adds (dist-relative)
 NEW = tuple(f"fmi3/{n}.fmu" for n in NATIVE) + ("fmi3/PlantNativeME.fmu",
                                                   "fmus/PlantNativeME.fmu")
@@ -75,6 +77,8 @@ def _tables(rng):
         "PlantNative": (plant_drive.INPUTS, plant_drive.random_table(rng, 100), T),
         "ControllerNative": (controller_native_drive.INPUTS,
                              controller_native_drive.random_inputs(rng, 100), T),
+        "SensorsNative": (sensors_native_drive.INPUTS, sensors_native_drive.random_table(rng, 100),
+                          T),
     }
 
 
@@ -88,10 +92,14 @@ def test_the_fmi3_twin_gives_the_fmi2_outputs_bit_for_bit(built, name):
     assert (bits(y3) == bits(y2)).all()
 
 
-def test_the_fmi3_ssp_is_the_native_cell_with_fmi3_fmus(dist_system):
+@pytest.mark.parametrize("ssp", ["DeburringSystemNative.ssp", "DeburringSystemSensedNative.ssp"])
+def test_the_fmi3_ssp_is_the_native_cell_with_fmi3_fmus(dist_system, ssp):
     """dist/fmi3/DeburringSystemNative.ssp: the SSD of dist/DeburringSystemNative.ssp (the
-    same connections and parameter bindings), the FMI 3.0 FMUs inside."""
-    fmi3, fmi2 = dist_system / "fmi3" / "DeburringSystemNative.ssp", dist_system / "DeburringSystemNative.ssp"
+    same connections and parameter bindings), the FMI 3.0 FMUs inside; the same for the
+    sensed cell."""
+    if not (dist_system / "fmi3" / ssp).exists():
+        pytest.skip("the native FMUs were not built (no C compiler)")
+    fmi3, fmi2 = dist_system / "fmi3" / ssp, dist_system / ssp
     with zipfile.ZipFile(fmi3) as a, zipfile.ZipFile(fmi2) as b:
         assert a.read("SystemStructure.ssd") == b.read("SystemStructure.ssd")
         assert sorted(a.namelist()) == sorted(b.namelist())
@@ -126,3 +134,24 @@ def test_the_fmi3_cell_in_our_master_is_the_fmi2_cell_bit_for_bit(dist_system, t
     for name in a.dtype.names:
         assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name
     assert (tmp_path / "fmi2.csv").read_bytes() == (tmp_path / "fmi3.csv").read_bytes()
+
+
+def test_the_fmi3_sensed_cell_in_our_master_is_the_fmi2_cell_bit_for_bit(dist_system, tmp_path):
+    """dist/fmi3/DeburringSystemSensedNative.ssp (the five FMI 3.0 twins) gives every column of
+    dist/DeburringSystemSensedNative.ssp bit for bit, the sensed experiment's first second."""
+    from orchestration.scenario.scenario import load
+    from orchestration.simulate import run as simulate
+    from orchestration.ssp.cell import SCENARIOS
+    if not (dist_system / "fmi3" / "DeburringSystemSensedNative.ssp").exists():
+        pytest.skip("the native FMUs were not built (no C compiler)")
+    out = {}
+    for label in ("fmi2", "fmi3"):
+        sc = load(SCENARIOS / "paper_experiment_sensed_native.toml")
+        sc.stop_time = 1.0
+        ssp = ("fmi3/" if label == "fmi3" else "") + "DeburringSystemSensedNative.ssp"
+        rec, _, _ = simulate.run_one(sc, dist_system / ssp, tmp_path / f"{label}.csv")
+        out[label] = rec.result()
+    a, b = out["fmi2"], out["fmi3"]
+    assert a.dtype.names == b.dtype.names and len(a) == 301 and "Sensors.q_f[1]" in a.dtype.names
+    for name in a.dtype.names:
+        assert np.array_equal(a[name].view(np.uint64), b[name].view(np.uint64)), name

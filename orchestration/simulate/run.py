@@ -62,11 +62,13 @@ def check_output_dir(out: Path) -> None:
     """Refuse an output folder that cannot be written, before running."""
     if out.exists() and not out.is_dir():
         raise OutputError(f"output folder {out} is not a folder")
+    probe = out / f".deburr_write_test_{os.getpid()}"
     try:
         out.mkdir(parents=True, exist_ok=True)
-        probe = out / f".deburr_write_test_{os.getpid()}"
-        probe.write_text("x")
-        probe.unlink()
+        try:
+            probe.write_text("x")
+        finally:
+            probe.unlink(missing_ok=True)     # also when made but not written (a full disk)
     except OSError as exc:
         raise OutputError(f"output folder {out} is not writable: {exc.strerror or exc}") from None
 

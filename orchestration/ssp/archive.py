@@ -122,7 +122,12 @@ class CachedUnpacked(Unpacked):
     run and every process sharing ``root``: the runs of a study load each FMU from one path,
     so each pythonfmu binary is mapped once per process however many runs it makes. An
     archive is extracted into a temporary sibling and renamed, so that a process never sees
-    another's half-extracted folder."""
+    another's half-extracted folder. ``scratch``: where that temporary folder is made (on
+    the file system of ``root``; default ``root``)."""
+
+    def __init__(self, root: Path, scratch: Path | None = None):
+        super().__init__(root)
+        self.scratch = Path(scratch) if scratch is not None else self.root
 
     def folder(self, archive: Path, what: str, name: str) -> Path:
         key = Path(archive).resolve()
@@ -131,7 +136,7 @@ class CachedUnpacked(Unpacked):
             dest = self.root / f"{name}-{content_hash(archive)[:20]}"
             if not dest.is_dir():
                 self.root.mkdir(parents=True, exist_ok=True)
-                tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=self.root))
+                tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=self.scratch))
                 try:
                     safe_extract(archive, tmp, what)
                     os.rename(tmp, dest)

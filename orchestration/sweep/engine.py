@@ -7,14 +7,19 @@ each machine keeps it, and its extraction, in a cache folder named by content ha
 (:func:`cache_dir`). A task hands its case to the worker's :class:`~.runner.Runner`
 process. A worker that dies mid-case (killed, out of memory) has its task retried on
 another worker by the scheduler (``distributed.scheduler.allowed-failures``); a case that
-kills every worker it reaches is a row with status ``lost``.
+kills every worker it reaches is a row with status ``lost``. A case whose runner process
+dies (a signal from outside, the out-of-memory killer, an FMU's segmentation fault) is
+started again, :data:`CRASH_RETRIES` times at most, before it is a row with status
+``crashed``. A scheduler that goes away mid-study is :class:`SchedulerLost`.
 """
 from __future__ import annotations
 
 import contextlib
 import importlib.util
 import logging
+import threading
 import os
+import signal
 import sys
 import tempfile
 import time
@@ -31,6 +36,17 @@ class EngineError(InputError):
     """The cluster cannot be used (address, certificates); the message says why."""
 
 
+class SchedulerLost(Exception):
+    """The connection to the scheduler was lost mid-study (the scheduler ended, or its
+    machine or the network went away): the cases not finished have no result."""
+
+
+#: how many times a case whose runner process died is started again before it is a row
+#: ``crashed`` (the case is run at most 1 + CRASH_RETRIES times, as Dask runs a task that
+#: killed its worker: ``allowed-failures``, 3)
+CRASH_RETRIES = 2
+
+
 #: the runner of this worker process (tasks run one at a time: one thread per worker)
 _RUNNER: list[Runner] = []
 
@@ -45,19 +61,29 @@ def _ssp_file(ssp_bytes: bytes, ssp_hash: str) -> Path:
     if not path.exists():
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f".{path.name}.{os.getpid()}")
-        tmp.write_bytes(ssp_bytes)
-        tmp.replace(path)
+        try:
+            tmp.write_bytes(ssp_bytes)
+            tmp.replace(path)
+        finally:
+            tmp.unlink(missing_ok=True)
     return path
 
 
 def case_task(ssp_bytes: bytes, ssp_hash: str, scenario, keep_csv: bool,
               case_timeout: float) -> Reply:
-    """The Dask task of one case (runs in a worker)."""
+    """The Dask task of one case (runs in a worker): a case whose process died is started
+    again, :data:`CRASH_RETRIES` times at most."""
     if not _RUNNER:
         _RUNNER.append(Runner(cache_dir()))
     ssp = _ssp_file(ssp_bytes, ssp_hash)
-    reply = _RUNNER[0].run(Request(scenario=scenario, ssp=str(ssp), keep_csv=keep_csv),
-                           case_timeout)
+    req = Request(scenario=scenario, ssp=str(ssp), keep_csv=keep_csv)
+    for run in range(1, CRASH_RETRIES + 2):
+        reply = _RUNNER[0].run(req, case_timeout)
+        if reply.status != "crashed":
+            break
+    reply.runs = run
+    if reply.status == "crashed" and run > 1:
+        reply.message += f" (in each of its {run} runs)"
     reply.worker = distributed.get_worker().address
     return reply
 
@@ -85,10 +111,57 @@ def has_dashboard() -> bool:
 
 
 @contextlib.contextmanager
+def _quiet_logs():
+    """distributed's own log lines (a lost scheduler's reconnection tracebacks, a closing
+    worker's warnings) kept off stderr: the study says what happened, in one line."""
+    # the loggers dask's logging settings give a level of their own, each
+    logs = [logging.getLogger(n) for n in ("distributed", "tornado.application")] + [
+        lg for n, lg in list(logging.Logger.manager.loggerDict.items())
+        if n.startswith("distributed.") and isinstance(lg, logging.Logger) and lg.level]
+    old = [lg.level for lg in logs]
+    for lg in logs:
+        lg.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for lg, level in zip(logs, old):
+            lg.setLevel(level)
+
+
+@contextlib.contextmanager
+def _sigint_blocked():
+    """SIGINT blocked in this thread while the embedded cluster starts: the threads that
+    distributed starts meanwhile (its event loop, its nannies' process watchers) inherit the
+    mask, and so do the worker processes they spawn (a signal mask survives fork and exec).
+    Ctrl-C on the terminal signals the whole process group: the workers then do not see it
+    (no KeyboardInterrupt tracebacks of theirs), and the client, whose main thread has it
+    unblocked again, stops the study and closes the cluster."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    # multiprocessing's resource tracker, started first: starting it unblocks SIGINT in the
+    # thread that starts it, whatever its mask was (CPython's resource_tracker.ensure_running)
+    from multiprocessing import resource_tracker
+    resource_tracker.ensure_running()
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+@contextlib.contextmanager
 def client(workers: int | None = None, scheduler: str | None = None, security=None):
     """A Dask client: of ``scheduler`` (a running cluster) or of an embedded LocalCluster of
     ``workers`` processes (default: one per core), listening on 127.0.0.1 only, on free ports
     (two studies on one machine do not meet)."""
+    with _quiet_logs():
+        with _client(workers, scheduler, security) as c:
+            yield c
+
+
+@contextlib.contextmanager
+def _client(workers, scheduler, security):
     if scheduler:
         try:
             c = distributed.Client(scheduler, security=security, timeout="20s")
@@ -108,13 +181,19 @@ def client(workers: int | None = None, scheduler: str | None = None, security=No
     # dashboard with bokeh, its health and metrics routes without) takes 8787 unless given
     # an address, with or without a dashboard; the workers' HTTP servers (no dashboard) take
     # a free port of ``host``
-    with distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                  host="127.0.0.1", scheduler_port=0,
-                                  dashboard_address="127.0.0.1:0",
-                                  worker_dashboard_address=None, silence_logs=logging.CRITICAL,
-                                  security=security, protocol=protocol) as cluster, \
-            distributed.Client(cluster, security=security) as c:
-        yield c
+    cluster = None
+    try:
+        with _sigint_blocked():      # a Ctrl-C meanwhile is raised here once it is made
+            cluster = distributed.LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                scheduler_port=0, dashboard_address="127.0.0.1:0",
+                worker_dashboard_address=None, silence_logs=logging.CRITICAL,
+                security=security, protocol=protocol)
+        with distributed.Client(cluster, security=security) as c:
+            yield c
+    finally:
+        if cluster is not None:
+            cluster.close()
 
 
 @dataclass
@@ -160,24 +239,31 @@ class Progress:
 def run_cases(c: distributed.Client, jobs: list, ssp_bytes: bytes, ssp_hash: str,
               keep_csv: bool, case_timeout: float):
     """Submit ``jobs`` (index, scenario) and yield :class:`Done` as cases finish, in any
-    order. On an interruption the cases not finished are cancelled."""
-    data = c.scatter(ssp_bytes, broadcast=True, hash=False)
+    order. On an interruption the cases not finished are cancelled; a lost scheduler raises
+    :class:`SchedulerLost`."""
     futures = {}
-    for index, sc in jobs:
-        f = c.submit(case_task, data, ssp_hash, sc, keep_csv, case_timeout, pure=False,
-                     key=f"deburr-case-{index}-{ssp_hash[:8]}-{time.time_ns()}")
-        futures[f] = index
     try:
+        data = c.scatter(ssp_bytes, broadcast=True, hash=False)
+        for index, sc in jobs:
+            f = c.submit(case_task, data, ssp_hash, sc, keep_csv, case_timeout, pure=False,
+                         key=f"deburr-case-{index}-{ssp_hash[:8]}-{time.time_ns()}")
+            futures[f] = index
         for f in distributed.as_completed(futures):
             index = futures[f]
             try:
                 reply = f.result()
-            except distributed.client.FutureCancelledError:
-                continue
+            except distributed.client.FutureCancelledError as exc:
+                # only the study cancels its cases, after this loop: a case cancelled now
+                # was cancelled by the client losing its scheduler
+                raise SchedulerLost("" if exc.reason == "scheduler-connection-lost"
+                                    else exc.reason) from None
             except Exception as exc:   # noqa: BLE001 - KilledWorker and the like: a row
                 reply = Reply(status="lost", category="engine",
                               message=f"{type(exc).__name__}: {exc}")
                 reply.worker = None
             yield Done(index=index, reply=reply)
+    except (OSError, TimeoutError) as exc:   # distributed's CommClosedError is an OSError
+        raise SchedulerLost(f"{type(exc).__name__}: {exc}") from None
     finally:
-        c.cancel(list(futures))
+        if c.status == "running":
+            c.cancel(list(futures))

@@ -13,12 +13,15 @@ colour scale is :func:`color_scale`'s: logarithmic for positive values over more
 from __future__ import annotations
 
 import dataclasses
+import io
 import math
 from pathlib import Path
 
 import numpy as np
 
+from ..master.recorder import OutputError
 from .cases import Case
+from .results import write_file
 from .study import FIGURES, Study
 
 #: the plots' resolution, and the heat maps' size: 8 x 6 inches, 1600 x 1200 pixels
@@ -142,11 +145,15 @@ def heat_map(st: Study, f: str, kx: str, ky: str, xs: list, ys: list, grid,
 
 
 def plot(out: Path, st: Study, cases: list[Case], records: dict[str, dict]) -> list[Path]:
-    """Write the study's plots; returns the files written."""
+    """Write the study's plots (each whole or not at all: OutputError naming the file that
+    could not be written); returns the files written."""
     # matplotlib once the study has run (in the drawing functions): a refused study file
     # does not load it
     folder = out / "plots"
-    folder.mkdir(parents=True, exist_ok=True)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"cannot make {folder}: {exc.strerror or exc}") from None
     rows = [(c, records[c.id]) for c in cases if c.id in records]
     if not rows:
         return []
@@ -160,7 +167,9 @@ def plot(out: Path, st: Study, cases: list[Case], records: dict[str, dict]) -> l
         p = folder / f"{name}.png"
         if fig.get_layout_engine() is None:
             fig.tight_layout()
-        fig.savefig(p, dpi=DPI)
+        png = io.BytesIO()
+        fig.savefig(png, dpi=DPI, format="png")
+        write_file(p, png.getvalue())
         written.append(p)
 
     ax_keys = axes(st)

@@ -14,6 +14,10 @@ case timeout (it is killed: ``failed``, category ``timeout``) and after
 Protocol: length-prefixed pickles, requests on the runner's stdin, replies on a private copy
 of its stdout (fd 1 itself is pointed at stderr, so that an FMU printing cannot corrupt a
 reply). The runner ends at end of input, and when its parent process is gone.
+
+A case's temporary files (its CSV, an FMU archive being extracted) are made in the runner's
+scratch folder (:mod:`.scratch`), removed when the runner ends, however it ends: none
+outlives its case.
 """
 from __future__ import annotations
 
@@ -29,6 +33,8 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from . import scratch as S
 
 #: a runner process is replaced after this many cases
 CASES_PER_PROCESS = 100
@@ -59,17 +65,19 @@ class Reply:
     csv: bytes | None = None
     pid: int = 0                    # the runner process
     worker: str | None = None       # the Dask worker's address
+    runs: int = 1                   # how many times the case was started (crashes retried)
 
 
-def run_case(req: Request, unpacked) -> Reply:
-    """One case, in this process: the figures ``deburr simulate`` writes for the scenario."""
+def run_case(req: Request, unpacked, scratch: Path | None = None) -> Reply:
+    """One case, in this process: the figures ``deburr simulate`` writes for the scenario
+    (its CSV in a temporary folder under ``scratch``)."""
     # the master and the FMI layer: loaded by the runner process only, not by the client
     from ..analysis import figures as report
     from ..master.master import MasterError
     from ..simulate import run
     sc = req.scenario
     timeout = sc.step_timeout if sc.step_timeout is not None else run.DEFAULT_STEP_TIMEOUT
-    with tempfile.TemporaryDirectory(prefix="deburr_case_") as tmp:
+    with tempfile.TemporaryDirectory(prefix="case-", dir=scratch) as tmp:
         csv_path = Path(tmp) / "case.csv"
         ctx: dict = {}
         t0 = time.monotonic()
@@ -109,32 +117,39 @@ def _recv(f):
     return pickle.loads(f.read(_LEN.unpack(head)[0]))
 
 
-def _watch_parent(parent: int) -> None:
+def _watch_parent(parent: int, scratch: Path) -> None:
     while True:
         time.sleep(0.5)
         if os.getppid() != parent:
+            S.remove(scratch)
             os._exit(1)
 
 
 def main(argv=None) -> int:
-    """``python -m orchestration.sweep.runner CACHE``: serve cases until end of input."""
+    """``python -m orchestration.sweep.runner CACHE SCRATCH``: serve cases until end of
+    input (SCRATCH: its scratch folder, whose lock it holds through an inherited
+    descriptor)."""
     argv = sys.argv[1:] if argv is None else argv
+    cache, scratch = Path(argv[0]), Path(argv[1])
     replies = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
     signal.signal(signal.SIGINT, signal.SIG_IGN)     # the client stops the study
-    threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
-    # the master, the FMI layer and the figures, before the first case's clock starts
-    from ..analysis import figures as report  # noqa: F401
-    from ..simulate import run  # noqa: F401
-    from ..ssp.archive import CachedUnpacked
-    unpacked = CachedUnpacked(Path(argv[0]))
-    _send(replies, READY)
-    requests = sys.stdin.buffer
-    while True:
-        req = _recv(requests)
-        if req is None:
-            return 0
-        _send(replies, run_case(req, unpacked))
+    threading.Thread(target=_watch_parent, args=(os.getppid(), scratch), daemon=True).start()
+    try:
+        # the master, the FMI layer and the figures, before the first case's clock starts
+        from ..analysis import figures as report  # noqa: F401
+        from ..simulate import run  # noqa: F401
+        from ..ssp.archive import CachedUnpacked
+        unpacked = CachedUnpacked(cache, scratch=scratch)
+        _send(replies, READY)
+        requests = sys.stdin.buffer
+        while True:
+            req = _recv(requests)
+            if req is None:
+                return 0
+            _send(replies, run_case(req, unpacked, scratch))
+    finally:
+        S.remove(scratch)
 
 
 class Runner:
@@ -147,15 +162,18 @@ class Runner:
         self.cases = 0
         self.started = 0                 # processes started (the first included)
         self._log = None
+        self._scratch: S.Scratch | None = None
 
     def _start(self) -> None:
         self.stop()
         self.cache.mkdir(parents=True, exist_ok=True)
         self._log = tempfile.TemporaryFile(dir=self.cache, prefix="runner_log_")
+        self._scratch = S.Scratch(self.cache)
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "orchestration.sweep.runner", str(self.cache)],
+            [sys.executable, "-m", "orchestration.sweep.runner", str(self.cache),
+             str(self._scratch.folder)],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._log,
-            start_new_session=True)
+            start_new_session=True, pass_fds=(self._scratch.fd,))
         self.cases = 0
         self.started += 1
         try:
@@ -181,6 +199,9 @@ class Runner:
                 except OSError:
                     pass
             self.proc = None
+        if self._scratch is not None:
+            self._scratch.remove()
+            self._scratch = None
         if self._log is not None:
             self._log.close()
             self._log = None

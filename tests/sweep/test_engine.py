@@ -95,9 +95,10 @@ def _act_when_held(gate, act, done):
 
 
 def test_crashed_case_process_and_killed_worker(tmp_path, gated, gate, dist_system, cluster):
-    """A case process killed mid-case is a row ``crashed`` (its worker lives on); a worker
-    killed mid-case costs a retry of its case, not the study. The cases are held by a gate:
-    the kill comes while the case is known to run."""
+    """A case process killed mid-case costs a run of the case again in a new process (its
+    worker lives on); a worker killed mid-case costs a retry of its case, not the study. The
+    cases are held by a gate: the kill comes while the case is known to run. (A case killed
+    in every run: tests/sweep/test_study_faults.py.)"""
     def kill_runner(pid):
         os.kill(pid, signal.SIGKILL)
         return pid
@@ -116,12 +117,12 @@ def test_crashed_case_process_and_killed_worker(tmp_path, gated, gate, dist_syst
         th.join()
     rows = R.read_table(out / "study.csv")
     assert killed
-    statuses = sorted(r["status"] for r in rows)
-    assert statuses.count("crashed") == 1 and statuses.count("ok") == 3, rows
-    (crash,) = [r for r in rows if r["status"] == "crashed"]
-    assert "signal SIGKILL" in crash["message"]
-    assert _records(out)[crash["case"]]["pid"] == killed[0]
-    assert g.passed() == 3
+    assert [r["status"] for r in rows] == ["ok"] * 4, rows
+    recs = _records(out)
+    (again,) = [r for r in recs.values() if r["runs"] == 2]     # the killed case, run again
+    assert all(r["runs"] == 1 for r in recs.values() if r is not again)
+    assert again["pid"] != killed[0] and killed[0] not in {r["pid"] for r in recs.values()}
+    assert g.passed() == 4
 
     # now kill the worker process running a case: the scheduler retries the case elsewhere
     def kill_worker(pid):

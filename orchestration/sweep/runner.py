@@ -7,7 +7,8 @@ timeout (SIGALRM) cannot fire; an FMU that crashes would take the worker with it
 pythonfmu binary a process loads stays mapped. The runner process runs each case in its
 main thread (the step timeout works), loads the FMUs from one content-addressed extraction
 (:class:`orchestration.ssp.archive.CachedUnpacked`: each binary mapped once), and is replaced
-when it dies (the case is a row with status ``crashed``), when a case overruns the study's
+when it dies (the worker runs the case again, or records it ``crashed``:
+:func:`orchestration.sweep.engine.case_task`), when a case overruns the study's
 case timeout (it is killed: ``failed``, category ``timeout``) and after
 :data:`CASES_PER_PROCESS` cases (a bound on anything a model keeps per run).
 

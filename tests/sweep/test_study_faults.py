@@ -31,7 +31,8 @@ from .test_dask_cli import DASK, _scheduler_address
 #: bounds on starting a cluster, a client and running a few 0.3 s cases (seconds on a quiet
 #: machine): hang detectors, far above what a slow or loaded machine takes
 LIMIT = 300.0
-STUDY = 'stop_time = 0.3\n[grid]\n"Controller.K_p" = [100, 200, 300, 400]\n'
+STUDY = ('stop_time = 0.3\nfigures = ["rms_lambda_error"]\n[grid]\n'
+         '"Controller.K_p" = [100, 200, 300, 400]\n')
 
 
 @pytest.fixture(scope="module")
@@ -109,9 +110,9 @@ def _errors(err: str) -> list[str]:
 
 def test_lost_scheduler_exits_as_interrupted_and_resumes(tmp_path, gated, gate, dist_system,
                                                         fault_cluster, worker_tmp):
-    """``dask scheduler`` killed (SIGKILL) while two cases are done and two held: one line,
-    exit 130, study.csv with the two rows, no plots; the same command on a scheduler again
-    runs only the other two."""
+    """``dask scheduler`` killed (SIGKILL) while a case is done and another held by its one
+    worker: one line, exit 130, study.csv with the one row, no plots; the same command on a
+    scheduler again runs only the other three."""
     sched_file = tmp_path / "scheduler.json"
     env = {**os.environ, "TMPDIR": str(worker_tmp)}
     procs = [subprocess.Popen([str(DASK), "scheduler", "--host", "127.0.0.1", "--port", "0",
@@ -122,33 +123,31 @@ def test_lost_scheduler_exits_as_interrupted_and_resumes(tmp_path, gated, gate, 
         address = _scheduler_address(sched_file, procs[0])
         procs.append(subprocess.Popen(
             [str(DASK), "worker", "--scheduler-file", str(sched_file), "--host", "127.0.0.1",
-             "--dashboard-address", "127.0.0.1:0", "--nthreads", "1", "--nworkers", "2"],
+             "--dashboard-address", "127.0.0.1:0", "--nthreads", "1", "--nworkers", "1"],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         import distributed
         with distributed.Client(address, timeout="120s") as c:
-            c.wait_for_workers(2, timeout=LIMIT)
+            c.wait_for_workers(1, timeout=LIMIT)
         g = gate()
-        g.tickets(2)
+        g.tickets(1)
         p = write_study(tmp_path, STUDY, scenario=gated(g, at=0.1).name)
         out = tmp_path / "out"
         proc = _sweep(p, out, dist_system, "--scheduler", address, tmp=worker_tmp)
-        _wait(lambda: len(_jsons(out)) == 2 and len(g.held()) == 2, proc, what="2 done, 2 held")
+        _wait(lambda: len(_jsons(out)) == 1 and len(g.held()) == 1, proc, what="1 done, 1 held")
         procs[0].kill()                                   # the scheduler
         _, err = proc.communicate(timeout=LIMIT)
         assert proc.returncode == 130, err
         (line,) = _errors(err)
-        assert line.startswith(f"deburr: lost the Dask scheduler at {address}: 2 of 4 cases "
-                               f"done and kept in {out}; run again with --resume"), err
-        assert len(R.read_table(out / "study.csv")) == 2
+        assert line == (f"deburr: lost the Dask scheduler at {address}: 1 of 4 cases done "
+                        f"and kept in {out}; run again with --resume for the others"), err
+        assert len(R.read_table(out / "study.csv")) == 1
         assert not (out / "plots").exists()
         first = _jsons(out)
-        assert len(first) == 2
+        assert len(first) == 1
         g.open()
-        # resumed on another scheduler: the other two cases only
-        proc = _sweep(p, out, dist_system, "--scheduler", fault_cluster.scheduler_address,
-                      "--resume", tmp=worker_tmp)
-        _, err = proc.communicate(timeout=LIMIT)
-        assert proc.returncode == 0, err
+        # resumed on another scheduler: the other three cases only
+        assert command.run_study(p, out, dist_system, scheduler=fault_cluster.scheduler_address,
+                                 resume=True, quiet=True) == 0
         rows = R.read_table(out / "study.csv")
         assert [(r["Controller.K_p"], r["status"]) for r in rows] == \
             [("100", "ok"), ("200", "ok"), ("300", "ok"), ("400", "ok")]
@@ -211,7 +210,7 @@ def test_killed_case_process_is_run_again_then_crashed(tmp_path, gated, gate, di
         return g, p, tmp_path / name
 
     def run(p, out):
-        return command.run_study(p, out, dist_system, scheduler=sched, quiet=True)
+        return command.run_study(p, out, dist_system, scheduler=sched, quiet=True, plot=False)
 
     # killed once: run again, and done
     g, p, out = study("once", 100)
@@ -361,19 +360,18 @@ def test_full_disk_names_the_file_and_resumes(tmp_path, small_disk, gated, gate,
     assert failed.parent == out / "cases" and failed.name in {f"{c}.json" for c in ids} - set(first)
     assert m[2] == str(out)
     # nothing half-written: the two cases and the table of their two rows, whole
-    assert _names(out) == {R.LOCK, "study.json", "study.csv", "cases"} | {f"cases/{n}" for n in first}
+    assert _names(out) == {R.LOCK, "study.json", "study.csv", "cases"} | {
+        f"cases/{n}" for n in first}
     assert all(json.loads(b)["status"] == "ok" for b in first.values())
     assert {f"{r['case']}.json" for r in R.read_table(out / "study.csv")} <= set(first)
 
     # room again: the other two cases
     filler.unlink()
-    proc = _sweep(p, out, dist_system, "--scheduler", sched, tmp=worker_tmp)
-    _, err = proc.communicate(timeout=LIMIT)
-    assert proc.returncode == 0, err
+    assert command.run_study(p, out, dist_system, scheduler=sched, quiet=True) == 0
     assert [r["status"] for r in R.read_table(out / "study.csv")] == ["ok"] * 4
     assert all(_jsons(out)[n] == b for n, b in first.items())
     plots = sorted((out / "plots").glob("*.png"))
-    assert len(plots) == 4
+    assert len(plots) == 1
 
     # full while the plots are written (room for the table and study.json, not a plot):
     # the first plot named; files left half-written by a killed process are removed
@@ -383,21 +381,18 @@ def test_full_disk_names_the_file_and_resumes(tmp_path, small_disk, gated, gate,
     for f in partial:
         f.write_bytes(b"")
     filler = _fill(small_disk, leave=4)
-    proc = _sweep(p, out, dist_system, "--scheduler", sched, tmp=worker_tmp)
-    _, err = proc.communicate(timeout=LIMIT)
-    assert proc.returncode == 5, err
-    (line,) = _errors(err)
-    m = re.fullmatch(r"deburr: error: cannot write (\S+): No space left on device; every "
+    with pytest.raises(R.OutputError) as exc:
+        command.run_study(p, out, dist_system, scheduler=sched, quiet=True)
+    m = re.fullmatch(r"cannot write (\S+): No space left on device; every "
                      r"case is done and kept in (\S+): make room, then run the same command "
-                     r"again for the plots", line)
-    assert m and Path(m[1]).parent == out / "plots" and m[1].endswith(".png"), line
+                     r"again for the plots", str(exc.value))
+    assert m and Path(m[1]).parent == out / "plots" and m[1].endswith(".png"), exc.value
+    assert m[2] == str(out) and exc.value.exit_code == 5
     assert list((out / "plots").iterdir()) == []
     assert not any(f.exists() for f in partial)
     filler.unlink()
-    proc = _sweep(p, out, dist_system, "--scheduler", sched, tmp=worker_tmp)
-    _, err = proc.communicate(timeout=LIMIT)
-    assert proc.returncode == 0, err
-    assert len(list((out / "plots").glob("*.png"))) == 4
+    assert command.run_study(p, out, dist_system, scheduler=sched, quiet=True) == 0
+    assert len(list((out / "plots").glob("*.png"))) == 1
     _no_leftovers(worker_tmp)
 
 
@@ -462,9 +457,7 @@ def test_one_client_per_results_folder(tmp_path, gated, gate, dist_system, fault
         first.kill()
         first.communicate()
     g.open()
-    again = _sweep(p, out, dist_system, "--scheduler", sched, tmp=worker_tmp)
-    _, err = again.communicate(timeout=LIMIT)
-    assert again.returncode == 0, err
+    assert command.run_study(p, out, dist_system, scheduler=sched, quiet=True, plot=False) == 0
     assert [r["status"] for r in R.read_table(out / "study.csv")] == ["ok"] * 4
 
 
@@ -499,8 +492,6 @@ def test_ctrl_c_is_quiet_and_resumes(tmp_path, gated, gate, dist_system, fault_c
     assert not alive, alive
     _no_leftovers(tmp)
     g.open()
-    proc = _sweep(p, out, dist_system, "--scheduler", fault_cluster.scheduler_address,
-                  tmp=tmp)
-    _, err = proc.communicate(timeout=LIMIT)
-    assert proc.returncode == 0, err
+    assert command.run_study(p, out, dist_system, scheduler=fault_cluster.scheduler_address,
+                             quiet=True, plot=False) == 0
     assert [r["status"] for r in R.read_table(out / "study.csv")] == ["ok"] * 4

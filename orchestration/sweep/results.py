@@ -18,6 +18,7 @@ import json
 import math
 import os
 import re
+import sys
 from pathlib import Path
 
 from ..jsonsafe import jsonsafe
@@ -28,7 +29,8 @@ from .study import Study
 
 #: statuses of a case that has its result (a failure is a result too); a case ``crashed``
 #: (its process died, however often it was retried), ``lost`` (the engine could not run it)
-#: or ``interrupted`` is run again
+#: or ``interrupted`` is run again, and so is one ``failed`` in category ``output`` (its
+#: CSV could not be written on the worker: that machine's disk, not the case)
 DONE = ("ok", "failed")
 #: every status a case's JSON may hold
 STATUSES = DONE + ("crashed", "lost", "interrupted")
@@ -84,6 +86,9 @@ def locked(out: Path):
             by = f" (process {pid})" if pid.isdigit() else ""
             raise OutputError(f"{out} is in use by another deburr sweep{by}: wait for it to "
                               "end, or give another --out") from None
+        except OSError as exc:      # a file system without locks (some network ones)
+            print(f"deburr: note: {path} cannot be locked ({exc.strerror or exc}): nothing "
+                  "stops another deburr sweep from writing this folder too", file=sys.stderr)
         try:                   # who holds it, for the message of a second one
             os.ftruncate(fd, 0)
             os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
@@ -193,7 +198,7 @@ def read_done(out: Path, cases: list[Case], st: Study) -> tuple[dict[str, dict],
         why = check_record(rec, c, st, folder)
         if why is not None:
             notes.append(f"{p} is not the result of case {c.id}: {why}; the case is run again")
-        elif rec["status"] in DONE:
+        elif rec["status"] in DONE and rec.get("category") != "output":
             done[c.id] = rec
     return done, notes
 

@@ -174,7 +174,10 @@ def _run_cases(c, engine, st, cases, todo, by_index, records, out, ssp_bytes, ss
                run_id, quiet, table) -> int:
     """Run ``todo`` on the client ``c``, recording each case as it finishes; the number of
     cases lost."""
-    threads = sum(c.nthreads().values())
+    try:
+        threads = sum(c.nthreads().values())
+    except (OSError, TimeoutError) as exc:    # distributed's CommClosedError is an OSError
+        raise engine.SchedulerLost(f"{type(exc).__name__}: {exc}") from None
     link = c.dashboard_link if engine.has_dashboard() else "off (needs bokeh)"
     print(f"{st.name}: {threads} worker(s) at {c.scheduler.address}; dashboard "
           f"{link}", file=sys.stderr)

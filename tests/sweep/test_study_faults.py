@@ -399,10 +399,11 @@ def test_full_disk_names_the_file_and_resumes(tmp_path, small_disk, gated, gate,
 def test_case_files_checked_on_resume(tmp_path, base, dist_system, fault_cluster, capsys):
     """Damaged case files (JSON null, a list, a record without its case, another case's
     file, one cut short, one whose settings are not its case's) are each named in a note
-    and their cases run again; the study's rows are then each its own case's figures."""
+    and their cases run again; the study's rows are then each its own case's figures. A
+    case that failed because its CSV could not be written on its worker is run again."""
     sched = fault_cluster.scheduler_address
     p = write_study(tmp_path, 'stop_time = 0.2\n[grid]\n'
-                              '"Controller.K_p" = [100, 150, 200, 250, 300, 350, 400]\n')
+                              '"Controller.K_p" = [100, 150, 200, 250, 300, 350, 400, 450]\n')
     out = tmp_path / "out"
     assert command.run_study(p, out, dist_system, scheduler=sched, quiet=True, plot=False) == 0
     rows = R.read_table(out / "study.csv")
@@ -416,6 +417,9 @@ def test_case_files_checked_on_resume(tmp_path, base, dist_system, fault_cluster
     files[3].write_bytes(before[4])                     # another case's file
     files[4].write_bytes(before[4][:len(before[4]) // 2])
     files[5].write_text(json.dumps(tampered))
+    full = json.loads(before[7])
+    full.update(status="failed", category="output", message="cannot write case.csv")
+    files[7].write_text(json.dumps(full))
     capsys.readouterr()
     assert command.run_study(p, out, dist_system, scheduler=sched, quiet=True, plot=False) == 0
     err = capsys.readouterr().err
@@ -428,7 +432,7 @@ def test_case_files_checked_on_resume(tmp_path, base, dist_system, fault_cluster
         assert note.endswith("the case is run again"), note
     assert files[6].read_bytes() == before[6]           # the sound one: not run again
     again = R.read_table(out / "study.csv")
-    assert [r["status"] for r in again] == ["ok"] * 7
+    assert [r["status"] for r in again] == ["ok"] * 8
     for r0, r1, f in zip(rows, again, files):
         assert r1["case"] == r0["case"] == json.loads(f.read_text())["case"]
         assert r1["rms_lambda_error"] == r0["rms_lambda_error"]     # its own figures

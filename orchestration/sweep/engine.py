@@ -140,7 +140,7 @@ def _sigint_blocked():
         yield
         return
     # multiprocessing's resource tracker, started first: starting it unblocks SIGINT in the
-    # thread that starts it, whatever its mask was (CPython's resource_tracker.ensure_running)
+    # thread that starts it, whatever its mask was (python/cpython#110844)
     from multiprocessing import resource_tracker
     resource_tracker.ensure_running()
     signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})

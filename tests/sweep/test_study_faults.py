@@ -9,6 +9,7 @@ The workers of these tests keep the machine's cache, and so every case's tempora
 under a TMPDIR of their own, which each test checks: no file outlives its case."""
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import re
@@ -60,7 +61,6 @@ def _leftovers(tmp: Path) -> list[str]:
         left += [str(p) for p in root.glob("runner-*/**/*")]
         left += [str(p) for p in root.glob(".new-*")]
         for lock in root.glob("runner-*.lock"):
-            import fcntl
             fd = os.open(lock, os.O_RDWR)
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)

@@ -108,6 +108,7 @@ def _errors(err: str) -> list[str]:
     return [ln for ln in err.splitlines() if ln and not ln.startswith("study: ")]
 
 
+@pytest.mark.skipif(not DASK.exists(), reason="no dask CLI beside this Python")
 def test_lost_scheduler_exits_as_interrupted_and_resumes(tmp_path, gated, gate, dist_system,
                                                         fault_cluster, worker_tmp):
     """``dask scheduler`` killed (SIGKILL) while a case is done and another held by its one

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from ..errors import CliError, Exit, output_file
 from ..scenario.options import add_use_options
+from .platforms import NAMES, parse_platforms
 
 
 def add_parsers(sub) -> None:
@@ -14,6 +15,9 @@ def add_parsers(sub) -> None:
     p.add_argument("--dist", default="dist")
     p.add_argument("--only", action="append", metavar="ROLE",
                    help="build only this FMU role (plant, process, trajectory, controller)")
+    p.add_argument("--platforms", metavar="LIST", default="all",
+                   help="the platforms of the native FMUs' binaries, separated by commas: "
+                        f"{', '.join(NAMES)} (default: all)")
     p.set_defaults(func=build)
     p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP")
     p.add_argument("-o", "--output", required=True, metavar="FILE.ssp")
@@ -29,8 +33,12 @@ def build(args) -> int:
     for role in args.only or []:
         if role not in fmus.ROLES:
             raise CliError(f"unknown FMU role {role!r}; known: {', '.join(fmus.ROLES)}")
+    try:
+        platforms = parse_platforms(args.platforms)
+    except ValueError as e:
+        raise CliError(f"--platforms {args.platforms}: {e}") from None
     dist = Path(args.dist)
-    for f in fmus.build_all(dist, roles=args.only or None):
+    for f in fmus.build_all(dist, roles=args.only or None, platforms=platforms):
         print(f"built {f}")
     if not args.only:
         from . import systemfiles

@@ -257,18 +257,21 @@ def build_native_process(dest: Path, cc: list[str] | None = None) -> Path:
     return native_fmus.build_role("process", dest, cc)
 
 
-def build_native(dest: Path, roles=None) -> list[Path]:
-    """The native FMUs of ``roles`` (default: all) if a C compiler is found
-    (orchestration/build/native.py)."""
-    return native_fmus.build_native(dest, roles)
+def build_native(dest: Path, roles=None, platforms: list[str] | None = None) -> list[Path]:
+    """The native FMUs of ``roles`` (default: all), with a binary for each of ``platforms``
+    (default: every one) that a compiler here builds (orchestration/build/native.py)."""
+    return native_fmus.build_native(dest, roles, platforms)
 
 
-def build_all(dist: Path = ROOT / "dist", roles=None, native: bool = True) -> list[Path]:
+def build_all(dist: Path = ROOT / "dist", roles=None, native: bool = True,
+              platforms: list[str] | None = None) -> list[Path]:
     """Build every FMU (or the given roles) into ``dist/fmus``; with ``native`` (default)
-    also the native FMUs of those roles when a C compiler is found, with their FMI 3.0 twins
-    (``dist/fmi3``) and Model Exchange FMUs (orchestration/build/native.py build_twins)."""
+    also the native FMUs of those roles, with their FMI 3.0 twins (``dist/fmi3``) and Model
+    Exchange FMUs (orchestration/build/native.py build_twins), each with a binary for each
+    of ``platforms`` (default: every one of orchestration/build/platforms.py) that a
+    compiler here builds."""
     out = [build_fmu(role, dist / "fmus") for role in roles or ROLES]
     if native:
-        out += build_native(dist / "fmus", roles)
-        out += native_fmus.build_twins(dist, roles)
+        out += build_native(dist / "fmus", roles, platforms)
+        out += native_fmus.build_twins(dist, roles, platforms)
     return out

@@ -172,8 +172,8 @@ int main(int argc, char **argv)
         f.freeInstance(c);
     }
     fflush(stdout);
-    if (dlclose(f.lib) != 0) {
-        fprintf(stderr, "checker: dlclose failed: %s\n", dlerror());
+    if (lib_close(f.lib) != 0) {
+        fprintf(stderr, "checker: dlclose failed: %s\n", lib_error());
         return 4;
     }
     fprintf(stderr, "checker: library unloaded\n");

@@ -119,8 +119,8 @@ int main(int argc, char **argv)
     fflush(stdout);
     fprintf(stderr, "host: instances freed\n");
     if (!no_dlclose) {
-        if (dlclose(f.lib) != 0) {
-            fprintf(stderr, "host: dlclose failed: %s\n", dlerror());
+        if (lib_close(f.lib) != 0) {
+            fprintf(stderr, "host: dlclose failed: %s\n", lib_error());
             return 4;
         }
         fprintf(stderr, "host: library unloaded\n");

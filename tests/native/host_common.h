@@ -1,15 +1,38 @@
 /* What the C hosts of the tests (host.c, checker.c) share: the FMI logger, loading the
- * library and its functions, and whether a libpython is mapped into the process. HOST_NAME prefixes their messages. */
+ * library and its functions, and whether a libpython is mapped into the process. HOST_NAME prefixes their messages.
+ * POSIX (dlopen) or Windows (LoadLibrary): checker.c runs on both. */
 #ifndef HOST_COMMON_H
 #define HOST_COMMON_H
 
-#include <dlfcn.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fmi2FunctionTypes.h"
+
+#ifdef _WIN32
+#include <windows.h>
+static void *lib_open(const char *path) { return (void *)LoadLibraryA(path); }
+static void *lib_sym(void *lib, const char *name)
+{
+    return (void *)(uintptr_t)GetProcAddress((HMODULE)lib, name);
+}
+static int lib_close(void *lib) { return FreeLibrary((HMODULE)lib) ? 0 : 1; }
+static const char *lib_error(void)
+{
+    static char text[32];
+    snprintf(text, sizeof text, "Windows error %lu", (unsigned long)GetLastError());
+    return text;
+}
+#else
+#include <dlfcn.h>
+static void *lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
+static void *lib_sym(void *lib, const char *name) { return dlsym(lib, name); }
+static int lib_close(void *lib) { return dlclose(lib); }
+static const char *lib_error(void) { return dlerror(); }
+#endif
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...)
@@ -26,9 +49,9 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 /* the function NAME of the library, or exit 2 */
 static void *sym(void *lib, const char *name)
 {
-    void *f = dlsym(lib, name);
+    void *f = lib_sym(lib, name);
     if (f == NULL) {
-        fprintf(stderr, HOST_NAME ": %s not found: %s\n", name, dlerror());
+        fprintf(stderr, HOST_NAME ": %s not found: %s\n", name, lib_error());
         exit(2);
     }
     return f;
@@ -64,9 +87,9 @@ typedef struct {
  * the library cannot be loaded */
 static int load_fmi2(const char *path, Fmi2 *f)
 {
-    f->lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    f->lib = lib_open(path);
     if (f->lib == NULL) {
-        fprintf(stderr, HOST_NAME ": dlopen failed: %s\n", dlerror());
+        fprintf(stderr, HOST_NAME ": dlopen failed: %s\n", lib_error());
         return 3;
     }
     f->instantiate = (fmi2InstantiateTYPE *)sym(f->lib, "fmi2Instantiate");
@@ -94,7 +117,7 @@ static int load_fmi2(const char *path, Fmi2 *f)
 }
 
 /* 1 if a libpython is mapped into this process (Linux: /proc/self/maps; the line is
- * printed), else 0 */
+ * printed), else 0 (elsewhere: 0) */
 static int python_mapped(void)
 {
     char line[4096];

@@ -17,6 +17,7 @@ class Library:
     imports: dict[str, str] = field(default_factory=dict)  # symbol -> library it is bound to
     glibc: set[str] = field(default_factory=set)         # ELF: GLIBC_x.y versions needed
     minos: str | None = None                             # Mach-O: the oldest macOS
+    install_name: str | None = None                      # Mach-O: its own name (LC_ID_DYLIB)
 
 
 def _cstr(data: bytes, at: int) -> str:
@@ -174,6 +175,8 @@ def read_macho(data: bytes) -> Library:
         cmd, size = struct.unpack_from("<II", data, at)
         if cmd in DYLIB_COMMANDS:
             lib.needed.append(_cstr(data, at + struct.unpack_from("<I", data, at + 8)[0]))
+        elif cmd == LC_ID_DYLIB:
+            lib.install_name = _cstr(data, at + struct.unpack_from("<I", data, at + 8)[0])
         elif cmd == LC_SYMTAB:
             symtab = struct.unpack_from("<IIII", data, at + 8)
         elif cmd == LC_BUILD_VERSION:

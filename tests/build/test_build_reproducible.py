@@ -1,7 +1,10 @@
 """Two builds of the same sources give the same bytes, and each guid fingerprints its FMU.
 
-The whole build (the four FMUs, the C process FMU, both SSPs and the system FMU) runs twice
-into two folders; every artifact must be byte-identical. The guid of each pythonfmu FMU is
+The whole build (the Python FMUs, the native FMUs with their binaries for every platform, the
+SSPs and the system FMU) runs twice into two folders; every artifact must be byte-identical.
+zig keeps what it compiled in its cache and would hand the second build the first one's
+objects: the second build compiles every native FMU's C files anew (a cache folder of its
+own, ZIG_LOCAL_CACHE_DIR; zig's C libraries stay in its global cache). The guid of each pythonfmu FMU is
 recomputed here from the FMU's entries (the definition in orchestration/reproducible.py),
 and every stamp (zip entries, generationDateAndTime) is the last commit's time.
 """
@@ -39,8 +42,11 @@ def two_builds(tmp_path_factory):
     out = []
     for tag in ("first", "second"):
         d = tmp_path_factory.mktemp(tag)
-        build.build_all(d)
-        system.build_system(d)
+        with pytest.MonkeyPatch.context() as mp:
+            if tag == "second":
+                mp.setenv("ZIG_LOCAL_CACHE_DIR", str(tmp_path_factory.mktemp("zig_cache")))
+            build.build_all(d)
+            system.build_system(d)
         out.append(d)
     return out
 
@@ -49,6 +55,13 @@ def two_builds(tmp_path_factory):
 def test_two_builds_give_byte_identical_artifacts(two_builds, artifact):
     a, b = (d / artifact for d in two_builds)
     assert a.read_bytes() == b.read_bytes(), f"{artifact} differs between two builds"
+
+
+def test_two_builds_give_the_same_files(two_builds):
+    a, b = ({f.relative_to(d): f.read_bytes() for f in d.rglob("*") if f.is_file()}
+            for d in two_builds)
+    assert sorted(a) == sorted(b)
+    assert [f for f in a if a[f] != b[f]] == []
 
 
 def _fingerprint(entries: dict[str, bytes], guid: str) -> str:

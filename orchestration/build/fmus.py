@@ -40,6 +40,7 @@ from fmus.units import UnitError
 from ..errors import BuildError
 from ..reproducible import fmu_guid, iso_time, set_guid, source_epoch, write_zip
 from . import native as native_fmus
+from .platforms import python_platforms_readme
 from .bundle import ROLE_REQUIRES, Package, stage_packages
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -185,6 +186,8 @@ def write_fmu(script: Path, dest: Path, documentation: Path | None = None,
     entries.update(_pythonfmu_runtime(root.get("modelName")))
     if documentation is not None and documentation.exists():
         entries["documentation/readme.md"] = documentation.read_bytes()
+    entries["documentation/platforms.md"] = python_platforms_readme(
+        root.get("modelName"), {n.split("/")[1] for n in entries if n.startswith("binaries/")})
     entries.update(bytecode(entries))
     ET.indent(root)
     entries["modelDescription.xml"] = ET.tostring(root, encoding="UTF-8", xml_declaration=True)

@@ -272,3 +272,19 @@ def platforms_readme(name: str, binaries: dict[str, bytes], chosen: Plan,
         lines += ["", f"Not carried: {', '.join(missing)}. Any C99 compiler builds them from "
                   "`sources/` (every C file listed in the modelDescription, `-I sources`)."]
     return ("\n".join(lines) + "\n").encode()
+
+
+#: pythonfmu 0.7.0's binaries: its folder -> the platform (they run the model in the host's
+#: Python: docs/pythonfmu.md)
+PYTHONFMU_FOLDERS = {"linux64": "Linux x86-64 (glibc 2.32 or newer)",
+                     "win64": "Windows x86-64 (with Python's python3.dll and the MSVC runtime)"}
+
+
+def python_platforms_readme(name: str, folders) -> bytes:
+    """A pythonfmu FMU's documentation/platforms.md: the folders of binaries/ it carries."""
+    lines = [f"# {name}: platforms", "",
+             "The binaries this FMU carries are pythonfmu's: they run the model in the "
+             "host's Python interpreter (3.11 or newer, with numpy and scipy installed).", "",
+             "| folder | platform |", "|---|---|"]
+    lines += [f"| `binaries/{f}/` | {PYTHONFMU_FOLDERS.get(f, f)} |" for f in sorted(folders)]
+    return ("\n".join(lines) + "\n").encode()

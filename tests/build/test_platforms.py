@@ -124,3 +124,22 @@ def test_a_universal_binary_of_one_cpu_twice_is_refused(carried):
         macho.universal([arm, arm])
     with pytest.raises(ValueError, match="not a thin 64-bit"):
         macho.universal([binaries[f"binaries/linux64/{ident}.so"]])
+
+
+def test_python_fmus_say_what_they_carry(dist):
+    """pythonfmu's binaries: linux64 (glibc 2.32, as documentation/platforms.md says) and
+    win64."""
+    fmus = [f for f in sorted((dist / "fmus").glob("*.fmu"))
+            if "c-code" not in supported_platforms(str(f))]
+    assert {f.stem for f in fmus} >= {"Plant", "Process", "Trajectory", "Controller", "Sensors"}
+    for fmu in fmus:
+        with zipfile.ZipFile(fmu) as z:
+            names = z.namelist()
+            doc = z.read("documentation/platforms.md").decode()
+            linux = binfmt.read(z.read(f"binaries/linux64/{fmu.stem}.so"))[0]
+        folders = sorted({n.split("/")[1] for n in names if n.startswith("binaries/")})
+        assert folders == ["linux64", "win64"], fmu
+        assert [line.split("`")[1] for line in doc.splitlines() if line.startswith("| `")] == \
+            [f"binaries/{f}/" for f in folders], fmu
+        assert max(linux.glibc, key=binfmt.glibc_key) == "GLIBC_2.32"
+        assert "glibc 2.32 or newer" in doc

@@ -10,8 +10,8 @@ this machine's platform even when zig is there (an explicit choice).
 * ``x86_64-linux`` (FMI 2.0: ``linux64``), ``aarch64-linux``: against glibc
   :data:`GLIBC` (zig's version-pinned glibc stubs): no symbol needs a newer glibc, so the
   binary loads on any Linux of that age or newer (RHEL 7 and 8, Debian 8, Ubuntu 14.04 on).
-* ``x86_64-windows`` (``win64``): a DLL on the Universal C Runtime (Windows 10 and newer,
-  or older Windows with the UCRT update).
+* ``x86_64-windows`` (``win64``): a DLL on the Universal C Runtime (part of Windows 10 and
+  newer), MinGW-w64's start-up code linked in.
 * ``x86_64-darwin``, ``aarch64-darwin``: dylibs for macOS :data:`MACOS` and newer, linked
   to libSystem only. FMI 2.0 names one folder, ``darwin64``: it holds a universal binary
   of both (:mod:`.macho`), which a host on either Mac loads; FMI 2.0.5's ``aarch64-darwin``

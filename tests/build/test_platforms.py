@@ -143,3 +143,18 @@ def test_python_fmus_say_what_they_carry(dist):
             [f"binaries/{f}/" for f in folders], fmu
         assert max(linux.glibc, key=binfmt.glibc_key) == "GLIBC_2.32"
         assert "glibc 2.32 or newer" in doc
+
+
+def test_docs_platforms_table_is_the_builds():
+    """docs/platforms.md's table of platforms: one row per platform of the build, its FMI
+    2.0 folders, FMI 3.0 folder and zig target as orchestration/build/platforms.py has them."""
+    text = (Path(__file__).resolve().parents[2] / "docs" / "platforms.md").read_text()
+    rows = {}
+    for line in text.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 5 and cells[0].strip("`") in NAMES:
+            rows[cells[0].strip("`")] = cells
+    assert list(rows) == list(NAMES)
+    for n, (_, fmi2, fmi3, target, _) in rows.items():
+        assert [c.split("`")[1] for c in fmi2.split(", ")] == list(BY_NAME[n].fmi2_folders), n
+        assert fmi3 == f"`{n}`" and target == f"`{BY_NAME[n].zig_target}`", n

@@ -151,7 +151,8 @@ def build_native_fmu(dest: Path) -> Path | None:
     from orchestration.build import native
     if native.find_c_compiler() is None or not sys.platform.startswith("linux"):
         return None
-    return native.build_folder(Path(__file__).with_name("native_fault"), "NativeFault", dest)
+    return native.build_folder(Path(__file__).with_name("native_fault"), "NativeFault", dest,
+                               platforms=[native.host_platform()])
 
 
 def lifecycle(log: Path) -> dict[str, list[str]]:

@@ -64,4 +64,5 @@ def build_pd_native(dest: Path) -> Path | None:
     if native.find_c_compiler() is None or not sys.platform.startswith("linux"):
         return None
     return native.build_folder(Path(__file__).with_name("pd_native"), "PDNative", dest,
-                               md=model_description().encode())
+                               md=model_description().encode(),
+                               platforms=[native.host_platform()])

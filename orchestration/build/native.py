@@ -4,11 +4,12 @@
 A native FMU is a source FMU: its modelDescription.xml (hand-written, beside the role's
 C files) lists the C files in ``SourceFiles``; the FMU carries them, every header of the
 role and of the shared layer, in ``sources/`` (flat, so any FMI tool compiles them with
-``-I sources``), the binary compiled here for this platform, and the role's readme. The
-binary needs no Python.
+``-I sources``), a binary for each platform (:mod:`.platforms`: Linux x86-64 and aarch64,
+Windows x86-64, macOS x86-64 and arm64, cross-compiled by zig), the role's readme and the
+list of its platforms. The binaries need no Python.
 
-The binary is reproducible: the same compiler, flags and sources give the same bytes. No
-path of this machine ends up in it: there is no debug information, and the source and
+The binaries are reproducible: the same compiler, flags and sources give the same bytes. No
+path of this machine ends up in them: there is no debug information, and the source and
 header folders are mapped to relative names (``-ffile-prefix-map``) for ``__FILE__``.
 """
 from __future__ import annotations

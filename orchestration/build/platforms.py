@@ -196,29 +196,26 @@ class Plan:
 
 
 def plan(names=None, cc: list[str] | None = None) -> Plan:
-    """The compiler of each platform of ``names`` (default: every one): ``cc`` (the
-    compiler command a caller chose) or ``$CC`` builds this machine's platform, zig every
-    platform, the first local compiler on PATH this machine's platform when there is no
-    zig."""
+    """The compiler of each platform of ``names`` (default: every one): ``cc`` (a compiler
+    command the caller chose) or ``$CC`` builds this machine's platform; zig every other, and
+    this machine's too when neither is given; without zig, the first local compiler on PATH
+    builds this machine's platform."""
     names = list(NAMES) if names is None else [n for n in NAMES if n in names]
     host = host_platform()
+    explicit = bool(cc) or bool(os.environ.get("CC", "").strip())
     zig = zig_command()
     out = Plan()
-    chosen = cc or (local_compiler() if os.environ.get("CC", "").strip() else None)
     for n in names:
-        if n == host and (cc or os.environ.get("CC", "").strip()):
-            if chosen:
-                out.compilers[n] = Compiler(tuple(chosen))
-            else:
-                out.skipped[n] = no_local_compiler_reason()
-        elif zig:
-            out.compilers[n] = Compiler(tuple(zig), zig=True)
-        elif n == host:
-            local = local_compiler()
+        if n == host and (explicit or not zig):
+            local = cc or local_compiler()
             if local:
                 out.compilers[n] = Compiler(tuple(local))
+            elif explicit:
+                out.skipped[n] = no_local_compiler_reason()
             else:
                 out.skipped[n] = f"no C compiler ({_no_local()}; {_no_zig()})"
+        elif zig:
+            out.compilers[n] = Compiler(tuple(zig), zig=True)
         else:
             out.skipped[n] = no_zig_reason()
     return out

@@ -196,8 +196,8 @@ def test_windows_dlls_under_wine(dist, zig, unpacked, linux64, probe_here, tmp_p
     wine = _wine()
     if wine is None:
         pytest.skip("wine is not installed (Debian: wine64; .ci/run installs it)")
-    checker = _build_exe(zig, HERE / "checker.c", "x86_64-windows", tmp_path / "checker.exe")
-    probe = _build_exe(zig, HERE / "libm_probe.c", "x86_64-windows", tmp_path / "probe.exe")
+    _build_exe(zig, HERE / "checker.c", "x86_64-windows", tmp_path / "checker.exe")
+    _build_exe(zig, HERE / "libm_probe.c", "x86_64-windows", tmp_path / "probe.exe")
     lines, jobs = ["@echo off", "probe.exe > probe.out", "echo %ERRORLEVEL% > probe.rc"], []
     for fmu in _native_fmus(dist):
         for tag, args in _runs(fmu, unpacked(fmu), "x86_64-windows"):

@@ -266,8 +266,10 @@ def platforms_readme(name: str, binaries: dict[str, bytes], chosen: Plan,
                      "machine's C library.")
     missing = [n for n in NAMES if n not in binaries]
     if missing:
+        listed = ("the SourceFiles of modelDescription.xml" if fmi_version == 2
+                  else "the SourceFiles of sources/buildDescription.xml")
         lines += ["", f"Not carried: {', '.join(missing)}. Any C99 compiler builds them from "
-                  "`sources/` (every C file listed in the modelDescription, `-I sources`)."]
+                  f"`sources/` ({listed}, `-I sources`)."]
     return ("\n".join(lines) + "\n").encode()
 
 

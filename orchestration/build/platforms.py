@@ -82,12 +82,10 @@ def parse_platforms(text: str) -> list[str]:
     names = [n.strip() for n in text.split(",") if n.strip()]
     if not names:
         raise ValueError(f"no platform given; known: {', '.join(NAMES)} (or all)")
-    if "all" in names:
-        return list(NAMES)
-    unknown = [n for n in names if n not in BY_NAME]
+    unknown = [n for n in names if n not in BY_NAME and n != "all"]
     if unknown:
         raise ValueError(f"unknown platform {unknown[0]!r}; known: {', '.join(NAMES)} (or all)")
-    return [n for n in NAMES if n in names]
+    return [n for n in NAMES if n in names or "all" in names]
 
 
 #: C99, no fused multiply-add (the same doubles as the Python model), hidden symbols but

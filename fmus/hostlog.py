@@ -45,22 +45,14 @@ class HostLogger:
         ``logger`` argument), or None where its layout is not known to be that of the
         pythonfmu release ``pythonfmu`` (another release or platform, or the slave made
         without a host)."""
-        if (pythonfmu != LAYOUT_OF or not sys.platform.startswith("linux")
-                or platform.machine() not in ("x86_64", "aarch64")
-                or not isinstance(address, int) or address == 0):
-            return None
-        name = instance_name.encode("utf-8")
-        text, size = _word(address + _NAME), _word(address + _NAME + 8)
-        if size != len(name) or text == 0 or ctypes.string_at(text, size) != name:
-            return None
-        functions = _word(address + _FUNCTIONS)
-        if functions == 0:
+        functions = _functions(address, instance_name, pythonfmu)
+        if not functions:
             return None
         logger = _word(functions)                      # fmi2CallbackFunctions.logger
         environment = _word(functions + 4 * ctypes.sizeof(ctypes.c_void_p))
         if logger == 0:
             return None
-        return cls(address, name, _CALLBACK(logger), environment)
+        return cls(address, instance_name.encode("utf-8"), _CALLBACK(logger), environment)
 
     def passes(self) -> bool:
         """Whether pythonfmu's own way passes every message on: logging on, no category
@@ -69,11 +61,50 @@ class HostLogger:
         return (ctypes.c_bool.from_address(a + _DEBUG_LOGGING).value
                 and _word(a + _CATEGORIES) == _word(a + _CATEGORIES + 8))
 
+    def flush(self, queue: list) -> None:
+        """Deliver the messages waiting in a slave's log queue now, as pythonfmu would (all
+        of them if it passes every message, else the errors and discards only), and empty
+        it: a refused call leaves none for pythonfmu, which would pass them on while the
+        Python exception is still pending (fmus/fmi2states.py)."""
+        every = self.passes()
+        for m in queue:
+            if every or m.status >= 2:
+                self.send(m.status, m.category or "logAll", m.msg)
+        del queue[:]
+
     def send(self, status: int, category: str, message: str) -> None:
         """Call the host's logger now. The message is a format string to the host (FMI 2.0):
         each '%' doubled."""
         self._callback(self._environment, self._name, int(status), category.encode("utf-8"),
                        message.replace("%", "%%").encode("utf-8"))
+
+
+def missing_callbacks(address, instance_name: str, pythonfmu: str | None) -> bool:
+    """Whether the host gave fmi2Instantiate no callback functions (NULL), read from
+    pythonfmu's logger object as :meth:`HostLogger.of` reads them (False where its layout
+    is not known)."""
+    return _functions(address, instance_name, pythonfmu) == 0
+
+
+def silence(address) -> None:
+    """Switch pythonfmu's own logging off (its debugLogging flag): with no callback
+    functions it would call through a NULL pointer (fmus/fmi2states.py)."""
+    ctypes.c_bool.from_address(address + _DEBUG_LOGGING).value = False
+
+
+def _functions(address, instance_name: str, pythonfmu: str | None) -> int | None:
+    """The address of the host's fmi2CallbackFunctions from pythonfmu's logger object at
+    ``address`` (0: NULL), or None where its layout is not known to be that of the pythonfmu
+    release ``pythonfmu``."""
+    if (pythonfmu != LAYOUT_OF or not sys.platform.startswith("linux")
+            or platform.machine() not in ("x86_64", "aarch64")
+            or not isinstance(address, int) or address == 0):
+        return None
+    name = instance_name.encode("utf-8")
+    text, size = _word(address + _NAME), _word(address + _NAME + 8)
+    if size != len(name) or (size and (text == 0 or ctypes.string_at(text, size) != name)):
+        return None
+    return _word(address + _FUNCTIONS)
 
 
 def built_with(resources: str | None) -> str | None:

@@ -10,6 +10,12 @@ import math
 
 #: an instant within SAMPLE_TOL * T of a communication point counts as that point
 SAMPLE_TOL = 1e-9
+#: the most samples one communication step may take: a longer step is refused (it would
+#: run for minutes; a host asking for it has its step size wrong)
+MAX_SAMPLES = 10000
+#: the farthest a step may end from the start time, in periods: sample indices stay exact
+#: integers in a double
+MAX_PERIODS = 2.0 ** 53
 
 
 class StepError(ValueError):
@@ -27,9 +33,25 @@ def first_sample(t: float, T: float, t0: float = 0.0) -> int:
     return math.ceil((t - t0 - SAMPLE_TOL * T) / T)
 
 
+def check_span(t: float, h: float, T: float, t0: float = 0.0, k_next: int | None = None) -> None:
+    """Raise :class:`StepError` if the step [t, t + h) ends more than :data:`MAX_PERIODS`
+    periods from ``t0``, or takes more than :data:`MAX_SAMPLES` samples from ``k_next`` on
+    (None: not known yet, the first check only)."""
+    end = t + h - SAMPLE_TOL * T
+    if not abs(end - t0) < MAX_PERIODS * T:
+        raise StepError(f"communication step doStep({t!r}, {h!r}) ends more than 2**53 "
+                        f"periods T = {T!r} s from the start time {t0!r} s: its samples "
+                        "cannot be counted")
+    if k_next is not None and end - sample_time(k_next, T, t0) > MAX_SAMPLES * T:
+        raise StepError(f"communication step doStep({t!r}, {h!r}) would take more than "
+                        f"{MAX_SAMPLES} samples of T = {T!r} s: take shorter steps")
+
+
 def samples_in(k_next: int, t: float, h: float, T: float, t0: float = 0.0) -> range:
     """The samples a communication step [t, t + h) takes: from ``k_next`` (the first one
-    not taken yet) every k with ``t0 + k T < t + h - SAMPLE_TOL * T``."""
+    not taken yet) every k with ``t0 + k T < t + h - SAMPLE_TOL * T``. Raises
+    :class:`StepError` for a step :func:`check_span` refuses."""
+    check_span(t, h, T, t0, k_next)
     end = t + h - SAMPLE_TOL * T
     k = k_next
     while sample_time(k, T, t0) < end:

@@ -9,7 +9,6 @@ docs/pythonfmu.md, "The Python slave layer".
 """
 from __future__ import annotations
 
-import json
 import math
 from enum import IntEnum
 
@@ -19,6 +18,7 @@ from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
 from .copies import report_many_copies
+from .fmi2states import Fmi2States, I, M, Refused, check_instantiation
 from .hostlog import HostLogger, built_with
 from .modeldescription import describe
 
@@ -55,6 +55,8 @@ class Kind(IntEnum):
 
 
 _PARAMETER, _INPUT, _OUTPUT, _CALCULATED = Kind
+#: the kinds a failed instance cannot give a value of
+_COMPUTED = frozenset((_OUTPUT, _CALCULATED))
 _KIND = {"input": _INPUT, "output": _OUTPUT, "calculatedParameter": _CALCULATED}
 
 _CAUSALITY = {"input": Fmi2Causality.input, "output": Fmi2Causality.output,
@@ -77,7 +79,7 @@ class ModelError(Exception):
     """A model-level failure with a message meant for the user."""
 
 
-class DeburrSlave(Fmi2Slave):
+class DeburrSlave(Fmi2States, Fmi2Slave):
     """Base class of the deburr FMU slaves (see module docstring)."""
 
     author = "deburr developers"
@@ -107,8 +109,10 @@ class DeburrSlave(Fmi2Slave):
         super().__init__(**kwargs)
         # pythonfmu 0.7.0 drops a slave's messages unless loggingOn and its categories allow
         # them (pythonfmu-export/src/pythonfmu/Logger.hpp, PyLogger::log): see log below
-        self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name,
-                                       built_with(self.resources))
+        version = built_with(self.resources)
+        self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name, version)
+        self._fmi2_begin(self._host_log, version, kwargs.get("logger") is not None)
+        check_instantiation(self, kwargs.get("logger"), version)
         pin_binary(self.resources, type(self).__name__)
         report_many_copies(self)
         self.fmi_units: dict[str, str] = {}
@@ -382,6 +386,9 @@ class DeburrSlave(Fmi2Slave):
             for g in groups:
                 if g in self._pending:
                     self._evaluate_group(g)
+        if self._failure is not None and not kinds.isdisjoint(_COMPUTED):
+            raise Refused(f"{type(self).__name__} '{self.instance_name}': the outputs cannot be "
+                          f"computed: {self._failure}")
         if len(segs) == 1 and segs[0][0] == _OUTPUT:    # consecutive outputs: one slice
             _, _, i0, i1 = segs[0]
             return self.yv[i0:i1]
@@ -416,8 +423,10 @@ class DeburrSlave(Fmi2Slave):
         if plan is False:
             return super().set_real(vrs, values)
         if len(values) != len(vrs):
-            raise ValueError(f"{len(values)} values for {len(vrs)} value references")
+            raise Refused(f"{len(values)} values for {len(vrs)} value references")
         segs, kinds, _ = plan
+        if _PARAMETER in kinds and not self._fmi2_state & (I | M):
+            self._settable(vrs, Real)          # refuses: fixed after initialization
         if len(segs) == 1 and segs[0][0] == _INPUT:     # consecutive inputs: one slice
             _, _, i0, i1 = segs[0]
             self.uv[i0:i1] = map(float, values)
@@ -460,8 +469,8 @@ class DeburrSlave(Fmi2Slave):
             self._fail_instance(bad)
         self._in_init = False
         if self._failure is not None:   # said again, for hosts that read the log per call
-            self.log(f"{type(self).__name__} '{self.instance_name}': initialization failed: "
-                     f"{self._failure}", Fmi2Status.error)
+            raise Refused(f"{type(self).__name__} '{self.instance_name}': initialization "
+                          f"failed: {self._failure}")
 
     def do_step(self, current_time: float, step_size: float) -> bool:
         # Everything inside the try, BaseException too (a host's timeout or Ctrl-C raised
@@ -535,17 +544,14 @@ class DeburrSlave(Fmi2Slave):
             if isinstance(v, dict) and "__nd__" in v:
                 return np.array(v["__nd__"], dtype=float)
             return v
+        if len(state["u"]) != len(self.uv) or len(state["y"]) != len(self.yv):
+            raise Refused("the FMU state to restore was saved by an FMU with other inputs or "
+                          "outputs")
         self.p = dict(state["p"])
         if not state["dirty"]:
             self._configure()
         for k, v in state["c"].items():
             self.c[k] = dec(v)
-        if len(state["u"]) != len(self.uv) or len(state["y"]) != len(self.yv):
-            # not raised: an exception here is fmi2Fatal in pythonfmu (see _refresh); the
-            # instance refuses every later step with this message instead
-            self._fail_instance("the FMU state to restore was saved by an FMU with other "
-                                "inputs or outputs")
-            return
         self.uv[:] = [float(v) for v in state["u"]]
         self.yv[:] = [float(v) for v in state["y"]]
         for a, v in state["hidden"].items():
@@ -553,16 +559,6 @@ class DeburrSlave(Fmi2Slave):
         self._dirty, self._stale, self._in_init = state["dirty"], state["stale"], state["in_init"]
         if self.LAZY_OUTPUTS and self._failure is None:
             self._mark_pending()        # the outputs of the restored state, on read
-
-    @staticmethod
-    def _fmu_state_to_bytes(state) -> bytes:
-        return json.dumps(state, allow_nan=True).encode("utf-8")
-
-    @staticmethod
-    def _fmu_state_from_bytes(state: bytes):
-        return json.loads(state.decode("utf-8"))
-
-
 
 
 def _all_finite(values: list) -> bool:

@@ -43,6 +43,7 @@
 
 #define FMI_STATUS fmi2Status
 #define EXIT_INIT_NAME "fmi2ExitInitializationMode"
+#define SETUP_NAME "fmi2SetupExperiment"
 #include "instance.h"
 
 /* ------------------------------------------------------------------ the state table */
@@ -172,9 +173,13 @@ const char *fmi2GetVersion(void) { return fmi2Version; }
 fmi2Status fmi2SetDebugLogging(fmi2Component comp, fmi2Boolean loggingOn, size_t nCategories,
                                const fmi2String categories[])
 {
+    size_t i;
     BEGIN_FUNCTION(fmi2SetDebugLogging);
-    (void)nCategories;
-    (void)categories;
+    ARRAY(categories, nCategories);
+    for (i = 0; i < nCategories; i++)
+        if (categories[i] == NULL)
+            return (fmi2Status)fail(c, "%s: categories[%lu] must not be NULL", __func__,
+                                    (unsigned long)i);
     c->logging_on = loggingOn ? 1 : 0;
     return fmi2OK;
 }
@@ -201,8 +206,14 @@ fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuType, fmi2Str
                               fmi2Boolean loggingOn)
 {
     Instance *c;
-    (void)fmuResourceLocation;
+    (void)fmuResourceLocation;          /* no resources: any location will do */
     (void)visible;
+    if (functions == NULL) return NULL;  /* no logger to say why */
+    if (blank(instanceName)) {
+        early_error(functions, instanceName,
+                    FMU_IDENTIFIER ": fmi2Instantiate: instanceName must not be NULL or empty");
+        return NULL;
+    }
     if (fmuType != FMU_TYPE) {
         early_error(functions, instanceName, FMU_IDENTIFIER " supports " FMU_TYPE_WORDS " only");
         return NULL;
@@ -233,9 +244,8 @@ fmi2Status fmi2SetupExperiment(fmi2Component comp, fmi2Boolean toleranceDefined,
                                fmi2Boolean stopTimeDefined, fmi2Real stopTime)
 {
     BEGIN_FUNCTION(fmi2SetupExperiment);
-    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    c->now.v.time = startTime;          /* no output can have been read before */
-    return fmi2OK;
+    return (fmi2Status)set_experiment(c, __func__, toleranceDefined, tolerance, startTime,
+                                      stopTimeDefined, stopTime);
 }
 
 fmi2Status fmi2EnterInitializationMode(fmi2Component comp)
@@ -302,9 +312,14 @@ fmi2Status fmi2GetString(fmi2Component comp, const fmi2ValueReference vr[], size
 fmi2Status fmi2SetString(fmi2Component comp, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[])
 {
+    size_t i;
     BEGIN_FUNCTION(fmi2SetString);
     ARRAY(vr, nvr);
     ARRAY(value, nvr);
+    for (i = 0; i < nvr; i++)
+        if (value[i] == NULL)
+            return (fmi2Status)fail(c, "%s: value[%lu] must not be NULL", __func__,
+                                    (unsigned long)i);
     return (fmi2Status)set_string(c, __func__, vr, nvr, value);
 }
 
@@ -341,10 +356,7 @@ fmi2Status fmi2SetFMUstate(fmi2Component comp, fmi2FMUstate state)
 fmi2Status fmi2FreeFMUstate(fmi2Component comp, fmi2FMUstate *state)
 {
     BEGIN_FUNCTION(fmi2FreeFMUstate);
-    if (state == NULL) return fmi2OK;
-    free_snapshot((Snapshot *)*state);
-    *state = NULL;
-    return fmi2OK;
+    return (fmi2Status)release_snapshot(c, __func__, state);
 }
 
 fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate state, size_t *size)
@@ -352,8 +364,7 @@ fmi2Status fmi2SerializedFMUstateSize(fmi2Component comp, fmi2FMUstate state, si
     BEGIN_FUNCTION(fmi2SerializedFMUstateSize);
     NOT_NULL(state);
     NOT_NULL(size);
-    *size = serialized_size(state);
-    return fmi2OK;
+    return (fmi2Status)serialized_size(c, __func__, state, size);
 }
 
 fmi2Status fmi2SerializeFMUstate(fmi2Component comp, fmi2FMUstate state, fmi2Byte bytes[],
@@ -409,7 +420,7 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real currentCommunicationPoint,
 {
     BEGIN_FUNCTION(fmi2DoStep);
     (void)noSetFMUStatePriorToCurrentPoint;
-    return (fmi2Status)do_step(c, currentCommunicationPoint, communicationStepSize);
+    return (fmi2Status)do_step(c, __func__, currentCommunicationPoint, communicationStepSize);
 }
 
 fmi2Status fmi2CancelStep(fmi2Component comp)

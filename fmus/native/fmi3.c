@@ -35,6 +35,7 @@
 
 #define FMI_STATUS fmi3Status
 #define EXIT_INIT_NAME "fmi3ExitInitializationMode"
+#define SETUP_NAME "fmi3EnterInitializationMode"
 /* the independent variable time: after every role's variables (orchestration/build/
  * native_md.py TIME_VR declares it) */
 #define VR_TIME 2147483647u
@@ -237,6 +238,11 @@ static Instance *instantiate(int me, fmi3String instanceName, fmi3String token,
         return NULL;
     }
 #endif
+    if (blank(instanceName)) {
+        early_error(env, logMessage,
+                    FMU_IDENTIFIER ": instanceName must not be NULL or empty");
+        return NULL;
+    }
     if (token == NULL || strcmp(token, FMU_GUID) != 0) {
         early_error(env, logMessage,
                     FMU_IDENTIFIER ": wrong instantiationToken (expected " FMU_GUID ")");
@@ -324,8 +330,9 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean tolera
                                        fmi3Boolean stopTimeDefined, fmi3Float64 stopTime)
 {
     BEGIN_FUNCTION(fmi3EnterInitializationMode);
-    (void)toleranceDefined; (void)tolerance; (void)stopTimeDefined; (void)stopTime;
-    c->now.v.time = startTime;          /* no output can have been read before */
+    if (set_experiment(c, __func__, toleranceDefined, tolerance, startTime, stopTimeDefined,
+                       stopTime) != STATUS_OK)
+        return fmi3Error;
 #ifdef FMI_CLOCKED
     c->now.v.t_start = startTime;
 #endif
@@ -737,10 +744,7 @@ fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
 fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
     BEGIN_FUNCTION(fmi3FreeFMUState);
-    if (FMUState == NULL) return fmi3OK;
-    free_snapshot((Snapshot *)*FMUState);
-    *FMUState = NULL;
-    return fmi3OK;
+    return (fmi3Status)release_snapshot(c, __func__, FMUState);
 }
 
 fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState, size_t *size)
@@ -748,8 +752,7 @@ fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUSta
     BEGIN_FUNCTION(fmi3SerializedFMUStateSize);
     NOT_NULL(FMUState);
     NOT_NULL(size);
-    *size = serialized_size(FMUState);
-    return fmi3OK;
+    return (fmi3Status)serialized_size(c, __func__, FMUState, size);
 }
 
 fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
@@ -961,7 +964,7 @@ fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoi
     if (!activated_within(c, currentCommunicationPoint, communicationStepSize))
         return fmi3Error;
 #endif
-    status = do_step(c, currentCommunicationPoint, communicationStepSize);
+    status = do_step(c, __func__, currentCommunicationPoint, communicationStepSize);
     *earlyReturn = fmi3False;
     /* after a discarded step the FMU cannot go on (a host then stops) */
     *terminateSimulation = c->now.v.state == STATE_STEP_FAILED ? fmi3True : fmi3False;

@@ -9,6 +9,8 @@
  * The including layer defines, before the include:
  * - FMI_STATUS: its status type (fmi2Status, fmi3Status: the numbers of Status);
  * - EXIT_INIT_NAME: its fmiXExitInitializationMode, for the messages;
+ * - SETUP_NAME: the function that sets the stopTime (fmi2SetupExperiment,
+ *   fmi3EnterInitializationMode), for the messages;
  * - VR_TIME (FMI 3.0): the value reference of the independent variable time;
  * and after it:
  * - state_name(): the standard's name of a state in its version;
@@ -105,6 +107,8 @@ typedef struct {
     double y[N_OUTPUTS];         /* outputs */
     ModelState x;                /* the state */
     double time;
+    int stop_defined;            /* the experiment's stopTime, past which no step goes */
+    double stop_time;
     int stale;                   /* an input (or the time or the state) was set since the
                                     outputs were evaluated */
 #ifdef FMI_CLOCKED
@@ -117,11 +121,12 @@ typedef struct {
 } Values;
 
 /* an FMU state: the values, the Strings, the setup if the parameters were validated */
-typedef struct {
+typedef struct Snapshot {
     Values v;
     char *s[N_STRING_SLOTS];     /* String parameters (from VR_STRING0) */
     int configured;              /* setup is valid for p and s (slavebase: not _dirty) */
     ModelSetup setup;
+    struct Snapshot *next;       /* the instance's next FMU state (not copied) */
 } Snapshot;
 
 /* the host's logger, of its FMI version's type (emit casts it back) */
@@ -129,6 +134,8 @@ typedef void (*HostLogger)(void);
 
 typedef struct {
     Snapshot now;                /* first: what an FMU state copies */
+    Snapshot *states;            /* the FMU states got and not freed: only these are taken
+                                    (a freed or foreign pointer is refused, never read) */
     char *name;
     void *env;                   /* the host's componentEnvironment / instanceEnvironment */
     HostLogger logger;
@@ -219,6 +226,15 @@ static int allowed(Instance *c, int allowed_states, const char *fn)
 
 /* ------------------------------------------------------------------ model glue */
 
+/* 1 if s is NULL, empty or only white space (no instance name: FMI 2.0 and 3.0) */
+static int blank(const char *s)
+{
+    if (s == NULL) return 1;
+    for (; *s; s++)
+        if (*s != ' ' && *s != '\t' && *s != '\n' && *s != '\r') return 0;
+    return 1;
+}
+
 static char *dup_string(const char *s)
 {
     size_t n = strlen(s ? s : "");
@@ -245,6 +261,8 @@ static void defaults(Instance *c)
     for (i = 0; i < N_OUTPUTS; i++) v->y[i] = 0.0;
     memset(&v->x, 0, sizeof v->x);
     v->time = 0.0;
+    v->stop_defined = 0;
+    v->stop_time = 0.0;
     v->stale = 1;
     v->state = STATE_INSTANTIATED;
 #ifdef FMI_CLOCKED
@@ -298,8 +316,15 @@ static Instance *new_instance(const char *name, int logging_on)
     return c;
 }
 
+static void free_snapshot(Snapshot *s);
+
 static void free_instance(Instance *c)
 {
+    while (c->states) {
+        Snapshot *next = c->states->next;
+        free_snapshot(c->states);
+        c->states = next;
+    }
     unconfigure(c);
     free(c->name);
     free_strings(c->now.s);
@@ -597,13 +622,52 @@ static const char *repr_time(double t, char buf[40])
     return buf;
 }
 
+/* the relative slack of a step's end beyond the stopTime (a host's rounded time) */
+#define STOP_TOL 1e-9
+
+/* The experiment's start, stop and tolerance (fmi2SetupExperiment,
+ * fmi3EnterInitializationMode): refused if the start time is not finite, a tolerance
+ * given is not finite and > 0, or a stopTime given is not finite or before the start. */
+static Status set_experiment(Instance *c, const char *fn, int tolerance_defined,
+                             double tolerance, double start, int stop_defined, double stop)
+{
+    char a[40], b[40];
+    if (!isfinite(start))
+        return fail(c, "%s: startTime = %s is not finite", fn, repr_time(start, a));
+    if (tolerance_defined && !(isfinite(tolerance) && tolerance > 0.0))
+        return fail(c, "%s: tolerance = %s must be finite and > 0", fn, repr_time(tolerance, a));
+    if (stop_defined && !isfinite(stop))
+        return fail(c, "%s: stopTime = %s is not finite", fn, repr_time(stop, a));
+    if (stop_defined && stop < start)
+        return fail(c, "%s: stopTime = %s s is before startTime = %s s", fn,
+                    repr_time(stop, a), repr_time(start, b));
+    c->now.v.time = start;              /* no output can have been read before */
+    c->now.v.stop_defined = stop_defined ? 1 : 0;
+    c->now.v.stop_time = stop_defined ? stop : 0.0;
+    return STATUS_OK;
+}
+
 /* a communication step from t0 by h (the inputs held); OK, DISCARD (the state stepFailed)
- * or ERROR */
-static Status do_step(Instance *c, double t0, double h)
+ * or ERROR (a time or step size that is not finite, a step size <= 0, a step past the
+ * stopTime: the standard asks for an error there; ``fn``: the layer's function) */
+static Status do_step(Instance *c, const char *fn, double t0, double h)
 {
     Values *v;
-    char msg[1024], t[40];
+    char msg[1024], t[40], hs[40];
     int i, rc, bad;
+    if (!isfinite(t0) || !isfinite(h))
+        return fail(c, "%s(%s, %s): the communication point and the step size must be finite",
+                    fn, repr_time(t0, t), repr_time(h, hs));
+    if (h <= 0.0)
+        return fail(c, "%s(%s, %s): the step size must be > 0", fn, repr_time(t0, t),
+                    repr_time(h, hs));
+    if (c->now.v.stop_defined
+        && t0 + h - c->now.v.stop_time > STOP_TOL * fmax(1.0, fabs(c->now.v.stop_time))) {
+        char e[40], st[40];
+        return fail(c, "%s(%s, %s): the step ends at t = %s s, past stopTime = %s s "
+                    "(" SETUP_NAME ")", fn, repr_time(t0, t), repr_time(h, hs),
+                    repr_time(t0 + h, e), repr_time(c->now.v.stop_time, st));
+    }
     if (configure(c)) return STATUS_ERROR;
     v = &c->now.v;
     bad = bad_input(c, msg, sizeof msg);
@@ -721,29 +785,81 @@ static int copy_snapshot(Snapshot *dst, const Snapshot *src)
     return 0;
 }
 
-/* the instance's state as a new snapshot into *state (freeing the one it held) */
+/* 1 if s is one of the FMU states the instance gave and has not freed (compared, never
+ * read: a pointer freed already, another instance's or made up is not dereferenced) */
+static int own_state(const Instance *c, const void *s)
+{
+    const Snapshot *p;
+    for (p = c->states; p != NULL; p = p->next)
+        if ((const void *)p == s) return 1;
+    return 0;
+}
+
+/* the refusal of an FMU state that is not the instance's own */
+static Status not_own(Instance *c, const char *fn)
+{
+    return fail(c, "%s: not an FMU state of this instance (freed already, or not returned by "
+                "its fmiXGetFMUState or fmiXDeSerializeFMUState)", fn);
+}
+
+static void link_state(Instance *c, Snapshot *s)
+{
+    s->next = c->states;
+    c->states = s;
+}
+
+static void unlink_state(Instance *c, Snapshot *s)
+{
+    Snapshot **p;
+    for (p = &c->states; *p != NULL; p = &(*p)->next)
+        if (*p == s) {
+            *p = s->next;
+            return;
+        }
+}
+
+/* the instance's state into *state: a new FMU state if *state is NULL, else the one it
+ * points to (which must be the instance's own), updated in place */
 static Status get_snapshot(Instance *c, const char *fn, void **state)
 {
-    Snapshot *s = (Snapshot *)calloc(1, sizeof *s);
+    Snapshot *s = (Snapshot *)*state;
+    if (s != NULL) {
+        if (!own_state(c, s)) return not_own(c, fn);
+        if (copy_snapshot(s, &c->now)) return fail(c, "%s: out of memory", fn);
+        return STATUS_OK;
+    }
+    s = (Snapshot *)calloc(1, sizeof *s);
     if (s == NULL || copy_snapshot(s, &c->now)) {
         free_snapshot(s);
         return fail(c, "%s: out of memory", fn);
     }
-    if (*state) free_snapshot((Snapshot *)*state);
+    link_state(c, s);
     *state = s;
     return STATUS_OK;
 }
 
 static Status set_snapshot(Instance *c, const char *fn, const void *state)
 {
+    if (!own_state(c, state)) return not_own(c, fn);
     if (copy_snapshot(&c->now, (const Snapshot *)state)) return fail(c, "%s: out of memory", fn);
+    return STATUS_OK;
+}
+
+/* fmiXFreeFMUState: *state freed and NULL (nothing to do for NULL) */
+static Status release_snapshot(Instance *c, const char *fn, void **state)
+{
+    if (state == NULL || *state == NULL) return STATUS_OK;
+    if (!own_state(c, *state)) return not_own(c, fn);
+    unlink_state(c, (Snapshot *)*state);
+    free_snapshot((Snapshot *)*state);
+    *state = NULL;
     return STATUS_OK;
 }
 
 /* Serialized form: a header (a tag, the values as one block, whether the parameters were
  * validated), then the Strings, each NUL-terminated. The setup is built again from the
  * parameters on deserialization (a table read again). */
-#define STATE_MAGIC "deburr-" FMU_IDENTIFIER "-state-2"
+#define STATE_MAGIC "deburr-" FMU_IDENTIFIER "-state-3"
 typedef struct {
     char magic[48];
     Values v;
@@ -759,9 +875,11 @@ static size_t strings_len(char *const s[N_STRING_SLOTS])
     return n;
 }
 
-static size_t serialized_size(const void *state)
+static Status serialized_size(Instance *c, const char *fn, const void *state, size_t *size)
 {
-    return sizeof(Header) + strings_len(((const Snapshot *)state)->s);
+    if (!own_state(c, state)) return not_own(c, fn);
+    *size = sizeof(Header) + strings_len(((const Snapshot *)state)->s);
+    return STATUS_OK;
 }
 
 static Status serialize(Instance *c, const char *fn, const void *state, unsigned char *bytes,
@@ -771,7 +889,10 @@ static Status serialize(Instance *c, const char *fn, const void *state, unsigned
     Header hd;
     size_t k;
     int i;
-    if (size < sizeof hd + strings_len(s->s)) return fail(c, "%s: buffer too small", fn);
+    if (!own_state(c, state)) return not_own(c, fn);
+    if (size < sizeof hd + strings_len(s->s))
+        return fail(c, "%s: size = %lu is too small (the state takes %lu bytes)", fn,
+                    (unsigned long)size, (unsigned long)(sizeof hd + strings_len(s->s)));
     memset(&hd, 0, sizeof hd);
     strncpy(hd.magic, STATE_MAGIC, sizeof hd.magic - 1);
     memcpy(&hd.v, &s->v, sizeof hd.v);
@@ -795,10 +916,13 @@ static Status deserialize(Instance *c, const char *fn, const unsigned char *byte
     char msg[1024];
     size_t k;
     int i;
+    if (*state != NULL && !own_state(c, *state)) return not_own(c, fn);
     if (size < sizeof hd) return fail(c, "%s: not a " FMU_IDENTIFIER " state", fn);
     memcpy(&hd, bytes, sizeof hd);
     if (strncmp(hd.magic, STATE_MAGIC, sizeof hd.magic) != 0 || hd.strings_len > size - sizeof hd
-        || (N_STRINGS > 0 && bytes[sizeof hd + hd.strings_len - 1] != '\0'))
+        || (N_STRINGS > 0 && bytes[sizeof hd + hd.strings_len - 1] != '\0')
+        || hd.v.state == 0 || (hd.v.state & (hd.v.state - 1)) != 0
+        || hd.v.state > STATE_CONFIGURATION_MODE)
         return fail(c, "%s: not a " FMU_IDENTIFIER " state", fn);
     s = (Snapshot *)calloc(1, sizeof *s);
     if (s == NULL) return fail(c, "%s: out of memory", fn);
@@ -822,7 +946,11 @@ static Status deserialize(Instance *c, const char *fn, const unsigned char *byte
         }
         s->configured = 1;
     }
-    if (*state) free_snapshot((Snapshot *)*state);
+    if (*state) {                       /* the state given is replaced by this one */
+        unlink_state(c, (Snapshot *)*state);
+        free_snapshot((Snapshot *)*state);
+    }
+    link_state(c, s);
     *state = s;
     return STATUS_OK;
 }

@@ -12,6 +12,11 @@ from . import model
 from .params import PlantFmuParams
 
 
+#: the most substeps one communication step may take: a longer step is refused (it would
+#: run for minutes; a host asking for it has its step size wrong)
+MAX_SUBSTEPS = 10000
+
+
 class Plant(DeburrSlave):
     """Two-link planar flexible manipulator, assumed modes, Lagrangian closed form (Lin & Fu eq. 6-12; De Luca & Siciliano 1991)."""
 
@@ -132,7 +137,12 @@ class Plant(DeburrSlave):
         yv[sl["energy"]] = (energy,)
 
     def step(self, t, h):
-        n_sub = max(1, math.ceil(h / self.params.h_max - 1e-9))
+        q = h / self.params.h_max - 1e-9          # ceil(q) substeps (q may overflow to inf)
+        if q > MAX_SUBSTEPS:
+            raise ValueError(f"communication step h = {h!r} s would take more than "
+                             f"{MAX_SUBSTEPS} substeps of h_max = {self.params.h_max!r} s: take "
+                             "shorter steps (or a larger h_max)")
+        n_sub = max(1, math.ceil(q))
         uv = self.uv
         x0 = self.x
         try:

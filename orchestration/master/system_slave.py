@@ -16,11 +16,10 @@ scenario's ``[start]``). Outputs: :data:`OUTPUTS`.
 
 Failures are logged through the FMI logger with the one line ``deburr simulate`` prints,
 whatever the host's loggingOn (``fmus/hostlog.py``: pythonfmu 0.7.0 passes messages on only
-with it). A value refused is logged at fmi2ExitInitializationMode, where the whole parameter
-set is known; the slave never raises into pythonfmu (an escaping exception is fmi2Fatal,
-docs/pythonfmu.md), and pythonfmu's ExitInitializationMode can return nothing else, so the
-refusal's status is the first fmi2DoStep's fmi2Discard (pythonfmu's strongest short of
-fmi2Fatal, with fmi2Terminated set), as for every later step.
+with it). A value refused is refused at fmi2ExitInitializationMode, where the whole parameter
+set is known: with fmi2Fatal, the only refusal pythonfmu 0.7.0 lets a slave give there
+(fmus/fmi2states.py keeps the FMI 2.0 state machine, as for the component FMUs); a failure
+while stepping discards the step (fmi2Discard, with fmi2Terminated set).
 
 The SSP is extracted once per process (per content, :func:`_unpacked`): instantiating the
 FMU again, or a fresh extraction of it, loads the inner FMUs' binaries from the same folders.
@@ -43,6 +42,7 @@ from pythonfmu.enums import Fmi2Status
 # first run, and a later instantiation would not find a module imported only then.
 from fmus import copies
 from fmus.controller import kinematics
+from fmus.fmi2states import Fmi2States, Refused, check_instantiation
 from fmus.controller.params import ControllerParams
 from fmus.hostlog import HostLogger, built_with
 from fmus.params import check_value
@@ -58,6 +58,9 @@ from .instance import Logger
 from .master import Master, MasterError
 
 SSP_NAME = "DeburringSystem.ssp"
+#: the most macro steps one fmi2DoStep may take: a longer step is refused (it would run
+#: for minutes; a host asking for it has its step size wrong)
+MAX_MACRO_STEPS = 10000
 
 #: component -> the record of its parameters
 RECORDS = {"Plant": PlantFmuParams, "Process": ProcessParams, "Trajectory": TrajectoryParams,
@@ -203,17 +206,21 @@ def _unpacked(ssp: Path) -> tuple[Unpacked, Path]:
     return _UNPACKED[key]
 
 
-class DeburringSystem(Fmi2Slave):
+class DeburringSystem(Fmi2States, Fmi2Slave):
     """The deburring cell (plant, process, trajectory, controller FMUs and the deburr master) as one co-simulation FMU."""
 
     default_experiment = DefaultExperiment(start_time=0.0, stop_time=12.0, step_size=1.0 / 300.0)
+    #: its modelDescription's canGetAndSetFMUstate (the master's FMUs are not saved)
+    CAN_GET_AND_SET_FMU_STATE = False
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         #: errors go to the host whatever its loggingOn (fmus/hostlog.py; None: through
         #: pythonfmu)
-        self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name,
-                                       built_with(self.resources))
+        version = built_with(self.resources)
+        self._host_log = HostLogger.of(kwargs.get("logger"), self.instance_name, version)
+        self._fmi2_begin(self._host_log, version, kwargs.get("logger") is not None)
+        check_instantiation(self, kwargs.get("logger"), version)
         copies.report_many_copies(self)
         self.fmi_units, self.fmi_feedthrough, self.fmi_bounds = {}, {}, {}
         self.master = None
@@ -326,19 +333,19 @@ class DeburringSystem(Fmi2Slave):
             self.master = Master(spec, overrides=given, unpacked=unpacked, logger=Logger(proxy=False))
             self.master.initialize()
             self._publish()
-        except BaseException as exc:  # noqa: BLE001 - never into pythonfmu (module docstring)
-            self._fail(exc)
+        except BaseException as exc:  # noqa: BLE001 - refused with its words (module docstring)
+            raise Refused(self._fail(exc)) from None
 
-    def _fail(self, exc: BaseException):
-        """Log the failure as ``deburr simulate`` prints it; refuse every later step. The
-        outputs keep the values of the last communication point reached (the host's
-        fmi2LastSuccessfulTime; none at all when initialization failed)."""
+    def _fail(self, exc: BaseException) -> str:
+        """The failure as ``deburr simulate`` prints it (every later step refused), the
+        system closed. The outputs keep the values of the last communication point reached
+        (the host's fmi2LastSuccessfulTime; none at all when initialization failed)."""
         if isinstance(exc, (MasterError, SystemFileError, ParameterError)):
             self._failure = f"deburr: error: {exc}"
         else:
             self._failure = f"deburr: internal error: {type(exc).__name__}: {exc}"
-        self.log(self._failure, Fmi2Status.error)
         self._close()
+        return self._failure
 
     def _publish(self):
         m = self.master
@@ -350,11 +357,17 @@ class DeburringSystem(Fmi2Slave):
         if self._failure is not None:
             self.log(f"cannot step at t = {current_time!r} s: {self._failure}", Fmi2Status.error)
             return False
+        m = self.master
+        if (current_time + step_size - m.t) / m.spec.macro_step > MAX_MACRO_STEPS:
+            self.log(f"fmi2DoStep({current_time!r}, {step_size!r}): the step would take more than "
+                     f"{MAX_MACRO_STEPS} macro steps of {m.spec.macro_step!r} s: take shorter "
+                     "steps", Fmi2Status.error)
+            return False
         try:
             self.master.run(current_time + step_size)
             self._publish()
-        except BaseException as exc:  # noqa: BLE001 - never into pythonfmu (module docstring)
-            self._fail(exc)
+        except BaseException as exc:  # noqa: BLE001 - a discarded step (module docstring)
+            self.log(self._fail(exc), Fmi2Status.error)
             return False
         return True
 

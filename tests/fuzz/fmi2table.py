@@ -41,6 +41,9 @@ I, M, C, IP, F, CA, TE, E, FA = ("instantiated", "initializationMode", "stepComp
                                  "stepInProgress", "stepFailed", "stepCanceled", "terminated",
                                  "error", "fatal")
 SLAVE_INITIALIZED = {C, IP, F, CA}
+#: the state after an undefined call that an FMU accepted (a stale FMU state that happened
+#: to be a live one): not known until a call moves it to a known one
+UNKNOWN = "unknown"
 #: FMI 2.0, section 4.2.4: the states each function may be called in (fmi2Instantiate,
 #: fmi2GetTypesPlatform and fmi2GetVersion need no instance)
 ALLOWED: dict[str, set[str]] = {
@@ -194,15 +197,20 @@ class Judge:
             slot = a.get("inst", 0)
             if slot in self.state:
                 return "undefined"          # a second instance in an occupied slot: never planned
-            ok = (a["name"] not in (None, "") and a["type"] == 1 and a["guid"] == "ok"
-                  and a["res"] == "ok" and a["callbacks"] != "null")
-            return "legal" if ok else "bad"
+            if not (a["name"] not in (None, "") and a["type"] == 1 and a["guid"] == "ok"
+                    and a["callbacks"] != "null"):
+                return "bad"
+            # no resources location: an FMU that needs none may go without (FMI 2.0 asks a
+            # host for a URI, the FMU's answer is its own)
+            return "legal" if a["res"] == "ok" else "undefined"
         if a.get("inst", 0) == "null":
             return "undefined"
         slot = a.get("inst", 0)
         st = self.state.get(slot)
         if st is None:
             return "skipped"
+        if st == UNKNOWN:
+            return "undefined"
         if st not in ALLOWED[name]:
             return "illegal"
         return self._arguments(name, a, st, slot)
@@ -322,7 +330,10 @@ class Judge:
             if status == "instance":
                 self.state[slot], self.tainted[slot], self.bad_inputs[slot] = I, False, set()
                 self.logger[slot] = a["callbacks"] == "ok"
-                if category == "bad":
+                if category == "bad" and m.pythonfmu and a["name"] and a["callbacks"] != "null":
+                    # pythonfmu passes neither the GUID nor the FMU type to the slave
+                    self._known(f"{name} with fmuType {a['type']} and GUID {a['guid']} accepted")
+                elif category == "bad":
                     self._find("bad argument accepted", i, name, _args(a))
             elif category == "legal":
                 self._find("instantiation failed", i, name, _said(msgs))
@@ -396,6 +407,8 @@ class Judge:
         m = self.m
         if status >= 2:
             self.tainted[slot] = True
+            if m.pythonfmu and name in PYTHONFMU_OWN:
+                return          # pythonfmu's own answer: the slave, never told, is where it was
         if status == 4:
             self.state[slot] = E if m.pythonfmu else FA
             return
@@ -425,7 +438,9 @@ class Judge:
             src = self.bufs.get(a["buf"])
             if src is not None and not a.get("mangle"):
                 self.slots[a["slot"]] = dataclasses.replace(src, owner=slot, freed=False)
-        elif name == "fmi2SetFMUstate" and category == "legal":
+        elif name == "fmi2SetFMUstate" and category != "legal":
+            self.state[slot] = UNKNOWN
+        elif name == "fmi2SetFMUstate":
             s = self.slots[a["slot"]]
             self.state[slot] = s.state
             self.tainted[slot] = s.tainted or self.tainted[slot]
@@ -448,8 +463,8 @@ def pythonfmu_crash(name: str, a: dict) -> str:
         return "NULL instance"
     if name == "fmi2Instantiate" and (a["name"] is None or a["res"] is None):
         return "NULL instanceName or fmuResourceLocation (a std::string of NULL)"
-    if name == "fmi2Instantiate" and a["callbacks"] == "null":
-        return "NULL callback functions"
+    if name == "fmi2Instantiate" and a["res"] == "":
+        return "an empty fmuResourceLocation (pythonfmu goes on with no slave class)"
     if a.get("stale") or a.get("garbage"):
         return "a freed or made-up FMU state"
     if a.get("null") or a.get("null_size") or a.get("null_value") or a.get("null_bytes"):

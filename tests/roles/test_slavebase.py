@@ -1,12 +1,14 @@
 """The slave base (fmus/slavebase.py) without a host: the flat input and output lists in
 declaration order, batched get/set by value reference, and a restored state of another
-interface refused without raising (an exception in a pythonfmu callback is fmi2Fatal)."""
+interface refused before anything of it is restored (fmus/fmi2states.py's Refused: under
+pythonfmu, fmi2Fatal)."""
 from __future__ import annotations
 
 import math
 
 import pytest
 
+from fmus.fmi2states import Refused
 from fmus.trajectory.slave import Trajectory
 from fmus.controller.slave import Controller
 
@@ -24,19 +26,21 @@ def test_inputs_and_outputs_are_flat_lists_in_declaration_order():
     assert s.uv == [float(i) for i in range(len(vrs))]
     assert list(s.u["q_f"]) == [4.0, 5.0, 6.0, 7.0] and s.u["lambda"] == 12.0
     assert s.get_real(vrs[::-1]) == s.uv[::-1]          # any order, any subset
-    with pytest.raises(ValueError, match="3 values for 2 value references"):
+    with pytest.raises(Refused, match="3 values for 2 value references"):
         s.set_real(vrs[:2], [1.0, 2.0, 3.0])
     outs = [v.name for v in s.vars.values() if v.causality.name == "output"]
     assert outs[:2] == ["tau[1]", "tau[2]"] and len(s.yv) == len(outs)
 
 
-def test_a_state_of_another_interface_is_refused_without_raising():
+def test_a_state_of_another_interface_is_refused():
     s = Trajectory(instance_name="t")
     s.enter_initialization_mode()
     s.exit_initialization_mode()
+    before = s._get_fmu_state()
     state = s._get_fmu_state()
     state["u"] = state["u"][:-1]
-    s._set_fmu_state(state)                 # no exception into pythonfmu
-    assert "other inputs or outputs" in s._failure
-    assert not s.do_step(0.0, s.params.T)   # every later step refused (fmi2Discard)
-    assert all(math.isnan(v) for v in s.yv)
+    state["p"] = dict(state["p"], T=2 * state["p"]["T"])
+    with pytest.raises(Refused, match="other inputs or outputs"):
+        s._set_fmu_state(state)
+    assert s._get_fmu_state() == before     # nothing of it restored
+    assert s.do_step(0.0, s.params.T)       # the instance steps on

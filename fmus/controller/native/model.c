@@ -274,6 +274,7 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
     LawResult rc;
     x->in_init = 0;
     if (check_step(t, h, u, msg, len)) return MODEL_STEP_REFUSED;
+    if (check_span(x->t0, m->p[VR_T], x->k_next, t, h, msg, len)) return MODEL_STEP_REFUSED;
     stop = step_end(m, x, t, h);
     for (k = x->k_next; k < stop; k++) {
         rc = ctl_law(&m->d.law, x->x, u, xn, yn);

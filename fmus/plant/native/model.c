@@ -20,9 +20,9 @@
 #include "drives.h"
 #include "pymax.h"
 
-/* more substeps in one communication step than this are refused (the Python plant would
- * take them, for hours) */
-#define MAX_SUBSTEPS 1e9
+/* more substeps in one communication step than this are refused, as the Python plant
+ * refuses them (slave.py MAX_SUBSTEPS): such a step would run for minutes */
+#define MAX_SUBSTEPS 10000.0
 
 static int initial_state(const ModelSetup *m, ModelState *x);
 
@@ -489,8 +489,8 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
         char hv[40], hm[40];
         fmu_repr(h, hv, sizeof hv);
         fmu_repr(m->p[VR_H_MAX], hm, sizeof hm);
-        fmu_say(msg, len, "ValueError: communication step h = %s s would take more than 1e9 "
-                "substeps of h_max = %s s", hv, hm);
+        fmu_say(msg, len, "ValueError: communication step h = %s s would take more than 10000 "
+                "substeps of h_max = %s s: take shorter steps (or a larger h_max)", hv, hm);
         return 1;
     }
     memcpy(xs, x->x, sizeof xs);

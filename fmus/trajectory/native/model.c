@@ -266,8 +266,10 @@ int trajectory_step(const double p[N_PARAMS], ModelState *x, const double u[N_IN
     int rc;
     if (check_step(t, h, u, msg, len)) return MODEL_STEP_REFUSED;
     /* the samples of the step: from the one after the last (the first at or after t if
-     * none was taken), every t0 + k T before t + h */
+     * none was taken), every t0 + k T before t + h; not too many (sampling.check_span) */
+    if (check_span(x->t0, T, -1, t, h, msg, len)) return MODEL_STEP_REFUSED;
     k = x->k >= 0 ? x->k + 1 : first_sample(x->t0, T, t);
+    if (check_span(x->t0, T, k, t, h, msg, len)) return MODEL_STEP_REFUSED;
     stop = samples_end(x->t0, T, k, t, h);
     for (; k < stop; k++)
         if ((rc = trajectory_sample(p, &next, u, k, msg, len))) return rc;

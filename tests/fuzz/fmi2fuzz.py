@@ -51,7 +51,10 @@ class Target:
 
     @classmethod
     def open(cls, fmu: Path, where: Path | None = None) -> "Target":
+        """``fmu`` extracted into ``where`` (a folder holding an extracted FMU: itself)."""
         fmu = Path(fmu)
+        if fmu.is_dir():
+            return cls(fmu, fmu, Model.read(fmu))
         folder = Path(where or tempfile.mkdtemp(prefix="fmi2fuzz_")) / fmu.stem
         if not folder.exists():
             with zipfile.ZipFile(fmu) as z:
@@ -313,7 +316,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="python tests/fuzz/fmi2fuzz.py", description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run", help="run seeded sequences on FMUs and report")
-    r.add_argument("fmus", nargs="+", type=Path, help="the FMU files")
+    r.add_argument("fmus", nargs="+", type=Path, help="the FMU files (or extracted FMUs)")
     r.add_argument("--seeds", default="0:100", help="the seeds A:B (B excluded)")
     r.add_argument("--length", type=int, default=60, help="calls per sequence")
     r.add_argument("--timeout", type=float, default=10.0, help="seconds a call may take")

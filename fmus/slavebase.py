@@ -18,7 +18,7 @@ from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
 from .copies import report_many_copies
-from .fmi2states import Fmi2States, I, M, Refused, check_instantiation
+from .fmi2states import C, Fmi2States, I, M, Refused, check_instantiation
 from .hostlog import HostLogger, built_with
 from .modeldescription import describe
 
@@ -386,7 +386,9 @@ class DeburrSlave(Fmi2States, Fmi2Slave):
             for g in groups:
                 if g in self._pending:
                     self._evaluate_group(g)
-        if self._failure is not None and not kinds.isdisjoint(_COMPUTED):
+        if (self._failure is not None and not kinds.isdisjoint(_COMPUTED)
+                and self._fmi2_state & (M | C)):
+            # (after a failure the standard's values are for debugging only: NaN, as they are)
             raise Refused(f"{type(self).__name__} '{self.instance_name}': the outputs cannot be "
                           f"computed: {self._failure}")
         if len(segs) == 1 and segs[0][0] == _OUTPUT:    # consecutive outputs: one slice

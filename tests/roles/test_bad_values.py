@@ -2,10 +2,9 @@
 initialization with a message naming it, its value and its valid range; never NaN outputs
 without an error. Through fmpy's public API, every field of every role's record: a value that
 is not finite (NaN, +inf, -inf in turn), and one just outside its range where it has one;
-every input's start value NaN, +inf and -inf. The C FMUs return fmi2Error from
-fmi2ExitInitializationMode (fmpy raises); the Python FMUs log the error there (pythonfmu
-0.7.0 lets a slave return no error status but fmi2Discard from a step: docs/pythonfmu.md)
-and their first step is discarded, which ends fmpy's run at the start time."""
+every input's start value NaN, +inf and -inf. fmi2ExitInitializationMode refuses it (fmpy
+raises): the C FMUs with fmi2Error, the Python FMUs with fmi2Fatal (pythonfmu 0.7.0's only
+refusal there: docs/pythonfmu.md), the error logged either way."""
 from __future__ import annotations
 
 import math
@@ -72,10 +71,7 @@ def _run(unzipdir, values):
 def _refused(name, unzipdir, values, words):
     r, errors = _run(unzipdir, values)
     assert any(words in e for e in errors), (values, errors)
-    if name.endswith("Native"):
-        assert r is None, values                    # fmi2ExitInitializationMode: fmi2Error
-    else:
-        assert r["time"][-1] == 0.0, values         # the first step discarded: it ends
+    assert r is None, values                    # fmi2ExitInitializationMode refused
 
 
 def _cases(name, md):

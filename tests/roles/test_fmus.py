@@ -176,9 +176,11 @@ def test_plant_mode_frequencies_are_calculated_parameters(dist):
 
 
 def test_plant_fmu_refuses_bad_parameter(dist):
-    """A non-positive EI fails initialization with an error message naming the parameter,
-    and the instance refuses to step (fmi2Discard). The slave does not raise: pythonfmu
-    0.7.0 would report fmi2Fatal and then release the slave's objects twice."""
+    """A non-positive EI is refused at fmi2ExitInitializationMode with an error message
+    naming the parameter (fmi2Fatal: pythonfmu 0.7.0's only refusal there); the instance is
+    then in the state error: its outputs read for debugging (NaN), a step refused. It is
+    freed after the fmi2Fatal without harm, and the next instance in the process runs (the
+    slave takes the reference pythonfmu releases too many: fmus/fmi2states.py)."""
     from fmpy import extract, read_model_description
     from fmpy.fmi1 import FMICallException
     from fmpy.fmi2 import FMU2Slave
@@ -188,22 +190,36 @@ def test_plant_fmu_refuses_bad_parameter(dist):
     md = read_model_description(path)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     log = Logger()
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bad")
-    fmu.instantiate(callbacks=log.callbacks, loggingOn=True)
-    try:
-        fmu.setupExperiment(startTime=0.0)
-        fmu.setReal([vr["EI2"]], [-1.0])
-        fmu.enterInitializationMode()
+    unzip = extract(path)
+
+    def instance(name):
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        fmu.instantiate(callbacks=log.callbacks, loggingOn=True)
+        return fmu
+    fmu = instance("bad")
+    fmu.setupExperiment(startTime=0.0)
+    fmu.setReal([vr["EI2"]], [-1.0])
+    fmu.enterInitializationMode()
+    with pytest.raises(FMICallException) as e:
         fmu.exitInitializationMode()
-        errors = [m for inst, st, m in log.messages if inst == "bad" and st >= 3]
-        assert errors and "EI2" in errors[0] and "must be > 0" in errors[0]
-        assert math.isnan(fmu.getReal([vr["x_tip[1]"]])[0])
-        with pytest.raises(FMICallException):
-            fmu.doStep(0.0, 1e-3)
-        fmu.terminate()
-    finally:
-        fmu.fmi2FreeInstance(fmu.component)
+    assert e.value.status == 4
+    errors = [m for inst, st, m in log.messages if inst == "bad" and st >= 3]
+    assert errors and "EI2" in errors[0] and "must be > 0" in errors[0]
+    assert math.isnan(fmu.getReal([vr["x_tip[1]"]])[0])
+    with pytest.raises(FMICallException) as e:
+        fmu.doStep(0.0, 1e-3)
+    assert e.value.status == 2
+    assert "fmi2DoStep: not allowed in state error" in log.messages[-1][2]
+    fmu.fmi2FreeInstance(fmu.component)
+    good = instance("good")
+    good.setupExperiment(startTime=0.0)
+    good.enterInitializationMode()
+    good.exitInitializationMode()
+    good.doStep(0.0, 1e-3)
+    assert math.isfinite(good.getReal([vr["x_tip[1]"]])[0])
+    good.terminate()
+    good.fmi2FreeInstance(good.component)
 
 
 def test_process_fmu_equals_pure_functions(dist):

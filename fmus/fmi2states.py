@@ -81,7 +81,13 @@ STOP_TOL = 1e-9
 
 class Refused(Exception):
     """A call the slave refuses, with the message for the host. Raised by a slave's code
-    inside a hook (the wrapper answers it as every refusal)."""
+    inside a hook (the wrapper answers it as every refusal). The message is given the
+    slave's name and instance name in front unless it has them, or ``whole`` says it is
+    complete as it is."""
+
+    def __init__(self, message: str, whole: bool = False):
+        super().__init__(message)
+        self.whole = whole
 
 
 def _take_the_extra_release(*objects):
@@ -138,7 +144,10 @@ def _wrap(hook: str, fn):
                 if post is not None:
                     out = post(self, out)
             except Refused as exc:
-                self._refuse(str(exc))
+                why = str(exc)
+                if not (exc.whole or why.startswith(("fmi2", f"{type(self).__name__} '"))):
+                    why = f"{fmi}: {why}"
+                self._refuse(why, exc.whole)
             except BaseException as exc:  # noqa: BLE001 - pythonfmu's only answer is fmi2Fatal
                 self._refuse(f"{fmi}: {_words(exc)}")
             finally:
@@ -188,12 +197,12 @@ class Fmi2States:
         """The FMI 2.0 state the instance is in."""
         return self._fmi2_state
 
-    def _refuse(self, why: str):
+    def _refuse(self, why: str, whole: bool = False):
         """Refuse the current call: the state error, the message to the host (at error
         level, whatever its loggingOn), pythonfmu's extra release taken, and the exception
         that pythonfmu answers with fmi2Fatal."""
         self._fmi2_state = E
-        message = why if why.startswith(f"{type(self).__name__} '") else \
+        message = why if whole or why.startswith(f"{type(self).__name__} '") else \
             f"{type(self).__name__} '{self.instance_name}': {why}"
         log = self._fmi2_host_log
         if log is not None:
@@ -204,7 +213,7 @@ class Fmi2States:
             message = "refused (the error logged before says why)"
         if self._fmi2_guard:
             _take_the_extra_release(self, self.log_queue, type(self))
-        raise Refused(message)
+        raise Refused(message, True)
 
     # ------------------------------------------------------------------ arguments
     def _experiment_arguments(self, start_time, stop_time, tolerance) -> tuple:

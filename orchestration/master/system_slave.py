@@ -334,7 +334,7 @@ class DeburringSystem(Fmi2States, Fmi2Slave):
             self.master.initialize()
             self._publish()
         except BaseException as exc:  # noqa: BLE001 - refused with its words (module docstring)
-            raise Refused(self._fail(exc)) from None
+            raise Refused(self._fail(exc), whole=True) from None
 
     def _fail(self, exc: BaseException) -> str:
         """The failure as ``deburr simulate`` prints it (every later step refused), the

@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from orchestration.scenario.scenario import load
@@ -161,15 +162,20 @@ def test_the_start_pose_is_the_scenario_loaders():
 
 # ---------------------------------------------------------------- failures
 def _logged(dist_system, start_values, logging_on=False):
-    """A short run with ``start_values``, the host's loggingOn as given; its result and the
-    messages of status discard or worse (status, message)."""
+    """A short run with ``start_values``, the host's loggingOn as given; its result (None
+    if fmpy raised: a call refused) and the messages of status discard or worse (status,
+    message), pythonfmu's own line after a refusal left out."""
     messages = []
 
     def logger(env, instance, status, category, message):
         messages.append((status, message.decode()))
-    res = simulate_fmu(str(dist_system / "DeburringSystem.fmu"), stop_time=0.05,
-                       start_values=start_values, logger=logger, debug_logging=logging_on)
-    return res, [(st, m) for st, m in messages if st >= 2]     # not the copies warning
+    try:
+        res = simulate_fmu(str(dist_system / "DeburringSystem.fmu"), stop_time=0.05,
+                           start_values=start_values, logger=logger, debug_logging=logging_on)
+    except FMICallException:
+        res = None
+    return res, [(st, m) for st, m in messages                 # not the copies warning
+                 if st >= 2 and not m.startswith("Fatal py exception encountered")]
 
 
 LAMBDA_D = ("deburr: error: Controller.lambda_d: parameter lambda_d = -1.0 N is out of range: "
@@ -179,24 +185,21 @@ LAMBDA_D = ("deburr: error: Controller.lambda_d: parameter lambda_d = -1.0 N is 
 @pytest.mark.parametrize("logging_on", [False, True])
 def test_an_invalid_parameter_is_refused_with_the_records_words(dist_system, logging_on):
     """The value, its unit and its valid range reach the host's logger once, as an error,
-    whether logging is on or not; the run stops before its first step, and no output is
-    NaN."""
+    whether logging is on or not; fmi2ExitInitializationMode refuses it (fmpy raises)."""
     res, messages = _logged(dist_system, {"Controller.lambda_d": -1.0}, logging_on)
-    assert messages == [(3, LAMBDA_D), (3, "cannot step at t = 0.0 s: " + LAMBDA_D)]
-    assert list(res["time"]) == [0.0, 0.0]           # fmpy stops at the discarded step
-    for name in res.dtype.names:
-        assert np.all(np.isfinite(res[name])), name
+    assert messages == [(3, LAMBDA_D)]
+    assert res is None
 
 
 def test_an_invalid_parameter_is_refused_at_initialization(dist_system, tmp_path):
-    """Through fmpy's FMU2Slave, logging off: the error is logged by
-    fmi2ExitInitializationMode, and the first fmi2DoStep returns fmi2Discard with
-    fmi2Terminated set (pythonfmu 0.7.0 returns nothing stronger short of fmi2Fatal)."""
+    """Through fmpy's FMU2Slave, logging off: fmi2ExitInitializationMode refuses it with the
+    error logged (fmi2Fatal: pythonfmu 0.7.0's only refusal there); the instance is in the
+    state error: fmi2DoStep is refused (fmi2Discard, fmi2Terminated set), the outputs read
+    for debugging are finite, and it is freed."""
     from fmpy import calloc, extract, free, read_model_description
-    from fmpy.fmi1 import FMICallException
     from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                            fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Discard,
-                           fmi2Terminated)
+                           fmi2Fatal, fmi2Terminated)
     fmu = dist_system / "DeburringSystem.fmu"
     md = read_model_description(str(fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -215,13 +218,15 @@ def test_an_invalid_parameter_is_refused_at_initialization(dist_system, tmp_path
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     assert messages == []
-    s.exitInitializationMode()
+    with pytest.raises(FMICallException) as refused:
+        s.exitInitializationMode()
+    assert refused.value.status == fmi2Fatal
     assert messages == [(3, LAMBDA_D)]
     with pytest.raises(FMICallException) as refused:
         s.doStep(currentCommunicationPoint=0.0, communicationStepSize=1.0 / 300.0)
     assert refused.value.status == fmi2Discard and s.getBooleanStatus(fmi2Terminated)
+    assert messages[-1] == (3, "DeburringSystem 'system': fmi2DoStep: not allowed in state error")
     assert np.all(np.isfinite(s.getReal([vr[n] for n in ("lambda", "f_t", "tau[1]")])))
-    s.terminate()
     s.freeInstance()
 
 

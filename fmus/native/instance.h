@@ -633,14 +633,17 @@ static Status set_experiment(Instance *c, const char *fn, int tolerance_defined,
 {
     char a[40], b[40];
     if (!isfinite(start))
-        return fail(c, "%s: startTime = %s is not finite", fn, repr_time(start, a));
+        return fail(c, "%s '%s': %s: startTime = %s is not finite", FMU_IDENTIFIER, c->name,
+                    fn, repr_time(start, a));
     if (tolerance_defined && !(isfinite(tolerance) && tolerance > 0.0))
-        return fail(c, "%s: tolerance = %s must be finite and > 0", fn, repr_time(tolerance, a));
+        return fail(c, "%s '%s': %s: tolerance = %s must be finite and > 0", FMU_IDENTIFIER,
+                    c->name, fn, repr_time(tolerance, a));
     if (stop_defined && !isfinite(stop))
-        return fail(c, "%s: stopTime = %s is not finite", fn, repr_time(stop, a));
+        return fail(c, "%s '%s': %s: stopTime = %s is not finite", FMU_IDENTIFIER, c->name,
+                    fn, repr_time(stop, a));
     if (stop_defined && stop < start)
-        return fail(c, "%s: stopTime = %s s is before startTime = %s s", fn,
-                    repr_time(stop, a), repr_time(start, b));
+        return fail(c, "%s '%s': %s: stopTime = %s s is before startTime = %s s",
+                    FMU_IDENTIFIER, c->name, fn, repr_time(stop, a), repr_time(start, b));
     c->now.v.time = start;              /* no output can have been read before */
     c->now.v.stop_defined = stop_defined ? 1 : 0;
     c->now.v.stop_time = stop_defined ? stop : 0.0;
@@ -656,17 +659,17 @@ static Status do_step(Instance *c, const char *fn, double t0, double h)
     char msg[1024], t[40], hs[40];
     int i, rc, bad;
     if (!isfinite(t0) || !isfinite(h))
-        return fail(c, "%s(%s, %s): the communication point and the step size must be finite",
-                    fn, repr_time(t0, t), repr_time(h, hs));
+        return fail(c, "%s '%s': %s(%s, %s): the communication point and the step size must be "
+                    "finite", FMU_IDENTIFIER, c->name, fn, repr_time(t0, t), repr_time(h, hs));
     if (h <= 0.0)
-        return fail(c, "%s(%s, %s): the step size must be > 0", fn, repr_time(t0, t),
-                    repr_time(h, hs));
+        return fail(c, "%s '%s': %s(%s, %s): the step size must be > 0", FMU_IDENTIFIER,
+                    c->name, fn, repr_time(t0, t), repr_time(h, hs));
     if (c->now.v.stop_defined
         && t0 + h - c->now.v.stop_time > STOP_TOL * fmax(1.0, fabs(c->now.v.stop_time))) {
         char e[40], st[40];
-        return fail(c, "%s(%s, %s): the step ends at t = %s s, past stopTime = %s s "
-                    "(" SETUP_NAME ")", fn, repr_time(t0, t), repr_time(h, hs),
-                    repr_time(t0 + h, e), repr_time(c->now.v.stop_time, st));
+        return fail(c, "%s '%s': %s(%s, %s): the step ends at t = %s s, past stopTime = %s s "
+                    "(" SETUP_NAME ")", FMU_IDENTIFIER, c->name, fn, repr_time(t0, t),
+                    repr_time(h, hs), repr_time(t0 + h, e), repr_time(c->now.v.stop_time, st));
     }
     if (configure(c)) return STATUS_ERROR;
     v = &c->now.v;

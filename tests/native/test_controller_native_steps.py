@@ -88,16 +88,21 @@ def _nan_at(name):
 
 
 @pytest.mark.parametrize("t0, h, after, what", [
-    (0.0, -cd.T / 2, None, "StepError: communication step doStep(0.0, -0.0016666666666666668) "
-     "cannot be taken"),
-    (0.5, float("nan"), None, "StepError: communication step doStep(0.5, nan) cannot be taken"),
-    (0.0, float("inf"), None, "StepError: communication step doStep(0.0, inf) cannot be taken"),
+    (0.0, -cd.T / 2, None, "': fmi2DoStep(0.0, -0.0016666666666666668): the step size must be "
+     "> 0"),
+    (0.5, float("nan"), None, "': fmi2DoStep(0.5, nan): the communication point and the step "
+     "size must be finite"),
+    (0.0, float("inf"), None, "': fmi2DoStep(0.0, inf): the communication point and the step "
+     "size must be finite"),
+    (0.0, 1e6, None, "StepError: communication step doStep(0.0, 1000000.0) would take more "
+     "than 10000 samples of T = 0.0033333333333333335 s: take shorter steps"),
     (0.0, cd.T, "ddr_td", "': input ddr_td = nan is not a finite number"),
     (0.0, cd.T / 3, "f_t", "': input f_t = nan is not a finite number"),
 ])
 def test_steps_that_cannot_be_taken_give_the_same_message(py_fmu, c_fmu, t0, h, after, what):
-    """A negative or non-finite step, a non-finite input: the same message from both (a
-    non-finite input already where the torque is read from it, before the step); the native
+    """A step of size <= 0 or not finite (the FMI layer's refusal), one of more than 10000
+    samples, a non-finite input: the same message from both (a non-finite input already
+    where the torque is read from it, before the step); the native
     FMU returns fmi2Error (the Python FMU fmi2Discard: pythonfmu 0.7.0 has no fmi2Error for
     a step)."""
     u = _good_inputs()

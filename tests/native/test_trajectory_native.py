@@ -194,22 +194,25 @@ def test_invalid_parameter_messages_are_equal(py_fmu, c_fmu, bad, name):
 
 
 @pytest.mark.parametrize("t0, h, what, status", [
-    (0.0, -T / 2, "StepError: communication step doStep(0.0, -0.0016666666666666668) cannot "
-     "be taken", "fmi2Error"),
-    (0.0, float("nan"), "StepError: communication step doStep(0.0, nan) cannot be taken",
+    (0.0, -T / 2, "': fmi2DoStep(0.0, -0.0016666666666666668): the step size must be > 0",
      "fmi2Error"),
+    (0.0, 0.0, "': fmi2DoStep(0.0, 0.0): the step size must be > 0", "fmi2Error"),
+    (0.0, float("nan"), "': fmi2DoStep(0.0, nan): the communication point and the step size "
+     "must be finite", "fmi2Error"),
+    (0.0, 1e6, "StepError: communication step doStep(0.0, 1000000.0) would take more than "
+     "10000 samples of T = 0.0033333333333333335 s: take shorter steps", "fmi2Error"),
     (0.0, T, "StepError: input dr_t = nan is not finite at t = 0.0 s", "fmi2Error"),
     (0.0, T, "StepError: input t_s = inf is not finite at t = 0.0 s", "fmi2Error"),
 ])
 def test_steps_that_cannot_be_taken_give_the_same_message(py_fmu, c_fmu, t0, h, what, status):
-    """A negative or non-finite step, a non-finite input (the stamp too, whether used or
-    not): the same message from both; the native FMU returns fmi2Error (the Python FMU
-    fmi2Discard: pythonfmu 0.7.0 has no fmi2Error for a step)."""
+    """A step of size <= 0 or not finite (the FMI layer's refusal), one of more than 10000
+    samples, a non-finite input (the stamp too, whether used or not): the same message from
+    both; the native FMU returns fmi2Error (the Python FMU fmi2Discard: pythonfmu 0.7.0 has
+    no fmi2Error for a step)."""
     bad = ({"t_s": float("inf")} if "t_s" in what else {"dr_t": float("nan")}) \
         if "input" in what else None
     msgs = {f.stem: _errors(f, "grid", t0=t0, h=h, inputs=bad) for f in (py_fmu, c_fmu)}
     py, c = (next(m for m in msgs[k] if what in m) for k in ("Trajectory", "TrajectoryNative"))
-    assert py.split("StepError: ")[1] == c.split("StepError: ")[1]
     assert py.replace("Trajectory '", "TrajectoryNative '", 1) == c
     assert _step_status(c_fmu, h, bad) == status
 

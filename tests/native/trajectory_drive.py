@@ -36,9 +36,10 @@ def random_table(rng: np.random.Generator, n: int) -> np.ndarray:
 
 def random_times(rng: np.random.Generator, t0: float, n: int, h_max: float) -> np.ndarray:
     """n + 1 communication points from t0: steps in (0, h_max], off the grid k T (some of
-    them exactly 0 or h_max)."""
+    them exactly h_max, some a millionth of it: a step of size 0 is refused, FMI 2.0)."""
     h = rng.uniform(0.0, h_max, n)
     h[rng.integers(0, n, max(1, n // 20))] = h_max
-    h[rng.integers(0, n, max(1, n // 50))] = 0.0
+    h[rng.integers(0, n, max(1, n // 50))] = 1e-6 * h_max
+    h[h <= 0.0] = h_max
     return t0 + np.r_[0.0, np.cumsum(h)]
 

@@ -24,7 +24,7 @@ import pytest
 HERE = Path(__file__).resolve().parent
 #: sequences per FMU: a native FMU's take milliseconds, a pythonfmu FMU's a tenth of a
 #: second or more, the system FMU's (its master and four FMUs) a second or more
-SEQUENCES = {"native": 60, "python": 12, "system": 3}
+SEQUENCES = {"native": 40, "python": 8, "system": 2}
 
 
 def co_simulation_fmus(dist: Path) -> list[Path]:

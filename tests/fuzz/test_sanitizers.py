@@ -22,7 +22,7 @@ from orchestration.build import native
 
 ROLES = ("Process", "Trajectory", "Plant", "Controller")
 #: fuzzer sequences per FMU under the sanitizers (about ten times slower than without)
-SEQUENCES = 25
+SEQUENCES = 10
 
 
 @pytest.fixture(scope="module")

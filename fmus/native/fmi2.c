@@ -26,6 +26,11 @@
  * - an input that is not a finite number is refused (fmi2Error, its name and value logged)
  *   wherever an output would be computed from it, at fmi2ExitInitializationMode and at
  *   fmi2DoStep (a sampled role's model_step refuses it itself: MODEL_STEP_CHECKS_INPUTS);
+ * - arguments the standard rules out are refused (fmi2Error, logged): a NULL or blank
+ *   instance name, non-finite times, a tolerance <= 0, a stopTime before the start, a step
+ *   size <= 0, a step past the stopTime, NULL pointers, strings and categories, an FMU
+ *   state that is not one the instance gave and has not freed (instance.h keeps them in a
+ *   list: a freed or foreign pointer is compared, never read);
  * - errors and discards are always logged, whatever loggingOn says (as the Reference-FMUs
  *   do: logErrors = true); loggingOn switches the other messages.
  *

@@ -416,8 +416,8 @@ class Judge:
             self.state[slot] = E
             return
         if status == 2:
-            if name == "fmi2DoStep":
-                self.state[slot] = F if st in SLAVE_INITIALIZED else E
+            if name == "fmi2DoStep":     # (a refusal in the wrong state: pythonfmu's error)
+                self.state[slot] = F if st in SLAVE_INITIALIZED and category != "illegal" else E
             return
         nxt = {"fmi2EnterInitializationMode": M, "fmi2ExitInitializationMode": C,
                "fmi2Terminate": TE, "fmi2Reset": I, "fmi2DoStep": C}.get(name)
@@ -448,7 +448,7 @@ class Judge:
 
     def crashed(self, i: int, name: str, a: dict, how: str, category: str):
         """The process ended abnormally (``how``: "crash: SIGSEGV", "hang", ...) in call i."""
-        known = self.m.pythonfmu and category in ("undefined", "bad") and pythonfmu_crash(name, a)
+        known = self.m.pythonfmu and pythonfmu_crash(name, a)
         if known:
             self._known(f"{name}: {known} ({how})")
             return

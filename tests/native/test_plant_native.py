@@ -273,7 +273,8 @@ def test_random_inputs(py_fmu, c_fmu, probe, case):
         times = np.arange(n + 1) * T
     else:
         h = rng.uniform(0.0, 2 * T, n)
-        h[rng.integers(0, n, 10)] = 0.0
+        h[rng.integers(0, n, 10)] = 1e-6 * T          # (a step of size 0 is refused)
+        h[h <= 0.0] = T
         times = np.r_[0.0, np.cumsum(h)]
     _, y_py = drive(py_fmu, u, times, params)
     _, y_c = drive(c_fmu, u, times, params)
@@ -479,8 +480,11 @@ def test_sources_compile_into_the_same_model(c_fmu, py_fmu, tmp_path):
     assert np.max(column_rel_diff(drive(py_fmu, u, times, params)[1], y_src)) < 1e-12
 
 
-def test_a_step_of_too_many_substeps_is_refused(c_fmu):
-    """h / h_max above 1e9: fmi2Discard with a message, not hours of substeps."""
-    msgs = _errors(c_fmu, "many", {"h_max": 1e-12})
-    assert any("communication step h = 0.0033333333333333335 s would take more than 1e9 "
-               "substeps of h_max = 1e-12 s" in m for m in msgs), msgs
+def test_a_step_of_too_many_substeps_is_refused(c_fmu, py_fmu):
+    """h / h_max above 10000: fmi2Discard with a message, not minutes of substeps; the
+    Python plant refuses it with the same words."""
+    words = ("communication step h = 0.0033333333333333335 s would take more than 10000 "
+             "substeps of h_max = 1e-07 s: take shorter steps (or a larger h_max)")
+    for fmu in (c_fmu, py_fmu):
+        msgs = _errors(fmu, "many", {"h_max": 1e-7})
+        assert any(words in m for m in msgs), msgs

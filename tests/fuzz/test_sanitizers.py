@@ -20,7 +20,8 @@ from test_fuzz import explain, fuzz
 
 from orchestration.build import native
 
-ROLES = ("Process", "Trajectory", "Plant", "Controller")
+#: the roles with a native co-simulation twin (one not built yet is skipped)
+ROLES = ("Process", "Trajectory", "Plant", "Controller", "Sensors")
 #: fuzzer sequences per FMU under the sanitizers (about ten times slower than without)
 SEQUENCES = 10
 

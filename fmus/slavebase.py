@@ -14,7 +14,8 @@ import math
 from enum import IntEnum
 
 import numpy as np
-from pythonfmu import DefaultExperiment, Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial, Real
+from pythonfmu import (DefaultExperiment, Fmi2Slave, Fmi2Causality, Fmi2Variability, Fmi2Initial,
+                       Real, String)
 from pythonfmu.enums import Fmi2Status
 
 from . import params as _params
@@ -178,6 +179,17 @@ class DeburrSlave(Fmi2Slave):
                 setter=(lambda v, n=f.name: self._set_param(n, v)))
             self.register_variable(var)
             self._real_vr[var.value_reference] = (_PARAMETER, f.name, None)
+
+    def add_string(self, name: str, doc: str):
+        """Expose the String field ``name`` of the record as an FMI String parameter (fixed),
+        at its record's default (a string field has no unit: :func:`fmus.params.fields`
+        leaves it out of :meth:`add_params`)."""
+        self.p[name] = getattr(self._record_cls(), name)
+        self.register_variable(String(
+            name, causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,
+            description=doc, getter=lambda: self.p[name],
+            setter=lambda v: self._set_param(name, v)))
+        self.fmi_units[name] = ""
 
     def add_real(self, name: str, causality: str, unit: str, doc: str, size: int | None = None,
                  start=0.0, discrete: bool = False, feedthrough: bool | None = None):

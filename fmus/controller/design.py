@@ -40,6 +40,10 @@ def validate(p: ControllerParams) -> None:
         v = getattr(p, name)
         if v not in (0, 1):
             raise ValueError(f"parameter {name} = {v!r} must be 0 or 1")
+    if p.edge_kind not in (0, 1, 2):
+        raise ValueError(f"parameter edge_kind = {p.edge_kind!r} must be 0, 1 or 2")
+    if not isinstance(p.edge, str):
+        raise ValueError(f"parameter edge = {p.edge!r} must be a string")
     if p.elbow not in (-1, 1):
         raise ValueError(f"parameter elbow = {p.elbow!r} must be 1 or -1")
     if not p.ws_r_t_lo <= p.ws_r_t_hi:

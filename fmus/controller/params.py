@@ -12,6 +12,7 @@ record (names, order, types, defaults, units and ranges).
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from ..params import param
@@ -94,13 +95,19 @@ class ControllerParams:
                                "1 = q2 > 0, -1 = q2 < 0", source="chosen", lo=-1, hi=1)
 
     # -- edge (the process FMU's names and meanings, fmus/process/edge.py)
-    edge_kind: int = param(0, "1", "edge shape: 0 straight edge x1 = L, 1 circular arc",
-                           source=_AS_PROCESS, lo=0, hi=1)
+    edge_kind: int = param(0, "1", "edge shape: 0 straight edge x1 = L, 1 circular arc, "
+                                   "2 contour (the table edge)",
+                           source=_AS_PROCESS, lo=0, hi=2)
     L: float = param(0.85, "m", "straight edge position x1 = L",
                      source="paper section 4: L = 0.85 m")
     c1: float = param(1.05, "m", "arc centre, world x1", source=_AS_PROCESS)
     c2: float = param(0.0, "m", "arc centre, world x2", source=_AS_PROCESS)
     R: float = param(0.2, "m", "arc radius", source=_AS_PROCESS, lo=0.0, lo_open=True)
+    #: the contour of edge_kind = 2 (fmus/process/contour.py): a String parameter, the
+    #: process's own table (no unit: not in fmus.params.fields, the slave declares it)
+    edge: str = dataclasses.field(default="", metadata=dict(
+        doc="the contour of edge_kind = 2 as its table, the process's parameter edge "
+            "(fmus/process/contour.py)"))
 
     # -- nominal arm: the plant record's fields and LAB_ARM's values
     nom_l1: float = param(0.6, "m", "nominal model: length of link 1",
@@ -140,4 +147,4 @@ class ControllerParams:
 
 #: fields whose value must be 0 or 1 (a range cannot say "integer")
 SWITCHES = ("fast_enabled", "adaptive_enabled", "deflected_kinematics", "compute_delay",
-            "edge_kind", "nom_gravity")
+            "nom_gravity")

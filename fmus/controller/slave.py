@@ -47,6 +47,9 @@ class Controller(SampledSlave):
         for name, size, unit, doc in model.TIP_INPUTS:
             self.add_real(name, "input", unit, doc, size=size, discrete=True,
                           start=_STARTS["Controller"][name])
+        # the contour of edge_kind = 2: declared last, after every other variable
+        self.add_string("edge", model.ControllerParams.__dataclass_fields__["edge"]
+                        .metadata["doc"])
         # the outputs in yv are model.step_flat's, in that order (model.OUTPUTS); the law's
         # inputs are the first N_INPUTS of uv (model.INPUTS)
         assert len(self.yv) == sum(size or 1 for _, size, _, _ in model.OUTPUTS)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import contour as _contour
 from . import edge as _edge
 from .params import ProcessParams, section_ends, section_heights, validate
 
@@ -83,15 +84,40 @@ def load_burr_table(path: str) -> tuple[np.ndarray, np.ndarray]:
             rows.append(vals)
     if len(rows) < 2:
         raise ValueError(f"parameter burr_table = {path!r}: needs at least 2 rows (r_t, h)")
+    return _profile(rows, f"parameter burr_table = {path!r}")
+
+
+def _profile(rows, what: str) -> tuple[np.ndarray, np.ndarray]:
+    """The rows (r_t, h) of a burr profile, checked (``what`` names it in the messages)."""
     a = np.asarray(rows, dtype=float)
     r, h = a[:, 0], a[:, 1]
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"parameter burr_table = {path!r}: values must be finite")
+        raise ValueError(f"{what}: values must be finite")
     if not np.all(np.diff(r) > 0):
-        raise ValueError(f"parameter burr_table = {path!r}: r_t must be strictly increasing")
+        raise ValueError(f"{what}: r_t must be strictly increasing")
     if np.any(h < 0):
-        raise ValueError(f"parameter burr_table = {path!r}: burr heights must be >= 0")
+        raise ValueError(f"{what}: burr heights must be >= 0")
     return r, h
+
+
+def parse_burr_profile(value: str) -> tuple[np.ndarray, np.ndarray]:
+    """The burr profile of the String parameter ``burr_profile``: rows ``r_t h`` (metres)
+    separated by ``;``. ValueError naming ``burr_profile`` and the row."""
+    rows = []
+    for i, row in enumerate((r.split() for r in value.split(";")), start=1):
+        if not row:
+            continue
+        if len(row) != 2:
+            raise ValueError(f"parameter burr_profile: row {i} has {len(row)} numbers, "
+                             "expected 2 (r_t h)")
+        try:
+            rows.append([float(w) for w in row])
+        except ValueError:
+            raise ValueError(f"parameter burr_profile: row {i} is not numeric: "
+                             f"{' '.join(row)!r}") from None
+    if len(rows) < 2:
+        raise ValueError("parameter burr_profile: needs at least 2 rows (r_t h)")
+    return _profile(rows, "parameter burr_profile")
 
 
 @dataclass(frozen=True)
@@ -110,9 +136,10 @@ def setup(p: ProcessParams | None = None) -> ProcessSetup:
     p = ProcessParams() if p is None else p
     validate(p)
     e = _edge.of(p)
-    if p.burr_table:
-        r, h = load_burr_table(p.burr_table)
-        return ProcessSetup(p, e, tuple(r), tuple(h), True)
+    if p.burr_table or p.burr_profile:
+        r, h = load_burr_table(p.burr_table) if p.burr_table else \
+            parse_burr_profile(p.burr_profile)
+        return ProcessSetup(p, e, tuple(float(v) for v in r), tuple(float(v) for v in h), True)
     bounds = (p.burr_start, *section_ends(p))
     return ProcessSetup(p, e, bounds, tuple(section_heights(p)), False)
 
@@ -291,6 +318,16 @@ def force_jacobians(m: ProcessSetup, x1: float, x2: float, v1: float, v2: float)
     if e.kind == _edge.STRAIGHT:
         Hn00 = Hn01 = Hn11 = Ht00 = Ht01 = Ht11 = 0.0
         dn00 = dn01 = dn10 = dn11 = dt00 = dt01 = dt10 = dt11 = 0.0
+    elif e.kind == _edge.CONTOUR:
+        # curvature k, g = 1 / (1 - k r_n): H_n = dn/dx = -k g t t^T, dt/dx = k g n t^T,
+        # H_t = k g^2 (t n^T + n t^T) (readme, "Contour")
+        k = _contour.locate(e.contour, x1, x2)[6]
+        g = 1.0 / (1.0 - k * r_n)
+        a, b = k * g, k * g * g
+        Hn00, Hn01, Hn11 = -a * t1 * t1, -a * t1 * t2, -a * t2 * t2
+        Ht00, Ht01, Ht11 = b * 2.0 * t1 * n1, b * (t1 * n2 + n1 * t2), b * 2.0 * t2 * n2
+        dn00, dn01, dn10, dn11 = Hn00, Hn01, Hn01, Hn11
+        dt00, dt01, dt10, dt11 = a * n1 * t1, a * n1 * t2, a * n2 * t1, a * n2 * t2
     else:
         rho = math.hypot(x1 - e.c1, x2 - e.c2)
         Hn00, Hn01, Hn11 = -t1 * t1 / rho, -t1 * t2 / rho, -t2 * t2 / rho

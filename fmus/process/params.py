@@ -21,8 +21,10 @@ class ProcessParams:
     """Parameters of the process FMU (SI units). See ``readme.md`` for the reasoning."""
 
     # -- edge geometry (edge.py)
-    edge_kind: int = param(0, "1", "edge shape: 0 straight edge x1 = L, 1 circular arc",
-                           source="paper section 4 (straight edge); arc added here", lo=0, hi=1)
+    edge_kind: int = param(0, "1", "edge shape: 0 straight edge x1 = L, 1 circular arc, "
+                                   "2 contour (the table edge)",
+                           source="paper section 4 (straight edge); arc and contour added here",
+                           lo=0, hi=2)
     L: float = param(0.85, "m", "straight edge position x1 = L",
                      source="paper section 4: L = 0.85 m")
     c1: float = param(1.05, "m", "arc centre, world x1",
@@ -77,6 +79,17 @@ class ProcessParams:
     burr_table: str = dataclasses.field(default="", metadata=dict(
         doc="path of a CSV file of (r_t [m], burr height [m]) rows replacing the burr "
             "sections; empty = use the sections"))
+    #: the contour of edge_kind = 2 as its table (fmus/process/contour.py): a String
+    #: parameter, so that the curve travels with the system file to every host
+    edge: str = dataclasses.field(default="", metadata=dict(
+        doc="the contour of edge_kind = 2 as its table: 'left' or 'right' (the side of the "
+            "material along the direction of travel), then '; line x0 y0 x1 y1' and "
+            "'; arc cx cy R a0 phi' rows in metres and radians, in the order of travel"))
+    #: the burr profile as a table in the value itself (no file): 's h; s h; ...'
+    burr_profile: str = dataclasses.field(default="", metadata=dict(
+        doc="burr profile as a table in the value: 'r_t h; r_t h; ...' rows in metres "
+            "(r_t increasing, h >= 0, linear between rows, 0 outside) replacing the burr "
+            "sections; empty = use the sections"))
 
 
 def section_ends(p: ProcessParams) -> list[float]:
@@ -104,3 +117,9 @@ def validate(p: ProcessParams) -> None:
         prev_name, prev = f"section_end_{i}", end
     if not isinstance(p.burr_table, str):
         raise ValueError(f"parameter burr_table = {p.burr_table!r} must be a file path string")
+    for name in ("edge", "burr_profile"):
+        if not isinstance(getattr(p, name), str):
+            raise ValueError(f"parameter {name} = {getattr(p, name)!r} must be a string")
+    if p.burr_table and p.burr_profile:
+        raise ValueError("parameters burr_table and burr_profile are both set: give the burr "
+                         "profile once")

@@ -3,7 +3,7 @@
 tool is a function of the tool's position and velocity at the same instant."""
 from __future__ import annotations
 
-from pythonfmu import Fmi2Causality, Fmi2Variability, String
+import dataclasses
 
 from ..slavebase import DeburrSlave, alone
 from ..startpose import INPUTS as _STARTS
@@ -21,15 +21,12 @@ class Process(DeburrSlave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.add_params(ProcessParams)
-        self.p["burr_table"] = ""
-        self.register_variable(String(
-            "burr_table", causality=Fmi2Causality.parameter, variability=Fmi2Variability.fixed,
-            description="CSV file of (r_t [m], burr height [m]) rows replacing the burr "
-                        "sections (absolute, or relative to the host's working folder); "
-                        "empty = use the sections",
-            getter=lambda: self.p["burr_table"],
-            setter=lambda v: self._set_param("burr_table", v)))
-        self.fmi_units["burr_table"] = ""
+        self.add_string("burr_table", "CSV file of (r_t [m], burr height [m]) rows replacing "
+                        "the burr sections (absolute, or relative to the host's working "
+                        "folder); empty = use the sections")
+        fields = {f.name: f for f in dataclasses.fields(ProcessParams)}
+        for name in ("edge", "burr_profile"):
+            self.add_string(name, fields[name].metadata["doc"])
         self._in = [n.split("[")[0] for n, _, _ in model.INPUTS]
         start = _STARTS["Process"]        # the cell's start pose (fmus/startpose.py)
         self.add_real("x_tip", "input", "m", "tool tip position in the world frame", size=2,

@@ -37,7 +37,10 @@ def test_the_nominal_arm_is_the_plant_record_field_by_field():
 
 
 def test_every_field_is_typed_documented_and_sourced():
-    assert fields(ControllerParams) == list(dataclasses.fields(ControllerParams))
+    # every field but the String edge (the contour's table, a text without a unit)
+    assert [f.name for f in dataclasses.fields(ControllerParams)
+            if f not in fields(ControllerParams)] == ["edge"]
+    assert isinstance(ControllerParams().edge, str)
     for f in fields(ControllerParams):
         assert f.type in ("float", "int"), f.name
         assert type(f.default).__name__ == f.type, f.name

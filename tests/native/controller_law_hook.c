@@ -14,6 +14,7 @@ static void take(double *dst, const double **src, int n)
 
 static void unflatten_constants(LawConstants *c, const double *f)
 {
+    memset(c, 0, sizeof *c);                /* no contour: the edges of kind 0 and 1 */
     memcpy(&c->arm, f, sizeof c->arm);      /* 53 doubles, no padding (twolink.h) */
     f += sizeof c->arm / sizeof(double);
     c->l1 = *f++; c->l2 = *f++; c->phi11 = *f++; c->phi12 = *f++; c->phi21 = *f++;
@@ -60,7 +61,9 @@ int hook_design(const double *p, double *out, char *msg, int len)
     static Design d;
     const LawConstants *c = &d.law;
     double head[17];
-    int rc = ctl_design(p, &d, msg, (size_t)len);
+    int rc;
+    ctl_design_free(&d);
+    rc = ctl_design(p, "", &d, msg, (size_t)len);
     if (rc) return rc;
     put(&out, d.theta0, 6);
     put(&out, d.calc, 5);

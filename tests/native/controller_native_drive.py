@@ -21,7 +21,7 @@ FOLDER = native.role_folder("controller")
 N_STATE, N_IN, N_OUT = 21, 17, 28
 #: the FMU's SourceFiles but the FMI layer (the role's, then the shared ones)
 C_FILES = ("model.c", "design.c", "arm.c", "law.c", "linalg.c", "eigen.c", "twolink.c",
-           "params.c")
+           "contour.c", "params.c")
 #: what hook_design writes: name -> shape, in order
 DESIGN_LAYOUT = (("theta0", (6,)), ("calc", (5,)), ("max_real_nominal", ()),
                  ("q_design", (2,)), ("A0", (8, 8)), ("B0", (8, 2)), ("S", (10, 10)),
@@ -114,7 +114,8 @@ T = 1.0 / 300.0
 
 
 def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0,
-          times: np.ndarray | None = None, h: float | None = None):
+          times: np.ndarray | None = None, h: float | None = None,
+          strings: dict | None = None):
     """Start at ``times[0]`` with the inputs ``u[0]``, then per row k: set ``u[k]``, read the
     outputs (the torque a host sees at that communication point), step from ``times[k]`` by
     h (if given, else to ``times[k + 1]``). Without times: the grid t0 + k T, steps of T
@@ -124,18 +125,19 @@ def drive(fmu, u: np.ndarray, params: dict | None = None, t0: float = 0.0,
         h = float((params or {}).get("T", T))
         times = t0 + np.arange(len(u) + 1) * h
     return native_drive.drive(fmu, u, times[:len(u) + 1], INPUTS, OUTPUTS, params=params,
-                              h=h, initial=None, before=True, after=False, extra=CALCULATED)
+                              h=h, initial=None, before=True, after=False, extra=CALCULATED,
+                              strings=strings)
 
 
 def random_inputs(rng: np.random.Generator, n: int, l1: float = 0.6, l2: float = 0.6,
-                  x1: float = 0.85) -> np.ndarray:
-    """n rows of the 17 inputs: the tool near the edge x1 (rigid inverse kinematics), joint
-    rates, deflections and their rates of the size a run shows, contact and cutting forces,
-    and a desired trajectory along the edge."""
+                  x1: float = 0.85, near=None) -> np.ndarray:
+    """n rows of the 17 inputs: the tool near the edge x1 (rigid inverse kinematics), or near
+    the point ``near(rng)`` gives, joint rates, deflections and their rates of the size a run
+    shows, contact and cutting forces, and a desired trajectory along the edge."""
     rows = []
     for _ in range(n):
-        q = kinematics.inverse_kinematics(l1, l2, [x1 + rng.normal(0.0, 0.01),
-                                                   rng.uniform(-0.1, 0.1)])
+        x = near(rng) if near else [x1 + rng.normal(0.0, 0.01), rng.uniform(-0.1, 0.1)]
+        q = kinematics.inverse_kinematics(l1, l2, x)
         rows.append([*q, *rng.normal(0.0, 0.5, 2), *rng.normal(0.0, 0.01, 4),
                      *rng.normal(0.0, 0.3, 4), rng.uniform(0.0, 4.0), rng.uniform(0.0, 2.0),
                      rng.uniform(-0.1, 0.1), rng.normal(0.0, 0.02), rng.normal(0.0, 0.1)])

@@ -121,6 +121,26 @@ def arc_table(n: int = 400, h: float = 1e-3, c=(1.05, 0.0), R: float = 0.2) -> n
     return np.c_[x1, x2, v1, v2, rt[:, 4]]
 
 
+#: a contour of lines, an outside and an inside fillet (tests/process/test_contour.py)
+CONTOUR = ("right; line 0.85 -0.2 0.85 0.03; arc 0.87 0.03 0.02 3.141592653589793 "
+           "-1.5707963267948966; line 0.87 0.05 0.95 0.05; arc 0.95 0.08 0.03 "
+           "-1.5707963267948966 1.5707963267948966")
+
+
+def contour_table(n: int = 400, h: float = 1e-3) -> np.ndarray:
+    """The straight edge's motion along :data:`CONTOUR`: r_t from 0.1 m before its start to
+    0.05 m after its end (where its first and last segments go on), through both fillets;
+    the world position from (r_n, r_t) (edge.point), the velocity by central differences."""
+    from fmus.process import contour, edge
+    e = edge.Edge(kind=2, contour=contour.parse(CONTOUR))
+    rt = straight_table(n, h, L=0.0)
+    span = e.contour.length + 0.05
+    r_n, r_t = rt[:, 0], 0.1 + (rt[:, 1] + 0.12) / 0.24 * span - 0.12
+    x = np.array([edge.point(e, a, b) for a, b in zip(r_n, r_t)])
+    v = np.gradient(x, h, axis=0)
+    return np.c_[x, v, rt[:, 4]]
+
+
 def rel_diff(a: np.ndarray, b: np.ndarray) -> float:
     """max |a - b| / max(|a|, |b|) over all entries (0 where both are 0)."""
     d = np.abs(a - b)

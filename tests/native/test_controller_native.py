@@ -319,6 +319,26 @@ def test_random_inputs(py_fmu, c_fmu, params, t0):
     np.testing.assert_allclose(c_c, c_py, rtol=DESIGN_RTOL)
 
 
+def test_random_inputs_on_a_contour(py_fmu, c_fmu):
+    """The contour edge (lines, an outside and an inside fillet; its table a String
+    parameter): the tool anywhere along it, the design's workspace on it."""
+    from native_drive import CONTOUR
+    from fmus.process import contour, edge
+    e = edge.Edge(kind=2, contour=contour.parse(CONTOUR))
+
+    def near(rng):
+        return edge.point(e, rng.normal(0.0, 2e-3), rng.uniform(0.0, e.contour.length))
+    u = cd.random_inputs(np.random.default_rng(27), 200, near=near)
+    params = {"edge_kind": 2, "ws_r_t_lo": 0.05, "ws_r_t_hi": 0.3}
+    c_py, y_py = cd.drive(py_fmu, u, params, strings={"edge": CONTOUR})
+    c_c, y_c = cd.drive(c_fmu, u, params, strings={"edge": CONTOUR})
+    assert np.all(np.isfinite(y_c))
+    assert np.max(_columns_rel(y_c, y_py)) <= OUTPUT_RTOL
+    np.testing.assert_allclose(c_c, c_py, rtol=DESIGN_RTOL)
+    r_t = y_py[:, cd.OUTPUTS.index("r_t")]
+    assert r_t.min() < 0.1 and r_t.max() > 0.2              # on the lines and the fillets
+
+
 def _errors(fmu, name, params=None, t0=0.0, h=cd.T, u=None, after=None) -> list[str]:
     """The errors an FMU logs when it starts at t0 with the parameters and inputs u and
     takes one step of h (with the inputs ``after`` set and the torque read before it)."""

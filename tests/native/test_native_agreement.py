@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from native_drive import arc_table, rel_diff, run, straight_table, write_table
+from native_drive import (CONTOUR, arc_table, contour_table, rel_diff, run, straight_table,
+                          write_table)
 
 H = 1e-3
 RTOL = 1e-12
@@ -49,6 +50,18 @@ def test_arc_edge(python_fmu, native_fmu):
     assert _col(names, y, "r_t").min() < -0.11 and _col(names, y, "r_t").max() > 0.11
 
 
+def test_contour_edge_and_burr_profile(python_fmu, native_fmu):
+    """A contour (lines, an outside and an inside fillet) with the burr profile as a table
+    in the String parameter: bit for bit, through both fillets and beyond both ends."""
+    strings = {"edge": CONTOUR, "burr_profile": "-0.1 0.0; 0.0 1e-3; 0.2 2.5e-3; 0.4 0.0"}
+    names, y = _compare(python_fmu, native_fmu, contour_table(), params={"edge_kind": 2},
+                        strings=strings)
+    assert 0.2 < _col(names, y, "in_contact").mean() < 0.9
+    r_t = _col(names, y, "r_t")
+    assert r_t.min() < 0.0 and r_t.max() > 0.13 + 0.025 * np.pi + 0.08
+    assert len(np.unique(_col(names, y, "burr_height"))) > 50
+
+
 def test_other_sections_and_parameters(python_fmu, native_fmu):
     params = {"n_sections": 2, "burr_start": -0.05, "section_end_1": 0.01,
               "section_end_2": 0.05, "burr_height_1": 1.5e-3, "burr_height_2": 0.3e-3,
@@ -67,7 +80,7 @@ def test_burr_table(python_fmu, native_fmu, tmp_path):
 
 @pytest.mark.parametrize("bad, name", [
     ({"k_e": -1.0}, "k_e"), ({"R": 0.0}, "R"), ({"n_sections": 2.5}, "n_sections"),
-    ({"edge_kind": 2.0}, "edge_kind"), ({"section_end_2": -0.05}, "section_end_2"),
+    ({"edge_kind": 3.0}, "edge_kind"), ({"section_end_2": -0.05}, "section_end_2"),
     ({"v_reg": float("nan")}, "v_reg"),
 ])
 def test_invalid_parameter_is_refused_naming_it(python_fmu, native_fmu, bad, name):
@@ -96,6 +109,21 @@ def test_bad_burr_table_is_refused(python_fmu, native_fmu, tmp_path, content, wh
             for fmu in (python_fmu, native_fmu)}
     for m in msgs.values():
         assert "burr_table" in m and what in m, msgs
+    assert msgs["Process"].split("invalid parameters: ")[1] == \
+        msgs["ProcessNative"].split("invalid parameters: ")[1]
+
+
+@pytest.mark.parametrize("table, what", [
+    ("", "starts with the side"), ("left; line 0 0 1 x", "'x' is not a number"),
+    ("right; line 0.85 -0.1 0.85 0.05; line 0.85 0.05 0.95 0.05", "a corner of -90 deg"),
+    ("left; line 0 0 1 0; line 1.1 0 2 0; arc 0 0 0.1 0 7",
+     "starts 0.1 m from where segment 1 ends"),
+])
+def test_bad_contour_is_refused_with_the_same_words(python_fmu, native_fmu, table, what):
+    msgs = {fmu.stem: _init_error(fmu, reals={"edge_kind": 2.0}, strings={"edge": table})
+            for fmu in (python_fmu, native_fmu)}
+    for m in msgs.values():
+        assert "parameter edge" in m and what in m, msgs
     assert msgs["Process"].split("invalid parameters: ")[1] == \
         msgs["ProcessNative"].split("invalid parameters: ")[1]
 

@@ -70,6 +70,11 @@ enum { CALC_MARGIN = 0, CALC_VARIATION, CALC_RATIO, CALC_MAX_REAL, CALC_MAX_RHO 
 #define VR_INPUT_TAIL 91
 #define N_INPUTS_TAIL 4
 
+/* the String parameter: the contour's table (edge_kind = 2, fmus/process/contour.py),
+ * declared after every other variable */
+#define VR_STRING0 95
+#define N_STRINGS 1
+
 /* outputs (Real, discrete), fmus/controller/law.py OUTPUTS element by element */
 #define VR_OUTPUT0 63
 #define N_OUTPUTS 28

@@ -18,12 +18,11 @@
 #define NZ 10                   /* zeta = [eta; tau_f] */
 #define N_WS 21                 /* design workspace points (kinematics.workspace_configurations) */
 
-static const char *const SWITCH_NAMES[6] = {
-    "fast_enabled", "adaptive_enabled", "deflected_kinematics", "compute_delay", "edge_kind",
-    "nom_gravity"};
-static const int SWITCH_VR[6] = {
+static const char *const SWITCH_NAMES[5] = {
+    "fast_enabled", "adaptive_enabled", "deflected_kinematics", "compute_delay", "nom_gravity"};
+static const int SWITCH_VR[5] = {
     VR_FAST_ENABLED, VR_ADAPTIVE_ENABLED, VR_DEFLECTED_KINEMATICS, VR_COMPUTE_DELAY,
-    VR_EDGE_KIND, VR_NOM_GRAVITY};
+    VR_NOM_GRAVITY};
 
 /* the plant record's strain-gauge thicknesses (fmus/plant/params.py defaults), which the
  * nominal record keeps: plant validate requires them smaller than the link lengths */
@@ -39,6 +38,14 @@ int ctl_validate(const double p[N_PARAMS], char *msg, size_t len)
         if (x != 0.0 && x != 1.0) {
             fmu_repr(x, v, sizeof v);
             fmu_say(msg, len, "parameter %s = %s must be 0 or 1", SWITCH_NAMES[i], v);
+            return 1;
+        }
+    }
+    {
+        double x = p[VR_EDGE_KIND];
+        if (x != 0.0 && x != 1.0 && x != 2.0) {
+            fmu_repr(x, v, sizeof v);
+            fmu_say(msg, len, "parameter edge_kind = %s must be 0, 1 or 2", v);
             return 1;
         }
     }
@@ -90,6 +97,11 @@ static int workspace_point(const double p[N_PARAMS], const EdgeGeometry *e, doub
     if (e->kind == 0) {
         x0 = e->L + 0.0;
         x1 = rt;
+    } else if (e->kind == 2) {            /* edge.point(edge, 0.0, rt) */
+        double o[7];
+        contour_at(&e->contour, rt, o);
+        x0 = o[0] + 0.0 * o[4];
+        x1 = o[1] + 0.0 * o[5];
     } else {
         double rho = e->R - 0.0, phi = rt / e->R;
         x0 = e->c1 - rho * cos(phi);
@@ -228,7 +240,13 @@ static void zoh_scalar(double gain, double sigma, double T, double *a, double *b
 
 #define FAIL(text) do { fmu_say(msg, len, "%s", text); return 1; } while (0)
 
-int ctl_design(const double p[N_PARAMS], Design *d, char *msg, size_t len)
+void ctl_design_free(Design *d)
+{
+    contour_free(&d->law.edge.contour);
+}
+
+int ctl_design(const double p[N_PARAMS], const char *edge_text, Design *d, char *msg,
+               size_t len)
 {
     ArmRecord rec;
     NominalArm arm;
@@ -250,8 +268,14 @@ int ctl_design(const double p[N_PARAMS], Design *d, char *msg, size_t len)
     rec.m_p = p[VR_NOM_M_P]; rec.J_p = p[VR_NOM_J_P]; rec.zeta = p[VR_NOM_ZETA];
     rec.J_m1 = p[VR_NOM_J_M1]; rec.J_m2 = p[VR_NOM_J_M2]; rec.gravity = p[VR_NOM_GRAVITY] != 0.0;
     if (ctl_arm_build(&rec, &arm, msg, len)) return 1;
+    memset(&edge, 0, sizeof edge);
     edge.kind = (int)p[VR_EDGE_KIND];
     edge.L = p[VR_L]; edge.c1 = p[VR_C1]; edge.c2 = p[VR_C2]; edge.R = p[VR_R];
+    if (edge.kind == 2 && contour_parse(edge_text ? edge_text : "", "edge", &edge.contour,
+                                        msg, len))
+        return 1;
+    /* the design owns the contour from here: every later failure frees it */
+    lc->edge = edge;
     rigid_parameters(p, d->theta0);
     for (i = 0; i < NF; i++)
         for (j = 0; j < NF; j++) Kf[i * NF + j] = arm.K[2 + i][2 + j];

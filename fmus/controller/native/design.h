@@ -27,7 +27,9 @@ typedef struct {
 
 /* design.validate, in its order, with its messages. 0: valid. */
 int ctl_validate(const double p[N_PARAMS], char *msg, size_t len);
-/* design.design: validate, then design. 0: ok; else a message in msg. */
-int ctl_design(const double p[N_PARAMS], Design *d, char *msg, size_t len);
+/* design.design: validate, then design (edge: the contour's table, for edge_kind = 2). 0:
+ * ok (d owns the parsed contour: ctl_design_free); else a message in msg. */
+int ctl_design(const double p[N_PARAMS], const char *edge, Design *d, char *msg, size_t len);
+void ctl_design_free(Design *d);
 
 #endif

@@ -21,6 +21,14 @@ void ctl_edge_local(const EdgeGeometry *e, double x1, double x2, double o[10])
         o[0] = x1 - e->L; o[1] = x2;
         o[2] = 1.0; o[3] = 0.0; o[4] = 0.0; o[5] = 1.0;
         o[6] = 1.0; o[7] = 0.0; o[8] = 0.0; o[9] = 1.0;
+    } else if (e->kind == 2) {
+        /* grad r_n = n, grad r_t = g t, g = 1 / (1 - k r_n) */
+        double c[7], g;
+        contour_locate(&e->contour, x1, x2, c);
+        g = 1.0 / (1.0 - c[6] * c[0]);
+        o[0] = c[0]; o[1] = c[1];
+        o[2] = c[2]; o[3] = c[3]; o[4] = g * c[4]; o[5] = g * c[5];
+        o[6] = c[2]; o[7] = c[3]; o[8] = c[4]; o[9] = c[5];
     } else {
         double R = e->R, d1 = x1 - e->c1, d2 = x2 - e->c2;
         double rho2 = d1 * d1 + d2 * d2, rho = sqrt(rho2), hyp = ctl_hypot(d1, d2);
@@ -35,6 +43,18 @@ void ctl_edge_jacobian_rate(const EdgeGeometry *e, double x1, double x2, double 
 {
     if (e->kind == 0) {
         o[0] = o[1] = o[2] = o[3] = 0.0;
+    } else if (e->kind == 2) {
+        /* dn/dt = -k g t (t.v), d(g t)/dt = k g^2 (t (n.v) + n (t.v)) */
+        double c[7], g, tv, nv, a, b;
+        contour_locate(&e->contour, x1, x2, c);
+        g = 1.0 / (1.0 - c[6] * c[0]);
+        tv = c[4] * v1 + c[5] * v2;
+        nv = c[2] * v1 + c[3] * v2;
+        a = -c[6] * g * tv;
+        b = c[6] * g * g;
+        o[0] = a * c[4]; o[1] = a * c[5];
+        o[2] = b * (c[4] * nv + c[2] * tv);
+        o[3] = b * (c[5] * nv + c[3] * tv);
     } else {
         double R = e->R, d1 = x1 - e->c1, d2 = x2 - e->c2;
         double rho2 = d1 * d1 + d2 * d2, rho = sqrt(rho2);

@@ -4,6 +4,7 @@
 #ifndef DEBURR_CONTROLLER_LAW_H
 #define DEBURR_CONTROLLER_LAW_H
 
+#include "contour.h"
 #include "twolink.h"
 
 #define CTL_N_THETA 6
@@ -16,8 +17,9 @@
 
 /* fmus/process/edge.py Edge */
 typedef struct {
-    int kind;               /* 0 straight x1 = L, 1 arc (c1, c2), R */
+    int kind;               /* 0 straight x1 = L, 1 arc (c1, c2), R, 2 the contour */
     double L, c1, c2, R;
+    Contour contour;        /* kind 2: the parsed table (owned by the design) */
 } EdgeGeometry;
 
 /* fmus/controller/scalar.py ScalarConstants, in its field order */

@@ -78,8 +78,8 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
      "inverse-kinematics branch for the design points: 1 = q2 > 0, -1 = q2 < 0",
      1.0, 1, 0, 1, 0, -1.0, 1.0, "-1", "1"},
     {"edge_kind", "1",
-     "edge shape: 0 straight edge x1 = L, 1 circular arc",
-     0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
+     "edge shape: 0 straight edge x1 = L, 1 circular arc, 2 contour (the table edge)",
+     0.0, 1, 0, 1, 0, 0.0, 2.0, "0", "2"},
     {"L", "m",
      "straight edge position x1 = L",
      0.85, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
@@ -155,20 +155,28 @@ const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
     "theta_hat2", "theta_hat2", "theta_hat2", "theta_hat2", "theta_hat2", "theta_hat2",
     "s", "e_t", "e_f", "f_mn", "f_mt", "r_n", "r_t", "dr_n", "dr_t", "eta_norm"};
 
+const char *const MODEL_STRING_NAMES[N_STRINGS] = {"edge"};
+
 int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], char *msg,
                 size_t len)
 {
-    (void)s;
     memcpy(m->p, p, sizeof m->p);
-    return ctl_design(p, &m->d, msg, len);
+    if (ctl_design(p, s[0], &m->d, msg, len)) {
+        ctl_design_free(&m->d);
+        return 1;
+    }
+    return 0;
 }
 
-void model_release(ModelSetup *m) { (void)m; }
+void model_release(ModelSetup *m)
+{
+    ctl_design_free(&m->d);
+}
 
 int model_copy(ModelSetup *dst, const ModelSetup *src)
 {
     memcpy(dst, src, sizeof *dst);
-    return 0;
+    return contour_copy(&dst->d.law.edge.contour, &src->d.law.edge.contour);
 }
 
 void model_calculated(const ModelSetup *m, double c[N_CALCULATED])

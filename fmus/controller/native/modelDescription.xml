@@ -3,6 +3,7 @@
   <CoSimulation modelIdentifier="ControllerNative" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
     <SourceFiles>
       <File name="model.c" />
+      <File name="contour.c" />
       <File name="design.c" />
       <File name="arm.c" />
       <File name="law.c" />
@@ -144,7 +145,7 @@
     <ScalarVariable name="elbow" valueReference="20" description="inverse-kinematics branch for the design points: 1 = q2 &gt; 0, -1 = q2 &lt; 0 [source: chosen]" causality="parameter" variability="fixed">
       <Real start="1.0" />
     </ScalarVariable>
-    <ScalarVariable name="edge_kind" valueReference="21" description="edge shape: 0 straight edge x1 = L, 1 circular arc [source: as the process FMU]" causality="parameter" variability="fixed">
+    <ScalarVariable name="edge_kind" valueReference="21" description="edge shape: 0 straight edge x1 = L, 1 circular arc, 2 contour (the table edge) [source: as the process FMU]" causality="parameter" variability="fixed">
       <Real start="0.0" />
     </ScalarVariable>
     <ScalarVariable name="L" valueReference="22" description="straight edge position x1 = L [source: paper section 4: L = 0.85 m]" causality="parameter" variability="fixed">
@@ -365,6 +366,9 @@
     </ScalarVariable>
     <ScalarVariable name="v_tip[2]" valueReference="94" description="measured tool tip velocity, world frame (the plant's v_tip; not used by this law)" causality="input" variability="discrete">
       <Real start="0.0" unit="m/s" />
+    </ScalarVariable>
+    <ScalarVariable name="edge" valueReference="95" description="the contour of edge_kind = 2 as its table, the process's parameter edge (fmus/process/contour.py)" causality="parameter" variability="fixed">
+      <String start="" />
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

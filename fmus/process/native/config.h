@@ -21,22 +21,26 @@ enum {
     N_PARAMS                                   /* = 22 */
 };
 
-/* the one String parameter: path of the burr CSV table ('' = use the sections) */
+/* the String parameters: the path of the burr CSV table ('' = use the sections), the
+ * contour's table (edge_kind = 2, fmus/process/contour.py), the burr profile as a table */
 #define VR_BURR_TABLE 22
+#define VR_EDGE 23
+#define VR_BURR_PROFILE 24
 #define VR_STRING0 VR_BURR_TABLE
-#define N_STRINGS 1
+#define N_STRINGS 3
+enum { STR_BURR_TABLE = 0, STR_EDGE, STR_BURR_PROFILE };
 
 /* inputs (Real): x_tip[1], x_tip[2], v_tip[1], v_tip[2] (continuous) from VR_INPUT0; then
  * t_x (discrete, the time of that tool state), declared after the outputs: VR_INPUT_TAIL */
-#define VR_INPUT0 23
+#define VR_INPUT0 25
 enum { IN_X1 = 0, IN_X2, IN_V1, IN_V2, IN_T_X, N_INPUTS };
-#define VR_INPUT_TAIL 49
+#define VR_INPUT_TAIL 51
 #define N_INPUTS_TAIL 1
 
 /* outputs (Real, continuous), in this order from VR_OUTPUT0; then t_s (discrete, the time
  * of the tool state every other output is computed from: the input t_x), declared last:
  * VR_OUTPUT_TAIL */
-#define VR_OUTPUT0 27
+#define VR_OUTPUT0 29
 enum {
     OUT_F_TIP_1 = 0, OUT_F_TIP_2, OUT_LAMBDA, OUT_F_T, OUT_R_N, OUT_R_T, OUT_DR_N, OUT_DR_T,
     OUT_BURR_HEIGHT, OUT_CHAMFER_DEPTH, OUT_MRR, OUT_REMOVED_VOLUME, OUT_B1, OUT_IN_CONTACT,
@@ -45,10 +49,10 @@ enum {
     OUT_T_S = 22,
     N_OUTPUTS = 23
 };
-#define VR_OUTPUT_TAIL 50
+#define VR_OUTPUT_TAIL 52
 #define N_OUTPUTS_TAIL 1
 
-#define N_VR (VR_OUTPUT_TAIL + N_OUTPUTS_TAIL) /* = 51 */
+#define N_VR (VR_OUTPUT_TAIL + N_OUTPUTS_TAIL) /* = 53 */
 
 /* the outputs are direct functions of the inputs (the contact force) */
 #define MODEL_FEEDTHROUGH 1

@@ -29,8 +29,9 @@
 /* model.py ProcessParams: name, unit, meaning, default, valid range (in declaration order,
  * which is the value-reference order and the order the checks run in). */
 const ParamInfo MODEL_PARAMS[N_PARAMS] = {
-    {"edge_kind", "1", "edge shape: 0 straight edge x1 = L, 1 circular arc",
-     0.0, 1, 0, 1, 0, 0.0, 1.0, "0", "1"},
+    {"edge_kind", "1", "edge shape: 0 straight edge x1 = L, 1 circular arc, 2 contour (the "
+     "table edge)",
+     0.0, 1, 0, 1, 0, 0.0, 2.0, "0", "2"},
     {"L", "m", "straight edge position x1 = L",
      0.85, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
     {"c1", "m", "arc centre, world x1",
@@ -193,12 +194,107 @@ static int read_line(FILE *f, char **buf, size_t *cap)
     return 1;
 }
 
+/* model._profile: the rows (r_t, h) of a burr profile, checked; 0: ok */
+static int check_profile(const double *r, const double *h, size_t n, const char *what,
+                         char *msg, size_t len)
+{
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (!isfinite(r[i]) || !isfinite(h[i])) {
+            fmu_say(msg, len, "%s: values must be finite", what);
+            return 1;
+        }
+    for (i = 0; i + 1 < n; i++)
+        if (!(r[i + 1] - r[i] > 0)) {
+            fmu_say(msg, len, "%s: r_t must be strictly increasing", what);
+            return 1;
+        }
+    for (i = 0; i < n; i++)
+        if (h[i] < 0) {
+            fmu_say(msg, len, "%s: burr heights must be >= 0", what);
+            return 1;
+        }
+    return 0;
+}
+
+/* model.parse_burr_profile: rows 'r_t h' separated by ';' (the String burr_profile) */
+static int parse_profile(const char *text, double **r_out, double **h_out, size_t *n_out,
+                         char *msg, size_t len)
+{
+    const char *p = text;
+    size_t n = 0, cap = 0;
+    double *r = NULL, *h = NULL;
+    int row = 0, status = 1;
+    *r_out = *h_out = NULL;
+    *n_out = 0;
+    for (;;) {
+        const char *end = strchr(p, ';');
+        size_t k = end ? (size_t)(end - p) : strlen(p);
+        char buf[256], *w[3], *q;
+        int nw = 0, toolong = k >= sizeof buf;
+        row++;
+        if (toolong) k = sizeof buf - 1;
+        memcpy(buf, p, k);
+        buf[k] = '\0';
+        for (q = buf; *q;) {
+            while (*q && is_space((unsigned char)*q)) q++;
+            if (!*q) break;
+            if (nw < 3) w[nw] = q;
+            nw++;
+            while (*q && !is_space((unsigned char)*q)) q++;
+            if (*q) *q++ = '\0';
+        }
+        if (nw > 0) {
+            double a, b;
+            if (nw != 2 || toolong) {
+                fmu_say(msg, len, "parameter burr_profile: row %d has %d numbers, expected 2 "
+                        "(r_t h)", row, nw);
+                goto done;
+            }
+            if (!parse_number(w[0], &a) || !parse_number(w[1], &b)) {
+                fmu_say(msg, len, "parameter burr_profile: row %d is not numeric: '%s %s'",
+                        row, w[0], w[1]);
+                goto done;
+            }
+            if (n == cap) {
+                size_t nc = cap ? 2 * cap : 16;
+                double *nr = (double *)realloc(r, nc * sizeof *r), *nh;
+                if (nr == NULL) { fmu_say(msg, len, "out of memory"); goto done; }
+                r = nr;
+                nh = (double *)realloc(h, nc * sizeof *h);
+                if (nh == NULL) { fmu_say(msg, len, "out of memory"); goto done; }
+                h = nh;
+                cap = nc;
+            }
+            r[n] = a;
+            h[n] = b;
+            n++;
+        }
+        if (!end) break;
+        p = end + 1;
+    }
+    if (n < 2) {
+        fmu_say(msg, len, "parameter burr_profile: needs at least 2 rows (r_t h)");
+        goto done;
+    }
+    if (check_profile(r, h, n, "parameter burr_profile", msg, len)) goto done;
+    *r_out = r;
+    *h_out = h;
+    *n_out = n;
+    r = h = NULL;
+    status = 0;
+done:
+    free(r);
+    free(h);
+    return status;
+}
+
 int process_load_table(const char *path, double **r_out, double **h_out, size_t *n_out,
                        char *msg, size_t len)
 {
     FILE *f;
     char *line = NULL;
-    size_t cap = 0, n = 0, rcap = 0, i;
+    size_t cap = 0, n = 0, rcap = 0;
     double *r = NULL, *h = NULL;
     int lineno = 0, got, status = 1;
 
@@ -262,21 +358,11 @@ int process_load_table(const char *path, double **r_out, double **h_out, size_t 
         fmu_say(msg, len, "parameter burr_table = '%s': needs at least 2 rows (r_t, h)", path);
         goto done;
     }
-    for (i = 0; i < n; i++)
-        if (!isfinite(r[i]) || !isfinite(h[i])) {
-            fmu_say(msg, len, "parameter burr_table = '%s': values must be finite", path);
-            goto done;
-        }
-    for (i = 0; i + 1 < n; i++)
-        if (!(r[i + 1] - r[i] > 0)) {
-            fmu_say(msg, len, "parameter burr_table = '%s': r_t must be strictly increasing", path);
-            goto done;
-        }
-    for (i = 0; i < n; i++)
-        if (h[i] < 0) {
-            fmu_say(msg, len, "parameter burr_table = '%s': burr heights must be >= 0", path);
-            goto done;
-        }
+    {
+        char what[600];
+        snprintf(what, sizeof what, "parameter burr_table = '%s'", path);
+        if (check_profile(r, h, n, what, msg, len)) goto done;
+    }
     *r_out = r;
     *h_out = h;
     *n_out = n;
@@ -293,16 +379,30 @@ done:
 /* ------------------------------------------------------------------ setup (model.setup) */
 
 int process_setup(ModelSetup *m, const double p[N_PARAMS], const char *burr_table,
-                  char *msg, size_t len)
+                  const char *edge, const char *burr_profile, char *msg, size_t len)
 {
     int i, n;
+    int has_table = burr_table != NULL && burr_table[0] != '\0';
+    int has_profile = burr_profile != NULL && burr_profile[0] != '\0';
     memset(m, 0, sizeof *m);
     if (process_validate(p, msg, len)) return 1;
+    if (has_table && has_profile) {
+        fmu_say(msg, len, "parameters burr_table and burr_profile are both set: give the burr "
+                "profile once");
+        return 1;
+    }
     memcpy(m->p, p, sizeof m->p);
     m->edge_kind = (int)p[VR_EDGE_KIND];
-    if (burr_table != NULL && burr_table[0] != '\0') {
-        if (process_load_table(burr_table, &m->bounds, &m->heights, &m->n_bounds, msg, len))
+    if (m->edge_kind == 2 && contour_parse(edge ? edge : "", "edge", &m->contour, msg, len))
+        return 1;
+    if (has_table || has_profile) {
+        int bad = has_table
+            ? process_load_table(burr_table, &m->bounds, &m->heights, &m->n_bounds, msg, len)
+            : parse_profile(burr_profile, &m->bounds, &m->heights, &m->n_bounds, msg, len);
+        if (bad) {
+            contour_free(&m->contour);
             return 1;
+        }
         m->table = 1;
         return 0;
     }
@@ -325,12 +425,17 @@ void model_release(ModelSetup *m)
         free(m->bounds);
         free(m->heights);
     }
+    contour_free(&m->contour);
     memset(m, 0, sizeof *m);
 }
 
 int model_copy(ModelSetup *dst, const ModelSetup *src)
 {
     *dst = *src;
+    if (contour_copy(&dst->contour, &src->contour)) {
+        memset(dst, 0, sizeof *dst);
+        return -1;
+    }
     if (src->table) {
         size_t bytes = src->n_bounds * sizeof(double);
         dst->bounds = (double *)malloc(bytes);
@@ -338,6 +443,7 @@ int model_copy(ModelSetup *dst, const ModelSetup *src)
         if (dst->bounds == NULL || dst->heights == NULL) {
             free(dst->bounds);
             free(dst->heights);
+            contour_free(&dst->contour);
             memset(dst, 0, sizeof *dst);
             return -1;
         }
@@ -365,6 +471,13 @@ void process_curved_state(const ModelSetup *m, const double u[N_INPUTS],
         *r_n = u[IN_X1] - p[VR_L];
         *r_t = u[IN_X2];
         J00 = 1.0; J01 = 0.0; J10 = 0.0; J11 = 1.0;
+    } else if (m->edge_kind == 2) {             /* contour: grad r_n = n, grad r_t = g t */
+        double o[7], g;
+        contour_locate(&m->contour, u[IN_X1], u[IN_X2], o);
+        *r_n = o[0];
+        *r_t = o[1];
+        g = 1.0 / (1.0 - o[6] * o[0]);
+        J00 = o[2]; J01 = o[3]; J10 = g * o[4]; J11 = g * o[5];
     } else {                                    /* arc: workpiece = disc (c1, c2), R */
         double d1 = u[IN_X1] - p[VR_C1], d2 = u[IN_X2] - p[VR_C2], R = p[VR_R];
         double rho = process_hypot(d1, d2), rho2, rho_j;
@@ -387,6 +500,11 @@ static void frame(const ModelSetup *m, const double u[N_INPUTS], double n[2], do
     if (m->edge_kind == 0) {
         n[0] = 1.0; n[1] = 0.0;
         t[0] = 0.0; t[1] = 1.0;
+    } else if (m->edge_kind == 2) {
+        double o[7];
+        contour_locate(&m->contour, u[IN_X1], u[IN_X2], o);
+        n[0] = o[2]; n[1] = o[3];
+        t[0] = o[4]; t[1] = o[5];
     } else {
         double d1 = u[IN_X1] - m->p[VR_C1], d2 = u[IN_X2] - m->p[VR_C2];
         double rho = process_hypot(d1, d2);
@@ -503,6 +621,26 @@ static void force_jacobians(const ModelSetup *m, const double u[N_INPUTS], doubl
         E00 = 1.0; E01 = 0.0; E10 = 0.0; E11 = 1.0;
         Hn00 = Hn01 = Hn11 = Ht00 = Ht01 = Ht11 = 0.0;
         dn00 = dn01 = dn10 = dn11 = dt00 = dt01 = dt10 = dt11 = 0.0;
+    } else if (m->edge_kind == 2) {
+        /* model.force_jacobians: H_n = -k g t t^T, dt/dx = k g n t^T, H_t = k g^2 (t n^T + n t^T) */
+        double o[7], g, k, a, b;
+        contour_locate(&m->contour, u[IN_X1], u[IN_X2], o);
+        k = o[6];
+        g = 1.0 / (1.0 - k * r_n);
+        E00 = n[0]; E01 = n[1]; E10 = g * t[0]; E11 = g * t[1];
+        a = k * g;
+        b = k * g * g;
+        Hn00 = -a * t[0] * t[0];
+        Hn01 = -a * t[0] * t[1];
+        Hn11 = -a * t[1] * t[1];
+        Ht00 = b * 2.0 * t[0] * n[0];
+        Ht01 = b * (t[0] * n[1] + n[0] * t[1]);
+        Ht11 = b * 2.0 * t[1] * n[1];
+        dn00 = Hn00; dn01 = Hn01; dn10 = Hn01; dn11 = Hn11;
+        dt00 = a * n[0] * t[0];
+        dt01 = a * n[0] * t[1];
+        dt10 = a * n[1] * t[0];
+        dt11 = a * n[1] * t[1];
     } else {
         double d1 = u[IN_X1] - p[VR_C1], d2 = u[IN_X2] - p[VR_C2], R = p[VR_R];
         double rho2 = d1 * d1 + d2 * d2, rho_j = sqrt(rho2);
@@ -620,7 +758,7 @@ int process_step(const ModelSetup *m, double *removed_volume, const double u[N_I
 
 /* ------------------------------------------------------------------ the role (fmus/native/role.h) */
 
-const char *const MODEL_STRING_NAMES[N_STRINGS] = {"burr_table"};
+const char *const MODEL_STRING_NAMES[N_STRINGS] = {"burr_table", "edge", "burr_profile"};
 
 /* the inputs' start values, those of the modelDescription: the cell's start pose
  * (fmus/startpose.py INPUTS["Process"]) */
@@ -638,7 +776,7 @@ const char *const MODEL_OUTPUT_NAMES[N_OUTPUTS] = {
 int model_setup(ModelSetup *m, const double p[N_PARAMS], const char *const s[], char *msg,
                 size_t len)
 {
-    return process_setup(m, p, s[0], msg, len);
+    return process_setup(m, p, s[STR_BURR_TABLE], s[STR_EDGE], s[STR_BURR_PROFILE], msg, len);
 }
 
 void model_configure(const ModelSetup *m, double t, const double u[N_INPUTS], ModelState *x,

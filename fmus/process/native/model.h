@@ -10,12 +10,14 @@
 
 #include <stddef.h>
 
+#include "contour.h"
 #include "role.h"
 
 /* A validated parameter set with what the step functions need (model.py's ProcessSetup). */
 struct ModelSetup {
     double p[N_PARAMS];     /* parameter values, indexed by value reference */
-    int edge_kind;          /* 0 straight edge x1 = L, 1 circular arc */
+    int edge_kind;          /* 0 straight edge x1 = L, 1 circular arc, 2 contour */
+    Contour contour;        /* edge_kind = 2: the parsed table (owned) */
     int table;              /* 1: burr profile from the CSV table (linear), 0: sections */
     size_t n_bounds;        /* sections: n_sections + 1 bounds; table: number of rows */
     double *bounds;         /* burr_start, section_end_1..n  -- or the table's r_t */
@@ -36,7 +38,7 @@ int process_validate(const double p[N_PARAMS], char *msg, size_t len);
 /* Validate, build the burr profile (sections, or the CSV table burr_table if non-empty).
  * 0: ready; else a message naming the parameter. Free with model_release. */
 int process_setup(ModelSetup *m, const double p[N_PARAMS], const char *burr_table,
-                  char *msg, size_t len);
+                  const char *edge, const char *burr_profile, char *msg, size_t len);
 
 /* Read a burr profile CSV (model.load_burr_table). 0: ok (*r, *h malloc'ed, *n rows). */
 int process_load_table(const char *path, double **r, double **h, size_t *n,

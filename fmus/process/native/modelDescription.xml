@@ -3,6 +3,7 @@
   <CoSimulation modelIdentifier="ProcessNative" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false">
     <SourceFiles>
       <File name="model.c" />
+      <File name="contour.c" />
       <File name="fmi2.c" />
       <File name="params.c" />
     </SourceFiles>
@@ -45,7 +46,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="1.0" stepSize="0.0033333333333333335" />
   <ModelVariables>
-    <ScalarVariable name="edge_kind" valueReference="0" description="edge shape: 0 straight edge x1 = L, 1 circular arc [source: paper section 4 (straight edge); arc added here]" causality="parameter" variability="fixed">
+    <ScalarVariable name="edge_kind" valueReference="0" description="edge shape: 0 straight edge x1 = L, 1 circular arc, 2 contour (the table edge) [source: paper section 4 (straight edge); arc and contour added here]" causality="parameter" variability="fixed">
       <Real start="0.0" />
     </ScalarVariable>
     <ScalarVariable name="L" valueReference="1" description="straight edge position x1 = L [source: paper section 4: L = 0.85 m]" causality="parameter" variability="fixed">
@@ -114,120 +115,124 @@
     <ScalarVariable name="burr_table" valueReference="22" description="CSV file of (r_t [m], burr height [m]) rows replacing the burr sections (absolute, or relative to the host's working folder); empty = use the sections" causality="parameter" variability="fixed">
       <String start="" />
     </ScalarVariable>
-    <ScalarVariable name="x_tip[1]" valueReference="23" description="tool tip position in the world frame" causality="input" variability="continuous">
+    <ScalarVariable name="edge" valueReference="23" description="the contour of edge_kind = 2 as its table: 'left' or 'right' (the side of the material along the direction of travel), then '; line x0 y0 x1 y1' and '; arc cx cy R a0 phi' rows in metres and radians, in the order of travel" causality="parameter" variability="fixed">
+      <String start="" />
+    </ScalarVariable>
+    <ScalarVariable name="burr_profile" valueReference="24" description="burr profile as a table in the value: 'r_t h; r_t h; ...' rows in metres (r_t increasing, h &gt;= 0, linear between rows, 0 outside) replacing the burr sections; empty = use the sections" causality="parameter" variability="fixed">
+      <String start="" />
+    </ScalarVariable>
+    <ScalarVariable name="x_tip[1]" valueReference="25" description="tool tip position in the world frame" causality="input" variability="continuous">
       <Real start="0.8499999999999999" unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="x_tip[2]" valueReference="24" description="tool tip position in the world frame" causality="input" variability="continuous">
+    <ScalarVariable name="x_tip[2]" valueReference="26" description="tool tip position in the world frame" causality="input" variability="continuous">
       <Real start="-0.08000000000000002" unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="v_tip[1]" valueReference="25" description="tool tip velocity in the world frame" causality="input" variability="continuous">
+    <ScalarVariable name="v_tip[1]" valueReference="27" description="tool tip velocity in the world frame" causality="input" variability="continuous">
       <Real start="0.0" unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="v_tip[2]" valueReference="26" description="tool tip velocity in the world frame" causality="input" variability="continuous">
+    <ScalarVariable name="v_tip[2]" valueReference="28" description="tool tip velocity in the world frame" causality="input" variability="continuous">
       <Real start="0.0" unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="F_tip[1]" valueReference="27" description="force of the process on the tool, world frame (normal and cutting parts)" causality="output" variability="continuous">
+    <ScalarVariable name="F_tip[1]" valueReference="29" description="force of the process on the tool, world frame (normal and cutting parts)" causality="output" variability="continuous">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="F_tip[2]" valueReference="28" description="force of the process on the tool, world frame (normal and cutting parts)" causality="output" variability="continuous">
+    <ScalarVariable name="F_tip[2]" valueReference="30" description="force of the process on the tool, world frame (normal and cutting parts)" causality="output" variability="continuous">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="lambda" valueReference="29" description="contact normal force (&gt;= 0; pushes the tool out of the workpiece)" causality="output" variability="continuous">
+    <ScalarVariable name="lambda" valueReference="31" description="contact normal force (&gt;= 0; pushes the tool out of the workpiece)" causality="output" variability="continuous">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="f_t" valueReference="30" description="tangential cutting force magnitude, eq. 2 (0 out of contact)" causality="output" variability="continuous">
+    <ScalarVariable name="f_t" valueReference="32" description="tangential cutting force magnitude, eq. 2 (0 out of contact)" causality="output" variability="continuous">
       <Real unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="r_n" valueReference="31" description="normal curved coordinate Phi(x), &gt; 0 inside the workpiece (eq. 8)" causality="output" variability="continuous">
+    <ScalarVariable name="r_n" valueReference="33" description="normal curved coordinate Phi(x), &gt; 0 inside the workpiece (eq. 8)" causality="output" variability="continuous">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="r_t" valueReference="32" description="tangential curved coordinate Psi(x), arc length along the edge (eq. 8)" causality="output" variability="continuous">
+    <ScalarVariable name="r_t" valueReference="34" description="tangential curved coordinate Psi(x), arc length along the edge (eq. 8)" causality="output" variability="continuous">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="dr_n" valueReference="33" description="normal velocity d r_n/dt = grad Phi . v (eq. 8)" causality="output" variability="continuous">
+    <ScalarVariable name="dr_n" valueReference="35" description="normal velocity d r_n/dt = grad Phi . v (eq. 8)" causality="output" variability="continuous">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="dr_t" valueReference="34" description="tangential velocity d r_t/dt = grad Psi . v (eq. 8)" causality="output" variability="continuous">
+    <ScalarVariable name="dr_t" valueReference="36" description="tangential velocity d r_t/dt = grad Psi . v (eq. 8)" causality="output" variability="continuous">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="burr_height" valueReference="35" description="burr height h(r_t) at the tool's foot point on the edge" causality="output" variability="continuous">
+    <ScalarVariable name="burr_height" valueReference="37" description="burr height h(r_t) at the tool's foot point on the edge" causality="output" variability="continuous">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="chamfer_depth" valueReference="36" description="chamfer depth d = r_n in contact, else 0" causality="output" variability="continuous">
+    <ScalarVariable name="chamfer_depth" valueReference="38" description="chamfer depth d = r_n in contact, else 0" causality="output" variability="continuous">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="MRR" valueReference="37" description="material removal rate, eq. 1" causality="output" variability="continuous">
+    <ScalarVariable name="MRR" valueReference="39" description="material removal rate, eq. 1" causality="output" variability="continuous">
       <Real unit="m3/s" />
     </ScalarVariable>
-    <ScalarVariable name="removed_volume" valueReference="38" description="removed volume, integral of MRR" causality="output" variability="continuous">
+    <ScalarVariable name="removed_volume" valueReference="40" description="removed volume, integral of MRR" causality="output" variability="continuous">
       <Real unit="m3" />
     </ScalarVariable>
-    <ScalarVariable name="b1" valueReference="39" description="burr-size process parameter b1 = k_b A_b(r_t) of eq. 2" causality="output" variability="continuous">
+    <ScalarVariable name="b1" valueReference="41" description="burr-size process parameter b1 = k_b A_b(r_t) of eq. 2" causality="output" variability="continuous">
       <Real unit="N.s/m" />
     </ScalarVariable>
-    <ScalarVariable name="in_contact" valueReference="40" description="1 while the tool penetrates the workpiece (r_n &gt; 0), else 0" causality="output" variability="continuous">
+    <ScalarVariable name="in_contact" valueReference="42" description="1 while the tool penetrates the workpiece (r_n &gt; 0), else 0" causality="output" variability="continuous">
       <Real />
     </ScalarVariable>
-    <ScalarVariable name="dF_dx[1]" valueReference="41" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dx[1]" valueReference="43" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N/m" />
     </ScalarVariable>
-    <ScalarVariable name="dF_dx[2]" valueReference="42" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dx[2]" valueReference="44" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N/m" />
     </ScalarVariable>
-    <ScalarVariable name="dF_dx[3]" valueReference="43" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dx[3]" valueReference="45" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N/m" />
     </ScalarVariable>
-    <ScalarVariable name="dF_dx[4]" valueReference="44" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dx[4]" valueReference="46" description="Jacobian dF_tip/dx_tip, row-major 2x2, world frame: the force's change per tool displacement (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N/m" />
     </ScalarVariable>
-    <ScalarVariable name="dF_dv[1]" valueReference="45" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dv[1]" valueReference="47" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N.s/m" />
     </ScalarVariable>
-    <ScalarVariable name="dF_dv[2]" valueReference="46" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dv[2]" valueReference="48" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N.s/m" />
     </ScalarVariable>
-    <ScalarVariable name="dF_dv[3]" valueReference="47" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dv[3]" valueReference="49" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N.s/m" />
     </ScalarVariable>
-    <ScalarVariable name="dF_dv[4]" valueReference="48" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
+    <ScalarVariable name="dF_dv[4]" valueReference="50" description="Jacobian dF_tip/dv_tip, row-major 2x2, world frame: the force's change per tool velocity (for a plant's force_jacobian)" causality="output" variability="continuous">
       <Real unit="N.s/m" />
     </ScalarVariable>
-    <ScalarVariable name="t_x" valueReference="49" description="time of the tool state x_tip, v_tip (the plant's t_x)" causality="input" variability="discrete">
+    <ScalarVariable name="t_x" valueReference="51" description="time of the tool state x_tip, v_tip (the plant's t_x)" causality="input" variability="discrete">
       <Real start="0.0" unit="s" />
     </ScalarVariable>
-    <ScalarVariable name="t_s" valueReference="50" description="time of the tool state every other output is computed from: the input t_x (for a plant's force_jacobian and the trajectory's stamped inputs)" causality="output" variability="discrete">
+    <ScalarVariable name="t_s" valueReference="52" description="time of the tool state every other output is computed from: the input t_x (for a plant's force_jacobian and the trajectory's stamped inputs)" causality="output" variability="discrete">
       <Real unit="s" />
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="28" dependencies="24 25 26 27 50" />
-      <Unknown index="29" dependencies="24 25 26 27 50" />
-      <Unknown index="30" dependencies="24 25 26 27 50" />
-      <Unknown index="31" dependencies="24 25 26 27 50" />
-      <Unknown index="32" dependencies="24 25 26 27 50" />
-      <Unknown index="33" dependencies="24 25 26 27 50" />
-      <Unknown index="34" dependencies="24 25 26 27 50" />
-      <Unknown index="35" dependencies="24 25 26 27 50" />
-      <Unknown index="36" dependencies="24 25 26 27 50" />
-      <Unknown index="37" dependencies="24 25 26 27 50" />
-      <Unknown index="38" dependencies="24 25 26 27 50" />
-      <Unknown index="39" dependencies="" />
-      <Unknown index="40" dependencies="24 25 26 27 50" />
-      <Unknown index="41" dependencies="24 25 26 27 50" />
-      <Unknown index="42" dependencies="24 25 26 27 50" />
-      <Unknown index="43" dependencies="24 25 26 27 50" />
-      <Unknown index="44" dependencies="24 25 26 27 50" />
-      <Unknown index="45" dependencies="24 25 26 27 50" />
-      <Unknown index="46" dependencies="24 25 26 27 50" />
-      <Unknown index="47" dependencies="24 25 26 27 50" />
-      <Unknown index="48" dependencies="24 25 26 27 50" />
-      <Unknown index="49" dependencies="24 25 26 27 50" />
-      <Unknown index="51" dependencies="24 25 26 27 50" />
+      <Unknown index="30" dependencies="26 27 28 29 52" />
+      <Unknown index="31" dependencies="26 27 28 29 52" />
+      <Unknown index="32" dependencies="26 27 28 29 52" />
+      <Unknown index="33" dependencies="26 27 28 29 52" />
+      <Unknown index="34" dependencies="26 27 28 29 52" />
+      <Unknown index="35" dependencies="26 27 28 29 52" />
+      <Unknown index="36" dependencies="26 27 28 29 52" />
+      <Unknown index="37" dependencies="26 27 28 29 52" />
+      <Unknown index="38" dependencies="26 27 28 29 52" />
+      <Unknown index="39" dependencies="26 27 28 29 52" />
+      <Unknown index="40" dependencies="26 27 28 29 52" />
+      <Unknown index="41" dependencies="" />
+      <Unknown index="42" dependencies="26 27 28 29 52" />
+      <Unknown index="43" dependencies="26 27 28 29 52" />
+      <Unknown index="44" dependencies="26 27 28 29 52" />
+      <Unknown index="45" dependencies="26 27 28 29 52" />
+      <Unknown index="46" dependencies="26 27 28 29 52" />
+      <Unknown index="47" dependencies="26 27 28 29 52" />
+      <Unknown index="48" dependencies="26 27 28 29 52" />
+      <Unknown index="49" dependencies="26 27 28 29 52" />
+      <Unknown index="50" dependencies="26 27 28 29 52" />
+      <Unknown index="51" dependencies="26 27 28 29 52" />
+      <Unknown index="53" dependencies="26 27 28 29 52" />
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="28" />
-      <Unknown index="29" />
       <Unknown index="30" />
       <Unknown index="31" />
       <Unknown index="32" />
@@ -248,7 +253,9 @@
       <Unknown index="47" />
       <Unknown index="48" />
       <Unknown index="49" />
+      <Unknown index="50" />
       <Unknown index="51" />
+      <Unknown index="53" />
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

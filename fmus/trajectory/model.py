@@ -41,12 +41,14 @@ OUTPUTS = (
 class TrajectoryState(NamedTuple):
     """State of the sampled law. ``k``: index of the last sample taken (-1: none yet);
     the hold on [kT, (k+1)T) runs from ``r_td_k`` = r_td(kT) to ``r_tc`` = r_tc(kT);
-    ``v_c`` and ``adapting`` describe the last sample (outputs only)."""
+    ``v_c`` and ``adapting`` describe the last sample (outputs only); ``stopping``: 1 from
+    the first sample whose hold the end of the cut bounded (:func:`bounded_stop`)."""
     k: int = -1
     r_td_k: float = 0.0
     r_tc: float = 0.0
     v_c: float = 0.0
     adapting: int = 0
+    stopping: int = 0
 
 
 STATE_NAMES = TrajectoryState._fields
@@ -116,14 +118,16 @@ def sample(state: TrajectoryState, inputs, k: int, p: TrajectoryParams,
     else:
         age = p.input_age
     r_t_base = anchor(r_t, age, state, p) - pe_term(t_k, p)[0]
-    r_tc, adapt = command(bounded_anchor(r_t_base, state, p), dr_t, f_t, p)
+    r_a = bounded_anchor(r_t_base, state, p)
+    r_tc, adapt = command(r_a, dr_t, f_t, p)
+    r_tc, stopping = bounded_stop(r_a, r_tc, state.stopping, p)
     if state.k < 0:
         r_td_k = r_tc
     else:
         r_td_k = state.r_tc
         r_tc = bounded_end(r_td_k, r_tc, p)
     return TrajectoryState(k=int(k), r_td_k=r_td_k, r_tc=r_tc, v_c=(r_tc - r_t_base) / p.T,
-                           adapting=int(adapt))
+                           adapting=int(adapt), stopping=stopping)
 
 
 def bounded_anchor(r_t: float, state: TrajectoryState, p: TrajectoryParams) -> float:
@@ -148,6 +152,25 @@ def bounded_end(r_td_k: float, r_tc: float, p: TrajectoryParams) -> float:
     if r_tc - r_td_k < -p.v_max * p.T:
         return r_td_k - p.v_max * p.T
     return r_tc
+
+
+def bounded_stop(r_a: float, r_tc: float, stopping: int,
+                 p: TrajectoryParams) -> tuple[float, int]:
+    """Eq. 4's command r_tc (anchored on ``r_a``, the measured position) with its feed
+    bounded by the end of the cut, and whether the stop has begun (readme: the end of the
+    cut): the feed towards r_t_end at most v(d) = sqrt(2 a d + (a tau)^2) - a tau, d the
+    distance left, a = a_stop, tau = tau_stop (it falls at a_stop at most, like sqrt(2 a d)
+    far from the end, like d / tau near it); from the first sample it bounds on, that feed
+    (also back, past the end), whatever eq. 4 says. Anchored as eq. 4 is, the hold keeps
+    eq. 4's give: at rest the reference follows the tool."""
+    room = p.r_t_end - r_a
+    d = abs(room)
+    c = p.a_stop * p.tau_stop
+    v = math.sqrt(2.0 * p.a_stop * d + c * c) - c
+    step = (v if room >= 0.0 else -v) * p.T
+    if stopping or r_tc - r_a > step:
+        return r_a + step, 1
+    return r_tc, stopping
 
 
 def hold(state: TrajectoryState, t: float, p: TrajectoryParams,

@@ -60,6 +60,20 @@ class TrajectoryParams:
                          lo=0.0, lo_open=True,
                          source="chosen: 4.5x the largest of the shipped scenarios "
                                 "(0.111 mm, the Jacobi start); readme: bounds")
+    r_t_end: float = param(0.1, "m", "r_t where the cut ends: the hold brings the tool to rest "
+                                     "there and holds it (readme: the end of the cut)",
+                           source="chosen: the end of the paper edge's burr profile (process "
+                                  "defaults: burr on -0.1 m <= r_t < 0.1 m)")
+    a_stop: float = param(0.05, "m/s2", "deceleration of the feed before r_t_end",
+                          lo=0.0, lo_open=True,
+                          source="chosen: from the fastest burr-section feed (20 mm/s) to rest "
+                                 "within 4 mm and 0.4 s, slow for the tangential loop "
+                                 "(K_r = 20 1/s)")
+    tau_stop: float = param(0.1, "s", "time constant of the last approach to r_t_end: the "
+                                      "feed there about the distance left / tau_stop",
+                            lo=0.0, lo_open=True,
+                            source="chosen: 30 periods T, slow for the tangential loop "
+                                   "(K_r = 20 1/s); readme: the end of the cut")
 
 def validate(p: TrajectoryParams) -> None:
     """Raise ``ValueError`` naming the first invalid parameter."""

@@ -39,7 +39,7 @@ class Trajectory(DeburrSlave):
 
     @state_vec.setter
     def state_vec(self, v):
-        self.state = model.TrajectoryState(int(v[0]), *map(float, v[1:4]), int(v[4]))
+        self.state = model.TrajectoryState(int(v[0]), *map(float, v[1:4]), int(v[4]), int(v[5]))
 
     def _inputs(self):
         return self.uv              # r_t, dr_t, f_t (model.INPUTS)

@@ -94,11 +94,64 @@ def tracking_warning(tr: dict) -> str | None:
             f"(Trajectory.v_max, e_max)")
 
 
+#: the tool rests at the end of the cut once it stays within this of r_t_end (m)
+REST_TOL = 1e-5
+
+
+def end_of_cut(res, r_t_end: float, a_stop: float, tau_stop: float, T: float) -> dict | None:
+    """When and how the tool came to the end of the cut (fmus/trajectory readme: the end of
+    the cut), None if it did not get there: ``t_brake`` (s), the first row within the
+    stopping distance of its feed, d(v) = (v^2 + 2 a tau v) / (2 a) plus one period's travel
+    (the trajectory's v(d) inverted); ``t_rest`` (s), from which r_t stays within REST_TOL of
+    r_t_end (None: never); ``overshoot`` (m) past r_t_end; ``hold_offset`` (m), r_t - r_t_end
+    at the last row; ``hold_rms_lambda_error`` is filled in by :func:`summarize`."""
+    t, r_t, v = res["time"], res["Process.r_t"], np.abs(res["Trajectory.dr_td"])
+    c = a_stop * tau_stop
+    room = r_t_end - r_t
+    near = np.flatnonzero(room <= (v * v + 2.0 * c * v) / (2.0 * a_stop) + v * T)
+    if not len(near):
+        return None
+    i = int(near[0])
+    away = np.flatnonzero(np.abs(room) > REST_TOL)
+    rest = None if len(away) and away[-1] == len(t) - 1 else \
+        (float(t[away[-1] + 1]) if len(away) else float(t[0]))
+    return {"r_t_end": r_t_end, "t_brake": float(t[i]), "t_rest": rest,
+            "overshoot": float(max(0.0, np.max(r_t[i:]) - r_t_end)),
+            "hold_offset": float(r_t[-1] - r_t_end), "hold_rms_lambda_error": None}
+
+
+def segment_figures(res, parts, lambda_d: float, f_td: float, keep) -> list[dict]:
+    """Per drawn element of a contour edge (orchestration/edge/section.py ``Part``), over the
+    rows of ``keep`` whose r_t lies on it: the rows, the time span, RMS(f_t - f_td), the mean
+    feed, RMS(lambda - lambda_d), and the curvature there (1/m, dt/ds = k n: > 0 bends
+    towards the material)."""
+    t, r_t = res["time"], res["Process.r_t"]
+    out = []
+    for p in parts:
+        m = keep & (r_t >= p.s_from) & (r_t < p.s_to)
+        n = int(np.count_nonzero(m))
+        out.append({
+            "label": p.label, "kind": p.kind, "s_from": p.s_from, "s_to": p.s_to,
+            "curvature_min": p.curvature[0], "curvature_max": p.curvature[1], "rows": n,
+            "t_from": float(t[m][0]) if n else None, "t_to": float(t[m][-1]) if n else None,
+            "rms_f_t_error": _rms(res["Process.f_t"][m] - f_td) if n else None,
+            "mean_feed": float(np.mean(res["Process.dr_t"][m])) if n else None,
+            "rms_lambda_error": _rms(res["Process.lambda"][m] - lambda_d) if n else None,
+        })
+    return out
+
+
 def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFAULT_T_FROM,
-              skip_after_change: float = 0.5) -> dict:
-    """The figures of the paper scenario, measured over t >= t_from."""
+              skip_after_change: float = 0.5, end: dict | None = None, edge=None) -> dict:
+    """The figures of the paper scenario, measured over t >= t_from while the tool cuts:
+    before it brakes for the end of the cut (``end``: the trajectory's r_t_end, a_stop,
+    tau_stop, T; :func:`end_of_cut`). ``edge``: a contour's EdgeData, for the figures per
+    segment."""
     t = res["time"]
+    stop = end_of_cut(res, **end) if end else None
     sel = t >= t_from
+    if stop is not None:
+        sel &= t < stop["t_brake"]
     lam, f_t = res["Process.lambda"], res["Process.f_t"]
     changes = section_changes(res)
     keep_f = sel.copy()
@@ -126,7 +179,8 @@ def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFA
     }
     # feed rate per burr section: mean dr_t while b1 is constant, after the transient
     b1 = res["Process.b1"]
-    bounds = [t[0]] + changes + [t[-1] + 1.0]
+    t_end = stop["t_brake"] if stop is not None else t[-1] + 1.0
+    bounds = [t[0]] + [c for c in changes if c < t_end] + [t_end]
     for a, b in zip(bounds[:-1], bounds[1:]):
         m = (t >= max(a + (skip_after_change if a > t[0] else 0.0), t_from)) & (t < b)
         if np.count_nonzero(m) < 10:
@@ -143,13 +197,35 @@ def summarize(res, lambda_d: float, f_td: float, b3: float, t_from: float = DEFA
     errs = [abs(s["feed_error_rel"]) for s in out["sections"]]
     out["n_sections"] = len(out["sections"])
     out["max_feed_error_rel"] = max(errs) if errs else float("nan")
+    out["end_of_cut"] = stop
+    out["end_reached"] = stop is not None and stop["t_rest"] is not None
+    if stop is not None and stop["t_rest"] is not None:
+        hold = t >= stop["t_rest"]
+        stop["hold_rms_lambda_error"] = _rms(lam[hold] - lambda_d)
+    if edge is not None:
+        segs = segment_figures(res, edge.parts, lambda_d, f_td, keep_f)
+        out["segments"] = segs
+        rel = [s["rms_f_t_error"] / f_td for s in segs if s["rows"] and f_td]
+        out["max_segment_rms_f_t_error_rel"] = max(rel) if rel else float("nan")
+        rel = [s["rms_lambda_error"] / lambda_d for s in segs if s["rows"] and lambda_d]
+        out["max_segment_rms_lambda_error_rel"] = max(rel) if rel else float("nan")
+        out["segments_cut"] = sum(1 for s in segs if s["rows"])
     return out
 
 
 #: the task's figures the summary needs, with our records' defaults
 _TASK = {"Controller.lambda_d": ControllerParams.lambda_d, "Trajectory.f_td": TrajectoryParams.f_td,
          "Trajectory.b3": TrajectoryParams.b3, "Trajectory.v_max": TrajectoryParams.v_max,
-         "Trajectory.e_max": TrajectoryParams.e_max}
+         "Trajectory.e_max": TrajectoryParams.e_max,
+         "Trajectory.r_t_end": TrajectoryParams.r_t_end,
+         "Trajectory.a_stop": TrajectoryParams.a_stop,
+         "Trajectory.tau_stop": TrajectoryParams.tau_stop, "Trajectory.T": TrajectoryParams.T}
+
+
+def end_settings(fig: dict) -> dict:
+    """The keyword ``end`` of :func:`summarize` from :func:`cell_figures`."""
+    return {"r_t_end": fig["Trajectory.r_t_end"], "a_stop": fig["Trajectory.a_stop"],
+            "tau_stop": fig["Trajectory.tau_stop"], "T": fig["Trajectory.T"]}
 
 
 def cell_figures(master, settings: dict[str, dict[str, object]]) -> dict[str, float]:

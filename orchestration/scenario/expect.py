@@ -37,6 +37,13 @@ FIGURES = {
     "rms_tip_vibration_whole_run": ("m", "the same over the whole run"),
     "n_sections": ("1", "burr sections with a mean feed"),
     "max_feed_error_rel": ("1", "max over the sections of |mean feed / ((f_td - b3)/b1) - 1|"),
+    "end_reached": ("bool", "the tool came to rest at the end of the cut (within 0.01 mm) "
+                            "and stayed there"),
+    "max_segment_rms_f_t_error_rel": ("1", "a contour's worst drawn element: RMS(f_t - f_td) "
+                                           "/ f_td"),
+    "max_segment_rms_lambda_error_rel": ("1", "a contour's worst drawn element: "
+                                              "RMS(lambda - lambda_d) / lambda_d"),
+    "segments_cut": ("1", "the drawn elements of a contour the cut went over"),
 }
 BOUNDS = ("min", "max", "relative_to")
 

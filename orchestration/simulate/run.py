@@ -440,7 +440,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                     note = ""
                 res = results[label] = rec.result()
                 s = report.summarize(res, fig["Controller.lambda_d"], fig["Trajectory.f_td"],
-                                     fig["Trajectory.b3"], **window)
+                                     fig["Trajectory.b3"], **window,
+                                     end=report.end_settings(fig), edge=sc.edge)
                 s["tracking"] = report.tracking(res, fig["Trajectory.v_max"],
                                                 fig["Trajectory.e_max"])
                 said = report.tracking_warning(s["tracking"])
@@ -504,6 +505,11 @@ def _plot(sc: Scenario, name: str, out: Path, variants: dict, results: dict) -> 
         plots.plot_xy(results["full"], out / f"{name}_xy.png", process_edge(sc),
                       title=f"{name}: the edge and the tool", t_from=first["t_from"])
         written.append(f"{name}_xy.png")
+        if sc.edge is not None:
+            plots.plot_segments(results["full"], out / f"{name}_segments.png", sc.edge,
+                                first["lambda_d"], first["f_td"],
+                                title=f"{name}: the edge's segments", t_from=first["t_from"])
+            written.append(f"{name}_segments.png")
     if len(results) > 1:
         plots.plot_compare(results, out / f"{name}_ablations.png", first["lambda_d"],
                            first["f_td"], title=f"{name}: ablations", t_from=first["t_from"])

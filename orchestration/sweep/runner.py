@@ -90,7 +90,8 @@ def run_case(req: Request, unpacked) -> Reply:
         if fig:
             summary = report.summarize(rec.result(), fig["Controller.lambda_d"],
                                        fig["Trajectory.f_td"], fig["Trajectory.b3"],
-                                       **report.summary_window(sc.summary, sc.stop_time)[0])
+                                       **report.summary_window(sc.summary, sc.stop_time)[0],
+                                       end=report.end_settings(fig), edge=sc.edge)
         return Reply(status="ok", summary=summary, rows=rec.rows_flushed, last_time=rec.last_time,
                      wall_time_s=time.monotonic() - t0, pid=os.getpid(),
                      csv=csv_path.read_bytes() if req.keep_csv else None)

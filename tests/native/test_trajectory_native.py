@@ -70,6 +70,7 @@ CASES = {
     "one ulp above T": ({}, 0.0, "ulp"),
     "input_age (Jacobi host), T/10": ({"input_age": T / 10}, 0.0, "T/10"),
     "input_age = T, random steps, PE": ({"input_age": T, "pe_amp": 1e-4}, 0.5 * T, "random 3T"),
+    "the end of the cut within the inputs' range": ({"r_t_end": 0.0, "a_stop": 0.2}, 0.0, "T"),
 }
 
 

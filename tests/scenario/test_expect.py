@@ -78,7 +78,12 @@ def test_the_figures_a_criterion_names_are_the_summarys():
     res["time"] = t
     res["Process.in_contact"] = 1.0
     res["Process.b1"] = np.where(t < 3.0, 20.0, 40.0)
-    s = report.summarize(res, 2.0, 0.5, 0.1)
+    # a contour edge: the figures per segment too
+    from pathlib import Path
+    from orchestration.edge import section
+    edge = section.make({"polyline": [[0.0, 0.0], [0.0, 1.0]], "material": "right"},
+                        Path("."), {})
+    s = report.summarize(res, 2.0, 0.5, 0.1, edge=edge)
     scalars = {k for k, v in s.items() if isinstance(v, (bool, int, float))}
     assert set(expect.FIGURES) == scalars - {"t_from", "lambda_d", "f_td", "b3"}
 

@@ -16,7 +16,8 @@ import fmus.trajectory.model as tm
 from fmus.trajectory.params import TrajectoryParams
 from orchestration.analysis.figures import tracking, tracking_warning
 
-P = TrajectoryParams()
+#: the law away from the end of the cut, out of reach (r_t_end: test_closed_loop.py)
+P = TrajectoryParams(r_t_end=1e9)
 T = P.T
 OFF = dataclasses.replace(P, v_max=1e9, e_max=1e9)     # the bounds out of reach
 

@@ -13,9 +13,13 @@ from fmus.trajectory.params import TrajectoryParams
 DEPTH = 1e-4          # m: the chamfer depth the normal force control would hold (2 N)
 
 
-def run(edge_kind, n_sub, t_end=19.0, tp=None):
+#: the law past the burr: the cut ends far beyond it
+ENDLESS = TrajectoryParams(r_t_end=1.0)
+
+
+def run(edge_kind, n_sub, t_end=19.0, tp=None, commanded=None):
     mp = pm.setup(ProcessParams(edge_kind=edge_kind))
-    tp = TrajectoryParams() if tp is None else tp
+    tp = ENDLESS if tp is None else tp
     h = tp.T / n_sub
 
     def tool(r_td, dr_td):
@@ -36,6 +40,8 @@ def run(edge_kind, n_sub, t_end=19.0, tp=None):
         po = pm.outputs(ps, u, mp)
         if n % n_sub == 0:                                    # the sample instants
             log.append((t, po["r_t"], po["dr_t"], po["f_t"], po["b1"], po["in_contact"]))
+            if commanded is not None:
+                commanded.append(to["v_c"])                   # eq. 4's feed, last sample
         ts, to = tm.step(ts, (po["r_t"], po["dr_t"], po["f_t"]), t, h, tp)
         ps, _ = pm.step(ps, u, t, h, mp)
     return mp, tp, np.array(log), ps, (ts, to)
@@ -101,3 +107,32 @@ def test_removed_volume_of_the_closed_loop():
     bound = w * h * sum(dh * v for dh, v in jumps)
     assert abs(ps[0] - V) <= bound
     assert bound < 1e-3 * V
+
+
+@pytest.mark.parametrize("edge_kind", [0, 1], ids=["straight", "arc"])
+def test_the_tool_comes_to_rest_at_the_end_of_the_cut_and_holds(edge_kind):
+    """r_t_end = 0.1 m (the end of the burr): the tool following r_td slows by a_stop T a
+    period at most (from 12.5 mm/s: over 0.25 s), then closes in on r_t_end with the time
+    constant tau_stop, never past it, and rests there."""
+    tp = TrajectoryParams()
+    v_c = []
+    mp, tp, log, _, (ts, to) = run(edge_kind, 1, t_end=21.0, tp=tp, commanded=v_c)
+    t, r_t, dr_t, f_t, b1, contact = log.T
+    v_c = np.array(v_c)
+    assert tp.r_t_end == 0.1 and r_t.max() <= tp.r_t_end
+    assert np.all(np.diff(r_t) >= 0.0)
+    # the last 10 mm: the last section's feed, then the stop: the commanded feed falls by
+    # a_stop T a period at most (to T / tau_stop), for about 12.5 mm/s / a_stop
+    last = np.flatnonzero(r_t >= tp.r_t_end - 0.01)
+    decel = -np.diff(v_c[last])
+    assert decel.max() <= tp.a_stop * tp.T * (1 + tp.T / tp.tau_stop)
+    braking = last[1:][decel > 0.5 * tp.a_stop * tp.T]
+    assert 0.0125 / tp.a_stop - 0.01 < t[braking[-1]] - t[braking[0]] < 0.0125 / tp.a_stop
+    # then like d / tau_stop: well within a_stop tau_stop^2 / 2 = 0.25 mm of the end the
+    # distance left falls by about 1 - T / tau_stop a period
+    d = tp.r_t_end - r_t
+    d = d[(d < 1e-6) & (d > 1e-12)]
+    assert len(d) > 200
+    np.testing.assert_allclose(d[1:] / d[:-1], 1 - tp.T / tp.tau_stop, rtol=1e-3)
+    assert tp.r_t_end - r_t[-1] < 1e-12 and dr_t[-1] < 1e-10
+    assert ts.stopping == 1

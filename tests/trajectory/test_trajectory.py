@@ -10,7 +10,8 @@ from fmus.params import fields, table
 from fmus.trajectory import model as tm
 from fmus.trajectory.params import TrajectoryParams
 
-P = TrajectoryParams()
+#: the law away from the end of the cut, out of reach (r_t_end: test_closed_loop.py)
+P = TrajectoryParams(r_t_end=1e9)
 
 
 def rounding(slope, t, r):

@@ -55,6 +55,14 @@ const ParamInfo MODEL_PARAMS[N_PARAMS] = {
     {"e_max", "m", "largest lead or lag of the tool on its reference that eq. 4 anchors on, "
      "abs(r_t - r_td) <= e_max at a sample",
      5e-4, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"r_t_end", "m", "r_t where the cut ends: the hold brings the tool to rest there and "
+     "holds it (readme: the end of the cut)",
+     0.1, 0, 0, 0, 0, 0.0, 0.0, NULL, NULL},
+    {"a_stop", "m/s2", "deceleration of the feed before r_t_end",
+     0.05, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
+    {"tau_stop", "s", "time constant of the last approach to r_t_end: the feed there about "
+     "the distance left / tau_stop",
+     0.1, 1, 1, 0, 0, 0.0, 0.0, "0.0", NULL},
 };
 
 /* ------------------------------------------------------------------ validation (params.validate) */
@@ -188,11 +196,25 @@ static double bounded_end(const double p[N_PARAMS], double r_td_k, double r_tc)
     return r_tc;
 }
 
+/* model.py bounded_stop: eq. 4's command (anchored on r_a) with its feed bounded by the end
+ * of the cut; *stopping: the stop has begun */
+static double bounded_stop(const double p[N_PARAMS], double r_a, double r_tc, int *stopping)
+{
+    double room = p[VR_R_T_END] - r_a, d = fabs(room), c = p[VR_A_STOP] * p[VR_TAU_STOP];
+    double v = sqrt(2.0 * p[VR_A_STOP] * d + c * c) - c, step;
+    step = (room >= 0.0 ? v : -v) * p[VR_T];
+    if (*stopping || r_tc - r_a > step) {
+        *stopping = 1;
+        return r_a + step;
+    }
+    return r_tc;
+}
+
 int trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_INPUTS],
                       long long k, char *msg, size_t len)
 {
     const double t_k = sample_time(x->t0, p[VR_T], k);
-    double w[3], r_t_base, r_tc, age;
+    double w[3], r_t_base, r_a, r_tc, age;
     int adapting, rc;
     /* the inputs' age at the sample instant: none at the first sample, else the stamp's
      * (stamped) or input_age */
@@ -205,8 +227,9 @@ int trajectory_sample(const double p[N_PARAMS], ModelState *x, const double u[N_
     /* the excitation the tool follows is removed from the measured r_t before eq. 4 */
     trajectory_pe_term(p, t_k, w);
     r_t_base = anchor(p, x, u[IN_R_T], age) - w[0];
-    r_tc = trajectory_command(p, bounded_anchor(p, x, r_t_base), u[IN_DR_T], u[IN_F_T],
-                              &adapting);
+    r_a = bounded_anchor(p, x, r_t_base);
+    r_tc = trajectory_command(p, r_a, u[IN_DR_T], u[IN_F_T], &adapting);
+    r_tc = bounded_stop(p, r_a, r_tc, &x->stopping);
     if (x->k < 0)
         x->r_td_k = r_tc;
     else {

@@ -19,11 +19,13 @@ struct ModelSetup {
 /* The state of the sampled law (model.py's TrajectoryState): k, the index of the last
  * sample taken (-1: none yet); the hold on [t0 + kT, t0 + (k+1)T) runs from r_td_k =
  * r_td(kT) to r_tc = r_tc(kT); v_c and adapting describe the last sample (outputs only);
+ * stopping: the stop at the end of the cut has begun (model.py bounded_stop);
  * t0 the start time, sample k's instant is t0 + k T (the Python slave's t0). */
 struct ModelState {
     long long k;
     double r_td_k, r_tc, v_c;
     int adapting;
+    int stopping;           /* 1 from the first sample the end of the cut bounded */
     double t0;
 };
 

@@ -75,53 +75,62 @@
     <ScalarVariable name="e_max" valueReference="12" description="largest lead or lag of the tool on its reference that eq. 4 anchors on, abs(r_t - r_td) &lt;= e_max at a sample [source: chosen: 4.5x the largest of the shipped scenarios (0.111 mm, the Jacobi start); readme: bounds]" causality="parameter" variability="fixed">
       <Real start="0.0005" unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="r_t" valueReference="13" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">
+    <ScalarVariable name="r_t_end" valueReference="13" description="r_t where the cut ends: the hold brings the tool to rest there and holds it (readme: the end of the cut) [source: chosen: the end of the paper edge's burr profile (process defaults: burr on -0.1 m &lt;= r_t &lt; 0.1 m)]" causality="parameter" variability="fixed">
+      <Real start="0.1" unit="m" />
+    </ScalarVariable>
+    <ScalarVariable name="a_stop" valueReference="14" description="deceleration of the feed before r_t_end [source: chosen: from the fastest burr-section feed (20 mm/s) to rest within 4 mm and 0.4 s, slow for the tangential loop (K_r = 20 1/s)]" causality="parameter" variability="fixed">
+      <Real start="0.05" unit="m/s2" />
+    </ScalarVariable>
+    <ScalarVariable name="tau_stop" valueReference="15" description="time constant of the last approach to r_t_end: the feed there about the distance left / tau_stop [source: chosen: 30 periods T, slow for the tangential loop (K_r = 20 1/s); readme: the end of the cut]" causality="parameter" variability="fixed">
+      <Real start="0.1" unit="s" />
+    </ScalarVariable>
+    <ScalarVariable name="r_t" valueReference="16" description="measured tangential tool position along the edge (process output r_t)" causality="input" variability="discrete">
       <Real start="-0.08000000000000002" unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="dr_t" valueReference="14" description="measured tangential tool velocity (process output dr_t)" causality="input" variability="discrete">
+    <ScalarVariable name="dr_t" valueReference="17" description="measured tangential tool velocity (process output dr_t)" causality="input" variability="discrete">
       <Real start="0.0" unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="f_t" valueReference="15" description="measured tangential cutting force (process output f_t)" causality="input" variability="discrete">
+    <ScalarVariable name="f_t" valueReference="18" description="measured tangential cutting force (process output f_t)" causality="input" variability="discrete">
       <Real start="0.0" unit="N" />
     </ScalarVariable>
-    <ScalarVariable name="t_s" valueReference="16" description="time of the tool state r_t, dr_t, f_t describe (process output t_s; used with stamped = 1)" causality="input" variability="discrete">
+    <ScalarVariable name="t_s" valueReference="19" description="time of the tool state r_t, dr_t, f_t describe (process output t_s; used with stamped = 1)" causality="input" variability="discrete">
       <Real start="0.0" unit="s" />
     </ScalarVariable>
-    <ScalarVariable name="r_td" valueReference="17" description="desired tangential position r_td' = r_td + PE term (eq. 5, Remark 1)" causality="output" variability="continuous">
+    <ScalarVariable name="r_td" valueReference="20" description="desired tangential position r_td' = r_td + PE term (eq. 5, Remark 1)" causality="output" variability="continuous">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="dr_td" valueReference="18" description="desired tangential velocity: slope of the hold + PE term" causality="output" variability="continuous">
+    <ScalarVariable name="dr_td" valueReference="21" description="desired tangential velocity: slope of the hold + PE term" causality="output" variability="continuous">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="ddr_td" valueReference="19" description="desired tangential acceleration: 0 inside a hold interval + PE term (the slope jumps at the samples are not output)" causality="output" variability="continuous">
+    <ScalarVariable name="ddr_td" valueReference="22" description="desired tangential acceleration: 0 inside a hold interval + PE term (the slope jumps at the samples are not output)" causality="output" variability="continuous">
       <Real unit="m/s2" />
     </ScalarVariable>
-    <ScalarVariable name="r_tc" valueReference="20" description="position command of the last sample, eq. 4" causality="output" variability="discrete">
+    <ScalarVariable name="r_tc" valueReference="23" description="position command of the last sample, eq. 4" causality="output" variability="discrete">
       <Real unit="m" />
     </ScalarVariable>
-    <ScalarVariable name="v_c" valueReference="21" description="commanded feed (r_tc(kT) - r_t(kT)) / T of the last sample" causality="output" variability="discrete">
+    <ScalarVariable name="v_c" valueReference="24" description="commanded feed (r_tc(kT) - r_t(kT)) / T of the last sample" causality="output" variability="discrete">
       <Real unit="m/s" />
     </ScalarVariable>
-    <ScalarVariable name="adapting" valueReference="22" description="1 if the last sample used the force-adaptive branch of eq. 4, else 0" causality="output" variability="discrete">
+    <ScalarVariable name="adapting" valueReference="25" description="1 if the last sample used the force-adaptive branch of eq. 4, else 0" causality="output" variability="discrete">
       <Real />
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="18" dependencies="" />
-      <Unknown index="19" dependencies="" />
-      <Unknown index="20" dependencies="" />
       <Unknown index="21" dependencies="" />
       <Unknown index="22" dependencies="" />
       <Unknown index="23" dependencies="" />
+      <Unknown index="24" dependencies="" />
+      <Unknown index="25" dependencies="" />
+      <Unknown index="26" dependencies="" />
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="18" />
-      <Unknown index="19" />
-      <Unknown index="20" />
       <Unknown index="21" />
       <Unknown index="22" />
       <Unknown index="23" />
+      <Unknown index="24" />
+      <Unknown index="25" />
+      <Unknown index="26" />
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -372,8 +372,18 @@ def xy_data(res, edge, t_from: float | None = None, arrows: int = XY_ARROWS) -> 
     lo, hi = lo - pad, hi + pad
     if edge.kind == E.ARC:      # at most the half circle on either side of its start
         lo, hi = max(lo, -np.pi * edge.R), min(hi, np.pi * edge.R)
-    s = np.linspace(lo, hi, 200 if edge.kind == E.ARC else 2)
+    if edge.kind == E.CONTOUR:  # the whole contour, every segment at 0.5 mm or finer
+        c = edge.contour
+        s = np.unique(np.concatenate(
+            [np.linspace(a, a + sg[9 if sg[0] else 7], max(2, int(sg[9 if sg[0] else 7] / 5e-4)))
+             for a, sg in zip(c.starts, c.segs)]))
+    else:
+        s = np.linspace(lo, hi, 200 if edge.kind == E.ARC else 2)
     drawn = 1e3 * np.array([E.point(edge, 0.0, v) for v in s])
+    # the material: a band beyond the edge, 8 % of the span wide, along its normal
+    width = 0.08 * float(np.max(np.ptp(np.vstack([drawn, path]), axis=0)))
+    side = np.array([drawn[k] + width * E.frame(edge, E.point(edge, -1e-4, v))[0]
+                     for k, v in enumerate(s)])
     lam = res["Process.lambda"]
     ok = (res["Process.in_contact"] > 0.5) & (lam > 0)
     if t_from is not None:
@@ -389,7 +399,7 @@ def xy_data(res, edge, t_from: float | None = None, arrows: int = XY_ARROWS) -> 
         nrm = E.frame(edge, x)[0]
         rows.append([1e3 * x[0], 1e3 * x[1], *(-lam[i] * scale * nrm)])
     return {"path": path, "edge": drawn, "arrows": np.array(rows).reshape(-1, 4),
-            "scale": scale}
+            "scale": scale, "material": np.vstack([drawn, side[::-1]])}
 
 
 def xy_figure(res, edge, title: str = "", t_from: float | None = None):
@@ -399,15 +409,21 @@ def xy_figure(res, edge, title: str = "", t_from: float | None = None):
     run's figure)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
-    from matplotlib.patches import Circle, Rectangle
+    from matplotlib.patches import Circle, Polygon, Rectangle
     from fmus.process import edge as E
     d = xy_data(res, edge, t_from)
     fig = Figure(figsize=XY_FIGSIZE, dpi=DPI)
     FigureCanvasAgg(fig)
     fig.subplots_adjust(**XY_LAYOUT)
     a = fig.subplots()
-    kind = "arc" if edge.kind == E.ARC else "straight"
+    kind = {E.ARC: "arc", E.CONTOUR: "contour"}.get(edge.kind, "straight")
+    if edge.kind == E.CONTOUR:
+        kind += f", {len(edge.contour.segs)} segments"
     a.plot(d["edge"][:, 0], d["edge"][:, 1], "k-", lw=1.2, label=f"edge ({kind})")
+    if edge.kind == E.CONTOUR and len(edge.contour.segs) <= 60:   # the joints, drawn ones
+        j = 1e3 * np.array([E.point(edge, 0.0, v) for v in edge.contour.starts[1:]])
+        if len(j):
+            a.plot(j[:, 0], j[:, 1], "k|", ms=6, mew=1.0, label="segment joints")
     a.plot(d["path"][:, 0], d["path"][:, 1], "C0-", lw=1.0, label="tool tip x_tip")
     for k, (x1, x2, d1, d2) in enumerate(d["arrows"]):
         a.arrow(x1, x2, d1, d2, color="C3", width=0, head_width=0.15 * np.hypot(d1, d2),
@@ -417,8 +433,12 @@ def xy_figure(res, edge, title: str = "", t_from: float | None = None):
     a.set_aspect("equal", adjustable="datalim")
     # the workpiece as an artist, not a patch: the limits are the path's and the edge's
     big = 1e3 * (abs(edge.L) + abs(edge.c1) + abs(edge.c2) + edge.R + 10.0)
-    work = (Circle((1e3 * edge.c1, 1e3 * edge.c2), 1e3 * edge.R) if edge.kind == E.ARC
-            else Rectangle((1e3 * edge.L, -big), 2 * big, 2 * big))
+    if edge.kind == E.CONTOUR:     # the part: a band on the material's side of the edge
+        work = Polygon(d["material"], closed=True)
+    elif edge.kind == E.ARC:
+        work = Circle((1e3 * edge.c1, 1e3 * edge.c2), 1e3 * edge.R)
+    else:
+        work = Rectangle((1e3 * edge.L, -big), 2 * big, 2 * big)
     work.set(color=WINDOW_GREY, lw=0, zorder=0, label="workpiece")
     a.add_artist(work)
     a.set_xlabel("x1 (mm)"); a.set_ylabel("x2 (mm)")
@@ -427,3 +447,54 @@ def xy_figure(res, edge, title: str = "", t_from: float | None = None):
     note = f"\nforce arrows at t >= {t_from:g} s" if t_from is not None else ""
     a.set_title(f"{title}{note}", y=1.0)
     return fig
+
+
+#: the per-segment figure of a contour: 3 rows, 12 x 9 inches
+SEGMENTS_FIGSIZE = (12.0, 9.0)
+
+
+def plot_segments(res, path, edge_data, lambda_d: float, f_td: float, title: str = "",
+                  t_from: float | None = None):
+    """``<name>_segments.png`` of a contour edge (orchestration/edge/section.py EdgeData):
+    against the arc length s, (a) the cutting force error f_t - f_td and the normal force
+    error lambda - lambda_d, (b) the feed dr_t, (c) the edge's curvature at the tool's foot
+    point, every drawn element's span marked and labelled (rows t >= ``t_from``)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from fmus.process import contour as C
+    t, r_t = res["time"], res["Process.r_t"]
+    keep = t >= t_from if t_from is not None else np.ones(len(t), bool)
+    idx = np.flatnonzero(keep)
+    idx = idx[_stride(len(idx), MAX_POINTS)] if len(idx) else idx
+    s = 1e3 * r_t[idx]
+    k = np.array([C.at(edge_data.contour, v)[6] for v in r_t[idx]])
+    fig = Figure(figsize=SEGMENTS_FIGSIZE, dpi=DPI)
+    FigureCanvasAgg(fig)
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.07, top=0.9, hspace=0.3)
+    a, b, c = fig.subplots(3, 1, sharex=True)
+    a.plot(s, res["Process.f_t"][idx] - f_td, "C0.", ms=1.5, label="f_t - f_td")
+    a.plot(s, res["Process.lambda"][idx] - lambda_d, "C3.", ms=1.5, label="lambda - lambda_d")
+    a.axhline(0.0, color="k", lw=0.6)
+    a.set_ylabel("N"); a.set_title("(a) force errors along the edge", y=1.0)
+    b.plot(s, 1e3 * res["Process.dr_t"][idx], "C0.", ms=1.5, label="feed dr_t")
+    b.set_ylabel("mm/s"); b.set_title("(b) feed", y=1.0)
+    c.plot(s, k, "k.", ms=1.5, label="curvature k (> 0: towards the material)")
+    c.set_ylabel("1/m"); c.set_title("(c) curvature at the tool's foot point", y=1.0)
+    c.set_xlabel("arc length s (mm)")
+    lo, hi = (float(np.min(s)), float(np.max(s))) if len(s) else (0.0, 1.0)
+    for n, p in enumerate(edge_data.parts):
+        if p.s_to * 1e3 < lo or p.s_from * 1e3 > hi:
+            continue
+        for ax in (a, b, c):
+            ax.axvline(1e3 * p.s_from, color="0.6", lw=0.6)
+            if n % 2:
+                ax.axvspan(1e3 * max(p.s_from, lo / 1e3), 1e3 * min(p.s_to, hi / 1e3),
+                           color=WINDOW_GREY, lw=0, zorder=0)
+        mid = 1e3 * 0.5 * (max(p.s_from, lo / 1e3) + min(p.s_to, hi / 1e3))
+        a.text(mid, 1.02, f"{n + 1} {p.kind}", transform=a.get_xaxis_transform(),
+               ha="center", va="bottom", fontsize=7)
+    for ax in (a, b, c):
+        ax.grid(True, lw=0.3)
+        ax.legend(loc="upper right", fontsize=7, markerscale=6)
+    fig.suptitle(f"{title}\n(the drawn elements numbered as in the JSON's segments)", y=0.985)
+    fig.savefig(path, dpi=DPI, pil_kwargs=PNG)

@@ -15,8 +15,9 @@ def add_parsers(sub) -> None:
     p.add_argument("--only", action="append", metavar="ROLE",
                    help="build only this FMU role (plant, process, trajectory, controller)")
     p.set_defaults(func=build)
-    p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP")
-    p.add_argument("-o", "--output", required=True, metavar="FILE.ssp")
+    p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP, "
+                       "or as one FMU (-o FILE.fmu)")
+    p.add_argument("-o", "--output", required=True, metavar="FILE.ssp|FILE.fmu")
     p.add_argument("--scenario", help="the parameter values to bind (default: the paper's)")
     p.add_argument("--dist", metavar="DIR", help="our built FMUs (default: the dist/ in the "
                    "folder of --scenario or -o or a parent, else in the working folder)")
@@ -48,9 +49,18 @@ def system(args) -> int:
     dist, looked = find_dist(args.dist, args.scenario, output)
     if looked:
         raise CliError(f"our built FMUs not found: {looked}")
-    out = systemfiles.build_ssp(dist, Path(args.scenario) if args.scenario else
-                                PAPER_SCENARIO, name=output.stem,
-                                use=parse_use(args.use), out=output,
-                                strict=args.strict)
+    scenario = Path(args.scenario) if args.scenario else PAPER_SCENARIO
+    if output.suffix.lower() == ".fmu":
+        # the system FMU carries the scenario's system as its DeburringSystem.ssp
+        import tempfile
+        from .fmus import build_system_fmu
+        with tempfile.TemporaryDirectory(prefix="deburr_system_") as tmp:
+            ssp = systemfiles.build_ssp(dist, scenario, name="DeburringSystem",
+                                        use=parse_use(args.use),
+                                        out=Path(tmp) / "DeburringSystem.ssp", strict=args.strict)
+            out = build_system_fmu(dist, ssp=ssp, out=output)
+    else:
+        out = systemfiles.build_ssp(dist, scenario, name=output.stem, use=parse_use(args.use),
+                                    out=output, strict=args.strict)
     print(f"wrote {out}")
     return Exit.OK

@@ -232,12 +232,14 @@ def _bounds(root: ET.Element, slave) -> None:
                 real.set(attr, repr(float(v)))
 
 
-def build_system_fmu(dist: Path) -> Path:
+def build_system_fmu(dist: Path, ssp: Path | None = None, out: Path | None = None) -> Path:
     """``dist/DeburringSystem.fmu``: the SSP and our master inside one pythonfmu FMU, with
     the import closure of ``orchestration/master/system_slave.py`` as its packages
     :data:`SYSTEM_PACKAGES` (orchestration/build/bundle.py: the modules of fmus it reaches, the
-    parameter records, the start pose's kinematics, become ``_deburr_system_fmus``)."""
-    ssp = dist / "DeburringSystem.ssp"
+    parameter records, the start pose's kinematics, become ``_deburr_system_fmus``). ``ssp``
+    (default ``dist/DeburringSystem.ssp``): another system to carry (``deburr system -o
+    X.fmu``), into ``out``."""
+    ssp = ssp or dist / "DeburringSystem.ssp"
     if not ssp.exists():
         raise BuildError(f"{ssp} is missing: build the SSP first")
     with tempfile.TemporaryDirectory(prefix="deburr_system_") as tmp:
@@ -248,7 +250,7 @@ def build_system_fmu(dist: Path) -> Path:
         script = stage_dir / "deburr_system_fmu.py"
         script.write_text(entry_script("the deburr system FMU", "_deburr_system.master.system_slave",
                                        "DeburringSystem"))
-        return write_fmu(script, dist / "DeburringSystem.fmu",
+        return write_fmu(script, out or dist / "DeburringSystem.fmu",
                          complete=lambda root, slave: _bounds(describe(root, slave), slave))
 
 

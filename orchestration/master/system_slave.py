@@ -161,18 +161,22 @@ def _checked(e: Exposed, value):
     return value
 
 
-def start_pose(process: dict, plant: dict, start: dict) -> dict[str, dict[str, float]]:
+def start_pose(process: dict, plant: dict, start: dict,
+               trajectory: dict | None = None) -> dict[str, dict[str, float]]:
     """What the start pose ``start`` (r_t, r_n, elbow) sets, as a scenario's ``[start]``
     does (orchestration/scenario/scenario.py ``apply_start``): the plant's initial joint angles by
-    rigid inverse kinematics of the edge point, the trajectory's r_t0. ``process`` and
-    ``plant``: the components' parameter values (over their records' defaults)."""
+    rigid inverse kinematics of the edge point, the trajectory's r_t0; and the check that
+    the cut from there to the trajectory's r_t_end is within the arm's reach, away from its
+    singular poses. ``process``, ``plant``, ``trajectory``: the components' parameter values
+    (over their records' defaults)."""
     elbow = start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ParameterError(f"start.elbow = {elbow!r} must be 1 or -1")
     pp = dataclasses.replace(ProcessParams(), **process)
     arm = dataclasses.replace(PlantFmuParams(), **plant)
+    tp = dataclasses.replace(TrajectoryParams(), **(trajectory or {}))
     try:
-        e = edge.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
+        e = edge.of(pp)
     except ValueError as exc:
         raise ParameterError(f"Process edge: {exc}") from None
     r_t, r_n = start.get("r_t", 0.0), start.get("r_n", 0.0)
@@ -182,6 +186,10 @@ def start_pose(process: dict, plant: dict, start: dict) -> dict[str, dict[str, f
     except ValueError:
         raise ParameterError(f"start: the edge point ({x[0]:.4g}, {x[1]:.4g}) m (r_t = {r_t} m) "
                              f"is out of reach of the arm (l1 + l2 = {arm.l1 + arm.l2:.4g} m)") from None
+    if r_t < tp.r_t_end:
+        why = kinematics.unreachable_cut(arm.l1, arm.l2, e, r_t, tp.r_t_end, int(elbow))
+        if why is not None:
+            raise ParameterError(f"start: {why} (Trajectory.r_t_end)")
     return {"Plant": {"q_r0_1": float(q[0]), "q_r0_2": float(q[1])},
             "Trajectory": {"r_t0": float(r_t)}}
 
@@ -299,9 +307,11 @@ class DeburringSystem(Fmi2Slave):
                 given.setdefault(e.component, {})[e.parameter] = _checked(e, self.values[name])
         if any(self.exposed[n].component == "start" for n in self.given):
             current = {c: {e.parameter: self.values[n] for n, e in self.exposed.items()
-                           if e.component == c and not e.text} for c in ("Process", "Plant")}
+                           if e.component == c and (not e.text or e.parameter == "edge")}
+                       for c in ("Process", "Plant", "Trajectory")}
             start = {k: self.values[f"start.{k}"] for k in START}
-            for c, vals in start_pose(current["Process"], current["Plant"], start).items():
+            for c, vals in start_pose(current["Process"], current["Plant"], start,
+                                      current["Trajectory"]).items():
                 given.setdefault(c, {}).update(vals)
         T_c, T_t = given.get("Controller", {}).get("T"), given.get("Trajectory", {}).get("T")
         if T_c is not None and T_t is not None and T_c != T_t:

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NamedTuple
 
-from fmus.controller.kinematics import inverse_kinematics
+from fmus.controller.kinematics import REACH_MARGIN, inverse_kinematics, unreachable_cut
 from fmus.controller.params import ControllerParams
 from fmus.params import check_value
 from fmus.plant.params import PlantFmuParams
@@ -27,6 +27,9 @@ from fmus.sensors.params import SensorsParams
 from fmus.trajectory.params import TrajectoryParams
 from fmus.units import SCALE as _SCALE
 
+from ..edge.pieces import EdgeError
+from ..edge.section import CLOSED_GAP, EdgeData
+from ..edge.section import make as make_edge
 from ..errors import InputError
 from ..suggest import did_you_mean
 from .expect import Criterion, check_relative, parse_criteria
@@ -73,14 +76,20 @@ KEYS: dict[str, dict[str, Key]] = {
         "r_n": Key(float, "m", 0.0, "normal coordinate"),
         "elbow": Key(int, "", 1, "elbow configuration, 1 or -1"),
     },
+    "reach": {
+        "margin": Key(float, "deg", 20.0, "the elbow's least distance from the stretched "
+                                          "and the folded pose along the cut"),
+    },
 }
-#: tables of the top level besides KEYS' sections and the component tables
-TABLES = ("ablations", "expect", "components")
+#: tables of the top level besides KEYS' sections and the component tables ([edge]: its
+#: keys are orchestration/edge/section.py's KEYS)
+TABLES = ("ablations", "expect", "components", "edge")
 TOP_KEYS = set(KEYS[""]) | {k for k in KEYS if k} | set(TABLES)
 START_KEYS = {k: v.type for k, v in KEYS["start"].items()}
 EXPERIMENT_KEYS = {k: v.type for k, v in KEYS["experiment"].items()}
 MASTER_KEYS = {k: v.type for k, v in KEYS["master"].items()}
 SUMMARY_KEYS = {k: v.type for k, v in KEYS["summary"].items()}
+REACH_KEYS = {k: v.type for k, v in KEYS["reach"].items()}
 OUTPUT_KEYS = {k: v.type for k, v in KEYS["output"].items()}
 #: the results file formats ([output] format, --format)
 OUTPUT_FORMATS = ("csv", "npy")
@@ -128,6 +137,10 @@ class Scenario:
     strict: bool = False
     #: acceptance criteria by variant ("full": the scenario's [expect])
     expect: dict[str, list[Criterion]] = field(default_factory=dict)
+    #: the edge of an [edge] table (None: the Process's own edge_kind 0 or 1)
+    edge: EdgeData | None = None
+    #: the elbow's least distance from the singular poses along the cut (rad, [reach])
+    reach_margin: float = REACH_MARGIN
 
 
 def component_records() -> dict:
@@ -225,7 +238,7 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
     sc.system = _typed("system", data.get("system", sc.system), str)
     for section, keys in (("experiment", EXPERIMENT_KEYS), ("master", MASTER_KEYS),
                           ("summary", SUMMARY_KEYS), ("start", START_KEYS),
-                          ("output", OUTPUT_KEYS)):
+                          ("output", OUTPUT_KEYS), ("reach", REACH_KEYS)):
         table = data.get(section, {})
         if not isinstance(table, dict):
             raise ScenarioError(f"[{section}] must be a table")
@@ -242,6 +255,10 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
                 sc.start[k] = v
             elif section == "output":
                 sc.output_format = v
+            elif section == "reach":
+                if not 0.0 <= v < 90.0:
+                    raise ScenarioError(f"[reach] margin = {v!r} deg: must be >= 0 and < 90")
+                sc.reach_margin = math.radians(v)
             else:
                 sc.summary[k] = v
     if sc.output_format not in OUTPUT_FORMATS:
@@ -261,7 +278,14 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
         # a swapped role's values are checked against that FMU when the run is set up
         sc.parameters[comp] = _params_table(comp, data[comp], records if comp not in swaps
                                             else {comp: SWAPPED})
-    if sc.start:
+    if "edge" in data:
+        apply_edge(sc, data["edge"], base)
+    if sc.start or sc.edge is not None:
+        own = sc.parameters.get("Controller", {}).get("elbow")
+        if own is not None and own != sc.start.get("elbow", 1):
+            raise ScenarioError(f"[Controller] elbow = {own}, [start] elbow = "
+                                f"{sc.start.get('elbow', 1)}: the controller's design and the "
+                                "start pose must have the same elbow")
         apply_start(sc)
     if data.get("expect"):
         sc.expect["full"] = _criteria("[expect]", data["expect"])
@@ -367,6 +391,8 @@ def load(path: Path, overrides: list[str] = (), use: dict[str, Path] | None = No
     sc = parse(data, path.stem, path, use=use)
     for comp, vals in parse_overrides(items, records=value_records(sc)).items():
         sc.parameters.setdefault(comp, {}).update(vals)
+    if items and (sc.start or sc.edge is not None):
+        _check_start_and_cut(sc)      # the cut as the values set on the command line make it
     return sc
 
 
@@ -406,15 +432,50 @@ def results_stem(sc: Scenario) -> str:
 
 
 def process_edge(sc: Scenario) -> E.Edge:
-    """The workpiece edge of the scenario: the Process's ``edge_kind, L, c1, c2, R`` as
-    set in ``[Process]``, else its record's defaults (ValueError: not an edge)."""
+    """The workpiece edge of the scenario: the Process's ``edge_kind, L, c1, c2, R`` and
+    its contour ``edge`` as set in ``[Process]`` (or by ``[edge]``), else its record's
+    defaults (ValueError: not an edge)."""
     pp = dataclasses.replace(ProcessParams(), **_ours(sc, "Process", ProcessParams))
-    return E.Edge(kind=int(pp.edge_kind), L=pp.L, c1=pp.c1, c2=pp.c2, R=pp.R)
+    return E.of(pp)
+
+
+#: what [edge] sets, which the component tables must leave to it
+EDGE_PARAMETERS = {"Process": ("edge_kind", "edge", "burr_profile"),
+                   "Controller": ("edge_kind", "edge", "ws_r_t_lo", "ws_r_t_hi"),
+                   "Trajectory": ("r_t_end",)}
+
+
+def apply_edge(sc: Scenario, table, base: Path) -> None:
+    """The scenario's ``[edge]`` as one contour (orchestration/edge/section.py): the process's
+    and the controller's ``edge_kind = 2`` and table, the trajectory's end of the cut, the
+    controller's design workspace along the cut, the burr profile."""
+    if not isinstance(table, dict):
+        raise ScenarioError("[edge] must be a table")
+    for comp, names in EDGE_PARAMETERS.items():
+        clash = sorted(set(names) & set(sc.parameters.get(comp, {})))
+        if clash and not (comp == "Process" and clash == ["burr_profile"] and "burr" not in table):
+            raise ScenarioError(f"[{comp}] {clash[0]}: the [edge] table sets it; give the edge "
+                                "in [edge] only")
+    try:
+        e = make_edge(table, base, sc.parameters.get("Process", {}))
+    except EdgeError as exc:
+        raise ScenarioError(str(exc)) from None
+    sc.edge = e
+    proc = sc.parameters.setdefault("Process", {})
+    proc.update(edge_kind=2, edge=e.table)
+    if e.burr_profile:
+        proc["burr_profile"] = e.burr_profile
+    r_t = sc.start.get("r_t", CLOSED_GAP if e.contour.closed else 0.0)
+    sc.start.setdefault("r_t", r_t)
+    sc.parameters.setdefault("Controller", {}).update(edge_kind=2, edge=e.table,
+                                                      ws_r_t_lo=float(r_t), ws_r_t_hi=e.end)
+    sc.parameters.setdefault("Trajectory", {})["r_t_end"] = e.end
 
 
 def apply_start(sc: Scenario) -> None:
     """Put the tool at (r_n, r_t) on the scenario's edge: the plant's initial joint angles
-    by rigid inverse kinematics, the trajectory's r_t0. Refuses an edge out of reach."""
+    by rigid inverse kinematics, the trajectory's r_t0, our controller's design on the same
+    elbow. Refuses an edge out of reach, and a cut out of reach (:func:`check_cut`)."""
     elbow = sc.start.get("elbow", 1)
     if elbow not in (1, -1):
         raise ScenarioError(f"[start] elbow = {elbow!r} must be 1 or -1")
@@ -430,10 +491,58 @@ def apply_start(sc: Scenario) -> None:
     except ValueError:
         raise ScenarioError(f"[start] the edge point ({x[0]:.4g}, {x[1]:.4g}) m (r_t = {r_t} m) is "
                             f"out of reach of the arm (l1 + l2 = {plant.l1 + plant.l2:.4g} m)") from None
+    ctl = sc.parameters.get("Controller", {})
+    if "Controller" not in sc.components and (elbow != ControllerParams.elbow or "elbow" in ctl):
+        sc.parameters.setdefault("Controller", {})["elbow"] = elbow  # the design on it too
+    check_cut(sc, edge, plant, elbow)
     if plant.gravity == 1:
         q = _rest_start(plant, x, elbow, q)
     sc.parameters.setdefault("Plant", {}).update(q_r0_1=float(q[0]), q_r0_2=float(q[1]))
     sc.parameters.setdefault("Trajectory", {})["r_t0"] = float(r_t)
+
+
+def _check_start_and_cut(sc: Scenario) -> None:
+    """:func:`check_cut` with the scenario's values as they are now."""
+    plant = dataclasses.replace(PlantFmuParams(), **_ours(sc, "Plant", PlantFmuParams))
+    try:
+        edge = process_edge(sc)
+    except ValueError as exc:
+        raise ScenarioError(f"[Process] edge: {exc}") from None
+    check_cut(sc, edge, plant, sc.start.get("elbow", 1))
+
+
+def check_cut(sc: Scenario, edge: E.Edge, plant: PlantFmuParams, elbow: int) -> None:
+    """Before anything runs: the cut from the start to the end of the cut (the trajectory's
+    r_t_end) within the arm's reach, ``[reach] margin`` from its singular poses with the
+    start's elbow (no elbow flip), the material on the far side of the edge from the arm's
+    base at the start, the controller's design on the same elbow. ScenarioError naming the
+    first point that fails."""
+    tp = dataclasses.replace(TrajectoryParams(), **_ours(sc, "Trajectory", TrajectoryParams))
+    cp = dataclasses.replace(ControllerParams(), **_ours(sc, "Controller", ControllerParams))
+    r_t0, r_t1 = sc.start.get("r_t", 0.0), tp.r_t_end
+    if cp.elbow != elbow and "Controller" not in sc.components:
+        raise ScenarioError(f"[start] elbow = {elbow}, [Controller] elbow = {cp.elbow}: the "
+                            "controller's design and the start pose must have the same elbow")
+    if not r_t0 < r_t1:
+        raise ScenarioError(f"[start] r_t = {r_t0!r} m lies at or beyond the end of the cut, "
+                            f"r_t = {r_t1!r} m (Trajectory.r_t_end or [edge] end)")
+    if edge.kind == E.CONTOUR and edge.contour.closed and r_t0 < CLOSED_GAP:
+        raise ScenarioError(f"[start] r_t = {r_t0!r} m: a cut on a closed contour starts at "
+                            f"least {CLOSED_GAP * 1e3:g} mm after the point where it closes "
+                            "(where r_t jumps from the contour's length to 0)")
+    x0 = E.point(edge, 0.0, r_t0)
+    n0 = E.frame(edge, x0)[0]
+    if not float(n0 @ x0) > 0.0:
+        side = "material" if edge.kind == E.CONTOUR else "workpiece"
+        raise ScenarioError(
+            f"at the start (r_t = {r_t0:g} m, ({x0[0]:.4g}, {x0[1]:.4g}) m) the {side} lies "
+            f"between the edge and the arm's base (its normal into the {side} points towards "
+            "the base): the tool must come to the edge from its free side"
+            + (f"; is [edge] material {'right' if edge.contour.side > 0 else 'left'}, or the "
+               "edge reversed?" if edge.kind == E.CONTOUR else ""))
+    why = unreachable_cut(plant.l1, plant.l2, edge, r_t0, r_t1, elbow, sc.reach_margin)
+    if why is not None:
+        raise ScenarioError(f"{why} ([reach] margin, Trajectory.r_t_end or [edge] end)")
 
 
 def _rest_start(plant: PlantFmuParams, x, elbow: int, q_rigid):

@@ -48,7 +48,7 @@ def _q(prefix, tag):
 class ComponentSpec:
     name: str
     source: str                       # path inside the SSP (resources/X.fmu) or a file path
-    parameters: dict[str, float] = field(default_factory=dict)
+    parameters: dict[str, float | str] = field(default_factory=dict)
     step_divisor: int = 1             # communication step = macro_step / step_divisor
 
 
@@ -86,7 +86,10 @@ def _bindings(pbs, c: ComponentSpec) -> None:
     params = ET.SubElement(ps, _q("ssv", "Parameters"))
     for k, v in c.parameters.items():
         p = ET.SubElement(params, _q("ssv", "Parameter"), name=k)
-        ET.SubElement(p, _q("ssv", "Real"), value=_fmt(v))
+        if isinstance(v, str):              # a String parameter: a path, a contour's table
+            ET.SubElement(p, _q("ssv", "String"), value=v)
+        else:
+            ET.SubElement(p, _q("ssv", "Real"), value=_fmt(v))
 
 
 def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
@@ -162,10 +165,16 @@ def _read_ssd(text: bytes, where: str) -> SystemSpec:
         for p in comp.findall("ssd:ParameterBindings/ssd:ParameterBinding/ssd:ParameterValues/"
                               "ssv:ParameterSet/ssv:Parameters/ssv:Parameter", NS):
             value = None
-            for typ in ("Real", "Integer", "Boolean"):
+            for typ in ("Real", "Integer", "Boolean", "String"):
                 e = p.find(f"ssv:{typ}", NS)
                 if e is not None:
                     raw = e.get("value")
+                    if typ == "String":
+                        if raw is None:
+                            raise SystemFileError(f"{where}: parameter {name}.{p.get('name')} "
+                                                  "has no value")
+                        value = raw
+                        continue
                     try:
                         value = (raw.lower() == "true") if typ == "Boolean" else float(raw)
                     except (AttributeError, ValueError):

@@ -73,7 +73,11 @@ def test_every_scenario_parameter_is_exposed_from_its_record(dist_system):
     params = _variables(dist_system)
     expected = {f"{c}.{f.name}": f for c, rec in records.items() for f in fields(rec)
                 if f.metadata["causality"] == "parameter"}
-    assert set(params) == set(expected) | {"Process.burr_table"} | {f"start.{k}" for k in START_KEYS}
+    # and the String parameters: the burr table's path, the contour's table in the process
+    # and the controller, the burr profile as a table
+    strings = {"Process.burr_table", "Process.edge", "Process.burr_profile", "Controller.edge"}
+    assert set(params) == set(expected) | strings | {f"start.{k}" for k in START_KEYS}
+    assert all(params[n].type == "String" for n in strings)
     for name, f in expected.items():
         v, m = params[name], f.metadata
         assert (v.unit or "1") == m["unit"] or m["unit"] == "1", name

@@ -58,3 +58,8 @@ def test_the_reference_states_each_keys_type_and_unit():
     for section, keys in scenario.KEYS.items():
         for k, key in keys.items():
             assert rows[(section, k)] == (names[key.type], key.unit), (section, k)
+
+
+def test_every_key_of_edge_is_in_the_reference_and_no_other():
+    from orchestration.edge import section
+    assert documented()["edge"] == set(section.KEYS)

@@ -55,7 +55,7 @@ def _connectors(fmus: dict[str, Path]):
     out, units = {}, {}
     for c, f in fmus.items():
         info = read_model(f)
-        out[c] = [(v.name, v.causality, v.unit) for v in info.vars.values()
+        out[c] = [(v.name, v.causality, v.unit, v.type) for v in info.vars.values()
                   if v.causality in ("input", "output", "parameter")]
         for v in info.vars.values():
             if v.unit:

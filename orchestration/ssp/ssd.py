@@ -63,7 +63,8 @@ class SystemSpec:
     algorithm: str = "gauss-seidel"
     output_divisor: int = 1            # record every macro_step / output_divisor... (>=1)
     units: dict[str, dict[str, int]] = field(default_factory=dict)
-    connectors: dict[str, list[tuple[str, str, str]]] = field(default_factory=dict)  # comp -> (name, kind, unit)
+    #: comp -> (name, kind, unit[, type]): the type "String" writes an ssc:String connector
+    connectors: dict[str, list[tuple]] = field(default_factory=dict)
     start: dict[str, float] = field(default_factory=dict)   # the scenario's [start] (r_t, r_n, elbow)
     path: Path | None = None           # where it was read from
 
@@ -101,8 +102,11 @@ def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
         comp = ET.SubElement(elements, _q("ssd", "Component"), name=c.name,
                              type="application/x-fmu-sharedlibrary", source=c.source)
         cons = ET.SubElement(comp, _q("ssd", "Connectors"))
-        for name, kind, unit in spec.connectors.get(c.name, []):
+        for name, kind, unit, *typ in spec.connectors.get(c.name, []):
             con = ET.SubElement(cons, _q("ssd", "Connector"), name=name, kind=kind)
+            if typ and typ[0] == "String":       # a String parameter: a path, a table
+                ET.SubElement(con, _q("ssc", "String"))
+                continue
             real = ET.SubElement(con, _q("ssc", "Real"))
             if unit:
                 real.set("unit", unit)

@@ -72,11 +72,13 @@ def simulate(args) -> int:
     if args.stop_time is not None:
         if not (args.stop_time > 0 and args.stop_time != float("inf")):
             raise CliError(f"--stop-time {args.stop_time!r}: must be a finite time > 0")
-        if args.stop_time < sc.stop_time and sc.expect:
+        if args.stop_time != sc.stop_time and sc.expect:
             # the criteria are claims about the run the scenario describes: a shortened one
-            # is a quick look, not that run
+            # is a quick look, a longer one another run (more burr sections, the end of the
+            # cut), not that run
+            when = "before" if args.stop_time < sc.stop_time else "after"
             unchecked = (f"[expect] not checked: the run stops at {args.stop_time:g} s, "
-                         f"before the scenario's stop time {sc.stop_time:g} s")
+                         f"{when} the scenario's stop time {sc.stop_time:g} s")
             sc.expect = {}
         sc.stop_time = args.stop_time
     if args.pace is not None and not (0 < args.pace < float("inf")):

@@ -16,7 +16,7 @@ from . import burr as _burr
 from . import chain as _chain
 from . import dxf as _dxf
 from . import points as _points
-from .pieces import EdgeError, Piece, Placement
+from .pieces import EdgeError, Placement
 
 #: [edge] key -> (TOML type(s), unit, default, meaning)
 KEYS = {
@@ -179,13 +179,3 @@ def make(table: dict, base: Path, process: dict) -> EdgeData:
                               if k in ("k_b", "burr_thickness")})
         profile = _burr.read(base / t["burr"], pp.k_b, pp.burr_thickness)[0]
     return EdgeData(text, contour, tuple(parts), float(min(end, limit)), profile, what)
-
-
-def start_window(e: EdgeData) -> tuple[float, float]:
-    """Where on the contour the cut may start: [0, end) (a closed contour: from CLOSED_GAP)."""
-    return (CLOSED_GAP if e.contour.closed else 0.0), e.end
-
-
-def pieces_text(pieces: list[Piece]) -> str:
-    """The pieces, one a line (for messages and the docs)."""
-    return "\n".join(f"{p.kind:7s} {p.label}" for p in pieces)

@@ -202,3 +202,21 @@ def test_the_burr_profile_in_heights_or_in_b1(tmp_path):
                      tmp_path, {"k_b": 8e8, "burr_thickness": 5e-5})
     rows = [[float(v) for v in r.split()] for r in e.burr_profile.split(";")]
     np.testing.assert_allclose(rows, [[0, 5e-4], [0.1, 2e-3]], rtol=1e-15)
+
+
+def test_a_circle_is_a_closed_contour(tmp_path):
+    name = drawing(tmp_path, "c.dxf", build=lambda msp: msp.add_circle((100, 0), 20))
+    e = make(tmp_path, dxf=name, material="left")          # the disc: left of counter-clockwise
+    assert e.contour.closed and e.length == pytest.approx(0.04 * math.pi, rel=1e-15)
+    assert e.end == pytest.approx(e.length - section.CLOSED_GAP)
+    assert C.locate(e.contour, 0.105, 0.0)[0] == pytest.approx(0.015)   # 15 mm inside
+    assert all(math.isnan(v) for v in C.locate(e.contour, 0.1, 0.0))    # at the centre: none
+
+
+def test_the_placement_turns_and_moves_the_source_and_reverse_runs_it_back(tmp_path):
+    e = make(tmp_path, polyline=[[0, 0], [100, 0], [100, 50]], units="mm", fillets=10,
+             material="left", rotation=90.0, origin=[0.8, -0.1], reverse=True)
+    # turned by 90 deg: (x, y) -> (-y, x); reversed: the chain starts at the last vertex
+    np.testing.assert_allclose(C.at(e.contour, 0.0)[:2], (0.8 - 0.05, -0.1 + 0.1), atol=1e-15)
+    np.testing.assert_allclose(C.at(e.contour, e.length)[:2], (0.8, -0.1), atol=1e-15)
+    assert [p.kind for p in e.parts] == ["line", "fillet", "line"]

@@ -48,7 +48,7 @@ def _q(prefix, tag):
 class ComponentSpec:
     name: str
     source: str                       # path inside the SSP (resources/X.fmu) or a file path
-    parameters: dict[str, float] = field(default_factory=dict)
+    parameters: dict[str, float | str] = field(default_factory=dict)
     step_divisor: int = 1             # communication step = macro_step / step_divisor
 
 
@@ -63,7 +63,8 @@ class SystemSpec:
     algorithm: str = "gauss-seidel"
     output_divisor: int = 1            # record every macro_step / output_divisor... (>=1)
     units: dict[str, dict[str, int]] = field(default_factory=dict)
-    connectors: dict[str, list[tuple[str, str, str]]] = field(default_factory=dict)  # comp -> (name, kind, unit)
+    #: comp -> (name, kind, unit[, type]): the type "String" writes an ssc:String connector
+    connectors: dict[str, list[tuple]] = field(default_factory=dict)
     start: dict[str, float] = field(default_factory=dict)   # the scenario's [start] (r_t, r_n, elbow)
     path: Path | None = None           # where it was read from
 
@@ -86,7 +87,10 @@ def _bindings(pbs, c: ComponentSpec) -> None:
     params = ET.SubElement(ps, _q("ssv", "Parameters"))
     for k, v in c.parameters.items():
         p = ET.SubElement(params, _q("ssv", "Parameter"), name=k)
-        ET.SubElement(p, _q("ssv", "Real"), value=_fmt(v))
+        if isinstance(v, str):              # a String parameter: a path, a contour's table
+            ET.SubElement(p, _q("ssv", "String"), value=v)
+        else:
+            ET.SubElement(p, _q("ssv", "Real"), value=_fmt(v))
 
 
 def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
@@ -98,8 +102,11 @@ def write_ssp(spec: SystemSpec, fmus: dict[str, Path], path: Path) -> Path:
         comp = ET.SubElement(elements, _q("ssd", "Component"), name=c.name,
                              type="application/x-fmu-sharedlibrary", source=c.source)
         cons = ET.SubElement(comp, _q("ssd", "Connectors"))
-        for name, kind, unit in spec.connectors.get(c.name, []):
+        for name, kind, unit, *typ in spec.connectors.get(c.name, []):
             con = ET.SubElement(cons, _q("ssd", "Connector"), name=name, kind=kind)
+            if typ and typ[0] == "String":       # a String parameter: a path, a table
+                ET.SubElement(con, _q("ssc", "String"))
+                continue
             real = ET.SubElement(con, _q("ssc", "Real"))
             if unit:
                 real.set("unit", unit)
@@ -162,10 +169,16 @@ def _read_ssd(text: bytes, where: str) -> SystemSpec:
         for p in comp.findall("ssd:ParameterBindings/ssd:ParameterBinding/ssd:ParameterValues/"
                               "ssv:ParameterSet/ssv:Parameters/ssv:Parameter", NS):
             value = None
-            for typ in ("Real", "Integer", "Boolean"):
+            for typ in ("Real", "Integer", "Boolean", "String"):
                 e = p.find(f"ssv:{typ}", NS)
                 if e is not None:
                     raw = e.get("value")
+                    if typ == "String":
+                        if raw is None:
+                            raise SystemFileError(f"{where}: parameter {name}.{p.get('name')} "
+                                                  "has no value")
+                        value = raw
+                        continue
                     try:
                         value = (raw.lower() == "true") if typ == "Boolean" else float(raw)
                     except (AttributeError, ValueError):

@@ -266,9 +266,13 @@ def build_native(dest: Path, roles=None) -> list[Path]:
 def build_all(dist: Path = ROOT / "dist", roles=None, native: bool = True) -> list[Path]:
     """Build every FMU (or the given roles) into ``dist/fmus``; with ``native`` (default)
     also the native FMUs of those roles when a C compiler is found, with their FMI 3.0 twins
-    (``dist/fmi3``) and Model Exchange FMUs (orchestration/build/native.py build_twins)."""
+    (``dist/fmi3``) and Model Exchange FMUs (orchestration/build/native.py build_twins);
+    for every role, the compiled stepping loop too (orchestration/build/loop.py)."""
     out = [build_fmu(role, dist / "fmus") for role in roles or ROLES]
     if native:
         out += build_native(dist / "fmus", roles)
         out += native_fmus.build_twins(dist, roles)
+    if roles is None:
+        from .loop import build_loop
+        out += build_loop()
     return out

@@ -18,6 +18,7 @@ signal, they raise at once; while instances are freed (:func:`shield`) they wait
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import signal
 import threading
 
@@ -45,6 +46,14 @@ class Interrupted(Abort):
 #: the abort a signal handler raised or requested, until the master has seen it
 PENDING: list[Abort] = []
 
+#: nonzero while an abort is pending: the compiled stepping loop reads it between micro steps
+STOP = ctypes.c_int32(0)
+
+
+def _pend(exc: Abort):
+    PENDING[:] = [exc]
+    STOP.value = 1
+
 #: > 0 while instances are being freed: an abort then waits until they all are
 _SHIELD = [0]
 
@@ -56,7 +65,7 @@ def raise_abort(exc: Abort):
     """Raise ``exc`` (from a signal handler) and remember it: if it surfaces inside an FMU,
     the FMU returns an error status and the master re-raises ``exc`` rather than reporting
     an FMU failure. Inside :func:`shield` the abort waits; the shield raises it at its end."""
-    PENDING[:] = [exc]
+    _pend(exc)
     if _SHIELD[0]:
         return
     raise exc
@@ -66,6 +75,7 @@ def take_pending() -> Abort | None:
     """The pending abort (None: none), which is then no longer pending."""
     exc = PENDING[0] if PENDING else None
     PENDING.clear()
+    STOP.value = 0
     return exc
 
 
@@ -109,10 +119,10 @@ def interrupt_handlers():
         exc = Interrupted(f"interrupted by {name}" + (" (Ctrl-C)" if name == "SIGINT" else ""))
         if _SHIELD[0]:
             if not PENDING:
-                PENDING[:] = [exc]
+                _pend(exc)
             return
         if _STEPPING[0] and not PENDING:
-            PENDING[:] = [exc]
+            _pend(exc)
             return
         raise_abort(PENDING[0] if PENDING else exc)
 
@@ -122,17 +132,20 @@ def interrupt_handlers():
     finally:
         for s, h in old.items():
             signal.signal(s, h)
-        PENDING.clear()
+        take_pending()
 
 
 class Alarm:
-    """The per-step timeout: SIGALRM after ``seconds`` unless re-armed (see module doc)."""
+    """The per-step timeout: SIGALRM after ``seconds`` unless re-armed (see module doc), or,
+    while :meth:`watch` gives it the age of the current macro step, when that age passes
+    ``seconds`` (armed once; on each SIGALRM before that it re-arms for the time left)."""
 
     def __init__(self, seconds: float | None):
         self.seconds = seconds
         self.active = bool(seconds) and hasattr(signal, "setitimer") and \
             threading.current_thread() is threading.main_thread()
         self._old = None
+        self._elapsed = None
 
     def __enter__(self):
         if self.active:
@@ -140,7 +153,17 @@ class Alarm:
         return self
 
     def _fire(self, signum, frame):
+        if self._elapsed is not None:
+            left = self.seconds - self._elapsed()
+            if left > 0:
+                signal.setitimer(signal.ITIMER_REAL, left)
+                return
         raise_abort(StepTimeout(self.seconds))
+
+    def watch(self, elapsed):
+        """``elapsed()``: the wall seconds the current macro step has taken (None: re-armed
+        per macro step)."""
+        self._elapsed = elapsed
 
     def arm(self):
         if self.active:

@@ -166,7 +166,9 @@ class Calls2:
     then raises :func:`status_error`)."""
 
     def __init__(self, fmu):
-        if _watched(fmu, _FMPY_FNS):
+        #: the library's own functions, called directly (the compiled loop can call them)
+        self.direct = not _watched(fmu, _FMPY_FNS)
+        if not self.direct:
             self.component, self.size, self.real, self.flag = fmu.component, int, float, int
             self._get, self._set, self._step = fmu.fmi2GetReal, fmu.fmi2SetReal, fmu.fmi2DoStep
         else:

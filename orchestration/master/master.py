@@ -42,12 +42,16 @@ from ..errors import InputError, SimulationError
 from ..ssp.archive import SystemFileError, Unpacked
 from ..ssp.ssd import SystemSpec
 from ..ssp.wiring import check_system, load_models, recorded_columns
-from . import pymodules
+from . import compiled, pymodules
 from .aborts import PENDING, Abort, Alarm, StepTimeout, shield, stepping, take_pending
 from .clocks import clock_problems, make_schedule
 from .instance import Instance, Logger, open_instance, status_error, status_name
 from .model_exchange import open_model_exchange
 from .plan import Plans, exchanges
+
+#: the stepping loops of :meth:`Master.run`: the compiled one where it can step the system
+#: (:mod:`.compiled`), else Python; or Python, the reference path
+LOOPS = ("auto", "python")
 
 
 class MasterError(SimulationError):
@@ -73,8 +77,16 @@ class Master:
     def __init__(self, spec: SystemSpec, overrides: dict[str, dict[str, object]] | None = None,
                  algorithm: str | None = None, unpacked: Unpacked | None = None,
                  step_timeout: float | None = None, logger: Logger | None = None,
-                 solvers: dict | None = None):
+                 solvers: dict | None = None, loop: str = "auto"):
         self.spec = spec
+        if loop not in LOOPS:
+            raise SystemFileError(f"unknown stepping loop {loop!r} ({' or '.join(LOOPS)})")
+        #: the stepping loop asked for: "auto" (compiled where it can), "python"
+        self.loop = loop
+        #: the loop the last run stepped in ("compiled", "python"; None before a run) and,
+        #: for "python" under "auto", why the compiled one could not
+        self.stepping: str | None = None
+        self.stepping_note: str | None = None
         #: component -> the solver the master integrates its Model Exchange FMU with
         #: (:class:`~orchestration.scenario.swaps.Solver`); the others are co-simulation
         self.solvers = dict(solvers or {})
@@ -487,8 +499,12 @@ class Master:
         rec = recorder.sample if recorder is not None else None
         N = self.N
         pending = PENDING
+        program = self._program()
         with Alarm(self.step_timeout) as alarm, stepping():
             try:
+                if program is not None:
+                    compiled.run(self, program, n_total, recorder, every, progress, alarm)
+                    return
                 while self.m < n_total:
                     if self._stop_m is not None and self.m >= self._stop_m:
                         break                   # an FMU asked to end the simulation
@@ -510,6 +526,24 @@ class Master:
             except Abort:
                 take_pending()
                 raise
+
+    def _program(self):
+        """The compiled loop's program of the current plans (:mod:`.compiled`), or None
+        (``loop = "python"``, or why it cannot step these FMUs in :attr:`stepping_note`)."""
+        if self._plans is None:
+            self._make_plans()
+        if self.loop == "python":
+            self.stepping, self.stepping_note = "python", None
+            return None
+        program = self._plans.program
+        if program is None:
+            why = compiled.unsupported(self)
+            if why is not None:
+                self.stepping, self.stepping_note = "python", why
+                return None
+            program = self._plans.program = compiled.Program(compiled.library()[0], self)
+        self.stepping, self.stepping_note = "compiled", None
+        return program
 
     def sync(self):
         """Exchange at the current point without stepping, so that direct-feedthrough

@@ -143,6 +143,8 @@ class Plans:
         self._reads: dict[tuple, Read] = {}
         self._by_vr: dict[str, dict] = {}
         self._phases: dict[tuple[int, bool], Phase] = {}
+        #: these plans laid out for the compiled loop (:class:`.compiled.Program`), once made
+        self.program = None
 
     def for_phase(self, phase: int, record: bool) -> Phase:
         """The plan of a phase (made on first use, kept)."""

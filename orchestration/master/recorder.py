@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 from ..errors import WriteError
+from . import compiled
 
 
 class OutputError(WriteError):
@@ -63,15 +64,15 @@ class CsvRecorder:
                 raise OutputError(f"cannot continue {self.path}: its columns are not this "
                                   "system's")
         try:
-            f = open(self.path, "a" if append else "w", buffering=1 << 16)
+            f = open(self.path, "ab" if append else "wb", buffering=1 << 16)
             if not append:
-                f.write(header)
+                f.write(header.encode())
         except OSError as exc:
             raise OutputError(f"cannot write {self.path}: {exc.strerror or exc}") from None
         return f
 
-    def _line(self, t: float, row) -> str:
-        return self._fmt % (t, *row)
+    def _line(self, t: float, row) -> bytes:
+        return (self._fmt % (t, *row)).encode("ascii")
 
     def _failed(self, exc: OSError):
         self.error = exc.strerror or str(exc)
@@ -96,6 +97,34 @@ class CsvRecorder:
         self.last_time = t
         if self.rows % self.flush_every == 0:
             self.flush()
+
+    def sample_rows(self, block) -> None:
+        """Rows ``[t, columns...]`` at once (a 2-D array of doubles, a row per sample), as
+        :meth:`sample` of each would write them."""
+        if block.shape[1] != 1 + len(self.columns):
+            raise ValueError(f"rows of {block.shape[1] - 1} values for {len(self.columns)} "
+                             "columns")
+        if self.skip:
+            n = min(self.skip, len(block))
+            self.skip -= n
+            block = block[n:]
+        if not len(block):
+            return
+        try:
+            self._f.write(self._lines(block))
+        except OSError as exc:
+            self._failed(exc)
+        before = self.rows
+        self.rows += len(block)
+        self.last_time = float(block[-1, 0])
+        if self.rows // self.flush_every > before // self.flush_every:
+            self.flush()
+
+    def _lines(self, block) -> bytes:
+        text = compiled.csv_text(block)
+        if text is None:                # the library is not built: the same text in Python
+            return "".join(self._fmt % tuple(r) for r in block.tolist()).encode("ascii")
+        return text
 
     def flush(self, sync: bool | None = None) -> None:
         """Rows to the operating system; to the disk too if ``sync``, or (None) if the last
@@ -164,6 +193,9 @@ class NpyRecorder(CsvRecorder):
 
     def _line(self, t: float, row) -> bytes:
         return self._row.pack(t, *row)
+
+    def _lines(self, block) -> bytes:
+        return block.astype("<f8", copy=False).tobytes()
 
     def _dict(self, n: int) -> str:
         return f"{{'descr': {self._descr!r}, 'fortran_order': False, 'shape': ({n},), }}"
@@ -234,6 +266,11 @@ class MemoryRecorder:
     def sample(self, t, row):
         self.times.append(float(t))
         self.rows.append(tuple(map(float, row)))
+
+    def sample_rows(self, block):
+        for r in block.tolist():
+            self.times.append(r[0])
+            self.rows.append(tuple(r[1:]))
 
     def result(self):
         import numpy as np

@@ -1,0 +1,326 @@
+/* The master's stepping loop, compiled: the transfer plans of plan.py carried out on the FMUs'
+ * own FMI 2.0 functions (fmi2GetReal, fmi2SetReal, fmi2DoStep, as fmpy loaded them), chunk by
+ * chunk. compiled.py lays the plans out in these structures and calls dl_run; Master.advance
+ * and Master._transfer are the readable form of the same steps, call for call.
+ *
+ * A micro step m at t = t0 + m * h_micro (never accumulated): the actions of its phase
+ * m mod N (reads and sets; a read is skipped when its source neither stepped nor had an input
+ * set since it last ran, a set when none of its sources was read anew), the recorded row at
+ * t, then fmi2DoStep of every due component. A chunk ends at its last micro step, when the
+ * row buffer is full, when its wall-time budget is spent (checked at macro steps), when an
+ * interruption is pending (*stop, set by the master's signal handlers), when a macro step
+ * overran the step timeout, or at the first failure: a status above fmi2Warning or a
+ * non-finite output, said in the outcome for the master to report. */
+
+#define _POSIX_C_SOURCE 199309L   /* clock_gettime */
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#ifdef _WIN32
+#include <windows.h>
+#define EXPORT __declspec(dllexport)
+#else
+#include <time.h>
+#define EXPORT __attribute__((visibility("default")))
+#endif
+
+/* the layout version compiled.py checks (with the structures' sizes) before using a library */
+#define DL_LAYOUT 1
+
+/* the fingerprint of the sources the build compiled (compiled.py source_hash) */
+#ifndef DL_SOURCE
+#define DL_SOURCE ""
+#endif
+
+typedef int (*dl_get_fn)(void *c, const unsigned int *vr, size_t nvr, double *value);
+typedef int (*dl_set_fn)(void *c, const unsigned int *vr, size_t nvr, const double *value);
+typedef int (*dl_step_fn)(void *c, double t, double h, int no_set_prior);
+
+enum { FMI2_WARNING = 1 };
+
+/* what ended a chunk (dl_outcome.code) */
+enum {
+    DL_DONE = 0,         /* reached m_end */
+    DL_YIELD = 1,        /* the row buffer is full or the budget spent: call again */
+    DL_STOPPED = 2,      /* an interruption is pending */
+    DL_TIMEOUT = 3,      /* a macro step overran the step timeout */
+    DL_STATUS = 4,       /* an FMI call returned a status above fmi2Warning */
+    DL_NONFINITE = 5     /* a read gave a NaN or an infinity */
+};
+
+/* which call failed (dl_outcome.what) */
+enum { DL_READ = 0, DL_SET = 1, DL_STEP = 2, DL_SAMPLE = 3 };
+
+typedef struct {       /* copy k values of a read's buffer from i to a set's buffer at j */
+    int32_t set, i, j, k;
+} dl_run_t;
+
+typedef struct {       /* a batched fmi2GetReal of one source (plan.Read) */
+    void *component;
+    dl_get_fn fn;
+    const unsigned int *vrs;
+    double *buf;
+    int64_t n;
+    int64_t seen;      /* the source's change count at the last read; -1: never read */
+    int32_t src;       /* the instance it reads */
+    int32_t first_run, n_runs, pad;
+} dl_read_t;
+
+typedef struct {       /* the batched fmi2SetReal of one destination (plan.Set) */
+    void *component;
+    dl_set_fn fn;
+    const unsigned int *vrs;
+    const double *buf;
+    int64_t n;
+    int32_t dst;
+    int32_t dirty;     /* new values in buf, not yet set */
+} dl_set_t;
+
+typedef struct {       /* a due component's fmi2DoStep (plan.Step) */
+    void *component;
+    dl_step_fn fn;
+    double h;
+    int32_t inst, pad;
+} dl_step_t;
+
+typedef struct {       /* one phase's plan (plan.Phase): slices of the tables below */
+    int32_t first_action, n_actions, first_step, n_steps;
+    int32_t first_row, n_rows;   /* the reads whose first values are the columns; -1: apart */
+} dl_phase_t;
+
+typedef struct {
+    int64_t n_phases;            /* N: micro steps per macro step */
+    int64_t n_instances;
+    int64_t n_columns;
+    double t0, h_micro;
+    double timeout;              /* s of wall time per macro step; 0: none */
+    const dl_phase_t *phases;    /* [2 N]: phase p without recording at 2p, with it at 2p+1 */
+    const int32_t *actions;      /* a read's index, or -1 - a set's index */
+    dl_read_t *reads;
+    dl_set_t *sets;
+    const dl_run_t *runs;
+    const dl_step_t *steps;
+    const int32_t *rows;         /* read indexes of the recorded rows (phase slices) */
+    const int32_t *row_len;      /* columns of each entry of rows (its component's) */
+    dl_read_t *samples;          /* each component's recorded outputs read apart, in order */
+    int64_t n_samples;
+    int64_t *changes;            /* per instance: how often it stepped or had inputs set */
+    volatile const int32_t *stop;  /* nonzero: an interruption is pending */
+    double *macro_started;       /* dl_now() when the current macro step started */
+} dl_program_t;
+
+typedef struct {
+    int64_t m;         /* the next micro step (the one not done) */
+    int64_t rows;      /* rows written into the buffer */
+    int32_t code;      /* DL_DONE ... */
+    int32_t what;      /* DL_READ, DL_SET, DL_STEP, DL_SAMPLE */
+    int32_t index;     /* of the read, set, step or sample */
+    int32_t status;    /* the FMI status returned */
+} dl_outcome_t;
+
+/* seconds of a monotonic clock (the timeout's and the budget's) */
+EXPORT double dl_now(void)
+{
+#ifdef _WIN32
+    LARGE_INTEGER f, c;
+    QueryPerformanceFrequency(&f);
+    QueryPerformanceCounter(&c);
+    return (double)c.QuadPart / (double)f.QuadPart;
+#else
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+#endif
+}
+
+EXPORT int64_t dl_layout(void) { return DL_LAYOUT; }
+
+EXPORT const char *dl_source(void) { return DL_SOURCE; }
+
+/* the structures' sizes, in the order compiled.py lists them */
+EXPORT int64_t dl_size(int32_t which)
+{
+    switch (which) {
+    case 0: return (int64_t)sizeof(dl_program_t);
+    case 1: return (int64_t)sizeof(dl_read_t);
+    case 2: return (int64_t)sizeof(dl_set_t);
+    case 3: return (int64_t)sizeof(dl_step_t);
+    case 4: return (int64_t)sizeof(dl_phase_t);
+    case 5: return (int64_t)sizeof(dl_run_t);
+    case 6: return (int64_t)sizeof(dl_outcome_t);
+    default: return -1;
+    }
+}
+
+static int all_finite(const double *v, int64_t n)
+{
+    for (int64_t i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+static int fail(dl_outcome_t *out, int code, int what, int index, int status)
+{
+    out->code = code;
+    out->what = what;
+    out->index = index;
+    out->status = status;
+    return code;
+}
+
+/* the reads and sets of one phase (Master._transfer) */
+static int transfer(dl_program_t *p, const dl_phase_t *ph, dl_outcome_t *out)
+{
+    for (int32_t a = 0; a < ph->n_actions; a++) {
+        int32_t x = p->actions[ph->first_action + a];
+        if (x >= 0) {
+            dl_read_t *r = &p->reads[x];
+            int64_t n_src = p->changes[r->src];
+            if (r->seen == n_src)
+                continue;
+            int status = r->fn(r->component, r->vrs, (size_t)r->n, r->buf);
+            if (status > FMI2_WARNING)
+                return fail(out, DL_STATUS, DL_READ, x, status);
+            if (!all_finite(r->buf, r->n))
+                return fail(out, DL_NONFINITE, DL_READ, x, status);
+            r->seen = n_src;
+            for (int32_t k = 0; k < r->n_runs; k++) {
+                const dl_run_t *run = &p->runs[r->first_run + k];
+                dl_set_t *s = &p->sets[run->set];
+                memcpy((double *)s->buf + run->j, r->buf + run->i, (size_t)run->k * sizeof(double));
+                s->dirty = 1;
+            }
+        } else {
+            int32_t i = -1 - x;
+            dl_set_t *s = &p->sets[i];
+            if (!s->dirty)
+                continue;
+            int status = s->fn(s->component, s->vrs, (size_t)s->n, s->buf);
+            if (status > FMI2_WARNING)
+                return fail(out, DL_STATUS, DL_SET, i, status);
+            s->dirty = 0;
+            p->changes[s->dst] += 1;
+        }
+    }
+    return DL_DONE;
+}
+
+/* every recorded output read apart, into row[1:] (Master.sample) */
+static int sample(dl_program_t *p, double *row, dl_outcome_t *out)
+{
+    double *v = row + 1;
+    for (int64_t c = 0; c < p->n_samples; c++) {
+        dl_read_t *r = &p->samples[c];
+        int status = r->fn(r->component, r->vrs, (size_t)r->n, v);
+        if (status > FMI2_WARNING)
+            return fail(out, DL_STATUS, DL_SAMPLE, (int)c, status);
+        if (!all_finite(v, r->n))
+            return fail(out, DL_NONFINITE, DL_SAMPLE, (int)c, status);
+        v += r->n;
+    }
+    return DL_DONE;
+}
+
+/* Step from micro step m while m < m_end (Master.run, Master.advance), a row [t, columns...]
+ * into rows (row_cap rows of 1 + n_columns doubles) at every micro step that is a multiple of
+ * every when record is set. budget: wall seconds after which the chunk ends at a macro step
+ * (<= 0: none). The outcome says where it ended and why (the return value is its code). */
+EXPORT int dl_run(dl_program_t *p, int64_t m, int64_t m_end, int64_t every, int32_t record,
+                  double *rows, int64_t row_cap, double budget, dl_outcome_t *out)
+{
+    const int64_t N = p->n_phases;
+    const int64_t width = 1 + p->n_columns;
+    const int timed = p->timeout > 0;
+    const double start = dl_now();
+    const int64_t first = m;
+    int64_t written = 0;
+    int code = DL_DONE;
+    out->code = DL_DONE;
+    out->what = out->index = out->status = 0;
+    while (m < m_end) {
+        if (*p->stop) {
+            code = fail(out, DL_STOPPED, 0, 0, 0);
+            break;
+        }
+        const int64_t phase = m % N;
+        const int rec = record && m % every == 0;
+        if (rec && written == row_cap) {
+            code = fail(out, DL_YIELD, 0, 0, 0);
+            break;
+        }
+        if (phase == 0) {
+            double now = dl_now();
+            if (budget > 0 && m != first && now - start >= budget) {
+                code = fail(out, DL_YIELD, 0, 0, 0);
+                break;
+            }
+            *p->macro_started = now;
+        }
+        const double t = p->t0 + (double)m * p->h_micro;
+        const dl_phase_t *ph = &p->phases[2 * phase + (rec ? 1 : 0)];
+        code = transfer(p, ph, out);
+        if (code != DL_DONE)
+            break;
+        if (rec) {
+            double *row = rows + written * width;
+            row[0] = t;
+            if (ph->n_rows < 0) {
+                code = sample(p, row, out);
+                if (code != DL_DONE)
+                    break;
+            } else {
+                double *v = row + 1;
+                for (int32_t k = 0; k < ph->n_rows; k++) {
+                    const dl_read_t *r = &p->reads[p->rows[ph->first_row + k]];
+                    int32_t len = p->row_len[ph->first_row + k];
+                    memcpy(v, r->buf, (size_t)len * sizeof(double));
+                    v += len;
+                }
+            }
+            written++;
+        }
+        for (int32_t k = 0; k < ph->n_steps; k++) {
+            const dl_step_t *s = &p->steps[ph->first_step + k];
+            p->changes[s->inst] += 1;
+            int status = s->fn(s->component, t, s->h, 1);
+            if (status > FMI2_WARNING) {
+                code = fail(out, DL_STATUS, DL_STEP, ph->first_step + k, status);
+                break;
+            }
+        }
+        if (code != DL_DONE)
+            break;
+        m++;
+        if (timed && dl_now() - *p->macro_started > p->timeout) {
+            code = fail(out, DL_TIMEOUT, 0, 0, 0);
+            break;
+        }
+    }
+    out->m = m;
+    out->rows = written;
+    out->code = code;
+    return code;
+}
+
+/* At micro step m, without stepping: the transfer of its phase (no recording), then every
+ * recorded output read apart into row (Master.sync, then Master.sample): the last row. */
+EXPORT int dl_finish(dl_program_t *p, int64_t m, double *row, dl_outcome_t *out)
+{
+    out->m = m;
+    out->rows = 0;
+    out->what = out->index = out->status = 0;
+    const double t = p->t0 + (double)m * p->h_micro;
+    int code = transfer(p, &p->phases[2 * (m % p->n_phases)], out);
+    if (code == DL_DONE) {
+        row[0] = t;
+        code = sample(p, row, out);
+        if (code == DL_DONE)
+            out->rows = 1;
+    }
+    out->code = code;
+    return code;
+}

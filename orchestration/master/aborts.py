@@ -136,16 +136,13 @@ def interrupt_handlers():
 
 
 class Alarm:
-    """The per-step timeout: SIGALRM after ``seconds`` unless re-armed (see module doc), or,
-    while :meth:`watch` gives it the age of the current macro step, when that age passes
-    ``seconds`` (armed once; on each SIGALRM before that it re-arms for the time left)."""
+    """The per-step timeout: SIGALRM after ``seconds`` unless re-armed (see module doc)."""
 
     def __init__(self, seconds: float | None):
         self.seconds = seconds
         self.active = bool(seconds) and hasattr(signal, "setitimer") and \
             threading.current_thread() is threading.main_thread()
         self._old = None
-        self._elapsed = None
 
     def __enter__(self):
         if self.active:
@@ -153,17 +150,7 @@ class Alarm:
         return self
 
     def _fire(self, signum, frame):
-        if self._elapsed is not None:
-            left = self.seconds - self._elapsed()
-            if left > 0:
-                signal.setitimer(signal.ITIMER_REAL, left)
-                return
         raise_abort(StepTimeout(self.seconds))
-
-    def watch(self, elapsed):
-        """``elapsed()``: the wall seconds the current macro step has taken (None: re-armed
-        per macro step)."""
-        self._elapsed = elapsed
 
     def arm(self):
         if self.active:

@@ -74,10 +74,10 @@ class _Phase(ctypes.Structure):
 
 class _Program(ctypes.Structure):
     _fields_ = [("n_phases", _i64), ("n_instances", _i64), ("n_columns", _i64),
-                ("t0", _f64), ("h_micro", _f64), ("timeout", _f64),
+                ("t0", _f64), ("h_micro", _f64), ("timeout", _f64), ("alarm", _i64),
                 ("phases", _p), ("actions", _p), ("reads", _p), ("sets", _p), ("runs", _p),
                 ("steps", _p), ("rows", _p), ("row_len", _p), ("samples", _p),
-                ("n_samples", _i64), ("changes", _p), ("stop", _p), ("macro_started", _p)]
+                ("n_samples", _i64), ("changes", _p), ("stop", _p)]
 
 
 class _Outcome(ctypes.Structure):
@@ -253,7 +253,6 @@ class Program:
             c.vrs, c.n, c.src = ctypes.addressof(arr), len(vrs), idx[cname]
         self.names = names
         self.changes = (_i64 * len(names))()
-        self.macro_started = _f64(0.0)
         self.n_columns = sum(k_of.values())
         prog = self.prog = _Program()
         prog.n_phases, prog.n_instances, prog.n_columns = N, len(names), self.n_columns
@@ -272,7 +271,6 @@ class Program:
                                                              for a in self._keep[5:])
         prog.changes = ctypes.addressof(self.changes)
         prog.stop = ctypes.addressof(aborts.STOP)
-        prog.macro_started = ctypes.addressof(self.macro_started)
         self.ref = ctypes.byref(prog)
 
     def load(self):
@@ -294,10 +292,6 @@ class Program:
             s.dirty = bool(self.sets[i].dirty)
         for i, n in enumerate(self.names):
             self.plans.changes[n] = self.changes[i]
-
-    def elapsed(self) -> float:
-        """Wall seconds since the current macro step started (the step timeout's watch)."""
-        return self.lib.dl_now() - self.macro_started.value
 
 
 def _hand_rows(recorder, block: np.ndarray):
@@ -327,9 +321,7 @@ def run(master, prog: Program, n_total: int, recorder, every: int, progress, ala
     # a progress callback that paces the run (Pacer) sees every macro step
     per_step = bool(getattr(progress, "every_step", False))
     prog.load()
-    prog.macro_started.value = lib.dl_now()
-    alarm.watch(prog.elapsed)
-    alarm.arm()
+    prog.prog.alarm = int(alarm.active)
     try:
         while master.m < n_total:
             if aborts.PENDING:
@@ -356,7 +348,6 @@ def run(master, prog: Program, n_total: int, recorder, every: int, progress, ala
             _hand_rows(recorder, rows[:1])
     finally:
         prog.store()
-        alarm.watch(None)
 
 
 def _raise(master, prog: Program, code: int, out: _Outcome, row):

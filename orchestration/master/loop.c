@@ -10,9 +10,16 @@
  * row buffer is full, when its wall-time budget is spent (checked at macro steps), when an
  * interruption is pending (*stop, set by the master's signal handlers), when a macro step
  * overran the step timeout, or at the first failure: a status above fmi2Warning or a
- * non-finite output, said in the outcome for the master to report. */
+ * non-finite output, said in the outcome for the master to report.
+ *
+ * The step timeout, as the Python loop keeps it: the timer (ITIMER_REAL, whose SIGALRM the
+ * master's handler turns into a stop inside a Python FMU) armed for the timeout at the start
+ * of each macro step; here at most once per REARM seconds (a system call per macro step
+ * would cost more than a native cell's step), so that it runs out at most REARM early.
+ * Python code cannot run inside native FMUs: there the loop itself stops after a micro step
+ * that ends more than the timeout after its macro step began. */
 
-#define _POSIX_C_SOURCE 199309L   /* clock_gettime */
+#define _POSIX_C_SOURCE 200809L   /* clock_gettime, setitimer */
 
 #include <math.h>
 #include <stddef.h>
@@ -23,6 +30,7 @@
 #include <windows.h>
 #define EXPORT __declspec(dllexport)
 #else
+#include <sys/time.h>
 #include <time.h>
 #define EXPORT __attribute__((visibility("default")))
 #endif
@@ -40,6 +48,9 @@ typedef int (*dl_set_fn)(void *c, const unsigned int *vr, size_t nvr, const doub
 typedef int (*dl_step_fn)(void *c, double t, double h, int no_set_prior);
 
 enum { FMI2_WARNING = 1 };
+
+/* seconds between two re-armings of the step timeout's timer */
+#define REARM 1e-3
 
 /* what ended a chunk (dl_outcome.code) */
 enum {
@@ -97,6 +108,7 @@ typedef struct {
     int64_t n_columns;
     double t0, h_micro;
     double timeout;              /* s of wall time per macro step; 0: none */
+    int64_t alarm;               /* the timeout's timer is the master's (ITIMER_REAL) */
     const dl_phase_t *phases;    /* [2 N]: phase p without recording at 2p, with it at 2p+1 */
     const int32_t *actions;      /* a read's index, or -1 - a set's index */
     dl_read_t *reads;
@@ -109,7 +121,6 @@ typedef struct {
     int64_t n_samples;
     int64_t *changes;            /* per instance: how often it stepped or had inputs set */
     volatile const int32_t *stop;  /* nonzero: an interruption is pending */
-    double *macro_started;       /* dl_now() when the current macro step started */
 } dl_program_t;
 
 typedef struct {
@@ -153,6 +164,22 @@ EXPORT int64_t dl_size(int32_t which)
     case 6: return (int64_t)sizeof(dl_outcome_t);
     default: return -1;
     }
+}
+
+/* the step timeout's timer armed for seconds from now */
+static void arm(double seconds)
+{
+#ifdef _WIN32
+    (void)seconds;
+#else
+    struct itimerval it;
+    memset(&it, 0, sizeof it);
+    it.it_value.tv_sec = (time_t)seconds;
+    it.it_value.tv_usec = (suseconds_t)((seconds - (double)it.it_value.tv_sec) * 1e6);
+    if (it.it_value.tv_sec == 0 && it.it_value.tv_usec == 0)
+        it.it_value.tv_usec = 1;
+    setitimer(ITIMER_REAL, &it, NULL);
+#endif
 }
 
 static int all_finite(const double *v, int64_t n)
@@ -237,6 +264,7 @@ EXPORT int dl_run(dl_program_t *p, int64_t m, int64_t m_end, int64_t every, int3
     const int timed = p->timeout > 0;
     const double start = dl_now();
     const int64_t first = m;
+    double macro_started = start, armed = -1e300;
     int64_t written = 0;
     int code = DL_DONE;
     out->code = DL_DONE;
@@ -258,7 +286,11 @@ EXPORT int dl_run(dl_program_t *p, int64_t m, int64_t m_end, int64_t every, int3
                 code = fail(out, DL_YIELD, 0, 0, 0);
                 break;
             }
-            *p->macro_started = now;
+            macro_started = now;
+            if (timed && p->alarm && now - armed >= REARM) {
+                arm(p->timeout);
+                armed = now;
+            }
         }
         const double t = p->t0 + (double)m * p->h_micro;
         const dl_phase_t *ph = &p->phases[2 * phase + (rec ? 1 : 0)];
@@ -295,7 +327,7 @@ EXPORT int dl_run(dl_program_t *p, int64_t m, int64_t m_end, int64_t every, int3
         if (code != DL_DONE)
             break;
         m++;
-        if (timed && dl_now() - *p->macro_started > p->timeout) {
+        if (timed && dl_now() - macro_started > p->timeout) {
             code = fail(out, DL_TIMEOUT, 0, 0, 0);
             break;
         }

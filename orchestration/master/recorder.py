@@ -99,8 +99,8 @@ class CsvRecorder:
             self.flush()
 
     def sample_rows(self, block) -> None:
-        """Rows ``[t, columns...]`` at once (a 2-D array of doubles, a row per sample), as
-        :meth:`sample` of each would write them."""
+        """Rows ``[t, columns...]`` at once (a 2-D array of doubles, a row per sample): the
+        file and the flushes as :meth:`sample` of each row makes them."""
         if block.shape[1] != 1 + len(self.columns):
             raise ValueError(f"rows of {block.shape[1] - 1} values for {len(self.columns)} "
                              "columns")
@@ -108,17 +108,17 @@ class CsvRecorder:
             n = min(self.skip, len(block))
             self.skip -= n
             block = block[n:]
-        if not len(block):
-            return
-        try:
-            self._f.write(self._lines(block))
-        except OSError as exc:
-            self._failed(exc)
-        before = self.rows
-        self.rows += len(block)
-        self.last_time = float(block[-1, 0])
-        if self.rows // self.flush_every > before // self.flush_every:
-            self.flush()
+        while len(block):
+            n = min(len(block), self.flush_every - self.rows % self.flush_every)
+            try:
+                self._f.write(self._lines(block[:n]))
+            except OSError as exc:
+                self._failed(exc)
+            self.rows += n
+            self.last_time = float(block[n - 1, 0])
+            if self.rows % self.flush_every == 0:
+                self.flush()
+            block = block[n:]
 
     def _lines(self, block) -> bytes:
         text = compiled.csv_text(block)

@@ -253,6 +253,17 @@ def _terminated(m: Master, sc: Scenario, ctx: dict) -> None:
     ctx["terminated"] = {"component": who, "time": at, "message": line}
 
 
+def stepping_record(m: Master | None) -> dict | None:
+    """The loop a run stepped in: ``{"loop": "compiled"}``, or ``{"loop": "python", "why":
+    ...}`` when the compiled loop could not step its FMUs (:attr:`Master.stepping_note`)."""
+    if m is None or m.stepping is None:
+        return None
+    out = {"loop": m.stepping}
+    if m.stepping_note:
+        out["why"] = m.stepping_note
+    return out
+
+
 def _failure(exc: BaseException, csv_path: Path, ctx: dict) -> dict:
     """The JSON record of a failed or interrupted variant."""
     rec, m = ctx.get("recorder"), ctx.get("master")
@@ -275,6 +286,7 @@ def _failure(exc: BaseException, csv_path: Path, ctx: dict) -> dict:
         "rows": rec.rows_flushed if rec is not None else 0,
         "last_time": rec.last_time if rec is not None else None,
         "instances": ctx.get("instances") or (dict(m.lifecycle) if m is not None else {}),
+        "stepping": stepping_record(m),
     }
 
 
@@ -448,7 +460,8 @@ def run_scenario(sc: Scenario, out: Path, dist: Path, progress: bool = True,
                     print(f"deburr: warning: {stem}: {said}", file=sys.stderr)
             else:
                 s = {}
-            s.update(status="ok", csv=csv_path.name, algorithm=algorithm, rows=rec.rows_flushed,
+            s.update(status="ok", csv=csv_path.name, algorithm=algorithm,
+                     stepping=stepping_record(ctx.get("master")), rows=rec.rows_flushed,
                      last_time=rec.last_time, overrides=ov, wall_time_s=wall,
                      real_time_factor=sc.stop_time / wall if wall > 0 else None,
                      stepping_wall_s=ctx["stepping_wall_s"],

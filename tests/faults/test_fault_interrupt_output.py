@@ -90,17 +90,27 @@ def test_interrupted_run_of_fault_fmus_frees_them(tmp_path, fault_fmus, gate, ga
 
 
 def test_keyboard_interrupt_in_process(tmp_path, cli, chain, fmi_calls, monkeypatch):
-    """Ctrl-C as the interpreter delivers it (a signal to this process) mid-run."""
+    """Ctrl-C as the interpreter delivers it (a signal to this process) mid-run, once 300
+    rows are written (row by row from the Python loop, a chunk's rows at once from the
+    compiled one)."""
     from orchestration.master import recorder
     sent = []
-    orig = recorder.CsvRecorder.sample
+    orig, orig_rows = recorder.CsvRecorder.sample, recorder.CsvRecorder.sample_rows
+
+    def interrupt(rec):
+        if rec.rows >= 300 and not sent:
+            sent.append(rec.rows)
+            os.kill(os.getpid(), signal.SIGINT)
 
     def sample(self, t, row):
         orig(self, t, row)
-        if self.rows == 300 and not sent:
-            sent.append(t)
-            os.kill(os.getpid(), signal.SIGINT)
+        interrupt(self)
+
+    def sample_rows(self, block):
+        orig_rows(self, block)
+        interrupt(self)
     monkeypatch.setattr(recorder.CsvRecorder, "sample", sample)
+    monkeypatch.setattr(recorder.CsvRecorder, "sample_rows", sample_rows)
     sc = write_scenario(tmp_path / "k.toml", system=chain(), stop_time=1000.0)
     code, _, err = cli("simulate", sc, "--out", tmp_path / "out", "--quiet")
     assert code == 130
@@ -207,18 +217,19 @@ def test_disk_full_when_writing_the_summary(tmp_path, cli, chain):
 
 
 def test_disk_full_after_some_rows_keeps_them(tmp_path, cli, chain, monkeypatch):
-    """A disk that fills up after 400 rows (simulated in the recorder's file): the rows
+    """A disk that fills up after 400 rows (simulated in the recorder's file: a write past
+    the header and 400 lines fails, whether rows come one by one or many at once): the rows
     flushed before stay readable on disk."""
     from orchestration.master import recorder
     orig_open = open
 
     class FillingFile:
         def __init__(self, f):
-            self.f, self.written = f, 0
+            self.f, self.lines = f, 0
 
         def write(self, s):
-            self.written += 1
-            if self.written > 401:              # header + 400 rows
+            self.lines += s.count(b"\n")
+            if self.lines > 401:                # header + 400 rows
                 raise OSError(28, "No space left on device")
             return self.f.write(s)
 

@@ -35,18 +35,20 @@ def test_a_failed_run_keeps_its_rows_in_the_npy_file(tmp_path, cli, chain, how):
 
 
 def test_disk_full_keeps_the_flushed_rows_in_the_npy_file(tmp_path, cli, chain, monkeypatch):
-    """A disk that fills up after 300 writes into the results file (the header, 200 rows,
-    the header again at the flush, then 98 rows): the 200 flushed rows stay loadable."""
+    """A disk that fills up at the first flush, 200 rows in (simulated in the results file:
+    the first write of rows after the header is written again, with the row count, fails):
+    the 200 flushed rows stay loadable."""
     from orchestration.master import recorder
     orig_open = open
 
     class FillingFile:
         def __init__(self, f):
-            self.f, self.written = f, 0
+            self.f, self.headers = f, 0
 
         def write(self, s):
-            self.written += 1
-            if self.written > 300:
+            if s.startswith(b"\x93NUMPY"):
+                self.headers += 1
+            elif self.headers > 1:
                 raise OSError(28, "No space left on device")
             return self.f.write(s)
 

@@ -457,9 +457,17 @@ def task_overhead(a):
             "calls": counts, "n_calls": n, "inside_fmus_s": plain - emp,
             "master_us_per_call": 1e6 * emp / n, "fmu_us_per_call": 1e6 * (plain - emp) / n}
 
+def _loops(name):
+    def task(a):
+        from bench import loops
+        return getattr(loops, name)(a)
+    return task
+
+
 TASKS = {"cosim": task_cosim, "profile": task_profile, "inprocess": task_inprocess,
          "reference": task_reference, "ours_ssp": task_ours_ssp, "libcosim": task_libcosim,
-         "fmi_floor": task_fmi_floor, "overhead": task_overhead}
+         "fmi_floor": task_fmi_floor, "overhead": task_overhead,
+         "loop": _loops("task_loop"), "floor": _loops("task_floor"), "ecos": _loops("task_ecos")}
 
 
 def main() -> None:

@@ -1,4 +1,4 @@
-"""Build the compiled stepping loop: ``orchestration/master/loop.c`` and ``rows.c`` ->
+"""Build the compiled stepping loop: ``orchestration/master/loop.c`` (``loop.h``) and ``rows.c`` ->
 ``orchestration/master/loop.so`` (``.dll``, ``.dylib``), the library the master steps with
 (:mod:`orchestration.master.compiled`), with the native FMUs' compiler and flags
 (:mod:`.native`). Without a C compiler it is not built and the master steps in Python.
@@ -36,7 +36,7 @@ def build_loop(cc: list[str] | None = None) -> list[Path]:
         so = Path(tmp) / lib.name
         cmd = [*cc, *NATIVE_CFLAGS, f"-ffile-prefix-map={folder}=.",
                f'-DDL_SOURCE="{compiled.source_hash()}"',
-               *[str(f) for f in compiled.SOURCES], "-o", str(so), "-lm"]
+               *[str(f) for f in compiled.SOURCES if f.suffix == ".c"], "-o", str(so), "-lm"]
         p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0 or not so.exists():
             said = p.stderr.strip()

@@ -28,8 +28,8 @@ from fmpy import sharedLibraryExtension
 from . import aborts
 
 HERE = Path(__file__).resolve().parent
-#: the C sources of the library (the loop and the CSV text of its rows)
-SOURCES = (HERE / "loop.c", HERE / "rows.c")
+#: the C sources of the library (the loop, its structures, the CSV text of its rows)
+SOURCES = (HERE / "loop.h", HERE / "loop.c", HERE / "rows.c")
 #: the library ``deburr build`` compiles from :data:`SOURCES`
 LIBRARY = HERE / f"loop{sharedLibraryExtension}"
 
@@ -179,9 +179,11 @@ def unsupported(master) -> str | None:
         if inst.version != "2.0":
             return (f"{name} is an FMI {inst.version} FMU: the compiled loop steps FMI 2.0 "
                     "co-simulation FMUs")
-        if not getattr(master._plans.calls[name], "direct", False):
-            return (f"{name}'s FMI calls go through fmpy (its call logger is set or an FMI "
-                    "function of it replaced): the compiled loop calls the library's own")
+        calls = master._plans.calls[name]
+        if not getattr(calls, "direct", False) or not all(
+                isinstance(f, ctypes._CFuncPtr) for f in (calls._get, calls._set, calls._step)):
+            return (f"{name}'s FMI calls go through fmpy or Python (its call logger is set or "
+                    "an FMI function of it replaced): the compiled loop calls the library's own")
     return None
 
 

@@ -12,7 +12,8 @@ in a fresh process pinned to one core):
   optionally with its CSV writer on every output; the wall time of stepping.
 
 Each may save its rows (``rows``: a ``.npy`` of every output, for the check of the results
-against each other, :func:`compare`).
+against each other, :func:`compare`); ``loop`` and ``floor`` run ``repeat`` times in the
+process, each time on a fresh master, and report the fastest.
 """
 from __future__ import annotations
 
@@ -36,8 +37,20 @@ def _master(a, tmp: Path, loop: str = "auto"):
     return spec, m
 
 
+def _repeat(a, once) -> dict:
+    """``once()`` ``repeat`` times in this process (default 1), each on a fresh master: the
+    fastest loop (the least disturbed by the machine's other work), and all of them."""
+    runs = [once() for _ in range(int(a.get("repeat", 1)))]
+    best = min(runs, key=lambda r: r["loop"])
+    return dict(best, loops=[r["loop"] for r in runs])
+
+
 def task_loop(a):
-    from orchestration.master.recorder import MemoryRecorder, recorder_for
+    return _repeat(a, lambda: _loop_once(a))
+
+
+def _loop_once(a):
+    from orchestration.master.recorder import recorder_for
     fmt = a.get("record")                          # None, "npy", "csv"
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmpdir:
         tmp = Path(tmpdir)
@@ -59,8 +72,7 @@ def task_loop(a):
             if a.get("rows"):
                 if fmt is None:
                     raise ValueError("rows: record something")
-                res = rec.result()
-                np.save(a["rows"], res)
+                np.save(a["rows"], rec.result())
         finally:
             m.close()
     return out
@@ -80,11 +92,16 @@ def _floor_library(tmp: Path):
 
 
 def task_floor(a):
+    with tempfile.TemporaryDirectory(prefix="deburr_bench_floor_") as tmpdir:
+        floor = _floor_library(Path(tmpdir))
+        return _repeat(a, lambda: _floor_once(a, floor))
+
+
+def _floor_once(a, floor):
     from orchestration.master import compiled
     record = bool(a.get("record"))
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmpdir:
         tmp = Path(tmpdir)
-        floor = _floor_library(tmp)
         spec, m = _master(a, tmp)
         try:
             m._make_plans()

@@ -355,15 +355,18 @@ def run(master, prog: Program, n_total: int, recorder, every: int, progress, ala
 def _raise(master, prog: Program, code: int, out: _Outcome, row):
     """The error of a chunk that ended with ``code``, as the Python loop raises it (``row``:
     the row being recorded, where a failed read apart left its values)."""
-    from .aborts import StepTimeout
     from .instance import status_error
     if code == STOPPED:
         pending = aborts.take_pending()
         if pending is not None:
             raise pending
         return
-    if code == TIMEOUT:
-        raise StepTimeout(master.step_timeout)
+    if code == TIMEOUT:          # in native code, where no signal handler runs
+        t = master.time_at((out.m - 1) // master.N * master.N)
+        from .master import MasterError
+        raise MasterError(f"the macro step from t = {t:.9g} s did not finish within the "
+                           f"step timeout of {master.step_timeout:g} s: stopped", None, t,
+                           kind="timeout")
     t = master.time_at(out.m)
     what, fname = _WHAT[out.what]
     if out.what == 0:

@@ -16,8 +16,8 @@
  * master's handler turns into a stop inside a Python FMU) armed for the timeout at the start
  * of each macro step; here at most once per REARM seconds (a system call per macro step
  * would cost more than a native cell's step), so that it runs out at most REARM early.
- * Python code cannot run inside native FMUs: there the loop itself stops after a micro step
- * that ends more than the timeout after its macro step began. */
+ * Python code cannot run inside native FMUs: there the loop itself stops at the end of a
+ * macro step that took longer than the timeout. */
 
 #define _POSIX_C_SOURCE 200809L   /* clock_gettime, setitimer */
 
@@ -178,6 +178,7 @@ EXPORT int dl_run(dl_program_t *p, int64_t m, int64_t m_end, int64_t every, int3
     const double start = dl_now();
     const int64_t first = m;
     double macro_started = start, armed = -1e300;
+    unsigned macros = 0;
     int64_t written = 0;
     int code = DL_DONE;
     out->code = DL_DONE;
@@ -193,8 +194,13 @@ EXPORT int dl_run(dl_program_t *p, int64_t m, int64_t m_end, int64_t every, int3
             code = fail(out, DL_YIELD, 0, 0, 0);
             break;
         }
-        if (phase == 0) {
+        /* the clock at each macro step when timed, else at every 8th (the budget's) */
+        if (phase == 0 && (timed || (macros++ & 7) == 0)) {
             double now = dl_now();
+            if (timed && m != first && now - macro_started > p->timeout) {
+                code = fail(out, DL_TIMEOUT, 0, 0, 0);     /* the macro step before m */
+                break;
+            }
             if (budget > 0 && m != first && now - start >= budget) {
                 code = fail(out, DL_YIELD, 0, 0, 0);
                 break;
@@ -240,11 +246,10 @@ EXPORT int dl_run(dl_program_t *p, int64_t m, int64_t m_end, int64_t every, int3
         if (code != DL_DONE)
             break;
         m++;
-        if (timed && dl_now() - macro_started > p->timeout) {
-            code = fail(out, DL_TIMEOUT, 0, 0, 0);
-            break;
-        }
     }
+    if (code == DL_DONE && timed && m % N == 0 && m != first
+            && dl_now() - macro_started > p->timeout)
+        code = fail(out, DL_TIMEOUT, 0, 0, 0);
     out->m = m;
     out->rows = written;
     out->code = code;

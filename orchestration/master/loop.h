@@ -20,7 +20,7 @@ enum {
     DL_DONE = 0,         /* reached m_end */
     DL_YIELD = 1,        /* the row buffer is full or the budget spent: call again */
     DL_STOPPED = 2,      /* an interruption is pending */
-    DL_TIMEOUT = 3,      /* a macro step overran the step timeout */
+    DL_TIMEOUT = 3,      /* the macro step ending at m overran the step timeout */
     DL_STATUS = 4,       /* an FMI call returned a status above fmi2Warning */
     DL_NONFINITE = 5     /* a read gave a NaN or an infinity */
 };

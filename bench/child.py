@@ -45,6 +45,8 @@ def _scenario(a):
         sc.coupling_divisor = int(a["divisor"])
     for comp, vals in (a.get("set") or {}).items():
         sc.parameters.setdefault(comp, {}).update(vals)
+    if a.get("loop"):
+        sc.loop = a["loop"]
     return sc
 
 
@@ -60,6 +62,7 @@ def _time_master_run():
             return orig(self, *args, **kw)
         finally:
             box["loop"] = time.perf_counter() - t
+            box["stepping"] = self.stepping
     M.Master.run = run
     return box
 
@@ -74,6 +77,7 @@ def task_cosim(a):
         rec, _, _ = run.run_one(sc, Path(a["ssp"]), csv, algorithm=a.get("algorithm"))
         wall = time.perf_counter() - t
         out = {"wall": wall, "loop": box["loop"], "stop_time": sc.stop_time,
+               "stepping": box.get("stepping"),
                "rows": rec.rows, "csv_bytes": csv.stat().st_size,
                "peak_rss_mib": _peak_rss_mib()}
         if a.get("csv_copy"):
@@ -270,7 +274,7 @@ def task_ours_ssp(a):
     with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmp:
         t = time.perf_counter()
         spec = read_ssp(Path(a["ssp"]), Path(tmp) / "ssp")
-        m = M.Master(spec, algorithm=a.get("algorithm"))
+        m = M.Master(spec, algorithm=a.get("algorithm"), loop=a.get("loop", "auto"))
         try:
             m.initialize()
             if a.get("fmu_time"):
@@ -284,7 +288,8 @@ def task_ours_ssp(a):
             probe = m.get_parameter("Process", "r_t")
         finally:
             m.close()
-    out = {"wall": t2 - t, "loop": t2 - t1, "stop_time": a["stop_time"], "r_t_end": probe}
+    out = {"wall": t2 - t, "loop": t2 - t1, "stop_time": a["stop_time"], "r_t_end": probe,
+           "stepping": m.stepping}
     if a.get("fmu_time"):
         out["inside_fmus_s"] = inside[0]
     return out

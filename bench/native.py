@@ -1,25 +1,34 @@
 """The all-native cell: the four C twins (PlantNative, ProcessNative, TrajectoryNative,
-ControllerNative) against the four Python FMUs, side by side in one run.
+ControllerNative) against the four Python FMUs, and our master against the floor of any
+master, ecos and libcosim on the same SSPs, side by side in one run.
 
-    python -m bench.native [--dist dist] [--reps 5] [--cpu 0] [--stop-time 12] [--quick]
+    python -m bench.native [--dist dist] [--reps 5] [--repeat 5] [--cpu 0] [--stop-time 12] [--quick]
 
-Needs the FMUs built (``deburr build``: ``dist/fmus/*.fmu``). Writes the SSP files it runs
-into a temporary folder, from those FMUs: the paper scenario with the Python FMUs and with
-the native ones, and the native cell at T = 4 ms, coupling 0.4 ms (whole nanoseconds, for
-libcosim). Every timed run is a fresh process (``bench/child.py``) pinned to one core
-(``--cpu``, default 0), the repetitions of all compared runs interleaved, medians reported.
+Needs the FMUs built (``deburr build``: ``dist/fmus/*.fmu``, the compiled stepping loop).
+Writes the SSP files it runs into a temporary folder, from those FMUs: the paper scenario
+with the Python FMUs and with the native ones, and the native cell at T = 4 ms, coupling
+0.4 ms (whole nanoseconds, for libcosim). Every timed run is a fresh process
+(``bench/child.py``) pinned to one core (``--cpu``, default 0), the repetitions of all
+compared runs interleaved, medians reported; the stepping loops of the host comparison
+(``bench/loops.py``) also run ``--repeat`` times in their process, the fastest kept.
 
 1. The paper scenario through ``orchestration.simulate.run.run_one`` (our master, results streamed
    to CSV, and to ``.npy``), all-native against all-Python; and the same pair without
-   recording.
-2. libcosimpy / ours on the native 4 ms SSP, no recording in either.
-3. Our master's own cost per FMI call with the native FMUs (``overhead`` in
+   recording; the Python cell in the compiled loop against the Python loop.
+2. The native cell, Jacobi and Gauss-Seidel, 3600 steps of T: our master (the compiled
+   loop) against the floor (``bench/floor.c``: the same FMI calls, nothing else) and ecos
+   (``ecospy``, Jacobi), without recording and with every output recorded (ours and the
+   floor to ``.npy``, ecos with its CSV writer); ours writing CSV against ``.npy``.
+3. libcosimpy, ecos and ours on the native 4 ms SSP, no recording.
+4. The results checked against each other (not timed): ours against the floor, ecos
+   against ours (Jacobi), on both SSPs; the compiled loop's CSV against the Python loop's.
+5. Our master's own cost per FMI call with the native FMUs (``overhead`` in
    ``bench/child.py``: the stepping loop with every FMI call going to an empty C function,
    per call; the loop as it is less that one is the time inside the FMUs), on the paper
    scenario and on the 4 ms SSP, beside the cost of one call into a pythonfmu FMU and into
    a native one with no model work in it (``fmi_floor``).
-4. Where the time goes in the native run (timers around the FMI calls and the master's
-   phases, ``profile``).
+6. Where the time goes in the native run (timers around the FMI calls and the master's
+   phases, ``profile``: the timers replace fmpy's functions, so this is the Python loop).
 
 Prints a table of each ratio beside its target, writes ``bench/native_results.json``.
 """
@@ -60,11 +69,15 @@ def ssps(dist: Path, out: Path) -> dict[str, str]:
                                  name="DeburringSystemAllNative4ms"))}
 
 
-def tasks(files: dict[str, str], stop: float, tmp: Path) -> dict[str, dict]:
+def tasks(files: dict[str, str], stop: float, tmp: Path, repeat: int = 5) -> dict[str, dict]:
     """The timed runs, by key."""
     sc = {"scenario": str(SCENARIO), "stop_time": stop}
-    return {
+    T = 0.0033333333333333335
+    nat = {"ssp": files["native"], "stop_time": stop, "repeat": repeat}
+    out = {
         "python_csv": dict(sc, kind="cosim", ssp=files["python"], label="all-Python, CSV"),
+        "python_csv_pyloop": dict(sc, kind="cosim", ssp=files["python"], loop="python",
+                                  label="all-Python, CSV, Python loop"),
         "native_csv": dict(sc, kind="cosim", ssp=files["native"], label="all-native, CSV"),
         "native_npy": dict(sc, kind="cosim", ssp=files["native"], format="npy",
                            label="all-native, npy"),
@@ -72,6 +85,8 @@ def tasks(files: dict[str, str], stop: float, tmp: Path) -> dict[str, dict]:
                            label="all-Python, npy"),
         "python_norec": {"kind": "ours_ssp", "ssp": files["python"], "stop_time": stop,
                          "label": "all-Python, no recording"},
+        "python_norec_pyloop": {"kind": "ours_ssp", "ssp": files["python"], "stop_time": stop,
+                                "loop": "python", "label": "all-Python, no rec., Python loop"},
         "native_norec": {"kind": "ours_ssp", "ssp": files["native"], "stop_time": stop,
                          "label": "all-native, no recording"},
         "ours_peer": {"kind": "ours_ssp", "ssp": files["peer"], "stop_time": stop,
@@ -80,6 +95,12 @@ def tasks(files: dict[str, str], stop: float, tmp: Path) -> dict[str, dict]:
                              "algorithm": "jacobi", "label": "ours (jacobi), native 4 ms"},
         "libcosim_peer": {"kind": "libcosim", "ssp": files["peer"], "stop_time": stop,
                           "base_step": PEER_T / PEER_DIV, "label": "libcosim, native 4 ms"},
+        "ecos_peer": {"kind": "ecos", "ssp": files["peer"], "stop_time": stop,
+                      "base_step": PEER_T / PEER_DIV, "label": "ecos, native 4 ms"},
+        "ecos": {"kind": "ecos", "ssp": files["native"], "stop_time": stop, "base_step": T,
+                 "label": "ecos, native cell"},
+        "ecos_csv": {"kind": "ecos", "ssp": files["native"], "stop_time": stop,
+                     "base_step": T, "record": True, "label": "ecos, native cell, CSV"},
         "overhead": {"kind": "overhead", "ssp": files["native"], "stop_time": stop,
                      "label": "master cost per FMI call"},
         "overhead_peer": {"kind": "overhead", "ssp": files["peer"], "stop_time": stop,
@@ -89,6 +110,54 @@ def tasks(files: dict[str, str], stop: float, tmp: Path) -> dict[str, dict]:
         "floor_native": dict(sc, kind="fmi_floor", ssp=files["native"],
                              label="one FMI call, native"),
     }
+    for alg, a in (("jacobi", "jac"), ("gauss-seidel", "gs")):
+        out[f"ours_{a}"] = dict(nat, kind="loop", algorithm=alg, label=f"ours, {alg}")
+        out[f"floor_{a}"] = dict(nat, kind="floor", algorithm=alg, label=f"floor, {alg}")
+        out[f"ours_{a}_npy"] = dict(nat, kind="loop", algorithm=alg, record="npy",
+                                    label=f"ours, {alg}, npy")
+        out[f"floor_{a}_npy"] = dict(nat, kind="floor", algorithm=alg, record="npy",
+                                     label=f"floor, {alg}, npy")
+        out[f"ours_{a}_csv"] = dict(nat, kind="loop", algorithm=alg, record="csv",
+                                    label=f"ours, {alg}, CSV")
+    return out
+
+
+def checks(run, files: dict[str, str], stop: float, tmp: Path) -> dict:
+    """The results of the compared runs against each other (not timed)."""
+    from bench.loops import compare
+    from orchestration.hosts.ecos import run_ecos
+    T = 0.0033333333333333335
+    out = {}
+    rows = {}
+    for key, ssp, alg in (("ours_jac", "native", "jacobi"), ("ours_gs", "native", "gauss-seidel"),
+                          ("ours_peer_jac", "peer", "jacobi")):
+        rows[key] = str(tmp / f"{key}.npy")
+        run({"kind": "loop", "ssp": files[ssp], "stop_time": stop, "algorithm": alg,
+             "record": "npy", "rows": rows[key], "label": f"{key} (rows)"})
+    for key, alg in (("floor_jac", "jacobi"), ("floor_gs", "gauss-seidel")):
+        rows[key] = str(tmp / f"{key}.npy")
+        run({"kind": "floor", "ssp": files["native"], "stop_time": stop, "algorithm": alg,
+             "record": "npy", "rows": rows[key], "label": f"{key} (rows)"})
+    for key, ssp, h, every in (("ecos", "native", T, 1), ("ecos_peer", "peer",
+                                                          PEER_T / PEER_DIV, PEER_DIV)):
+        import numpy as np
+        rows[key] = str(tmp / f"{key}.npy")
+        np.save(rows[key], run_ecos(files[ssp], stop, base_step=h, record_every=every))
+    out["ours_vs_floor_jacobi"] = compare(rows["ours_jac"], rows["floor_jac"])
+    out["ours_vs_floor_gauss_seidel"] = compare(rows["ours_gs"], rows["floor_gs"])
+    out["ecos_vs_ours_jacobi"] = compare(rows["ecos"], rows["ours_jac"])
+    out["ecos_vs_ours_jacobi_peer"] = compare(rows["ecos_peer"], rows["ours_peer_jac"])
+    # the compiled loop's results file against the Python loop's, byte for byte
+    for cell in ("python", "native"):
+        for loop in ("auto", "python"):
+            run({"kind": "cosim", "scenario": str(SCENARIO), "stop_time": stop, "loop": loop,
+                 "ssp": files[cell], "csv_copy": str(tmp / f"{cell}_{loop}.csv"),
+                 "label": f"{cell} cell, {loop} loop (CSV copy)"})
+        out[f"{cell}_compiled_csv_equals_python_loop_csv"] = (
+            (tmp / f"{cell}_auto.csv").read_bytes() == (tmp / f"{cell}_python.csv").read_bytes())
+    out["all_native_csv_equals_python_csv"] = (
+        (tmp / "python_auto.csv").read_bytes() == (tmp / "native_auto.csv").read_bytes())
+    return out
 
 
 def _med(runs, key):
@@ -100,13 +169,14 @@ def _per_call(floor: dict) -> float:
     return floor["per_sample_us"] / 12.0
 
 
-def summarize(t: dict[str, list[dict]], profile: dict | None, same_csv: bool | None) -> dict:
+def summarize(t: dict[str, list[dict]], profile: dict | None, check: dict | None) -> dict:
     """The ratios from the runs' medians."""
     loop = {k: _med(v, "loop") for k, v in t.items() if v and "loop" in v[0]}
     wall = {k: _med(v, "wall") for k, v in t.items() if v and "wall" in v[0]}
     ov = t["overhead"]
     out = {
         "loop_s": loop, "wall_s": wall,
+        "stepping": {k: v[0].get("stepping") for k, v in t.items() if v and "stepping" in v[0]},
         "python_over_native_csv": loop["python_csv"] / loop["native_csv"],
         "python_over_native_csv_run": wall["python_csv"] / wall["native_csv"],
         "python_over_native_norec": loop["python_norec"] / loop["native_norec"],
@@ -116,8 +186,12 @@ def summarize(t: dict[str, list[dict]], profile: dict | None, same_csv: bool | N
         "native_csv_over_npy": loop["native_csv"] / loop["native_npy"],
         "native_csv_over_norec": loop["native_csv"] / loop["native_norec"],
         "native_npy_over_norec": loop["native_npy"] / loop["native_norec"],
+        "python_compiled_over_python_loop_csv": loop["python_csv"] / loop["python_csv_pyloop"],
+        "python_compiled_over_python_loop_norec":
+            loop["python_norec"] / loop["python_norec_pyloop"],
         "libcosim_over_ours": loop["libcosim_peer"] / loop["ours_peer"],
         "libcosim_over_ours_jacobi": loop["libcosim_peer"] / loop["ours_peer_jacobi"],
+        "ecos_peer_over_ours_jacobi": loop["ecos_peer"] / loop["ours_peer_jacobi"],
         "r_t_end": {"libcosim": t["libcosim_peer"][0]["r_t_end"],
                     "ours_jacobi": t["ours_peer_jacobi"][0]["r_t_end"]},
         "master_us_per_call": _med(ov, "master_us_per_call"),
@@ -126,8 +200,19 @@ def summarize(t: dict[str, list[dict]], profile: dict | None, same_csv: bool | N
         "pythonfmu_us_per_call": statistics.median(_per_call(r) for r in t["floor_python"]),
         "native_us_per_call": statistics.median(_per_call(r) for r in t["floor_native"]),
         "floor_python": t["floor_python"][0], "floor_native": t["floor_native"][0],
-        "all_native_csv_equals_python_csv": same_csv,
+        "checks": check,
     }
+    for a in ("jac", "gs"):
+        out[f"ours_over_floor_{a}"] = loop[f"ours_{a}"] / loop[f"floor_{a}"]
+        out[f"ours_over_floor_{a}_npy"] = loop[f"ours_{a}_npy"] / loop[f"floor_{a}_npy"]
+        out[f"csv_over_npy_{a}"] = loop[f"ours_{a}_csv"] / loop[f"ours_{a}_npy"]
+    out["ecos_over_ours"] = loop["ecos"] / loop["ours_jac"]
+    out["ecos_csv_over_ours_npy"] = loop["ecos_csv"] / loop["ours_jac_npy"]
+    n_steps = round(t["ours_jac"][0]["stop_time"] / 0.0033333333333333335)
+    out["us_per_step"] = {k: 1e6 * loop[k] / n_steps for k in
+                          ("ours_jac", "floor_jac", "ecos", "ours_jac_npy", "floor_jac_npy",
+                           "ecos_csv", "ours_jac_csv", "ours_gs", "floor_gs", "ours_gs_npy",
+                           "floor_gs_npy", "ours_gs_csv")}
     out["master_over_pythonfmu_call"] = out["master_us_per_call"] / out["pythonfmu_us_per_call"]
     pe = t["overhead_peer"]
     out["peer"] = {"master_us_per_call": _med(pe, "master_us_per_call"),
@@ -141,43 +226,71 @@ def summarize(t: dict[str, list[dict]], profile: dict | None, same_csv: bool | N
     return out
 
 
+def _rel(c: dict) -> str:
+    return f"{c['max_rel_diff']:.1e} of a column's largest value ({c['rows']} rows)"
+
+
 def table(s: dict) -> str:
     """Each ratio beside its target."""
-    L = s["loop_s"]
+    L, us = s["loop_s"], s["us_per_step"]
     rows = [
-        ("all-Python / all-native, paper scenario, recording to CSV (stepping loop)", ">= 8",
-         f"{s['python_over_native_csv']:.1f} ({L['python_csv']:.2f} s / {L['native_csv']:.3f} s;"
-         f" whole run {s['python_over_native_csv_run']:.1f})", s["python_over_native_csv"] >= 8),
-        ("all-Python / all-native, both recording to npy", "(measured)",
-         f"{s['python_over_native_npy']:.1f} ({L['python_npy']:.2f} s / {L['native_npy']:.3f} s);"
-         f" all-Python CSV / all-native npy {s['python_csv_over_native_npy']:.1f}", None),
-        ("all-Python / all-native, no recording", "(measured)",
-         f"{s['python_over_native_norec']:.1f} ({L['python_norec']:.2f} s / "
-         f"{L['native_norec']:.3f} s)", None),
-        ("libcosimpy / ours, all-native 4 ms SSP (gauss-seidel; jacobi)", ">= 3",
+        ("native cell, Jacobi, no recording: ecos / ours", ">= 2.5",
+         f"{s['ecos_over_ours']:.2f} ({us['ecos']:.2f} / {us['ours_jac']:.2f} us per step)",
+         s["ecos_over_ours"] >= 2.5),
+        ("native cell, Jacobi, no recording: ours / floor", "<= 1.3",
+         f"{s['ours_over_floor_jac']:.2f} ({us['ours_jac']:.2f} / {us['floor_jac']:.2f} us)",
+         s["ours_over_floor_jac"] <= 1.3),
+        ("native cell, Jacobi, every output recorded: ecos (its CSV) / ours (npy)", ">= 2.5",
+         f"{s['ecos_csv_over_ours_npy']:.2f} ({us['ecos_csv']:.2f} / {us['ours_jac_npy']:.2f} us)",
+         s["ecos_csv_over_ours_npy"] >= 2.5),
+        ("native cell, Jacobi, every output to npy: ours / floor", "<= 1.3",
+         f"{s['ours_over_floor_jac_npy']:.2f} ({us['ours_jac_npy']:.2f} / "
+         f"{us['floor_jac_npy']:.2f} us)", s["ours_over_floor_jac_npy"] <= 1.3),
+        ("native cell, Gauss-Seidel: ours / floor, no recording; npy", "<= 1.3",
+         f"{s['ours_over_floor_gs']:.2f} ({us['ours_gs']:.2f} / {us['floor_gs']:.2f} us); "
+         f"{s['ours_over_floor_gs_npy']:.2f} ({us['ours_gs_npy']:.2f} / {us['floor_gs_npy']:.2f} us)",
+         max(s["ours_over_floor_gs"], s["ours_over_floor_gs_npy"]) <= 1.3),
+        ("CSV / npy recording, ours (Jacobi; Gauss-Seidel)", "<= 2",
+         f"{s['csv_over_npy_jac']:.2f} ({us['ours_jac_csv']:.2f} us per step); "
+         f"{s['csv_over_npy_gs']:.2f}; through run_one (paper scenario) "
+         f"{s['native_csv_over_npy']:.2f}", max(s["csv_over_npy_jac"], s["csv_over_npy_gs"]) <= 2),
+        ("Python cell: compiled loop / Python loop (CSV; no recording)", "<= 1",
+         f"{s['python_compiled_over_python_loop_csv']:.2f} ({L['python_csv']:.2f} s / "
+         f"{L['python_csv_pyloop']:.2f} s); {s['python_compiled_over_python_loop_norec']:.2f}",
+         s["python_compiled_over_python_loop_csv"] <= 1),
+        ("libcosimpy / ours, all-native 4 ms SSP (gauss-seidel; jacobi)", ">= 6",
          f"{s['libcosim_over_ours']:.2f}; {s['libcosim_over_ours_jacobi']:.2f} "
-         f"({L['libcosim_peer']:.3f} s / {L['ours_peer']:.3f} s); of ours, "
-         f"{s['peer']['master_us_per_call']:.2f} us per call the master's, "
-         f"{s['peer']['fmu_us_per_call']:.2f} us inside the FMUs ({s['peer']['n_calls']} calls;"
-         f" libcosim / the time inside the FMUs {s['libcosim_over_inside_fmus']:.1f})",
-         s["libcosim_over_ours"] >= 3),
-        ("master's own cost per FMI call, native FMUs", "<= 1.5 us at ~2 us per pythonfmu call",
+         f"({L['libcosim_peer']:.3f} s / {L['ours_peer']:.3f} s); ecos / ours (jacobi) "
+         f"{s['ecos_peer_over_ours_jacobi']:.2f} ({L['ecos_peer']:.3f} s); libcosim / the "
+         f"time inside the FMUs {s['libcosim_over_inside_fmus']:.1f}",
+         min(s["libcosim_over_ours"], s["libcosim_over_ours_jacobi"]) >= 6),
+        ("all-Python / all-native, paper scenario, recording to CSV (stepping loop)", "(measured)",
+         f"{s['python_over_native_csv']:.1f} ({L['python_csv']:.2f} s / {L['native_csv']:.3f} s;"
+         f" whole run {s['python_over_native_csv_run']:.1f}); npy "
+         f"{s['python_over_native_npy']:.1f}; no recording {s['python_over_native_norec']:.1f}",
+         None),
+        ("master's own cost per FMI call, native FMUs (empty FMUs)", "(measured)",
          f"{s['master_us_per_call']:.2f} us ({s['n_calls']} calls, {s['fmu_us_per_call']:.2f} us "
          f"inside each); one pythonfmu call {s['pythonfmu_us_per_call']:.2f} us, one native "
-         f"call {s['native_us_per_call']:.2f} us: ratio {s['master_over_pythonfmu_call']:.2f}",
-         s["master_us_per_call"] <= 1.5 * s["pythonfmu_us_per_call"] / 2.0),
-        ("CSV / npy (stepping loop), all-native; all-Python", "(measured)",
-         f"{s['native_csv_over_npy']:.2f}; {s['python_csv_over_npy']:.2f} (all-native: CSV / no "
-         f"recording {s['native_csv_over_norec']:.2f}, npy / no recording "
-         f"{s['native_npy_over_norec']:.2f})", None),
+         f"call {s['native_us_per_call']:.2f} us", None),
     ]
+    c = s.get("checks")
+    if c:
+        rows.append(("results checked", "(measured)",
+                     f"ours = floor bit for bit: Jacobi {c['ours_vs_floor_jacobi']['max_rel_diff'] == 0}, "
+                     f"Gauss-Seidel {c['ours_vs_floor_gauss_seidel']['max_rel_diff'] == 0}; "
+                     f"ecos against ours (Jacobi): native cell {_rel(c['ecos_vs_ours_jacobi'])}, "
+                     f"4 ms SSP {_rel(c['ecos_vs_ours_jacobi_peer'])}; compiled loop's CSV = "
+                     f"Python loop's: Python cell {c['python_compiled_csv_equals_python_loop_csv']}"
+                     f", native cell {c['native_compiled_csv_equals_python_loop_csv']}", None))
     out = []
     for fig, target, measured, met in rows:
         flag = "" if met is None else ("  met" if met else "  NOT met")
         out.append(f"{fig}\n    target {target}: {measured}{flag}")
     for fmt, p in s.get("profile", {}).items():
         tot = p["loop"]
-        out.append(f"where the time goes (all-native, {fmt}, timers on every FMI call):")
+        out.append(f"where the time goes (all-native, {fmt}, timers on every FMI call, "
+                   "Python loop):")
         for k, v in p["phases"].items():
             out.append(f"    {k:<34s} {v['total_s']:.3f} s  {100 * v['total_s'] / tot:4.1f} %")
         fmi = {w: sum(f[w]["total_s"] for f in p["fmus"].values() if w in f)
@@ -191,35 +304,38 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m bench.native", description=__doc__.split("\n\n")[0])
     ap.add_argument("--dist", type=Path, default=ROOT / "dist")
     ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=5,
+                    help="in-process repetitions of the host comparison's loops (the fastest)")
     ap.add_argument("--cpu", type=int, default=0)
     ap.add_argument("--stop-time", type=float, default=None, help="default: the scenario's (12 s)")
     ap.add_argument("--quick", action="store_true", help="0.4 s simulated, 1 repetition")
+    ap.add_argument("--skip", default="", help="comma list: checks, profile")
     ap.add_argument("--out", type=Path, default=ROOT / "bench" / "native_results.json")
     a = ap.parse_args(argv)
     from orchestration.scenario.scenario import load
     stop = 0.4 if a.quick else (a.stop_time or load(SCENARIO).stop_time)
     reps = 1 if a.quick else a.reps
+    repeat = 1 if a.quick else a.repeat
+    skip = set(filter(None, a.skip.split(",")))
     run = Runner(a.cpu)
     with tempfile.TemporaryDirectory(prefix="deburr_bench_native_") as tmpdir:
         tmp = Path(tmpdir)
         files = ssps(a.dist.resolve(), tmp)
-        todo = tasks(files, stop, tmp)
-        # the two cells' results files, compared byte for byte (information)
-        for k in ("python", "native"):
-            run(dict(todo[f"{k}_csv"], csv_copy=str(tmp / f"{k}.csv"), label=f"{k} (CSV copy)"))
-        same = (tmp / "python.csv").read_bytes() == (tmp / "native.csv").read_bytes()
+        todo = tasks(files, stop, tmp, repeat)
+        check = None if "checks" in skip else checks(run, files, stop, tmp)
         timings = {k: [] for k in todo}
         for rep in range(reps):
             print(f" repetition {rep + 1}/{reps}", file=sys.stderr)
             for k, task in todo.items():
                 timings[k].append(run(task))
         a.out.parent.mkdir(parents=True, exist_ok=True)
-        a.out.write_text(json.dumps({"runs": timings}, default=float) + "\n")   # kept if what follows fails
-        profile = {fmt: run({"kind": "profile", "ssp": files["native"], "format": fmt,
-                             "scenario": str(SCENARIO), "stop_time": stop,
-                             "label": f"profile, all-native, {fmt}"}) for fmt in ("csv", "npy")}
-    s = summarize(timings, profile, same)
-    s.update(stop_time=stop, reps=reps, cpu=a.cpu, runs=timings)
+        a.out.write_text(json.dumps({"runs": timings, "checks": check}, default=float) + "\n")
+        profile = None if "profile" in skip else {
+            fmt: run({"kind": "profile", "ssp": files["native"], "format": fmt,
+                      "scenario": str(SCENARIO), "stop_time": stop,
+                      "label": f"profile, all-native, {fmt}"}) for fmt in ("csv", "npy")}
+    s = summarize(timings, profile, check)
+    s.update(stop_time=stop, reps=reps, repeat=repeat, cpu=a.cpu, runs=timings)
     a.out.parent.mkdir(parents=True, exist_ok=True)
     a.out.write_text(json.dumps(s, indent=1, default=float) + "\n")
     print(table(s))

@@ -279,6 +279,7 @@ class Master:
         for name, inst in self.instances.items():
             self._guarded(name, "exitInitializationMode", t0, inst.exit_initialization_mode,
                           alarm=alarm)
+        self._program()               # the stepping loop's plans, laid out before it runs
 
     def _read_clocks(self, name: str, inst: Instance, t0: float, alarm):
         """The schedule of an FMU's input clocks, read in initialization mode."""

@@ -60,6 +60,7 @@ KEYS: dict[str, dict[str, Key]] = {
         "coupling_divisor": Key(int, "", None, "plant and process exchange every T/N"),
         "output_divisor": Key(int, "", 1, "rows per controller period"),
         "step_timeout": Key(float, "s", None, "wall-clock limit of a macro step"),
+        "loop": Key(str, "", "auto", "the stepping loop: auto (compiled where it can) or python"),
     },
     "output": {
         "format": Key(str, "", "csv", "the results file: csv or npy"),
@@ -111,6 +112,8 @@ class Scenario:
     coupling_divisor: int | None = None
     output_divisor: int = 1
     step_timeout: float | None = None
+    #: the master's stepping loop (:data:`orchestration.master.master.LOOPS`)
+    loop: str = "auto"
     output_format: str = "csv"
     parameters: dict[str, dict[str, object]] = field(default_factory=dict)
     summary: dict[str, float] = field(default_factory=dict)
@@ -257,6 +260,8 @@ def parse(data: dict, name: str, path: Path | None = None, components=None,
             raise ScenarioError(f"[master] {k} = {v!r} must be >= 1")
     if sc.step_timeout is not None and not sc.step_timeout > 0:
         raise ScenarioError(f"[master] step_timeout = {sc.step_timeout!r} s must be > 0")
+    if sc.loop not in ("auto", "python"):
+        raise ScenarioError(f"[master] loop = {sc.loop!r}: must be 'auto' or 'python'")
     for comp in sorted(components & set(data)):
         # a swapped role's values are checked against that FMU when the run is set up
         sc.parameters[comp] = _params_table(comp, data[comp], records if comp not in swaps

@@ -163,7 +163,7 @@ def prepare(sc: Scenario, ssp_path: Path, overrides, unpacked: Unpacked, algorit
                        unconnected=tuple(solvers))
     swaps.warn_once(fitted.warnings, set() if warned is None else warned, sys.stderr)
     m = Master(spec, overrides=sc2.parameters, algorithm=algorithm, unpacked=unpacked,
-               step_timeout=step_timeout, solvers=solvers)
+               step_timeout=step_timeout, solvers=solvers, loop=sc.loop)
     return Prepared(m, spec, asked, fitted.not_applied)
 
 

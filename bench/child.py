@@ -450,6 +450,7 @@ def task_overhead(a):
                         inst.fmu._functions.update(empty)
                     elif mode == "count":
                         inst.calls = counted(inst.calls)
+                m._plans = None     # the plans made at initialization, made again with these
                 t1 = pc()
                 m.run(float(a["stop_time"]))
                 if mode in loops:

@@ -146,9 +146,10 @@ def _load():
     return lib, None
 
 
-def csv_text(rows: np.ndarray) -> bytes | None:
+def csv_text(rows: np.ndarray) -> memoryview | None:
     """Rows of doubles as the CSV recorder's lines (``%.17g``, comma separated), made by the
-    library (rows.c); None when it is not available."""
+    library (rows.c), in a buffer reused by the next call; None when the library is not
+    available."""
     lib, _ = library()
     if lib is None:
         return None
@@ -160,7 +161,7 @@ def csv_text(rows: np.ndarray) -> bytes | None:
     size = lib.dl_csv(rows.ctypes.data, n, width, _TEXT[0].ctypes.data, cap)
     if size < 0:
         raise RuntimeError("the CSV text of the rows does not fit its buffer")
-    return _TEXT[0][:size].tobytes()
+    return memoryview(_TEXT[0])[:size]
 
 
 #: the text buffer of :func:`csv_text`, reused

@@ -145,7 +145,12 @@ _UNTYPED = ctypes.CFUNCTYPE(ctypes.c_int)
 
 
 def _untyped(fn):
-    return _UNTYPED(ctypes.cast(fn, ctypes.c_void_p).value)
+    return _UNTYPED(_address(fn))
+
+
+def _address(fn) -> int:
+    """The address of a ctypes function."""
+    return ctypes.cast(fn, ctypes.c_void_p).value
 
 
 def _watched(fmu, fns) -> bool:
@@ -177,6 +182,18 @@ class Calls2:
             self.size, self.real, self.flag = ctypes.c_size_t, ctypes.c_double, ctypes.c_int
             self._get, self._set, self._step = (_untyped(lib[n]) for n in (
                 "fmi2GetReal", "fmi2SetReal", "fmi2DoStep"))
+
+    def current(self, fmu) -> bool:
+        """Are these still the functions the loop should call on ``fmu`` (no call logger
+        set, no function replaced or fmpy's library functions changed since they were
+        taken)?"""
+        if self.direct != (not _watched(fmu, _FMPY_FNS)):
+            return False
+        names = ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep")
+        if not self.direct:
+            return [self._get, self._set, self._step] == [getattr(fmu, n) for n in names]
+        return [_address(f) for f in (self._get, self._set, self._step)] == \
+            [_address(fmu._functions[n]) for n in names]
 
     @staticmethod
     def layout(keys) -> list:
@@ -219,6 +236,15 @@ class Calls3:
             self.component = ctypes.c_void_p(fmu.component)
             self.size, self.real, self.flag = ctypes.c_size_t, ctypes.c_double, ctypes.c_bool
             self._fns = {n: _untyped(lib[n]) for n in names}
+
+    def current(self, fmu) -> bool:
+        """As :meth:`Calls2.current`."""
+        watched = _watched(fmu, _FMPY_FNS3)
+        if watched != (not isinstance(self.component, ctypes.c_void_p)):
+            return False
+        if watched:
+            return all(self._fns[n] == getattr(fmu, n) for n in self._fns)
+        return all(_address(self._fns[n]) == _address(fmu._functions[n]) for n in self._fns)
 
     def _vrs(self, keys) -> tuple[list[int], list[int]]:
         """The value references of ``keys`` (first appearance), Float64 ones and Float32 ones."""

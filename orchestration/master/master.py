@@ -530,7 +530,13 @@ class Master:
 
     def _program(self):
         """The compiled loop's program of the current plans (:mod:`.compiled`), or None
-        (``loop = "python"``, or why it cannot step these FMUs in :attr:`stepping_note`)."""
+        (``loop = "python"``, or why it cannot step these FMUs in :attr:`stepping_note`).
+        Plans whose FMI functions are no longer those to call (a call logger set or a
+        function replaced since they were made) are made afresh."""
+        if self._plans is not None and not all(
+                getattr(self._plans.calls[n], "current", lambda fmu: True)(inst.fmu)
+                for n, inst in self.instances.items()):
+            self._plans = None
         if self._plans is None:
             self._make_plans()
         if self.loop == "python":

@@ -120,7 +120,7 @@ class CsvRecorder:
                 self.flush()
             block = block[n:]
 
-    def _lines(self, block) -> bytes:
+    def _lines(self, block):
         text = compiled.csv_text(block)
         if text is None:                # the library is not built: the same text in Python
             return "".join(self._fmt % tuple(r) for r in block.tolist()).encode("ascii")

@@ -4,7 +4,8 @@
  * A double x = m 2^e (m < 2^53) in [1e-11, 1e17) is rounded to its 17 significant digits
  * D = round(x 10^k), k = 16 - floor(log10 x), exactly in 128-bit integers (x 10^k =
  * m 5^k 2^(e+k), 5^k < 2^64 for k <= 27), ties to even, as Python's and C's conversions
- * round; any other value (subnormal, tiny, huge, non-finite) goes through snprintf. */
+ * round; zero is "0" or "-0"; any other value (subnormal, tiny, huge, non-finite) goes
+ * through snprintf. */
 
 #include <stdint.h>
 #include <stdio.h>
@@ -82,7 +83,12 @@ static int fast(double x, char *out)
     int neg = (int)(bits >> 63);
     int be = (int)((bits >> 52) & 0x7ff);
     uint64_t frac = bits & ((1ULL << 52) - 1);
-    if (be == 0 || be == 0x7ff)                /* zero, subnormal, inf, nan */
+    if (be == 0 && frac == 0) {                /* zero: "0", "-0" */
+        out[0] = '-';
+        out[neg] = '0';
+        return 1 + neg;
+    }
+    if (be == 0 || be == 0x7ff)                /* subnormal, inf, nan */
         return -1;
     uint64_t m = frac | (1ULL << 52);
     int e = be - 1075;

@@ -117,7 +117,7 @@ def test_the_rows_csv_text_is_pythons_percent_17g(lib):
     vals += [-v for v in vals]
     width = 10
     vals += [0.0] * (-len(vals) % width)
-    text = compiled.csv_text(np.array(vals).reshape(-1, width)).decode()
+    text = bytes(compiled.csv_text(np.array(vals).reshape(-1, width))).decode()
     fmt = ",".join(["%.17g"] * width) + "\n"
     assert text == "".join(fmt % tuple(vals[i:i + width]) for i in range(0, len(vals), width))
 

@@ -473,7 +473,8 @@ def _loops(name):
 TASKS = {"cosim": task_cosim, "profile": task_profile, "inprocess": task_inprocess,
          "reference": task_reference, "ours_ssp": task_ours_ssp, "libcosim": task_libcosim,
          "fmi_floor": task_fmi_floor, "overhead": task_overhead,
-         "loop": _loops("task_loop"), "floor": _loops("task_floor"), "ecos": _loops("task_ecos")}
+         "loop": _loops("task_loop"), "floor": _loops("task_floor"), "ecos": _loops("task_ecos"),
+         "alternate": _loops("task_alternate")}
 
 
 def main() -> None:

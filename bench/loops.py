@@ -166,3 +166,33 @@ def compare(a_path: str, b_path: str) -> dict:
             worst, where = d, c
     return {"rows": n, "max_rel_diff": worst, "column": where, "max_time_diff": time_diff,
             "columns": len([c for c in a.dtype.names if c in b.dtype.names]) - 1}
+
+
+def task_alternate(a):
+    """One master on the SSP, its run cut into ``segments`` equal parts stepped alternately
+    in the compiled loop and in the Python one (the same FMU instances, their state going on
+    from each other), every output recorded to CSV: each loop's times per part."""
+    from orchestration.master.recorder import CsvRecorder
+    n = int(a.get("segments", 12))
+    out = {"compiled": [], "python": []}
+    with tempfile.TemporaryDirectory(prefix="deburr_bench_") as tmpdir:
+        tmp = Path(tmpdir)
+        spec, m = _master(a, tmp)
+        try:
+            rec = CsvRecorder(tmp / "rows.csv", [f"{c}.{n}" for c, n, _ in m.columns])
+            every = max(1, m.N // spec.output_divisor)
+            seg = float(a["stop_time"]) / n
+            for k in range(n):
+                m.loop = "auto" if k % 2 == 0 else "python"
+                t = time.perf_counter()
+                m.run(m.time_at(round((k + 1) * seg / m.h_micro)), rec, output_every=every)
+                out["compiled" if m.stepping == "compiled" else "python"].append(
+                    time.perf_counter() - t)
+                rec.skip = 1          # the row at the end of a part comes again
+            rec.close()
+        finally:
+            m.close()
+    med = {k: float(np.median(v)) for k, v in out.items()}
+    return {"wall": sum(map(sum, out.values())), "loop": med["compiled"], "parts": out,
+            "median": med, "compiled_over_python": med["compiled"] / med["python"],
+            "stop_time": a["stop_time"]}

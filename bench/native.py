@@ -14,7 +14,8 @@ compared runs interleaved, medians reported; the stepping loops of the host comp
 
 1. The paper scenario through ``orchestration.simulate.run.run_one`` (our master, results streamed
    to CSV, and to ``.npy``), all-native against all-Python; and the same pair without
-   recording; the Python cell in the compiled loop against the Python loop.
+   recording; the Python cell in the compiled loop against the Python loop, in processes of
+   their own and in one master whose run's parts alternate between the two (``alternate``).
 2. The native cell, Jacobi and Gauss-Seidel, 3600 steps of T: our master (the compiled
    loop) against the floor (``bench/floor.c``: the same FMI calls, nothing else) and ecos
    (``ecospy``, Jacobi), without recording and with every output recorded (ours and the
@@ -83,6 +84,8 @@ def tasks(files: dict[str, str], stop: float, tmp: Path, repeat: int = 5) -> dic
                            label="all-native, npy"),
         "python_npy": dict(sc, kind="cosim", ssp=files["python"], format="npy",
                            label="all-Python, npy"),
+        "python_alternate": {"kind": "alternate", "ssp": files["python"], "stop_time": stop,
+                             "label": "all-Python, the loops alternating"},
         "python_norec": {"kind": "ours_ssp", "ssp": files["python"], "stop_time": stop,
                          "label": "all-Python, no recording"},
         "python_norec_pyloop": {"kind": "ours_ssp", "ssp": files["python"], "stop_time": stop,
@@ -189,6 +192,8 @@ def summarize(t: dict[str, list[dict]], profile: dict | None, check: dict | None
         "python_compiled_over_python_loop_csv": loop["python_csv"] / loop["python_csv_pyloop"],
         "python_compiled_over_python_loop_norec":
             loop["python_norec"] / loop["python_norec_pyloop"],
+        "python_alternate_compiled_over_python": statistics.median(
+            r["compiled_over_python"] for r in t["python_alternate"]),
         "libcosim_over_ours": loop["libcosim_peer"] / loop["ours_peer"],
         "libcosim_over_ours_jacobi": loop["libcosim_peer"] / loop["ours_peer_jacobi"],
         "ecos_peer_over_ours_jacobi": loop["ecos_peer"] / loop["ours_peer_jacobi"],
@@ -254,9 +259,11 @@ def table(s: dict) -> str:
          f"{s['csv_over_npy_jac']:.2f} ({us['ours_jac_csv']:.2f} us per step); "
          f"{s['csv_over_npy_gs']:.2f}; through run_one (paper scenario) "
          f"{s['native_csv_over_npy']:.2f}", max(s["csv_over_npy_jac"], s["csv_over_npy_gs"]) <= 2),
-        ("Python cell: compiled loop / Python loop (CSV; no recording)", "<= 1",
+        ("Python cell: compiled loop / Python loop (CSV; no recording; one master, the loops "
+         "alternating)", "<= 1",
          f"{s['python_compiled_over_python_loop_csv']:.2f} ({L['python_csv']:.2f} s / "
-         f"{L['python_csv_pyloop']:.2f} s); {s['python_compiled_over_python_loop_norec']:.2f}",
+         f"{L['python_csv_pyloop']:.2f} s); {s['python_compiled_over_python_loop_norec']:.2f}; "
+         f"{s['python_alternate_compiled_over_python']:.2f}",
          s["python_compiled_over_python_loop_csv"] <= 1),
         ("libcosimpy / ours, all-native 4 ms SSP (gauss-seidel; jacobi)", ">= 6",
          f"{s['libcosim_over_ours']:.2f}; {s['libcosim_over_ours_jacobi']:.2f} "

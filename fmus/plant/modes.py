@@ -8,6 +8,7 @@ its tip; :func:`clamped_mass_roots` the roots ``b l`` of :func:`frequency_functi
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 
 import numpy as np
@@ -110,8 +111,18 @@ class Modes:
 
 def gauss_legendre(n: int, l: float):
     """Gauss-Legendre points and weights of order n on [0, l]."""
-    xg, wg = np.polynomial.legendre.leggauss(n)
+    xg, wg = _legendre(n)
     return 0.5 * l * (xg + 1.0), 0.5 * l * wg
+
+
+@functools.lru_cache(maxsize=None)
+def _legendre(n: int):
+    """numpy's Gauss-Legendre points and weights of order n on [-1, 1], computed once per
+    process (an eigenvalue problem of order n: every arm model built asks for them)."""
+    xg, wg = np.polynomial.legendre.leggauss(n)
+    xg.setflags(write=False)
+    wg.setflags(write=False)
+    return xg, wg
 
 
 def n_gauss(lam_max: float) -> int:

@@ -36,6 +36,10 @@ CASES_PER_PROCESS = 100
 START_TIMEOUT = 300.0
 #: what a runner process sends once it is ready for cases
 READY = "ready"
+#: the BLAS and OpenMP thread counts of a runner process, unless the environment sets them:
+#: one thread each (a study runs a case per core; OpenBLAS's threads on the models' small
+#: matrices make the controller's design at initialization several times slower)
+ONE_THREAD = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 _LEN = struct.Struct("<Q")
 
 
@@ -70,7 +74,9 @@ def run_case(req: Request, unpacked) -> Reply:
     sc = req.scenario
     timeout = sc.step_timeout if sc.step_timeout is not None else run.DEFAULT_STEP_TIMEOUT
     with tempfile.TemporaryDirectory(prefix="deburr_case_") as tmp:
-        csv_path = Path(tmp) / "case.csv"
+        # the rows as .npy unless the CSV is kept: the same doubles, read back for the
+        # figures in milliseconds where parsing the CSV takes a fifth of a second
+        csv_path = Path(tmp) / ("case.csv" if req.keep_csv else "case.npy")
         ctx: dict = {}
         t0 = time.monotonic()
         try:
@@ -79,6 +85,7 @@ def run_case(req: Request, unpacked) -> Reply:
         except (MasterError, run.OutputError, run.Interrupted) as exc:
             f = run._failure(exc, csv_path, ctx)
             f.pop("instances", None)
+            f.pop("csv", None)           # the runner's own file (the case's: Reply.csv)
             return Reply(status=f["status"], category=f["category"], message=f["message"],
                          failure=f, rows=f["rows"], last_time=f["last_time"],
                          wall_time_s=time.monotonic() - t0, pid=os.getpid(),
@@ -152,10 +159,11 @@ class Runner:
         self.stop()
         self.cache.mkdir(parents=True, exist_ok=True)
         self._log = tempfile.TemporaryFile(dir=self.cache, prefix="runner_log_")
+        env = {**{k: "1" for k in ONE_THREAD}, **os.environ}
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "orchestration.sweep.runner", str(self.cache)],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._log,
-            start_new_session=True)
+            start_new_session=True, env=env)
         self.cases = 0
         self.started += 1
         try:

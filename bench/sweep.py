@@ -1,6 +1,7 @@
 """The study engine's benchmark: throughput, per-case overhead and memory of ``deburr sweep``.
 
     python -m bench.sweep [--cases 8] [--stop-time 12] [--short-cases 300] [--dist dist]
+                          [--skip throughput,memory,overhead,gains]
 
 1. Throughput (``--reps`` repetitions of parts 1 and 2, interleaved; medians):
    ``--cases`` cases of the paper scenario (``--stop-time`` s, K_p varied about
@@ -13,6 +14,13 @@
 3. Memory over many short cases (``--short-cases`` of 0.1 s on 1 worker): resident memory
    and memory maps of the client, the worker and its case runner after every 50 cases; the
    figure is the peak at the end over the value after 100 cases.
+4. A case's fixed overhead (``overhead``): its phases (reading and checking the system,
+   loading and initializing the FMUs, the controller's design among them, stepping, reading
+   the rows back, the figures) in a process of its own, the rows in CSV with the
+   environment's BLAS threads, and as a runner runs a case (``.npy``, one BLAS thread).
+5. The shipped gains study (``gains``): ``deburr sweep scenarios/studies/gains.toml`` (as
+   many workers as cores, and one) against a plain loop of ``deburr simulate`` processes,
+   one per case: cases per minute of the whole commands.
 
 The load of the machine (``/proc/loadavg``, its cores) is recorded before and after each
 part: the machine is shared, compare only ratios measured in one run. Writes
@@ -26,6 +34,7 @@ import json
 import os
 import resource
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
@@ -41,6 +50,7 @@ from orchestration.simulate import run
 from orchestration.ssp.archive import Unpacked  # noqa: E402
 from orchestration.sweep import engine  # noqa: E402
 from orchestration.sweep.runner import CASES_PER_PROCESS, Runner  # noqa: E402
+from orchestration.sweep.runner import ONE_THREAD as Runner_ONE_THREAD  # noqa: E402
 
 SCENARIO = ROOT / "scenarios" / "paper_simulation.toml"
 
@@ -120,6 +130,113 @@ def _plain(scs: list, ssp: Path) -> tuple[float, list]:
     return time.monotonic() - t0, figs
 
 
+#: a case's phases, timed in a process of its own (``_fixed_overhead``): the cases of the
+#: gains study's first grid points, as a runner runs them (run_one into CSV or .npy, the
+#: rows read back, the figures), the first case apart (the imports)
+_PHASES = """
+import json, os, sys, tempfile, time
+from pathlib import Path
+from orchestration.analysis import figures as report
+from orchestration.master import master as M
+from orchestration.scenario import scenario
+from orchestration.simulate import run
+from orchestration.ssp.archive import CachedUnpacked
+ssp, fmt, n = Path(sys.argv[1]), sys.argv[2], int(sys.argv[3])
+T = {}
+orig_init, orig_run = M.Master.initialize, M.Master.run
+def init(self):
+    t = time.perf_counter(); orig_init(self); T["initialize"] = time.perf_counter() - t
+def step(self, *a, **k):
+    t = time.perf_counter(); orig_run(self, *a, **k); T["run"] = time.perf_counter() - t
+M.Master.initialize, M.Master.run = init, step
+rows = []
+with tempfile.TemporaryDirectory() as tmp:
+    unpacked = CachedUnpacked(Path(tmp) / "cache")
+    for i in range(n):
+        sc = scenario.load(Path(sys.argv[4]), overrides=[f"Controller.K_p={100.0 + 50 * i!r}"])
+        sc.ablations = {}
+        t0 = time.perf_counter()
+        p = run.prepare(sc, ssp, {}, unpacked=unpacked)
+        t1 = time.perf_counter()
+        rec, fig, _ = run.run_one(sc, ssp, Path(tmp) / f"case.{fmt}", {}, prepared=p,
+                                  step_timeout=run.DEFAULT_STEP_TIMEOUT)
+        t2 = time.perf_counter()
+        res = rec.result()
+        t3 = time.perf_counter()
+        report.summarize(res, fig["Controller.lambda_d"], fig["Trajectory.f_td"],
+                         fig["Trajectory.b3"], **report.summary_window(sc.summary, sc.stop_time)[0])
+        t4 = time.perf_counter()
+        rows.append({"prepare": t1 - t0, "initialize": T["initialize"], "run": T["run"],
+                     "read_rows": t3 - t2, "summary": t4 - t3, "case": t4 - t0})
+    from fmus.controller import model
+    d = []
+    for _ in range(5):
+        t = time.perf_counter(); model.design(model.ControllerParams()); d.append(time.perf_counter() - t)
+print("PHASES " + json.dumps({"cases": rows, "design_s": sorted(d)[2]}))
+sys.stdout.flush()
+os._exit(0)
+"""
+
+
+def _fixed_overhead(dist: Path, n: int = 4) -> dict:
+    """A case's phases (median of the cases after the first), in a fresh process each: as
+    before (the rows in CSV, the environment's BLAS threads) and as the runner now runs it
+    (.npy, one BLAS thread)."""
+    out = {}
+    for label, fmt, one in (("csv, BLAS threads as the environment", "csv", False),
+                            ("npy, one BLAS thread", "npy", True)):
+        env = {k: v for k, v in os.environ.items() if k not in Runner_ONE_THREAD}
+        if one:
+            env.update({k: "1" for k in Runner_ONE_THREAD})
+        env["PYTHONPATH"] = str(ROOT)
+        p = subprocess.run([sys.executable, "-c", _PHASES, str(dist / "DeburringSystem.ssp"), fmt,
+                            str(n), str(SCENARIO)], capture_output=True, text=True, env=env,
+                           cwd=str(ROOT), timeout=1800)
+        line = [ln for ln in p.stdout.splitlines() if ln.startswith("PHASES ")]
+        if not line:
+            raise SystemExit(f"bench: the phases run failed: {p.stderr[-2000:]}")
+        got = json.loads(line[0][len("PHASES "):])
+        warm = got["cases"][1:]
+        out[label] = {k: statistics.median(c[k] for c in warm) for k in warm[0]}
+        out[label]["first_case_s"] = got["cases"][0]["case"]
+        out[label]["controller_design_s"] = got["design_s"]
+    return out
+
+
+def _gains(dist: Path, out: Path) -> dict:
+    """The shipped gains study (``scenarios/studies/gains.toml``, its 30 cases of the 12 s
+    paper scenario) by ``deburr sweep`` on the embedded cluster (as many workers as cores,
+    and one), against a plain loop of ``deburr simulate`` processes, one per case, one after
+    another (``--set`` the case's gains, ``--no-ablations``): the whole commands' wall time,
+    cases per minute."""
+    from orchestration.sweep import cases as C
+    from orchestration.sweep import study as S
+    study = ROOT / "scenarios" / "studies" / "gains.toml"
+    todo = [dict(zip(v, v.values())) for v in C.combinations(S.load(study))]
+    deburr = [sys.executable, "-m", "orchestration.cli.main"]
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    res = {"cases": len(todo), "cores": os.cpu_count(), "load_before": _load()}
+    for label, extra in (("sweep", []), ("sweep_1_worker", ["--workers", "1"])):
+        t0 = time.monotonic()
+        subprocess.run(deburr + ["sweep", str(study), "--out", str(out / label), "--dist",
+                                 str(dist), "--quiet"], check=True, env=env, cwd=str(ROOT),
+                       capture_output=True)
+        res[f"{label}_wall_s"] = time.monotonic() - t0
+    t0 = time.monotonic()
+    for i, case in enumerate(todo):
+        sets = [x for item in C.set_items(case) for x in ("--set", item)]
+        subprocess.run(deburr + ["simulate", str(SCENARIO), *sets, "--no-ablations", "--quiet",
+                                 "--out", str(out / "plain" / str(i)), "--dist", str(dist)],
+                       check=True, env=env, cwd=str(ROOT), capture_output=True)
+    res["plain_wall_s"] = time.monotonic() - t0
+    res["load_after"] = _load()
+    for k in ("sweep", "sweep_1_worker", "plain"):
+        res[f"{k}_cases_per_min"] = 60 * len(todo) / res[f"{k}_wall_s"]
+    res["sweep_over_plain"] = res["sweep_cases_per_min"] / res["plain_cases_per_min"]
+    res["sweep_1_worker_over_plain"] = res["sweep_1_worker_cases_per_min"] / res["plain_cases_per_min"]
+    return res
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--cases", type=int, default=8)
@@ -127,7 +244,8 @@ def main(argv=None) -> int:
     ap.add_argument("--short-cases", type=int, default=300)
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--dist", default=str(ROOT / "dist"))
-    ap.add_argument("--skip", default="", help="comma-separated: throughput,memory")
+    ap.add_argument("--skip", default="",
+                    help="comma-separated: throughput,memory,overhead,gains")
     a = ap.parse_args(argv)
     ssp_path = Path(a.dist) / "DeburringSystem.ssp"
     ssp = ssp_path.read_bytes()
@@ -196,6 +314,20 @@ def main(argv=None) -> int:
         print(f"memory: client RSS {at100['client_rss_kib'] / 1024:.1f} -> "
               f"{cpeak / 1024:.1f} MiB: x{res['client_rss_end_over_100']:.3f}; runner processes "
               f"started: {end['runner_processes']}")
+    if "overhead" not in skip:
+        res["fixed_overhead"] = _fixed_overhead(Path(a.dist))
+        for label, ph in res["fixed_overhead"].items():
+            print(f"a case's phases ({label}), medians: " + ", ".join(
+                f"{k} {v:.3f} s" for k, v in ph.items()))
+    if "gains" not in skip:
+        with tempfile.TemporaryDirectory(prefix="deburr_bench_gains_") as tmp:
+            g = res["gains"] = _gains(Path(a.dist).resolve(), Path(tmp))
+        print(f"the gains study ({g['cases']} cases): deburr sweep {g['sweep_cases_per_min']:.1f} "
+              f"cases/min ({g['sweep_wall_s']:.0f} s, {g['cores']} workers), 1 worker "
+              f"{g['sweep_1_worker_cases_per_min']:.1f} ({g['sweep_1_worker_wall_s']:.0f} s); a "
+              f"plain loop of deburr simulate processes {g['plain_cases_per_min']:.1f} "
+              f"({g['plain_wall_s']:.0f} s): x{g['sweep_over_plain']:.2f}, 1 worker "
+              f"x{g['sweep_1_worker_over_plain']:.2f}; load {g['load_before']} -> {g['load_after']}")
     res["peak_rss_bench_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     (ROOT / "bench" / "sweep_results.json").write_text(json.dumps(res, indent=1) + "\n")
     sys.stdout.flush()

@@ -225,9 +225,14 @@ def _gains(dist: Path, out: Path) -> dict:
     t0 = time.monotonic()
     for i, case in enumerate(todo):
         sets = [x for item in C.set_items(case) for x in ("--set", item)]
-        subprocess.run(deburr + ["simulate", str(SCENARIO), *sets, "--no-ablations", "--quiet",
-                                 "--out", str(out / "plain" / str(i)), "--dist", str(dist)],
-                       check=True, env=env, cwd=str(ROOT), capture_output=True)
+        p = subprocess.run(deburr + ["simulate", str(SCENARIO), *sets, "--no-ablations",
+                                     "--quiet", "--out", str(out / "plain" / str(i)), "--dist",
+                                     str(dist)], env=env, cwd=str(ROOT), capture_output=True,
+                           text=True)
+        # 4: the case's run failed (the loop unstable at the largest gains), 6: its figures
+        # miss the scenario's [expect]: rows of the study too
+        if p.returncode not in (0, 4, 6):
+            raise SystemExit(f"bench: deburr simulate failed ({p.returncode}): {p.stderr[-2000:]}")
     res["plain_wall_s"] = time.monotonic() - t0
     res["load_after"] = _load()
     for k in ("sweep", "sweep_1_worker", "plain"):

@@ -149,12 +149,18 @@ def task_ecos(a):
     return out
 
 
-def compare(a_path: str, b_path: str) -> dict:
+def compare(a_path: str, b_path: str, t_max: float | None = None) -> dict:
     """The largest difference of two runs' rows, per column relative to its largest
-    magnitude, over the columns both have (the rows at the same times)."""
+    magnitude, over the columns both have (the rows at the same times; up to ``t_max``),
+    and each run's last r_t."""
     a, b = np.load(a_path), np.load(b_path)
     n = min(len(a), len(b))
     a, b = a[:n], b[:n]
+    ends = {"r_t_end": [float(a["Process.r_t"][-1]), float(b["Process.r_t"][-1])]}
+    if t_max is not None:
+        keep = a["time"] <= t_max + 1e-9
+        a, b = a[keep], b[keep]
+        n = len(a)
     worst, where = 0.0, None
     time_diff = float(np.max(np.abs(a["time"] - b["time"])))
     for c in a.dtype.names:
@@ -165,7 +171,7 @@ def compare(a_path: str, b_path: str) -> dict:
         if d > worst:
             worst, where = d, c
     return {"rows": n, "max_rel_diff": worst, "column": where, "max_time_diff": time_diff,
-            "columns": len([c for c in a.dtype.names if c in b.dtype.names]) - 1}
+            "columns": len([c for c in a.dtype.names if c in b.dtype.names]) - 1, **ends}
 
 
 def task_alternate(a):

@@ -149,6 +149,7 @@ def checks(run, files: dict[str, str], stop: float, tmp: Path) -> dict:
     out["ours_vs_floor_jacobi"] = compare(rows["ours_jac"], rows["floor_jac"])
     out["ours_vs_floor_gauss_seidel"] = compare(rows["ours_gs"], rows["floor_gs"])
     out["ecos_vs_ours_jacobi"] = compare(rows["ecos"], rows["ours_jac"])
+    out["ecos_vs_ours_jacobi_first_2s"] = compare(rows["ecos"], rows["ours_jac"], t_max=2.0)
     out["ecos_vs_ours_jacobi_peer"] = compare(rows["ecos_peer"], rows["ours_peer_jac"])
     # the compiled loop's results file against the Python loop's, byte for byte
     for cell in ("python", "native"):
@@ -287,7 +288,11 @@ def table(s: dict) -> str:
                      f"ours = floor bit for bit: Jacobi {c['ours_vs_floor_jacobi']['max_rel_diff'] == 0}, "
                      f"Gauss-Seidel {c['ours_vs_floor_gauss_seidel']['max_rel_diff'] == 0}; "
                      f"ecos against ours (Jacobi): native cell {_rel(c['ecos_vs_ours_jacobi'])}, "
-                     f"4 ms SSP {_rel(c['ecos_vs_ours_jacobi_peer'])}; compiled loop's CSV = "
+                     f"over t <= 2 s {_rel(c['ecos_vs_ours_jacobi_first_2s'])}; 4 ms SSP "
+                     f"{_rel(c['ecos_vs_ours_jacobi_peer'])}, r_t at the end "
+                     f"{c['ecos_vs_ours_jacobi_peer']['r_t_end'][0]:.4f} m (ecos) and "
+                     f"{c['ecos_vs_ours_jacobi_peer']['r_t_end'][1]:.4f} m (ours; libcosim "
+                     f"{s['r_t_end']['libcosim']:.4f} m); compiled loop's CSV = "
                      f"Python loop's: Python cell {c['python_compiled_csv_equals_python_loop_csv']}"
                      f", native cell {c['native_compiled_csv_equals_python_loop_csv']}", None))
     out = []

@@ -92,6 +92,8 @@ def tasks(files: dict[str, str], stop: float, tmp: Path, repeat: int = 5) -> dic
                                 "loop": "python", "label": "all-Python, no rec., Python loop"},
         "native_norec": {"kind": "ours_ssp", "ssp": files["native"], "stop_time": stop,
                          "label": "all-native, no recording"},
+        "native_norec_pyloop": {"kind": "ours_ssp", "ssp": files["native"], "stop_time": stop,
+                                "loop": "python", "label": "all-native, no rec., Python loop"},
         "ours_peer": {"kind": "ours_ssp", "ssp": files["peer"], "stop_time": stop,
                       "label": "ours, native 4 ms SSP"},
         "ours_peer_jacobi": {"kind": "ours_ssp", "ssp": files["peer"], "stop_time": stop,
@@ -193,6 +195,7 @@ def summarize(t: dict[str, list[dict]], profile: dict | None, check: dict | None
         "python_compiled_over_python_loop_csv": loop["python_csv"] / loop["python_csv_pyloop"],
         "python_compiled_over_python_loop_norec":
             loop["python_norec"] / loop["python_norec_pyloop"],
+        "native_python_loop_over_compiled": loop["native_norec_pyloop"] / loop["native_norec"],
         "python_alternate_compiled_over_python": statistics.median(
             r["compiled_over_python"] for r in t["python_alternate"]),
         "libcosim_over_ours": loop["libcosim_peer"] / loop["ours_peer"],
@@ -272,6 +275,9 @@ def table(s: dict) -> str:
          f"{s['ecos_peer_over_ours_jacobi']:.2f} ({L['ecos_peer']:.3f} s); libcosim / the "
          f"time inside the FMUs {s['libcosim_over_inside_fmus']:.1f}",
          min(s["libcosim_over_ours"], s["libcosim_over_ours_jacobi"]) >= 6),
+        ("native cell, paper scenario, no recording: Python loop / compiled loop", "(measured)",
+         f"{s['native_python_loop_over_compiled']:.1f} ({L['native_norec_pyloop']:.3f} s / "
+         f"{L['native_norec']:.3f} s)", None),
         ("all-Python / all-native, paper scenario, recording to CSV (stepping loop)", "(measured)",
          f"{s['python_over_native_csv']:.1f} ({L['python_csv']:.2f} s / {L['native_csv']:.3f} s;"
          f" whole run {s['python_over_native_csv_run']:.1f}); npy "

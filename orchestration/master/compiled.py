@@ -334,6 +334,13 @@ def run(master, prog: Program, n_total: int, recorder, every: int, progress, ala
             try:
                 code = lib.dl_run(prog.ref, master.m, end, every, recorder is not None,
                                   rows_at, cap, BUDGET, ctypes.byref(out))
+            except aborts.StepTimeout:
+                # the timer ran out in native code, its handler raising on the way out: the
+                # loop's own check names the macro step that overran, if it saw it
+                if out.code != TIMEOUT:
+                    raise
+                aborts.take_pending()
+                code = TIMEOUT
             finally:        # a signal handler raising on the way out: the rows so far kept
                 master.m = out.m
                 master.t = master.time_at(out.m)
@@ -358,16 +365,12 @@ def _raise(master, prog: Program, code: int, out: _Outcome, row):
     the row being recorded, where a failed read apart left its values)."""
     from .instance import status_error
     if code == STOPPED:
-        pending = aborts.take_pending()
+        pending = aborts.take_pending()      # clears the flag too
         if pending is not None:
             raise pending
         return
     if code == TIMEOUT:          # in native code, where no signal handler runs
-        t = master.time_at((out.m - 1) // master.N * master.N)
-        from .master import MasterError
-        raise MasterError(f"the macro step from t = {t:.9g} s did not finish within the "
-                           f"step timeout of {master.step_timeout:g} s: stopped", None, t,
-                           kind="timeout")
+        master._overran(master.time_at((out.m - 1) // master.N * master.N))
     t = master.time_at(out.m)
     what, fname = _WHAT[out.what]
     if out.what == 0:

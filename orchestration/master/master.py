@@ -202,6 +202,12 @@ class Master:
         raise MasterError(f"{cname} failed in {what} at t = {t:.9g} s"
                           + (f" ({label})" if label else "") + f": {msg}", cname, t) from None
 
+    def _overran(self, t):
+        """The macro step from ``t`` took longer than the step timeout (seen after it)."""
+        raise MasterError(f"the macro step from t = {t:.9g} s did not finish within the step "
+                          f"timeout of {self.step_timeout:g} s: stopped", None, t,
+                          kind="timeout")
+
     def _nonfinite(self, cname, vrs, vals, t):
         if PENDING:         # a timeout or interruption inside the FMU made its outputs NaN
             self._fail(cname, "getReal", None, t)

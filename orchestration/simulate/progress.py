@@ -51,6 +51,9 @@ class Pacer:
     oversleep does not accumulate; it starts at the first macro step, after the FMUs are
     initialized. ``inner``: the progress callback it passes each fraction on to."""
 
+    #: the compiled stepping loop hands it every macro step (not one chunk of them)
+    every_step = True
+
     def __init__(self, pace: float, stop_time: float, inner=None, clock=time.monotonic,
                  sleep=time.sleep):
         self.pace, self.stop_time, self.inner = pace, stop_time, inner

@@ -88,3 +88,31 @@ def test_the_results_json_says_which_loop_stepped(tmp_path, cli, chain):
     assert code == 0, err
     js = json.loads((tmp_path / "out" / "c.json").read_text())["variants"]["full"]
     assert js["stepping"] == {"loop": "compiled"}
+
+
+@pytest.mark.parametrize("with_sink", [False, True], ids=["native alone", "then a Python FMU"])
+def test_a_slow_native_step_past_the_step_timeout_stops_both_loops(tmp_path, fault_fmus,
+                                                                  with_sink):
+    """A native FMU's step that takes 1 s in C, against a step timeout of 0.3 s: no Python
+    runs in native code, so the timer's handler waits for the call to return; both loops stop
+    the run at that macro step, kind "timeout". The message says where the handler could
+    run: in the master (the Python loop, between the calls; the compiled loop, whose own
+    check sees the macro step overran, when only native code follows), or in the next Python
+    FMU's step (the compiled loop calls it before returning to the master)."""
+    from fault_helpers import write_system
+    if fault_fmus["Native"] is None:
+        pytest.skip("no C compiler")
+    comps = {"Native": {"u": 1.0, "slow_at": 0.3, "slow_for": 1.0}}
+    if with_sink:
+        comps["Sink"] = {}
+    ssp = write_system(tmp_path / "slow.ssp", fault_fmus, comps,
+                       [("Native", "y", "Sink", "u")] if with_sink else [])
+    ref = _run(tmp_path, ssp, "python", step_timeout=0.3)
+    got = _run(tmp_path, ssp, "auto", step_timeout=0.3)
+    assert ref[3] == "python" and got[3] == "compiled"
+    master = ("the macro step from t = 0.3 s did not finish within the step timeout of 0.3 s: "
+              "stopped", None, 3 * 0.1, "timeout")
+    assert ref[0] == master and ref[1] == got[1]
+    assert got[0] == (master if not with_sink else
+                      ("Sink did not finish doStep within the step timeout of 0.3 s at t = "
+                       "0.3 s: stopped", "Sink", 3 * 0.1, "timeout"))

@@ -13,12 +13,16 @@
   <ModelVariables>
     <ScalarVariable name="fail_at" valueReference="0" causality="parameter" variability="fixed"
       initial="exact"><Real start="1e300"/></ScalarVariable>
-    <ScalarVariable name="u" valueReference="1" causality="input" variability="continuous">
+    <ScalarVariable name="slow_at" valueReference="1" causality="parameter" variability="fixed"
+      initial="exact"><Real start="1e300"/></ScalarVariable>
+    <ScalarVariable name="slow_for" valueReference="2" causality="parameter" variability="fixed"
+      initial="exact"><Real start="0"/></ScalarVariable>
+    <ScalarVariable name="u" valueReference="3" causality="input" variability="continuous">
       <Real start="0"/></ScalarVariable>
-    <ScalarVariable name="y" valueReference="2" causality="output" variability="continuous"
+    <ScalarVariable name="y" valueReference="4" causality="output" variability="continuous"
       initial="exact"><Real start="0"/></ScalarVariable>
   </ModelVariables>
   <ModelStructure>
-    <Outputs><Unknown index="3" dependencies=""/></Outputs>
+    <Outputs><Unknown index="5" dependencies=""/></Outputs>
   </ModelStructure>
 </fmiModelDescription>

@@ -274,9 +274,13 @@ def build_all(dist: Path = ROOT / "dist", roles=None, native: bool = True,
     also the native FMUs of those roles, with their FMI 3.0 twins (``dist/fmi3``) and Model
     Exchange FMUs (orchestration/build/native.py build_twins), each with a binary for each
     of ``platforms`` (default: every one of orchestration/build/platforms.py) that a
-    compiler here builds."""
+    compiler here builds; for every role, the compiled stepping loop too
+    (orchestration/build/loop.py)."""
     out = [build_fmu(role, dist / "fmus") for role in roles or ROLES]
     if native:
         out += build_native(dist / "fmus", roles, platforms)
         out += native_fmus.build_twins(dist, roles, platforms)
+    if roles is None:
+        from .loop import build_loop
+        out += build_loop()
     return out

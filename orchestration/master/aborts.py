@@ -18,6 +18,7 @@ signal, they raise at once; while instances are freed (:func:`shield`) they wait
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import signal
 import threading
 
@@ -45,6 +46,14 @@ class Interrupted(Abort):
 #: the abort a signal handler raised or requested, until the master has seen it
 PENDING: list[Abort] = []
 
+#: nonzero while an abort is pending: the compiled stepping loop reads it between micro steps
+STOP = ctypes.c_int32(0)
+
+
+def _pend(exc: Abort):
+    PENDING[:] = [exc]
+    STOP.value = 1
+
 #: > 0 while instances are being freed: an abort then waits until they all are
 _SHIELD = [0]
 
@@ -56,7 +65,7 @@ def raise_abort(exc: Abort):
     """Raise ``exc`` (from a signal handler) and remember it: if it surfaces inside an FMU,
     the FMU returns an error status and the master re-raises ``exc`` rather than reporting
     an FMU failure. Inside :func:`shield` the abort waits; the shield raises it at its end."""
-    PENDING[:] = [exc]
+    _pend(exc)
     if _SHIELD[0]:
         return
     raise exc
@@ -66,6 +75,7 @@ def take_pending() -> Abort | None:
     """The pending abort (None: none), which is then no longer pending."""
     exc = PENDING[0] if PENDING else None
     PENDING.clear()
+    STOP.value = 0
     return exc
 
 
@@ -109,10 +119,10 @@ def interrupt_handlers():
         exc = Interrupted(f"interrupted by {name}" + (" (Ctrl-C)" if name == "SIGINT" else ""))
         if _SHIELD[0]:
             if not PENDING:
-                PENDING[:] = [exc]
+                _pend(exc)
             return
         if _STEPPING[0] and not PENDING:
-            PENDING[:] = [exc]
+            _pend(exc)
             return
         raise_abort(PENDING[0] if PENDING else exc)
 
@@ -122,7 +132,7 @@ def interrupt_handlers():
     finally:
         for s, h in old.items():
             signal.signal(s, h)
-        PENDING.clear()
+        take_pending()
 
 
 class Alarm:

@@ -197,7 +197,7 @@ def build_native(dest: Path, roles=None, platforms: list[str] | None = None) -> 
     if not chosen.compilers:
         names = [NATIVE_ROLES[r] + ".fmu" for r in wanted]
         if roles is None:
-            names.append("DeburringSystemNative.ssp")
+            names += ["DeburringSystemNative.ssp", "DeburringSystemSensedNative.ssp"]
         print(f"deburr: note: {chosen.reason()}: {', '.join(names)} not built; the Python "
               "FMUs need none", file=sys.stderr)
         return []

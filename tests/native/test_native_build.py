@@ -20,6 +20,7 @@ import pytest
 
 from orchestration.build import native
 from orchestration.build.platforms import NAMES, host_platform, zig_command
+from orchestration.master import compiled
 
 ROOT = Path(__file__).resolve().parents[2]
 NATIVE = ["ProcessNative.fmu", "TrajectoryNative.fmu", "PlantNative.fmu", "ControllerNative.fmu",
@@ -68,7 +69,11 @@ def test_build_without_a_compiler_builds_the_python_cell(tmp_path):
     assert p.stderr.splitlines() == [
         "deburr: note: no C compiler (CC is not set, and none of cc, gcc, clang is on PATH; "
         "the ziglang package is not installed): " + ", ".join(NATIVE) +
-        ", DeburringSystemNative.ssp not built; the Python FMUs need none"]
+        ", DeburringSystemNative.ssp, DeburringSystemSensedNative.ssp not built; the Python "
+        "FMUs need none",
+        "deburr: note: no C compiler (CC is not set, and none of cc, gcc, clang is on PATH; "
+        f"the ziglang package is not installed): the compiled stepping loop "
+        f"({compiled.LIBRARY.name}) not built; the master steps in Python"]
     assert sorted(f.name for f in (dist / "fmus").iterdir()) == \
         ["Controller.fmu", "Plant.fmu", "Process.fmu", "Sensors.fmu", "Trajectory.fmu"]
     assert sorted(f.name for f in dist.glob("*.*")) == [

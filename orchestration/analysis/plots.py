@@ -475,7 +475,7 @@ def plot_segments(res, path, edge_data, lambda_d: float, f_td: float, title: str
     a.plot(s, res["Process.f_t"][idx] - f_td, "C0.", ms=1.5, label="f_t - f_td")
     a.plot(s, res["Process.lambda"][idx] - lambda_d, "C3.", ms=1.5, label="lambda - lambda_d")
     a.axhline(0.0, color="k", lw=0.6)
-    a.set_ylabel("N"); a.set_title("(a) force errors along the edge", y=1.0)
+    a.set_ylabel("N"); a.set_title("(a) force errors along the edge", y=1.0, pad=14)
     b.plot(s, 1e3 * res["Process.dr_t"][idx], "C0.", ms=1.5, label="feed dr_t")
     b.set_ylabel("mm/s"); b.set_title("(b) feed", y=1.0)
     c.plot(s, k, "k.", ms=1.5, label="curvature k (> 0: towards the material)")

@@ -19,8 +19,7 @@ def add_parsers(sub) -> None:
                    help="the platforms of the native FMUs' binaries, separated by commas: "
                         f"{', '.join(NAMES)} (default: all)")
     p.set_defaults(func=build)
-    p = sub.add_parser("system", help="write the standard system (with --use swaps) as an SSP, "
-                       "or as one FMU (-o FILE.fmu)")
+    p = sub.add_parser("system", help="write the system (--use: swaps) as an SSP or one FMU")
     p.add_argument("-o", "--output", required=True, metavar="FILE.ssp|FILE.fmu")
     p.add_argument("--scenario", help="the parameter values to bind (default: the paper's)")
     p.add_argument("--dist", metavar="DIR", help="our built FMUs (default: the dist/ in the "

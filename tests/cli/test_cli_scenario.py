@@ -71,7 +71,7 @@ def test_set_reaches_every_section():
 
 @pytest.mark.parametrize("setting, message", [
     ("master.algoritm=1", "[master] algoritm: unknown key; known: ['algorithm', "
-                          "'coupling_divisor', 'output_divisor', 'step_timeout'] (did you mean "
+                          "'coupling_divisor', 'loop', 'output_divisor', 'step_timeout'] (did you mean "
                           "'algorithm'?)"),
     ("start.r_n='far'", "[start] r_n = 'far' has the wrong type: expected float"),
     ("Controller.k_p=1", "--set 'Controller.k_p': Controller has no parameter 'k_p' "

@@ -42,8 +42,9 @@ def random_table(rng, n: int) -> np.ndarray:
 
 
 def random_steps(rng, n: int) -> np.ndarray:
-    """n communication step sizes: T mostly, and fractions and multiples of it."""
-    return rng.choice([T, T, T, T / 3, T / 2, 2 * T, 1.5 * T, 0.0], size=n)
+    """n communication step sizes: T mostly, fractions and multiples of it, and a millionth
+    of it (a step of size 0 is refused, FMI 2.0)."""
+    return rng.choice([T, T, T, T / 3, T / 2, 2 * T, 1.5 * T, 1e-6 * T], size=n)
 
 
 @functools.lru_cache(maxsize=None)

@@ -17,6 +17,7 @@
 """
 from __future__ import annotations
 
+import math
 import ctypes
 import subprocess
 from unittest import mock
@@ -182,6 +183,8 @@ def test_invalid_parameters_give_the_python_message(c_fmu, py_fmu, bad):
     (sd.T, {"eps[3]": float("nan")}, None), (sd.T, {"f_t_true": float("-inf")}, {"stamped": 1}),
     (sd.T, {"t_s": -sd.T}, {"stamped": 1}),     # the sample at 0: force signals of t = -T
     (2 * sd.T, {"t_s": -1.0}, {"stamped": 1}),
+    (1e6, None, None), (1e6, None, {"stamped": 1}),     # more than 10000 samples
+    (1e300, None, None), (1e300, None, {"stamped": 1}),  # more than 2**53 periods
 ])
 def test_refused_steps_give_the_python_message(c_fmu, py_fmu, h, inputs, params):
     """Neither takes the step, and both say why in the same words (the native FMU with
@@ -189,7 +192,11 @@ def test_refused_steps_give_the_python_message(c_fmu, py_fmu, h, inputs, params)
     step). An infinite step with the stamp checked is refused, not followed to no end."""
     (py, py_taken), (c, c_taken) = (_errors(f, params, h, inputs) for f in (py_fmu, c_fmu))
     assert py_taken is False and c_taken is False
-    assert len(py) == 1 and "StepError: " in py[0]
+    assert len(py) == 1
+    # a step of size <= 0 or not finite: the FMI layer's words, else the model's StepError
+    layer = not (h > 0 and math.isfinite(h))
+    assert (": the step size must be > 0" in py[0] or "must be finite" in py[0]) if layer \
+        else "StepError: " in py[0]
     assert c == [py[0].replace("Sensors '", "SensorsNative '", 1)]
 
 
@@ -205,7 +212,7 @@ def test_stamps_of_the_samples_own_instant_are_taken(c_fmu, py_fmu):
 
 def test_an_angle_beyond_every_count_is_refused(c_fmu, py_fmu):
     """q_r_true / (2 pi / counts) beyond the doubles: Python's round raises OverflowError,
-    and the native FMU says the same when the outputs are read."""
+    and the native FMU says the same when the outputs are read; neither gives outputs."""
     said = {}
     for fmu, ident in ((py_fmu, "Sensors"), (c_fmu, "SensorsNative")):
         d = sd.FmuDrive(fmu)
@@ -213,11 +220,11 @@ def test_an_angle_beyond_every_count_is_refused(c_fmu, py_fmu):
             d.begin(0.0, None)
             d.set_inputs([0.0] * 4 + [1e305, 1.5, 1.0, 0.2, 0.0])
             try:
-                said[ident] = d.outputs()       # the Python FMU: NaN, its failure logged
-            except Exception:  # noqa: BLE001 - the native FMU: fmi2Error
+                said[ident] = d.outputs()
+            except Exception:  # noqa: BLE001 - refused: the failure logged
                 said[ident] = None
         finally:
             d.close()
         assert [m for _, s, m in d.s.log.messages if s >= 3][0] == \
             f"{ident} 'drive': OverflowError: cannot convert float infinity to integer"
-    assert np.isnan(said["Sensors"]).all() and said["SensorsNative"] is None
+    assert said == {"Sensors": None, "SensorsNative": None}      # both refuse the read

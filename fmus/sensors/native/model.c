@@ -447,8 +447,15 @@ int model_step(const ModelSetup *m, double t, double h, const double u[N_INPUTS]
      * stamp is looked at (fmus/sampling.check_step's words) */
     if (!(isfinite(t) && isfinite(h) && h >= 0.0))
         return fmu_check_step(t, h, u, MODEL_INPUT_NAMES, N_SAMPLE_INPUTS, msg, len);
-    if (m->p[VR_STAMPED] != 0.0 && (rc = check_stamp(m, x, u, t, h, msg, len))) return rc;
+    /* a step of more samples than one step may take, or whose samples cannot be counted,
+     * is refused before they are counted (sampling.check_span, where slave.py's samples_in
+     * refuses it: in the stamp's check first) */
+    if (m->p[VR_STAMPED] != 0.0) {
+        if (check_span(x->t0, m->p[VR_T], x->k, t, h, msg, len)) return MODEL_STEP_REFUSED;
+        if ((rc = check_stamp(m, x, u, t, h, msg, len))) return rc;
+    }
     if ((rc = fmu_check_step(t, h, u, MODEL_INPUT_NAMES, N_SAMPLE_INPUTS, msg, len))) return rc;
+    if (check_span(x->t0, m->p[VR_T], x->k, t, h, msg, len)) return MODEL_STEP_REFUSED;
     stop = step_end(m, x, t, h);
     for (k = x->k; k < stop; k++) {
         ModelState next;

@@ -67,8 +67,9 @@ def _ptr(a: np.ndarray):
 
 def c_design(lib: ctypes.CDLL, p: dict[str, float]) -> dict | str:
     """The C design of the parameters ``p`` (every parameter of the record, by name, in
-    value-reference order): the arrays of DESIGN_LAYOUT, or the C message if it refuses."""
-    vec = np.ascontiguousarray(list(p.values()), float)
+    value-reference order; the String ``edge``, a contour's table, is not among the hook's
+    numbers): the arrays of DESIGN_LAYOUT, or the C message if it refuses."""
+    vec = np.ascontiguousarray([v for v in p.values() if not isinstance(v, str)], float)
     out = np.zeros(sum(int(np.prod(s)) for _, s in DESIGN_LAYOUT))
     msg = ctypes.create_string_buffer(1024)
     if lib.hook_design(_ptr(vec), _ptr(out), msg, len(msg)):

@@ -390,7 +390,7 @@ def test_same_interface_as_the_python_controller_fmu(py_fmu, c_fmu):
 def test_c_defaults_are_the_declared_start_values(c_fmu):
     md = read_model_description(str(c_fmu))
     s = slave(c_fmu, extract(str(c_fmu)), "defaults")
-    params = [v for v in md.modelVariables if v.causality == "parameter"]
+    params = [v for v in md.modelVariables if v.causality == "parameter" and v.type == "Real"]
     s.enterInitializationMode()         # FMI 2.0 allows no get before it
     assert s.getReal([v.valueReference for v in params]) == [float(v.start) for v in params]
     s.freeInstance()

@@ -17,8 +17,8 @@
 """
 from __future__ import annotations
 
-import math
 import ctypes
+import math
 import subprocess
 from unittest import mock
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
+from fmpy.fmi1 import FMICallException
 from fmpy.validation import validate_fmu
 
 from fmus.sensors import model
@@ -51,11 +52,12 @@ def test_runs_are_the_model_and_seeded(fmu):
 
 
 def test_a_bad_parameter_is_refused(fmu):
+    """fmi2ExitInitializationMode refuses it (fmpy raises), the cause in the FMU's message."""
     msgs = []
-    r = simulate_fmu(str(fmu), stop_time=0.02, step_size=T, debug_logging=True,
+    with pytest.raises(FMICallException, match="fmi2ExitInitializationMode"):
+        simulate_fmu(str(fmu), stop_time=0.02, step_size=T, debug_logging=True,
                      start_values={"x_g_1": 0.2, "x_g_2": 0.2},
                      logger=lambda *a: msgs.append(a[-1].decode()))
-    assert np.all(np.isnan(r["lambda"]))
     assert ("Sensors 'Sensors': invalid parameters: the gauges x_g_1 = 0.2 m and x_g_2 = 0.2 m "
             "cannot tell link 1's two modes apart") in msgs[0]
 

@@ -3,12 +3,20 @@ from __future__ import annotations
 
 import itertools
 import os
+import signal
 import subprocess
 import sys
 from importlib.metadata import version
 from pathlib import Path
 
 import pytest
+
+# Ctrl-C as in a terminal, also when the suite itself was started in the background: bash
+# starts a background job with SIGINT ignored, Python then keeps it ignored, and every
+# process a test starts inherits that (the interruption tests would wait for a stop that
+# never comes). A handler is reset at exec: the processes the tests start get Python's own.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:

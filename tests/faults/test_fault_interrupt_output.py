@@ -228,7 +228,7 @@ def test_disk_full_after_some_rows_keeps_them(tmp_path, cli, chain, monkeypatch)
             self.f, self.lines = f, 0
 
         def write(self, s):
-            self.lines += s.count(b"\n")
+            self.lines += bytes(s).count(b"\n")     # bytes, or a memoryview of them
             if self.lines > 401:                # header + 400 rows
                 raise OSError(28, "No space left on device")
             return self.f.write(s)
@@ -242,7 +242,7 @@ def test_disk_full_after_some_rows_keeps_them(tmp_path, cli, chain, monkeypatch)
     monkeypatch.setattr(recorder, "open", fake_open, raising=False)
     sc = write_scenario(tmp_path / "fill.toml", system=chain(), stop_time=100.0)
     code, _, err = cli("simulate", sc, "--out", tmp_path / "out", "--quiet")
-    assert code == 5 and "No space left on device (the first 400 rows are in the file)" in err
+    assert code == 5 and "No space left on device (the first 400 rows are in the file)" in err, err
     res = read_csv(str(tmp_path / "out" / "fill.csv"))
     assert len(res) == 400
     js = json.loads((tmp_path / "out" / "fill.json").read_text())["variants"]["full"]

@@ -139,6 +139,9 @@ def test_a_refusal_leaves_pythonfmus_references_right(dist):
     cls = sys.modules["_deburr_plant.plant.slave"].Plant
     first = plain()
     second = plain()
+    # instances other tests of this process left alive (pythonfmu keeps a slave it failed
+    # to free) are not this test's
+    before = {id(o) for o in gc.get_objects() if type(o) is cls}
     case = Case(dist, "Plant", M)
     assert case.call("fmi2DoStep") == 2                   # refused, fmi2Discard: no exception
     assert case.call("fmi2SetupExperiment") == 4          # refused, fmi2Fatal
@@ -146,4 +149,4 @@ def test_a_refusal_leaves_pythonfmus_references_right(dist):
     case.s.freeInstance()
     gc.collect()
     assert sys.getrefcount(cls) - second == second - first
-    assert [o for o in gc.get_objects() if type(o) is cls] == []
+    assert [o for o in gc.get_objects() if type(o) is cls and id(o) not in before] == []

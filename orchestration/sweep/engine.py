@@ -46,6 +46,10 @@ class SchedulerLost(Exception):
 #: killed its worker: ``allowed-failures``, 3)
 CRASH_RETRIES = 2
 
+#: how many times a case the scheduler dropped (``already forgotten``) is submitted again
+#: before the study stops as if its scheduler were lost
+RESUBMITS = 2
+
 
 #: the runner of this worker process (tasks run one at a time: one thread per worker)
 _RUNNER: list[Runner] = []
@@ -239,22 +243,40 @@ class Progress:
 def run_cases(c: distributed.Client, jobs: list, ssp_bytes: bytes, ssp_hash: str,
               keep_csv: bool, case_timeout: float):
     """Submit ``jobs`` (index, scenario) and yield :class:`Done` as cases finish, in any
-    order. On an interruption the cases not finished are cancelled; a lost scheduler raises
+    order. A case the scheduler dropped while the client is still connected to it (Dask's
+    ``already forgotten``: the system file's replicas were lost with the workers that held
+    them) is submitted again, :data:`RESUBMITS` times at most, with the file scattered
+    anew. On an interruption the cases not finished are cancelled; a lost scheduler raises
     :class:`SchedulerLost`."""
     futures = {}
+    scenarios = dict(jobs)
+    resubmitted: dict[int, int] = {}
+    data = None
+
+    def submit(index):
+        f = c.submit(case_task, data, ssp_hash, scenarios[index], keep_csv, case_timeout,
+                     pure=False, key=f"deburr-case-{index}-{ssp_hash[:8]}-{time.time_ns()}")
+        futures[f] = index
+        return f
+
     try:
         data = c.scatter(ssp_bytes, broadcast=True, hash=False)
-        for index, sc in jobs:
-            f = c.submit(case_task, data, ssp_hash, sc, keep_csv, case_timeout, pure=False,
-                         key=f"deburr-case-{index}-{ssp_hash[:8]}-{time.time_ns()}")
-            futures[f] = index
-        for f in distributed.as_completed(futures):
+        for index, _ in jobs:
+            submit(index)
+        done = distributed.as_completed(list(futures))
+        for f in done:
             index = futures[f]
             try:
                 reply = f.result()
             except distributed.client.FutureCancelledError as exc:
                 # only the study cancels its cases, after this loop: a case cancelled now
-                # was cancelled by the client losing its scheduler
+                # was cancelled by the client losing its scheduler, or dropped by it
+                lost = exc.reason == "scheduler-connection-lost" or c.status != "running"
+                if not lost and resubmitted.get(index, 0) < RESUBMITS:
+                    resubmitted[index] = resubmitted.get(index, 0) + 1
+                    data = c.scatter(ssp_bytes, broadcast=True, hash=False)
+                    done.add(submit(index))
+                    continue
                 raise SchedulerLost("" if exc.reason == "scheduler-connection-lost"
                                     else exc.reason) from None
             except Exception as exc:   # noqa: BLE001 - KilledWorker and the like: a row

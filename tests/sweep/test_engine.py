@@ -148,3 +148,36 @@ def test_crashed_case_process_and_killed_worker(tmp_path, gated, gate, dist_syst
     assert [r["status"] for r in rows] == ["ok"] * 4, rows
     # the held case was run again by another process (the held one lost its worker)
     assert killed[0] not in {rec["pid"] for rec in _records(out).values()}
+
+
+def test_a_case_the_scheduler_drops_is_submitted_again(tmp_path, gated, gate, dist_system,
+                                                       cluster):
+    """A case's task dropped by the scheduler while the client is connected (Dask's
+    ``already forgotten`` when the workers holding the system file went away; here another
+    client cancels the held case's task with force) is submitted again, not taken for a lost
+    scheduler: every case has its row, exit 0."""
+    distributed = pytest.importorskip("distributed")
+
+    def drop(pid):
+        with distributed.Client(cluster.scheduler_address, timeout=30) as other:
+            keys = other.run_on_scheduler(lambda dask_scheduler: [
+                k for k, ts in dask_scheduler.tasks.items()
+                if str(k).startswith("deburr-case-") and ts.state == "processing"])
+            assert keys
+            other.cancel([distributed.Future(k, other) for k in keys], force=True)
+        return pid
+
+    g = gate()
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_p" = [100, 200]\n',
+                    scenario=gated(g, at=0.1).name)
+    dropped: list = []
+    th = threading.Thread(target=_act_when_held, args=(g, drop, dropped))
+    th.start()
+    out = tmp_path / "drop"
+    try:
+        assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                                 quiet=True) == 0
+    finally:
+        th.join()
+    assert dropped
+    assert [r["status"] for r in R.read_table(out / "study.csv")] == ["ok"] * 2

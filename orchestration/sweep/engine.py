@@ -2,9 +2,9 @@
 processes (one thread each; every server, dashboards included, on 127.0.0.1 and a free
 port) or a running cluster (``--scheduler``); one task per case.
 
-The system file travels with the work: its bytes are scattered to the workers once, and
-each machine keeps it, and its extraction, in a cache folder named by content hash
-(:func:`cache_dir`). A task hands its case to the worker's :class:`~.runner.Runner`
+The system file travels with the work, and so do the swapped FMUs: their bytes are
+scattered to the workers once, and each machine keeps them, and their extraction, in a
+cache folder named by content hash (:func:`cache_dir`). A task hands its case to the worker's :class:`~.runner.Runner`
 process. A worker that dies mid-case (killed, out of memory) has its task retried on
 another worker by the scheduler (``distributed.scheduler.allowed-failures``); a case that
 kills every worker it reaches is a row with status ``lost``. A case whose runner process
@@ -15,6 +15,8 @@ started again, :data:`CRASH_RETRIES` times at most, before it is a row with stat
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import hashlib
 import importlib.util
 import logging
 import threading
@@ -73,12 +75,47 @@ def _ssp_file(ssp_bytes: bytes, ssp_hash: str) -> Path:
     return path
 
 
-def case_task(ssp_bytes: bytes, ssp_hash: str, scenario, keep_csv: bool,
+def _fmu_file(path: str, content: bytes, digest: str) -> Path:
+    """A swapped FMU's bytes as the client read them, in this worker's cache under their
+    hash (the file name kept: it is what messages name)."""
+    dest = cache_dir() / f"fmu-{digest[:20]}" / Path(path).name
+    if not dest.exists():
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        tmp = dest.with_name(f".{dest.name}.{os.getpid()}")
+        try:
+            tmp.write_bytes(content)
+            tmp.replace(dest)
+        finally:
+            tmp.unlink(missing_ok=True)
+    return dest
+
+
+def shipped_fmus(scenarios) -> dict[str, tuple[str, bytes]]:
+    """The swapped FMUs of ``scenarios`` (``[components]``, ``--use``) read on the client:
+    path -> (sha256 of the bytes, the bytes), sent with the system file so that a worker on
+    another machine needs no copy of them."""
+    out = {}
+    for sc in scenarios:
+        for p in sc.components.values():
+            if str(p) not in out:
+                content = Path(p).read_bytes()
+                out[str(p)] = (hashlib.sha256(content).hexdigest(), content)
+    return out
+
+
+def case_task(payload, ssp_hash: str, scenario, keep_csv: bool,
               case_timeout: float) -> Reply:
-    """The Dask task of one case (runs in a worker): a case whose process died is started
+    """The Dask task of one case (runs in a worker): ``payload`` is the system file's bytes,
+    and the swapped FMUs' (:func:`shipped_fmus`), which the case runs from this worker's
+    cache in place of their paths on the client. A case whose process died is started
     again, :data:`CRASH_RETRIES` times at most."""
     if not _RUNNER:
         _RUNNER.append(Runner(cache_dir()))
+    ssp_bytes, fmus = payload if isinstance(payload, (tuple, list)) else (payload, {})
+    if scenario.components and fmus:
+        local = {role: _fmu_file(str(p), fmus[str(p)][1], fmus[str(p)][0])
+                 if str(p) in fmus else p for role, p in scenario.components.items()}
+        scenario = dataclasses.replace(scenario, components=local)
     ssp = _ssp_file(ssp_bytes, ssp_hash)
     req = Request(scenario=scenario, ssp=str(ssp), keep_csv=keep_csv)
     for run in range(1, CRASH_RETRIES + 2):
@@ -260,7 +297,9 @@ def run_cases(c: distributed.Client, jobs: list, ssp_bytes: bytes, ssp_hash: str
         return f
 
     try:
-        data = c.scatter(ssp_bytes, broadcast=True, hash=False)
+        payload = (ssp_bytes, shipped_fmus(scenarios.values()))
+        # one object (a tuple given to scatter would be scattered element by element)
+        data = c.scatter([payload], broadcast=True, hash=False)[0]
         for index, _ in jobs:
             submit(index)
         done = distributed.as_completed(list(futures))
@@ -274,7 +313,7 @@ def run_cases(c: distributed.Client, jobs: list, ssp_bytes: bytes, ssp_hash: str
                 lost = exc.reason == "scheduler-connection-lost" or c.status != "running"
                 if not lost and resubmitted.get(index, 0) < RESUBMITS:
                     resubmitted[index] = resubmitted.get(index, 0) + 1
-                    data = c.scatter(ssp_bytes, broadcast=True, hash=False)
+                    data = c.scatter([payload], broadcast=True, hash=False)[0]
                     done.add(submit(index))
                     continue
                 raise SchedulerLost("" if exc.reason == "scheduler-connection-lost"

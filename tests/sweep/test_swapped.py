@@ -6,6 +6,7 @@ t_from``, measured over the window of ``deburr simulate``."""
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import pytest
@@ -106,6 +107,34 @@ def test_study_of_a_swapped_controller_equals_simulate(tmp_path, base, pd, dist_
                           "--set", "Controller.K_t=600.0")
     assert full["components"] == {"Controller": str(pd)}
     _same_as_simulate(out, rows[1], full, csv)
+
+
+def test_a_swapped_fmu_travels_with_the_work(tmp_path, base, pd, dist_system, cluster,
+                                            monkeypatch):
+    """The swapped FMU is read once by the client and sent with the cases: a worker that
+    cannot see its path (here the file is removed once read, before any case is submitted)
+    runs it all the same, to ``deburr simulate``'s figures bit for bit."""
+    from orchestration.sweep import engine
+    own = tmp_path / "mine" / "PD.fmu"
+    own.parent.mkdir()
+    shutil.copyfile(pd, own)
+    read = engine.shipped_fmus
+
+    def read_then_remove(scenarios):
+        out = read(scenarios)
+        own.unlink()
+        return out
+    monkeypatch.setattr(engine, "shipped_fmus", read_then_remove)
+    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_t" = [250.0, 600.0]\n',
+                    scenario=_swapped(base, own).name)
+    out = tmp_path / "out"
+    assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                             quiet=True) == 0
+    assert not own.exists()
+    rows = R.read_table(out / "study.csv")
+    full, _ = _simulate(_swapped(base, pd), tmp_path / "sim", dist_system, "0.3",
+                        "--set", "Controller.K_t=600.0")
+    _same_as_simulate(out, rows[1], full)
 
 
 def test_system_of_deburr_system_and_use_as_simulate(tmp_path, base, pd, dist_system,

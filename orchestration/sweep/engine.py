@@ -62,32 +62,28 @@ def cache_dir() -> Path:
     return Path(tempfile.gettempdir()) / f"deburr_sweep_{os.getuid()}"
 
 
-def _ssp_file(ssp_bytes: bytes, ssp_hash: str) -> Path:
-    path = cache_dir() / f"system-{ssp_hash[:20]}.ssp"
+def _cached(path: Path, content: bytes) -> Path:
+    """``path`` in the cache holding ``content``: written once (atomically, so that the
+    workers of one machine share it), then kept."""
     if not path.exists():
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(f".{path.name}.{os.getpid()}")
         try:
-            tmp.write_bytes(ssp_bytes)
+            tmp.write_bytes(content)
             tmp.replace(path)
         finally:
             tmp.unlink(missing_ok=True)
     return path
 
 
+def _ssp_file(ssp_bytes: bytes, ssp_hash: str) -> Path:
+    return _cached(cache_dir() / f"system-{ssp_hash[:20]}.ssp", ssp_bytes)
+
+
 def _fmu_file(path: str, content: bytes, digest: str) -> Path:
     """A swapped FMU's bytes as the client read them, in this worker's cache under their
     hash (the file name kept: it is what messages name)."""
-    dest = cache_dir() / f"fmu-{digest[:20]}" / Path(path).name
-    if not dest.exists():
-        dest.parent.mkdir(parents=True, exist_ok=True)
-        tmp = dest.with_name(f".{dest.name}.{os.getpid()}")
-        try:
-            tmp.write_bytes(content)
-            tmp.replace(dest)
-        finally:
-            tmp.unlink(missing_ok=True)
-    return dest
+    return _cached(cache_dir() / f"fmu-{digest[:20]}" / Path(path).name, content)
 
 
 def shipped_fmus(scenarios) -> dict[str, tuple[str, bytes]]:

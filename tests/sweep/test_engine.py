@@ -94,6 +94,26 @@ def _act_when_held(gate, act, done):
         gate.open()
 
 
+def _held_study(tmp_path, gated, gate, dist_system, cluster, act, values: str, name: str):
+    """A study of the gated scenario over ``Controller.K_p = [values]``: ``act(pid)`` on the
+    first case the gate holds, then the gate opened, the study run to its end (exit 0).
+    Returns its folder, what ``act`` returned, and the gate."""
+    g = gate()
+    p = write_study(tmp_path, f'stop_time = 0.3\n[grid]\n"Controller.K_p" = [{values}]\n',
+                    scenario=gated(g, at=0.1).name)
+    done: list = []
+    th = threading.Thread(target=_act_when_held, args=(g, act, done))
+    th.start()
+    out = tmp_path / name
+    try:
+        assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
+                                 quiet=True) == 0
+    finally:
+        th.join()
+    assert done
+    return out, done, g
+
+
 def test_crashed_case_process_and_killed_worker(tmp_path, gated, gate, dist_system, cluster):
     """A case process killed mid-case costs a run of the case again in a new process (its
     worker lives on); a worker killed mid-case costs a retry of its case, not the study. The
@@ -103,20 +123,9 @@ def test_crashed_case_process_and_killed_worker(tmp_path, gated, gate, dist_syst
         os.kill(pid, signal.SIGKILL)
         return pid
 
-    g = gate()
-    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_p" = [100, 200, 300, 400]\n',
-                    scenario=gated(g, at=0.1).name)
-    killed: list = []
-    th = threading.Thread(target=_act_when_held, args=(g, kill_runner, killed))
-    th.start()
-    out = tmp_path / "crash"
-    try:
-        assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
-                                 quiet=True) == 0
-    finally:
-        th.join()
+    out, killed, g = _held_study(tmp_path, gated, gate, dist_system, cluster, kill_runner,
+                                 "100, 200, 300, 400", "crash")
     rows = R.read_table(out / "study.csv")
-    assert killed
     assert [r["status"] for r in rows] == ["ok"] * 4, rows
     recs = _records(out)
     (again,) = [r for r in recs.values() if r["runs"] == 2]     # the killed case, run again
@@ -131,19 +140,8 @@ def test_crashed_case_process_and_killed_worker(tmp_path, gated, gate, dist_syst
         os.kill(runner.ppid(), signal.SIGKILL)
         return pid
 
-    g = gate()
-    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_p" = [100, 200, 300, 400]\n',
-                    scenario=gated(g, at=0.1).name)
-    killed.clear()
-    th = threading.Thread(target=_act_when_held, args=(g, kill_worker, killed))
-    th.start()
-    out = tmp_path / "kill"
-    try:
-        assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
-                                 quiet=True) == 0
-    finally:
-        th.join()
-    assert killed
+    out, killed, _ = _held_study(tmp_path, gated, gate, dist_system, cluster, kill_worker,
+                                 "100, 200, 300, 400", "kill")
     rows = R.read_table(out / "study.csv")
     assert [r["status"] for r in rows] == ["ok"] * 4, rows
     # the held case was run again by another process (the held one lost its worker)
@@ -167,17 +165,6 @@ def test_a_case_the_scheduler_drops_is_submitted_again(tmp_path, gated, gate, di
             other.cancel([distributed.Future(k, other) for k in keys], force=True)
         return pid
 
-    g = gate()
-    p = write_study(tmp_path, 'stop_time = 0.3\n[grid]\n"Controller.K_p" = [100, 200]\n',
-                    scenario=gated(g, at=0.1).name)
-    dropped: list = []
-    th = threading.Thread(target=_act_when_held, args=(g, drop, dropped))
-    th.start()
-    out = tmp_path / "drop"
-    try:
-        assert command.run_study(p, out, dist_system, scheduler=cluster.scheduler_address,
-                                 quiet=True) == 0
-    finally:
-        th.join()
-    assert dropped
+    out, _, _ = _held_study(tmp_path, gated, gate, dist_system, cluster, drop, "100, 200",
+                            "drop")
     assert [r["status"] for r in R.read_table(out / "study.csv")] == ["ok"] * 2

@@ -573,10 +573,9 @@ class Master:
     def check_state_support(self) -> None:
         """Raise StateError unless every FMU can get, set and serialize its state."""
         for name, m in self.models.items():
-            cs = m.md.coSimulation
-            if name in self.solvers:
-                raise StateError(f"{name} is a Model Exchange FMU the master integrates: "
-                                 "saving and restoring its state is not supported")
+            # a Model Exchange FMU the master integrates: its own capabilities, and the
+            # integration's state beside its FMU state (orchestration/master/model_exchange.py)
+            cs = m.md.modelExchange if name in self.solvers else m.md.coSimulation
             if not (cs.canGetAndSetFMUstate and cs.canSerializeFMUstate):
                 flags = "canGetAndSetFMUstate / canSerializeFMUstate" if m.fmi_version == "2.0" \
                     else "canGetAndSetFMUState / canSerializeFMUState"

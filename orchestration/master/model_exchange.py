@@ -25,6 +25,7 @@ Events, as FMI 2.0 (section 3.1) and FMI 3.0 (section 3.1) define them:
 from __future__ import annotations
 
 import ctypes
+import json
 import math
 import os
 from pathlib import Path
@@ -186,6 +187,36 @@ class _ModelExchange:
         if self._event_iteration():
             y = self._read_states()
         return y
+
+    # ------------------------------------------------------------ saved states
+    def save_state(self) -> bytes:
+        """The FMU's state (Get + Serialize FMU state, as a co-simulation instance) and what
+        the integration holds beside it: the time reached, the states and event indicators
+        there, the next time event and a termination asked for, as a JSON head (floats as
+        ``repr``: exact) before the FMU's bytes. The solver itself is restarted at every
+        communication point, so nothing of it outlives a step."""
+        head = json.dumps({"time": self.time, "y": [float(v) for v in self._y],
+                           "z": [float(v) for v in self._z], "next_event": self.next_event,
+                           "terminate_requested": self.terminate_requested}).encode()
+        return len(head).to_bytes(4, "little") + head + super().save_state()
+
+    def restore_state(self, data: bytes):
+        """The inverse of :meth:`save_state`."""
+        n = int.from_bytes(data[:4], "little")
+        try:
+            head = json.loads(data[4:4 + n])
+            y, z = np.array(head["y"], float), np.array(head["z"], float)
+        except (ValueError, KeyError, TypeError):
+            raise ModelExchangeError("not a saved state of a Model Exchange instance") \
+                from None
+        if len(y) != self.nx or len(z) != self.nz:
+            raise ModelExchangeError(f"the saved state has {len(y)} continuous states and "
+                                     f"{len(z)} event indicators, this FMU {self.nx} and "
+                                     f"{self.nz}")
+        super().restore_state(data[4 + n:])
+        self.time, self._y, self._z = float(head["time"]), y, z
+        self.next_event = head["next_event"]
+        self.terminate_requested = bool(head["terminate_requested"])
 
     # ------------------------------------------------------------ initialization
     def _after_initialization(self):

@@ -99,6 +99,30 @@ def test_a_variable_step_solver_agrees_with_a_fine_cs_cell(built, tmp_path):
     assert rel.max() <= 1e-5, cols[int(rel.argmax())]
 
 
+@pytest.mark.parametrize("fmi", ["fmus", "fmi3"])
+def test_saved_and_resumed_the_me_plant_continues_as_one_run(built, tmp_path, fmi, capsys):
+    """``--save-state`` at 0.5 s and ``--resume`` to 1 s with the Model Exchange plant
+    (the FMU's state and the integration's beside it): the CSV of one run, byte for byte."""
+    from orchestration.cli.main import main
+    me_fmu = built / fmi / "PlantNativeME.fmu"
+    ssp = built / ("fmi3/" if fmi == "fmi3" else "") / "DeburringSystemNative.ssp"
+    text = NATIVE.read_text().replace('system = "DeburringSystemNative.ssp"', f'system = "{ssp}"')
+    assert f'system = "{ssp}"' in text
+    sc = tmp_path / "me.toml"
+    sc.write_text(text + f'\n[components]\nPlant = {{fmu = "{me_fmu}", solver = "rk4", '
+                         'substeps = 2}\n')
+    args = ["--dist", str(built), "--quiet", "--no-ablations"]
+    whole, part, state = tmp_path / "whole", tmp_path / "part", tmp_path / "t05.state"
+    assert main(["simulate", str(sc), "--out", str(whole), "--stop-time", "1.0", *args]) == 0
+    assert main(["simulate", str(sc), "--out", str(part), "--stop-time", "0.5",
+                 "--save-state", str(state), *args]) == 0
+    assert main(["simulate", str(sc), "--out", str(part), "--stop-time", "1.0",
+                 "--resume", str(state), *args]) == 0
+    capsys.readouterr()
+    (a,), (b,) = (list(d.glob("*.csv")) for d in (whole, part))
+    assert a.read_bytes().count(b"\n") == 1 + 301 and a.read_bytes() == b.read_bytes()
+
+
 # ------------------------------------------------------------------ events: a bouncing ball
 G, E, H0 = 9.81, 0.7, 1.0
 

@@ -8,6 +8,11 @@ against the linux64 binary's results (docs/platforms.md).
   under qemu's user-mode emulation (Debian's qemu-user-static), on the aarch64 glibc of
   Debian's libc6-arm64-cross.
 
+The FMI 3.0 twins (dist/fmi3) run the same way, driven by tests/native/checker3.c (the same
+calls in FMI 3.0), in the same wine session and under the same qemu, and on this machine;
+each of their Float64 values is compared with the FMI 2.0 FMU's Real of that name on
+linux64, so the FMI 3.0 layer is checked on each platform too.
+
 Each FMU runs twice: at its defaults (its DefaultExperiment, no input set) and in motion (the
 inputs of tests/native/test_native_hosts.py held, 1 s in 500 steps); the checker saves the
 FMU state half way and steps on from it again, which must give the same values on every
@@ -33,6 +38,7 @@ import numpy as np
 import pytest
 from binfmt import read_elf
 from fmpy import read_model_description, supported_platforms
+from native_host import unpack
 from test_native_hosts import INPUTS, N_STEPS, STOP
 
 from orchestration.build import native
@@ -110,6 +116,49 @@ def _runs(fmu, folder, platform):
         held = [a for k, (a0, _) in INPUTS[role].items() for a in ("--in", f"{vr[k]}={a0!r}")]
         out.append(("in motion", [*head, repr(STOP), repr(STOP / N_STEPS), "--state", *vrs,
                                   *held]))
+    return out
+
+
+def _fmi3_fmus(dist) -> list[Path]:
+    """The FMI 3.0 co-simulation twins of the native FMUs (not the Model Exchange nor the
+    clocked ones)."""
+    return [f for f in sorted((dist / "fmi3").glob("*Native.fmu"))
+            if (dist / "fmus" / f.name).exists()]
+
+
+def _runs3(fmu, folder, platform):
+    """The FMI 3.0 checker's runs of one twin, as :func:`_runs`: (tag, arguments, the names
+    of the Float64 values it prints)."""
+    md = read_model_description(str(fmu))
+    ident = md.coSimulation.modelIdentifier
+    lib = folder / "binaries" / platform / f"{ident}{BY_NAME[platform].extension}"
+    floats = [v for v in md.modelVariables
+              if v.type == "Float64" and v.causality != "independent"]
+    vrs = ["--float64", ",".join(str(v.valueReference) for v in floats)]
+    names = [v.name for v in floats]
+    head = [str(lib), str(folder / "resources") + os.sep, md.guid]
+    de = md.defaultExperiment
+    out = [("defaults, FMI 3.0", [*head, repr(float(de.stopTime)), repr(float(de.stepSize)),
+                                  "--state", *vrs], names)]
+    role = ident.removesuffix("Native")
+    if role in INPUTS:
+        vr = {v.name: v.valueReference for v in md.modelVariables}
+        held = [a for k, (a0, _) in INPUTS[role].items() for a in ("--in", f"{vr[k]}={a0!r}")]
+        out.append(("in motion, FMI 3.0", [*head, repr(STOP), repr(STOP / N_STEPS), "--state",
+                                           *vrs, *held], names))
+    return out
+
+
+def _fmi3_reference(dist, linux64) -> dict:
+    """(FMU name, FMI 3.0 run tag) -> linux64's FMI 2.0 values of the twin's Float64 names,
+    in the twin's order (the time first)."""
+    out = {}
+    for fmu in _fmi3_fmus(dist):
+        md2 = read_model_description(str(dist / "fmus" / fmu.name))
+        reals = [v.name for v in md2.modelVariables if v.type == "Real"]
+        for tag, _, names in _runs3(fmu, Path("."), "x86_64-linux"):
+            ref = linux64[fmu.stem, tag.removesuffix(", FMI 3.0")]
+            out[fmu.stem, tag] = ref[:, [0] + [1 + reals.index(n) for n in names]]
     return out
 
 
@@ -197,14 +246,18 @@ def test_windows_dlls_under_wine(dist, zig, unpacked, linux64, probe_here, tmp_p
     if wine is None:
         pytest.skip("wine is not installed (Debian: wine64; .ci/run installs it)")
     _build_exe(zig, HERE / "checker.c", "x86_64-windows", tmp_path / "checker.exe")
+    _build_exe(zig, HERE / "checker3.c", "x86_64-windows", tmp_path / "checker3.exe")
     _build_exe(zig, HERE / "libm_probe.c", "x86_64-windows", tmp_path / "probe.exe")
     lines, jobs = ["@echo off", "probe.exe > probe.out", "echo %ERRORLEVEL% > probe.rc"], []
-    for fmu in _native_fmus(dist):
-        for tag, args in _runs(fmu, unpacked(fmu), "x86_64-windows"):
-            k = len(jobs)
-            jobs.append((fmu.stem, tag))
-            lines += [f"checker.exe {' '.join(_batch_arg(a) for a in args)} > run{k}.out "
-                      f"2> run{k}.err", f"echo %ERRORLEVEL% > run{k}.rc"]
+    runs = [("checker.exe", fmu.stem, tag, args) for fmu in _native_fmus(dist)
+            for tag, args in _runs(fmu, unpacked(fmu), "x86_64-windows")]
+    runs += [("checker3.exe", fmu.stem, tag, args) for fmu in _fmi3_fmus(dist)
+             for tag, args, _ in _runs3(fmu, unpack(fmu, tmp_path / "fmi3"), "x86_64-windows")]
+    for exe, name, tag, args in runs:
+        k = len(jobs)
+        jobs.append((name, tag))
+        lines += [f"{exe} {' '.join(_batch_arg(a) for a in args)} > run{k}.out "
+                  f"2> run{k}.err", f"echo %ERRORLEVEL% > run{k}.rc"]
     (tmp_path / "runs.bat").write_text("\r\n".join(lines) + "\r\n")
     env = {"PATH": os.environ.get("PATH", ""), "HOME": str(tmp_path),
            "WINEPREFIX": str(tmp_path / "prefix"), "WINEDEBUG": "-all",
@@ -219,7 +272,7 @@ def test_windows_dlls_under_wine(dist, zig, unpacked, linux64, probe_here, tmp_p
         assert "library unloaded" in err
         results[job] = _values((tmp_path / f"run{k}.out").read_text())
     assert (tmp_path / "probe.rc").read_text().strip() == "0"
-    _compare("x86_64-windows (wine)", results, linux64,
+    _compare("x86_64-windows (wine)", results, {**linux64, **_fmi3_reference(dist, linux64)},
              _probe_table((tmp_path / "probe.out").read_text().replace("\r", "")), probe_here,
              dist)
 
@@ -234,13 +287,35 @@ def test_aarch64_libraries_under_qemu(dist, zig, unpacked, linux64, probe_here, 
     run = [qemu, "-L", str(AARCH64_SYSROOT)]
     checker = _build_exe(zig, HERE / "checker.c", "aarch64-linux", tmp_path / "checker")
     probe = _build_exe(zig, HERE / "libm_probe.c", "aarch64-linux", tmp_path / "probe")
+    checker3 = _build_exe(zig, HERE / "checker3.c", "aarch64-linux", tmp_path / "checker3")
+    runs = [(checker, fmu.stem, tag, args) for fmu in _native_fmus(dist)
+            for tag, args in _runs(fmu, unpacked(fmu), "aarch64-linux")]
+    runs += [(checker3, fmu.stem, tag, args) for fmu in _fmi3_fmus(dist)
+             for tag, args, _ in _runs3(fmu, unpack(fmu, tmp_path / "fmi3"), "aarch64-linux")]
     results = {}
-    for fmu in _native_fmus(dist):
-        for tag, args in _runs(fmu, unpacked(fmu), "aarch64-linux"):
-            p = subprocess.run([*run, str(checker), *args], capture_output=True, text=True,
-                               env={}, timeout=600)
+    for exe, name, tag, args in runs:
+        p = subprocess.run([*run, str(exe), *args], capture_output=True, text=True,
+                           env={}, timeout=600)
+        assert p.returncode == 0, f"{name} ({tag}): {p.stderr[-3000:]}"
+        assert "library unloaded" in p.stderr
+        results[name, tag] = _values(p.stdout)
+    p = subprocess.run([*run, str(probe)], capture_output=True, text=True, check=True)
+    _compare("aarch64-linux (qemu)", results, {**linux64, **_fmi3_reference(dist, linux64)},
+             _probe_table(p.stdout), probe_here, dist)
+
+
+def test_fmi3_twins_here_give_the_fmi2_fmus_values(dist, zig, linux64, tmp_path):
+    """On this machine, each FMI 3.0 twin (x86_64-linux) driven by the FMI 3.0 checker gives
+    its FMI 2.0 FMU's values bit for bit: the two layers run the same model the same way."""
+    checker3 = _build_exe(zig, HERE / "checker3.c", "x86_64-linux", tmp_path / "checker3")
+    reference = _fmi3_reference(dist, linux64)
+    assert reference
+    for fmu in _fmi3_fmus(dist):
+        for tag, args, _ in _runs3(fmu, unpack(fmu, tmp_path / "fmi3"), "x86_64-linux"):
+            p = subprocess.run([str(checker3), *args], capture_output=True, text=True, env={},
+                               timeout=600)
             assert p.returncode == 0, f"{fmu.stem} ({tag}): {p.stderr[-3000:]}"
             assert "library unloaded" in p.stderr
-            results[fmu.stem, tag] = _values(p.stdout)
-    p = subprocess.run([*run, str(probe)], capture_output=True, text=True, check=True)
-    _compare("aarch64-linux (qemu)", results, linux64, _probe_table(p.stdout), probe_here, dist)
+            y, ref = _values(p.stdout), reference[fmu.stem, tag]
+            assert y.shape == ref.shape and (y.view(np.int64) == ref.view(np.int64)).all(), \
+                f"{fmu.stem} ({tag})"

@@ -207,6 +207,16 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+def _up(proc, log: Path, words: str, limit: float = LIMIT) -> None:
+    """Wait until ``log`` (the process's output) holds ``words``: the server is listening.
+    The process ending first, or no such line within ``limit`` s, fails with its log."""
+    deadline = time.monotonic() + limit
+    while words not in log.read_text(errors="replace"):
+        assert proc.poll() is None, f"it ended (exit {proc.returncode}):\n{log.read_text()}"
+        assert time.monotonic() < deadline, f"no {words!r} after {limit:g} s:\n{log.read_text()}"
+        time.sleep(0.1)
+
+
 def _run_documented(tmp_path, dist_system, commands: list[str], files: dict[str, str],
                     inside: dict[str, str], security, address) -> None:
     """Start the documented scheduler and worker (``dask ...``), check their sockets once the
@@ -234,10 +244,16 @@ def _run_documented(tmp_path, dist_system, commands: list[str], files: dict[str,
     assert [a[1] for a in dasks] == ["scheduler", "worker"] and len(sweep) == 1, commands
     with Started() as st:
         sched = st.popen([dask, *dasks[0][1:]], tmp_path / "scheduler.log")
+        _up(sched, tmp_path / "scheduler.log", "Scheduler at:")
         addr = address(sched)
         worker = st.popen([dask, *dasks[1][1:]], tmp_path / "worker.log")
-        with distributed.Client(addr, security=security, timeout="120s") as c:
-            c.wait_for_workers(2, timeout=LIMIT)
+        try:
+            with distributed.Client(addr, security=security, timeout="120s") as c:
+                c.wait_for_workers(2, timeout=LIMIT)
+        except (OSError, TimeoutError) as exc:
+            raise AssertionError(f"no client at {addr} ({exc!r}); the scheduler's log:\n"
+                                 f"{(tmp_path / 'scheduler.log').read_text()[-3000:]}\n"
+                                 f"the worker's:\n{(tmp_path / 'worker.log').read_text()[-3000:]}")
         st.sample()
         assert sched.poll() is None and worker.poll() is None
         # the scheduler and its HTTP server; the nanny, and each worker and its HTTP server

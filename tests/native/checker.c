@@ -28,23 +28,6 @@
 
 #define MAXV 512
 
-/* "1,2,3" -> vr[], returns the count ("-" or "": none); -1 on a bad list */
-static long parse_vrs(const char *text, fmi2ValueReference *vr)
-{
-    long n = 0;
-    const char *p = text;
-    if (!strcmp(text, "-") || !*text) return 0;
-    while (*p) {
-        char *end;
-        unsigned long v = strtoul(p, &end, 10);
-        if (end == p || n >= MAXV) return -1;
-        vr[n++] = (fmi2ValueReference)v;
-        p = *end == ',' ? end + 1 : end;
-        if (*end && *end != ',') return -1;
-    }
-    return n;
-}
-
 #define CHECK(call, what) do { fmi2Status s_ = (call); if (s_ != fmi2OK) { \
     fprintf(stderr, "checker: %s returned status %d at t = %.17g\n", what, (int)s_, t); \
     return 1; } } while (0)
@@ -85,7 +68,7 @@ int main(int argc, char **argv)
         }
         for (j = 0; j < 4; j++)
             if (!strcmp(argv[i], types[j])) break;
-        if (j == 4 || i + 1 >= argc || (n[j] = parse_vrs(argv[i + 1], vr[j])) < 0) {
+        if (j == 4 || i + 1 >= argc || (n[j] = parse_vrs(argv[i + 1], vr[j], MAXV)) < 0) {
             fprintf(stderr, "checker: bad option %s\n", argv[i]);
             return 2;
         }

@@ -18,28 +18,10 @@
  * step from its time to the stop time again and print a second line; free both states.
  */
 #define _POSIX_C_SOURCE 200809L
-#include <stdarg.h>
-#include <stdint.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
+#define HOST_NAME "checker3"
+#include "host_lib.h"
 
 #include "fmi3FunctionTypes.h"
-
-#ifdef _WIN32
-#include <windows.h>
-static void *lib_open(const char *path) { return (void *)LoadLibraryA(path); }
-static void *lib_sym(void *lib, const char *name)
-{
-    return (void *)(uintptr_t)GetProcAddress((HMODULE)lib, name);
-}
-static int lib_close(void *lib) { return FreeLibrary((HMODULE)lib) ? 0 : 1; }
-#else
-#include <dlfcn.h>
-static void *lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *lib_sym(void *lib, const char *name) { return dlsym(lib, name); }
-static int lib_close(void *lib) { return dlclose(lib); }
-#endif
 
 #define MAXV 512
 
@@ -49,33 +31,6 @@ static void log_message(fmi3InstanceEnvironment env, fmi3Status status, fmi3Stri
     (void)env;
     fprintf(stderr, "[fmu] %s (%d): %s\n", category ? category : "", (int)status,
             message ? message : "");
-}
-
-static void *sym(void *lib, const char *name)
-{
-    void *f = lib_sym(lib, name);
-    if (f == NULL) {
-        fprintf(stderr, "checker3: %s not found\n", name);
-        exit(2);
-    }
-    return f;
-}
-
-/* "1,2,3" -> vr[], returns the count ("-" or "": none); -1 on a bad list */
-static long parse_vrs(const char *text, fmi3ValueReference *vr)
-{
-    long n = 0;
-    const char *p = text;
-    if (!strcmp(text, "-") || !*text) return 0;
-    while (*p) {
-        char *end;
-        unsigned long v = strtoul(p, &end, 10);
-        if (end == p || n >= MAXV) return -1;
-        vr[n++] = (fmi3ValueReference)v;
-        p = *end == ',' ? end + 1 : end;
-        if (*end && *end != ',') return -1;
-    }
-    return n;
 }
 
 #define CHECK(call, what) do { fmi3Status s_ = (call); if (s_ != fmi3OK) { \
@@ -124,7 +79,7 @@ int main(int argc, char **argv)
             continue;
         }
         if (!strcmp(argv[i], "--float64") && i + 1 < argc) {
-            if ((n = parse_vrs(argv[++i], vr)) < 0) return 2;
+            if ((n = parse_vrs(argv[++i], vr, MAXV)) < 0) return 2;
             continue;
         }
         fprintf(stderr, "checker3: bad option %s\n", argv[i]);
@@ -134,7 +89,7 @@ int main(int argc, char **argv)
 
     lib = lib_open(argv[1]);
     if (lib == NULL) {
-        fprintf(stderr, "checker3: the library cannot be loaded\n");
+        fprintf(stderr, "checker3: the library cannot be loaded: %s\n", lib_error());
         return 3;
     }
     instantiate = (fmi3InstantiateCoSimulationTYPE *)sym(lib, "fmi3InstantiateCoSimulation");
@@ -214,7 +169,7 @@ int main(int argc, char **argv)
     freeInstance(c);
     fflush(stdout);
     if (lib_close(lib) != 0) {
-        fprintf(stderr, "checker3: dlclose failed\n");
+        fprintf(stderr, "checker3: dlclose failed: %s\n", lib_error());
         return 4;
     }
     fprintf(stderr, "checker3: library unloaded\n");

@@ -1,6 +1,7 @@
-/* What the C hosts of the tests (host.c, checker.c) share: the FMI logger, loading the
- * library and its functions, and whether a libpython is mapped into the process. HOST_NAME prefixes their messages.
- * POSIX (dlopen) or Windows (LoadLibrary): checker.c runs on both. */
+/* What the FMI 2.0 C hosts of the tests (host.c, checker.c) share: the FMI logger, the FMI
+ * 2.0 functions of a library (loaded as host_lib.h loads it), and whether a libpython is
+ * mapped into the process. HOST_NAME prefixes their messages. checker.c runs on POSIX and
+ * Windows. */
 #ifndef HOST_COMMON_H
 #define HOST_COMMON_H
 
@@ -12,27 +13,7 @@
 
 #include "fmi2FunctionTypes.h"
 
-#ifdef _WIN32
-#include <windows.h>
-static void *lib_open(const char *path) { return (void *)LoadLibraryA(path); }
-static void *lib_sym(void *lib, const char *name)
-{
-    return (void *)(uintptr_t)GetProcAddress((HMODULE)lib, name);
-}
-static int lib_close(void *lib) { return FreeLibrary((HMODULE)lib) ? 0 : 1; }
-static const char *lib_error(void)
-{
-    static char text[32];
-    snprintf(text, sizeof text, "Windows error %lu", (unsigned long)GetLastError());
-    return text;
-}
-#else
-#include <dlfcn.h>
-static void *lib_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *lib_sym(void *lib, const char *name) { return dlsym(lib, name); }
-static int lib_close(void *lib) { return dlclose(lib); }
-static const char *lib_error(void) { return dlerror(); }
-#endif
+#include "host_lib.h"
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...)
@@ -44,17 +25,6 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     vfprintf(stderr, message, ap);
     va_end(ap);
     fputc('\n', stderr);
-}
-
-/* the function NAME of the library, or exit 2 */
-static void *sym(void *lib, const char *name)
-{
-    void *f = lib_sym(lib, name);
-    if (f == NULL) {
-        fprintf(stderr, HOST_NAME ": %s not found: %s\n", name, lib_error());
-        exit(2);
-    }
-    return f;
 }
 
 /* the FMU's library and the FMI 2.0 functions the hosts call */

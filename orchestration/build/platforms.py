@@ -118,14 +118,27 @@ class Compiler:
         return args
 
 
+def _env_command(var: str) -> tuple[str, list[str] | None]:
+    """``$var`` as a command (a program with options, e.g. ``ccache gcc``): its text and the
+    command, None if its program is not found; ("", None) if it is not set."""
+    text = os.environ.get(var, "").strip()
+    if not text:
+        return "", None
+    cmd = shlex.split(text)
+    return text, (cmd if cmd and shutil.which(cmd[0]) else None)
+
+
+def _not_found(var: str, text: str) -> str:
+    return f"{var} = {text!r}: {shlex.split(text)[0]!r} is not found"
+
+
 def local_compiler() -> list[str] | None:
-    """This machine's C compiler: ``$CC`` if set (a command with options, e.g. ``ccache
-    gcc``; None if its program is not found: an explicit choice is not replaced by another
-    compiler), else the first of :data:`COMPILERS` on PATH."""
-    cc = os.environ.get("CC", "").strip()
-    if cc:
-        cmd = shlex.split(cc)
-        return cmd if cmd and shutil.which(cmd[0]) else None
+    """This machine's C compiler: ``$CC`` if set (None if its program is not found: an
+    explicit choice is not replaced by another compiler), else the first of
+    :data:`COMPILERS` on PATH."""
+    text, cmd = _env_command("CC")
+    if text:
+        return cmd
     for name in COMPILERS:
         if shutil.which(name):
             return [shutil.which(name)]
@@ -138,19 +151,18 @@ def no_local_compiler_reason() -> str:
 
 
 def _no_local() -> str:
-    cc = os.environ.get("CC", "").strip()
-    if cc:
-        return f"CC = {cc!r}: {shlex.split(cc)[0]!r} is not found"
+    text, _ = _env_command("CC")
+    if text:
+        return _not_found("CC", text)
     return f"CC is not set, and none of {', '.join(COMPILERS)} is on PATH"
 
 
 def zig_command() -> list[str] | None:
     """The zig command: ``$ZIG`` if set (None if its program is not found), else the
     ``ziglang`` package's (``python -m ziglang``) if it is installed."""
-    zig = os.environ.get("ZIG", "").strip()
-    if zig:
-        cmd = shlex.split(zig)
-        return cmd if cmd and shutil.which(cmd[0]) else None
+    text, cmd = _env_command("ZIG")
+    if text:
+        return cmd
     if importlib.util.find_spec("ziglang") is not None:
         return [sys.executable, "-m", "ziglang"]
     return None
@@ -162,9 +174,9 @@ def no_zig_reason() -> str:
 
 
 def _no_zig() -> str:
-    zig = os.environ.get("ZIG", "").strip()
-    if zig:
-        return f"ZIG = {zig!r}: {shlex.split(zig)[0]!r} is not found"
+    text, _ = _env_command("ZIG")
+    if text:
+        return _not_found("ZIG", text)
     return "the ziglang package is not installed"
 
 
@@ -200,7 +212,7 @@ def plan(names=None, cc: list[str] | None = None) -> Plan:
     builds this machine's platform."""
     names = list(NAMES) if names is None else [n for n in NAMES if n in names]
     host = host_platform()
-    explicit = bool(cc) or bool(os.environ.get("CC", "").strip())
+    explicit = bool(cc) or bool(_env_command("CC")[0])
     zig = zig_command()
     out = Plan()
     for n in names:
